@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.22)
+project(hexsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# C++17 everywhere, no compiler extensions.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# All executables land in <build>/bin so tools and tests find each other.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(HEXSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HEXSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Dependencies: Debian 12 packages only, found through their CMake packages.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(mujoco 2.2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Paths baked into binaries so they find the shipped models and configs when run
+# from the build tree; every such path can be overridden on the command line.
+set(HEXSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+include(CTest)
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(bridge/wire)
+add_subdirectory(sim)
+add_subdirectory(bridge)
+add_subdirectory(fsw)
+add_subdirectory(sim/render)
+add_subdirectory(sim/app)
+add_subdirectory(tools/bench)
+add_subdirectory(test)

@@ -1,0 +1,88 @@
+#include "bridge/wire/clock.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <new>
+#include <stdexcept>
+
+namespace hexsim::wire {
+namespace {
+
+std::string ErrnoText(const std::string& what, const std::string& path) {
+  return what + " '" + path + "': " + std::strerror(errno);
+}
+
+}  // namespace
+
+int64_t MonotonicClock::NowUs() const {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+// Writer: create the file at page size, map it shared, stamp magic and version.
+SimClockWriter::SimClockWriter(const std::string& path) : path_(path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(ErrnoText("cannot create sim clock file", path));
+  if (::ftruncate(fd, sizeof(SimClockPage)) != 0) {
+    ::close(fd);
+    throw std::runtime_error(ErrnoText("cannot size sim clock file", path));
+  }
+  void* mem = ::mmap(nullptr, sizeof(SimClockPage), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  ::close(fd);
+  if (mem == MAP_FAILED) throw std::runtime_error(ErrnoText("cannot map sim clock file", path));
+  page_ = new (mem) SimClockPage{SimClockPage::kMagic, SimClockPage::kVersion, 0, {0}};
+}
+
+SimClockWriter::~SimClockWriter() {
+  if (page_ != nullptr) ::munmap(page_, sizeof(SimClockPage));
+}
+
+void SimClockWriter::Publish(int64_t sim_time_us) {
+  page_->sim_time_us.store(sim_time_us, std::memory_order_release);
+}
+
+// Reader: map read-only and check the page before trusting it.
+SimClockReader::SimClockReader(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(ErrnoText("cannot open sim clock file", path));
+  struct stat st{};
+  if (::fstat(fd, &st) != 0 || st.st_size < static_cast<off_t>(sizeof(SimClockPage))) {
+    ::close(fd);
+    throw std::runtime_error("sim clock file '" + path + "' is too small to be a sim clock");
+  }
+  void* mem = ::mmap(nullptr, sizeof(SimClockPage), PROT_READ, MAP_SHARED, fd, 0);
+  ::close(fd);
+  if (mem == MAP_FAILED) throw std::runtime_error(ErrnoText("cannot map sim clock file", path));
+  page_ = static_cast<const SimClockPage*>(mem);
+  if (page_->magic != SimClockPage::kMagic || page_->version != SimClockPage::kVersion) {
+    ::munmap(const_cast<SimClockPage*>(page_), sizeof(SimClockPage));
+    page_ = nullptr;
+    throw std::runtime_error("sim clock file '" + path + "' has no sim clock magic/version 1");
+  }
+}
+
+SimClockReader::~SimClockReader() {
+  if (page_ != nullptr) ::munmap(const_cast<SimClockPage*>(page_), sizeof(SimClockPage));
+}
+
+int64_t SimClockReader::NowUs() const {
+  return page_->sim_time_us.load(std::memory_order_acquire);
+}
+
+std::unique_ptr<Clock> MakeClock(const std::string& spec) {
+  if (spec == "monotonic") return std::make_unique<MonotonicClock>();
+  const std::string prefix = "sim:";
+  if (spec.compare(0, prefix.size(), prefix) == 0 && spec.size() > prefix.size()) {
+    return std::make_unique<SimClockReader>(spec.substr(prefix.size()));
+  }
+  throw std::invalid_argument("clock must be 'monotonic' or 'sim:PATH', got '" + spec + "'");
+}
+
+}  // namespace hexsim::wire

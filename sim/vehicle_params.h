@@ -1,0 +1,33 @@
+// Vehicle physics parameters, read from models/hexakopter.xml <custom><numeric>.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace hexsim::sim {
+
+/// Bad model input: the message names the file and the missing or malformed item.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The HexaKopter's physics constants (report Section II-B). Omega is in MikroKopter
+/// motor units (0-255), as in the report's k_F and lambda_1.
+struct VehicleParams {
+  double mass_kg = 0.0;          ///< total mass (from the MuJoCo model's body masses)
+  double k_F = 0.0;              ///< thrust per omega^2 [N / unit^2]
+  double k_M = 0.0;              ///< reaction torque per omega^2 [N m / unit^2]
+  double lambda_1 = 0.0;         ///< rotor drag per (omega * speed) [N / (unit m/s)]
+  double lambda_2_prime = 0.0;   ///< eq. (8) lambda_2' [N / (unit rad/s)]
+  double mu_1 = 0.0;             ///< drag moment per (omega * speed) [N m / (unit m/s)]
+  double mu_2_prime = 0.0;       ///< drag moment per (omega * rate) [N m / (unit rad/s)]
+  double k_m_per_s = 0.0;        ///< motor first-order rate, eq. (15) [1/s]
+  double motor_min = 8.0;        ///< Gas_Min, setpoint lower clamp [unit]
+  double motor_max = 230.0;      ///< Gas_Max, setpoint upper clamp [unit]
+  double arm_length_m = 0.0;     ///< l_1, centre A to each motor hub
+  double alpha_rad = 0.0;        ///< arm angle of Fig. 1 (l_2 = l_1 sin alpha, l_3 = l_1 cos alpha)
+  double h_m = 0.0;              ///< CoM below the geometric centre A
+};
+
+}  // namespace hexsim::sim

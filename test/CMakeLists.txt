@@ -1,0 +1,26 @@
+# Tests mirror the source tree: test/X/y_test.cc tests X/y.cc.
+
+# hexsim_gtest(NAME SOURCES... LIBS lib... [LABELS label...])
+# Builds one GoogleTest executable and registers each of its tests with CTest.
+function(hexsim_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${HEXSIM_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}"
+    HEXSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+endfunction()
+
+add_subdirectory(bridge/wire)
+add_subdirectory(sim)
+add_subdirectory(bridge/flightctrl)
+add_subdirectory(bridge/groundstation)
+add_subdirectory(fsw)
+add_subdirectory(sim/render)
+add_subdirectory(sim/app)

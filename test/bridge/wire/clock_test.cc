@@ -1,0 +1,65 @@
+#include "bridge/wire/clock.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace hexsim::wire {
+namespace {
+
+std::string TempPath(const char* name) {
+  return std::string(::testing::TempDir()) + name + std::to_string(::getpid());
+}
+
+TEST(SimClockTest, ReaderSeesWhatWriterPublishes) {
+  const std::string path = TempPath("clock_rw");
+  SimClockWriter writer(path);
+  SimClockReader reader(path);
+  EXPECT_EQ(reader.NowUs(), 0);
+  writer.Publish(1234567);
+  EXPECT_EQ(reader.NowUs(), 1234567);
+  writer.Publish(1234568);
+  EXPECT_EQ(reader.NowUs(), 1234568);
+  std::remove(path.c_str());
+}
+
+TEST(SimClockTest, MissingFileNamesThePath) {
+  try {
+    SimClockReader reader("/nonexistent/clock");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/clock"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimClockTest, FileWithoutMagicIsRejected) {
+  const std::string path = TempPath("clock_bad");
+  {
+    std::ofstream out(path);
+    out << std::string(64, 'x');
+  }
+  EXPECT_THROW(SimClockReader reader(path), std::runtime_error);
+  std::remove(path.c_str());
+}
+
+TEST(MakeClockTest, ParsesSpecs) {
+  EXPECT_NE(MakeClock("monotonic"), nullptr);
+  EXPECT_THROW(MakeClock("wall"), std::invalid_argument);
+  EXPECT_THROW(MakeClock("sim:"), std::invalid_argument);
+}
+
+TEST(MonotonicClockTest, NeverDecreases) {
+  MonotonicClock clock;
+  int64_t last = clock.NowUs();
+  for (int i = 0; i < 1000; ++i) {
+    const int64_t now = clock.NowUs();
+    EXPECT_GE(now, last);
+    last = now;
+  }
+}
+
+}  // namespace
+}  // namespace hexsim::wire
