@@ -1,1 +1,9 @@
-# (tests are added as the component is written)
+hexsim_gtest(app_yaml_reader_test SOURCES yaml_reader_test.cc LIBS hexsim_app)
+hexsim_gtest(app_metrics_test SOURCES metrics_test.cc csv_table_test.cc LIBS hexsim_app)
+hexsim_gtest(app_child_process_test SOURCES child_process_test.cc LIBS hexsim_app)
+
+# The flight report tool on a synthetic run directory.
+add_test(NAME flight_report_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/flight_report_test.py
+          ${HEXSIM_SOURCE_DIR}/tools/flight_report.py)
+set_tests_properties(flight_report_tool PROPERTIES LABELS unit)

@@ -1,0 +1,135 @@
+#include "sim/app/child_process.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <stdexcept>
+
+namespace hexsim::app {
+namespace {
+
+ChildExit FromStatus(int status) {
+  ChildExit e;
+  if (WIFEXITED(status)) {
+    e.exited = true;
+    e.code = WEXITSTATUS(status);
+  } else if (WIFSIGNALED(status)) {
+    e.signaled = true;
+    e.signal = WTERMSIG(status);
+  }
+  return e;
+}
+
+void SleepSeconds(double s) {
+  timespec ts{static_cast<time_t>(s), static_cast<long>((s - static_cast<time_t>(s)) * 1e9)};
+  nanosleep(&ts, nullptr);
+}
+
+}  // namespace
+
+std::string ChildExit::Describe() const {
+  if (exited) return "exit code " + std::to_string(code);
+  if (signaled) return std::string("killed by signal ") + strsignal(signal);
+  return "still running";
+}
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path,
+                           const std::string& stderr_path) {
+  if (argv.empty()) throw std::invalid_argument("ChildProcess: empty argv");
+  if (::access(argv[0].c_str(), X_OK) != 0) {
+    throw std::runtime_error("cannot run '" + argv[0] + "': " + std::strerror(errno));
+  }
+  // An error pipe with O_CLOEXEC tells the parent whether exec succeeded.
+  int error_pipe[2];
+  if (::pipe2(error_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  const pid_t parent = ::getpid();
+  pid_ = ::fork();
+  if (pid_ < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid_ == 0) {
+    // Child: die with the parent, redirect output, exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    const int out = ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int err = ::open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (out >= 0) ::dup2(out, STDOUT_FILENO);
+    if (err >= 0) ::dup2(err, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    const int code = errno;
+    (void)!::write(error_pipe[1], &code, sizeof(code));
+    ::_exit(127);
+  }
+  ::close(error_pipe[1]);
+  int code = 0;
+  const ssize_t n = ::read(error_pipe[0], &code, sizeof(code));
+  ::close(error_pipe[0]);
+  if (n == sizeof(code)) {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    reaped_ = true;
+    throw std::runtime_error("cannot exec '" + argv[0] + "': " + std::strerror(code));
+  }
+}
+
+ChildProcess::~ChildProcess() {
+  if (!reaped_ && pid_ > 0) Terminate(SIGTERM, 2.0);
+}
+
+bool ChildProcess::Poll(ChildExit* exit) {
+  if (reaped_) {
+    *exit = exit_;
+    return true;
+  }
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) {
+    reaped_ = true;
+    exit_ = FromStatus(status);
+    *exit = exit_;
+    return true;
+  }
+  return false;
+}
+
+ChildExit ChildProcess::Terminate(int signal, double grace_s) {
+  ChildExit e;
+  if (Poll(&e)) return e;
+  ::kill(pid_, signal);
+  for (double waited = 0.0; waited < grace_s; waited += 0.01) {
+    if (Poll(&e)) return e;
+    SleepSeconds(0.01);
+  }
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+  reaped_ = true;
+  exit_ = FromStatus(status);
+  return exit_;
+}
+
+std::string TailOfFile(const std::string& path, size_t max_lines) {
+  std::ifstream in(path);
+  std::deque<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    lines.push_back(line);
+    if (lines.size() > max_lines) lines.pop_front();
+  }
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+}  // namespace hexsim::app

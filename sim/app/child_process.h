@@ -1,0 +1,51 @@
+// A child process (hexfsw) started with fork/exec, its output sent to files, and
+// never left behind: it dies with hexsim (PR_SET_PDEATHSIG) and the destructor ends it.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace hexsim::app {
+
+/// How a child ended.
+struct ChildExit {
+  bool exited = false;    ///< ended by exit(); `code` holds the exit status
+  bool signaled = false;  ///< ended by a signal; `signal` holds it
+  int code = 0;
+  int signal = 0;
+  /// "exit code N" or "killed by signal NAME".
+  std::string Describe() const;
+};
+
+/// One running child process.
+class ChildProcess {
+ public:
+  /// Starts `argv[0]` with `argv`, stdout appended to `stdout_path` and stderr to
+  /// `stderr_path`. Throws std::runtime_error naming the program when it cannot be
+  /// started (missing, not executable).
+  ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path,
+               const std::string& stderr_path);
+  /// Ends the child (SIGTERM, then SIGKILL after 2 s) if it still runs.
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  /// Non-blocking check: returns true (and fills `exit`) once the child has ended.
+  bool Poll(ChildExit* exit);
+  /// Sends `signal`, then waits up to `grace_s` for the child to end; sends SIGKILL if
+  /// it has not. Returns how it ended.
+  ChildExit Terminate(int signal, double grace_s);
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  ChildExit exit_;
+};
+
+/// The last `max_lines` lines of a text file ("" if it cannot be read).
+std::string TailOfFile(const std::string& path, size_t max_lines);
+
+}  // namespace hexsim::app

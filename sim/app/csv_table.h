@@ -1,0 +1,41 @@
+// A small reader for the run directory's CSV files (header line + numeric rows).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace hexsim::app {
+
+/// A numeric CSV table held column-wise.
+class CsvTable {
+ public:
+  /// Reads `path`. Non-numeric cells (for example a `mode` column) are kept as text in
+  /// text columns. A truncated last line (a run that was killed) is dropped and
+  /// reported by truncated_last_line(). Throws InputError naming the file when it is
+  /// missing, empty, or a row has the wrong number of cells (with its line number).
+  static CsvTable Read(const std::string& path);
+
+  /// True when the table has a column named `name`.
+  bool Has(const std::string& name) const;
+  /// The numeric column `name`. Throws InputError naming the file and column if absent.
+  const std::vector<double>& Column(const std::string& name) const;
+  /// The text column `name` (every cell as written). Throws like Column().
+  const std::vector<std::string>& TextColumn(const std::string& name) const;
+  size_t rows() const { return rows_; }
+  bool truncated_last_line() const { return truncated_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  size_t rows_ = 0;
+  bool truncated_ = false;
+  std::map<std::string, std::vector<double>> numeric_;
+  std::map<std::string, std::vector<std::string>> text_;
+};
+
+/// Linear interpolation of `y(x)` at `xq`; `x` ascending. Clamps outside the range.
+double Interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq,
+                   size_t* hint);
+
+}  // namespace hexsim::app

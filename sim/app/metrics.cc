@@ -1,0 +1,162 @@
+#include "sim/app/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/app/csv_table.h"
+
+namespace hexsim::app {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double WrapPi(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+// Interpolates an angle across a +-pi wrap by interpolating the wrapped step.
+double InterpolateAngle(const std::vector<double>& t, const std::vector<double>& a, double tq,
+                        size_t* hint) {
+  const double lower = Interpolate(t, a, tq, hint);
+  const size_t i = *hint;
+  if (i + 1 >= t.size() || tq <= t.front() || tq >= t.back()) return lower;
+  const double span = t[i + 1] - t[i];
+  const double w = span > 0.0 ? (tq - t[i]) / span : 0.0;
+  return WrapPi(a[i] + w * WrapPi(a[i + 1] - a[i]));
+}
+
+nlohmann::json ToJson(const ErrorStats& s) {
+  return {{"mean", s.mean}, {"std", s.std}, {"rms", s.rms}, {"samples", s.samples}};
+}
+
+struct StateColumn {
+  const char* name;       // metric name (the report's state symbol)
+  const char* estimate;   // estimate.csv column
+  const char* truth;      // truth.csv column
+  bool angle;
+};
+
+constexpr StateColumn kStates[] = {
+    {"n", "n_m", "n_m", false},           {"e", "e_m", "e_m", false},
+    {"d", "d_m", "d_m", false},           {"phi", "phi_rad", "phi_rad", true},
+    {"theta", "theta_rad", "theta_rad", true}, {"psi", "psi_rad", "psi_rad", true},
+    {"u", "u_m_s", "u_m_s", false},       {"v", "v_m_s", "v_m_s", false},
+    {"w", "w_m_s", "w_m_s", false},
+};
+
+}  // namespace
+
+ErrorStats ComputeStats(const std::vector<double>& errors) {
+  ErrorStats s;
+  s.samples = errors.size();
+  if (errors.empty()) return s;
+  double sum = 0.0, sum_sq = 0.0;
+  for (double e : errors) {
+    sum += e;
+    sum_sq += e * e;
+  }
+  const double n = static_cast<double>(errors.size());
+  s.mean = sum / n;
+  s.rms = std::sqrt(sum_sq / n);
+  double var = 0.0;
+  for (double e : errors) var += (e - s.mean) * (e - s.mean);
+  s.std = std::sqrt(var / n);
+  return s;
+}
+
+nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options) {
+  const CsvTable truth = CsvTable::Read(run_dir + "/truth.csv");
+  const CsvTable estimate = CsvTable::Read(run_dir + "/estimate.csv");
+  const CsvTable control = CsvTable::Read(run_dir + "/control.csv");
+  const std::vector<double>& t_truth = truth.Column("t_s");
+  nlohmann::json out;
+
+  // Estimation error, estimate minus truth interpolated at the estimate's time.
+  const std::vector<double>& t_est = estimate.Column("t_s");
+  for (const StateColumn& s : kStates) {
+    const std::vector<double>& est = estimate.Column(s.estimate);
+    const std::vector<double>& tru = truth.Column(s.truth);
+    std::vector<double> errors;
+    size_t hint = 0;
+    for (size_t i = 0; i < t_est.size(); ++i) {
+      if (t_est[i] < options.start_s || t_est[i] > t_truth.back()) continue;
+      if (s.angle) {
+        errors.push_back(WrapPi(est[i] - InterpolateAngle(t_truth, tru, t_est[i], &hint)));
+      } else {
+        errors.push_back(est[i] - Interpolate(t_truth, tru, t_est[i], &hint));
+      }
+    }
+    out["estimation"][s.name] = ToJson(ComputeStats(errors));
+  }
+
+  // Tracking error, truth minus reference, over the rows flown in a tracking mode.
+  const std::vector<double>& t_ctl = control.Column("t_s");
+  const std::vector<std::string>& mode = control.TextColumn("mode");
+  const struct {
+    const char* name;
+    const char* ref;
+    const char* truth;
+    bool angle;
+  } kTracked[] = {{"n", "ref_n_m", "n_m", false},
+                  {"e", "ref_e_m", "e_m", false},
+                  {"d", "ref_d_m", "d_m", false},
+                  {"psi", "ref_psi_rad", "psi_rad", true}};
+  for (const auto& axis : kTracked) {
+    const std::vector<double>& ref = control.Column(axis.ref);
+    const std::vector<double>& tru = truth.Column(axis.truth);
+    std::vector<double> errors;
+    size_t hint = 0;
+    for (size_t i = 0; i < t_ctl.size(); ++i) {
+      if (t_ctl[i] < options.start_s || t_ctl[i] > t_truth.back()) continue;
+      if (std::find(options.tracking_modes.begin(), options.tracking_modes.end(), mode[i]) ==
+          options.tracking_modes.end()) {
+        continue;
+      }
+      const double e = axis.angle ? InterpolateAngle(t_truth, tru, t_ctl[i], &hint) - ref[i]
+                                  : Interpolate(t_truth, tru, t_ctl[i], &hint) - ref[i];
+      errors.push_back(axis.angle ? WrapPi(e) : e);
+    }
+    out["tracking"][axis.name] = ToJson(ComputeStats(errors));
+  }
+  return out;
+}
+
+bool LookupMetric(const nlohmann::json& metrics, const std::string& path, double* value) {
+  const nlohmann::json* node = &metrics;
+  std::istringstream parts(path);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    if (!node->is_object() || !node->contains(part)) return false;
+    node = &(*node)[part];
+  }
+  if (node->is_boolean()) {
+    *value = node->get<bool>() ? 1.0 : 0.0;
+    return true;
+  }
+  if (!node->is_number()) return false;
+  *value = node->get<double>();
+  return true;
+}
+
+std::vector<std::string> CheckExpectations(const nlohmann::json& metrics,
+                                           const std::vector<ExpectBound>& bounds) {
+  std::vector<std::string> failed;
+  for (const ExpectBound& b : bounds) {
+    double value = 0.0;
+    if (!LookupMetric(metrics, b.metric, &value)) {
+      failed.push_back(b.metric + ": no such metric");
+      continue;
+    }
+    if (std::isnan(value) || value < b.min || value > b.max) {
+      std::ostringstream text;
+      text << b.metric << " = " << value << " outside [" << b.min << ", " << b.max << "]";
+      failed.push_back(text.str());
+    }
+  }
+  return failed;
+}
+
+}  // namespace hexsim::app

@@ -1,0 +1,49 @@
+#include "sim/app/child_process.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+
+namespace hexsim::app {
+namespace {
+
+std::string Temp(const char* name) { return std::string(::testing::TempDir()) + name; }
+
+TEST(ChildProcessTest, ReportsExitCodeAndOutput) {
+  ChildProcess child({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, Temp("c_out"),
+                     Temp("c_err"));
+  ChildExit exit;
+  for (int i = 0; i < 500 && !child.Poll(&exit); ++i) usleep(10000);
+  EXPECT_TRUE(exit.exited);
+  EXPECT_EQ(exit.code, 3);
+  EXPECT_EQ(exit.Describe(), "exit code 3");
+  EXPECT_NE(TailOfFile(Temp("c_err"), 5).find("err"), std::string::npos);
+}
+
+TEST(ChildProcessTest, TerminateEndsAHungChild) {
+  ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ready; sleep 30"}, Temp("h_out"),
+                     Temp("h_err"));
+  // Wait until the trap is installed, so SIGTERM is really ignored.
+  for (int i = 0; i < 500 && TailOfFile(Temp("h_out"), 1).empty(); ++i) usleep(10000);
+  const ChildExit exit = child.Terminate(SIGTERM, 0.3);
+  EXPECT_TRUE(exit.signaled);
+  EXPECT_EQ(exit.signal, SIGKILL);
+}
+
+TEST(ChildProcessTest, MissingProgramIsAClearError) {
+  try {
+    ChildProcess child({"/nonexistent/hexfsw"}, Temp("m_out"), Temp("m_err"));
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/hexfsw"), std::string::npos);
+  }
+}
+
+TEST(TailOfFileTest, KeepsLastLines) {
+  std::ofstream(Temp("tail.txt")) << "1\n2\n3\n4\n";
+  EXPECT_EQ(TailOfFile(Temp("tail.txt"), 2), "3\n4\n");
+}
+
+}  // namespace
+}  // namespace hexsim::app
