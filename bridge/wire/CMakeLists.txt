@@ -6,7 +6,14 @@ target_link_libraries(hexsim_wire PUBLIC Threads::Threads)
 
 # MikroKopter serial protocol and the serial/pty transports.
 target_sources(hexsim_wire PRIVATE
+  mk_frame.cc
+  mk_messages.cc
+  mk_debug_layout.cc
+  serial_port.cc
+  pty.cc
 )
+# openpty() lives in libutil.
+target_link_libraries(hexsim_wire PUBLIC util)
 
 # Ground Station packets and the socket transports.
 target_sources(hexsim_wire PRIVATE

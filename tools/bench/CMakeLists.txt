@@ -7,3 +7,7 @@ function(hexsim_bench name)
   target_include_directories(${name} PRIVATE ${HEXSIM_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 endfunction()
+
+# MikroKopter wire: decoder throughput and D-frame encode cost.
+hexsim_bench(wire_bench SOURCES wire_bench.cc LIBS hexsim_wire benchmark::benchmark)
+

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cstdio>
 #include <fstream>
 
 namespace hexsim::app {
@@ -22,6 +23,7 @@ TEST(ChildProcessTest, ReportsExitCodeAndOutput) {
 }
 
 TEST(ChildProcessTest, TerminateEndsAHungChild) {
+  std::remove(Temp("h_out").c_str());
   ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ready; sleep 30"}, Temp("h_out"),
                      Temp("h_err"));
   // Wait until the trap is installed, so SIGTERM is really ignored.

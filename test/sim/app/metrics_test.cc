@@ -7,6 +7,8 @@
 #include <fstream>
 #include <random>
 
+#include <unistd.h>
+
 namespace hexsim::app {
 namespace {
 
@@ -14,7 +16,8 @@ namespace {
 class MetricsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::string(::testing::TempDir()) + "metrics_run";
+    // One directory per test process: ctest runs the tests of this file in parallel.
+    dir_ = std::string(::testing::TempDir()) + "metrics_run_" + std::to_string(::getpid());
     std::filesystem::create_directories(dir_);
     std::ofstream truth(dir_ + "/truth.csv");
     truth.precision(12);
