@@ -1,10 +1,15 @@
 // Vehicle physics parameters, read from models/hexakopter.xml <custom><numeric>.
 #pragma once
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
 namespace hexsim::sim {
+
+inline constexpr int kNumRotors = 6;
+/// One value per rotor; index 0 is motor 1 of eq. (16).
+using RotorArray = std::array<double, kNumRotors>;
 
 /// Bad model input: the message names the file and the missing or malformed item.
 class ModelError : public std::runtime_error {
@@ -28,6 +33,9 @@ struct VehicleParams {
   double arm_length_m = 0.0;     ///< l_1, centre A to each motor hub
   double alpha_rad = 0.0;        ///< arm angle of Fig. 1 (l_2 = l_1 sin alpha, l_3 = l_1 cos alpha)
   double h_m = 0.0;              ///< CoM below the geometric centre A
+  RotorArray epsilon{};          ///< spin direction epsilon_i of eq. (2), +1 or -1
+  double prop_radius_m = 0.0;    ///< propeller radius (ground effect)
+  double omega_rad_s_per_unit = 0.0;  ///< propeller speed per motor unit (display only)
 };
 
 }  // namespace hexsim::sim

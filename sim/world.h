@@ -4,6 +4,17 @@
 // frame: world z up (x, y horizontal), body frame x forward, y left, z up (FLU).
 // The conversion to NED/FRD happens once, in the Ground Station emulator's Cortex
 // stage, and (for the IMU) inside the FlightCtrl emulator's board-axis model.
+//
+// The rotor-force "plugin": MuJoCo 2.2 has no plugin API, and its mjcb_passive hook is a
+// process-wide function pointer. The World therefore splits every step: after MuJoCo's
+// position and velocity stages (mj_step1) it evaluates the rotor model of eq. (1)-(3), (7)
+// (sim/rotor_forces.h) for the current state, writes the summed wrench about the centre of
+// mass into xfrc_applied of the vehicle body, and lets MuJoCo finish the step. Forces that
+// act at the six rotor sites are thereby applied exactly (a rigid body sees only the total
+// force and the total moment about its CoM). The state the World leaves after each step is
+// complete and consistent at the new time: kinematics, contacts, rotor forces and
+// accelerations (qacc) all belong to qpos/qvel, so truth (including the specific force)
+// needs no extra MuJoCo call.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -11,29 +22,25 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
+#include "sim/environment.h"
+#include "sim/model_params.h"
 #include "sim/vehicle_params.h"
 
 namespace hexsim::sim {
-
-inline constexpr int kNumRotors = 6;
-using RotorArray = std::array<double, kNumRotors>;
-
-/// Optional environment effects; each is off unless a caller turns it on.
-struct EnvironmentOptions {
-  Eigen::Vector3d wind_world_m_s = Eigen::Vector3d::Zero();  ///< constant wind (world frame)
-  double gust_std_m_s = 0.0;         ///< std of the gust velocity (first-order Gauss-Markov), 0 = off
-  double gust_tau_s = 2.0;           ///< correlation time of the gusts
-  bool ground_effect = false;        ///< thrust gain near the floor (Cheeseman-Bennett)
-  uint64_t seed = 1;                 ///< seeds the gust process
-};
 
 /// Options for loading the world.
 struct WorldOptions {
   double timestep_s = 0.001;  ///< physics step (1 kHz default); overrides the MJCF option
   EnvironmentOptions environment;
+  /// Replaces <custom><numeric> scalars by name (e.g. "k_F"); the key "mass_kg" sets the
+  /// vehicle mass instead (mass and inertia scaled together). Geometric items (arm_length,
+  /// alpha, h) must still agree with the model's geometry.
+  std::map<std::string, double> param_overrides;
 };
 
 /// Ground truth of the vehicle at one instant, in MuJoCo's frames.
@@ -55,8 +62,11 @@ struct TruthState {
 class World {
  public:
   /// Loads `room_xml_path` (which includes the vehicle) and reads the vehicle
-  /// parameters from its <custom><numeric> entries.
-  /// Throws ModelError naming the file and the missing or malformed item.
+  /// parameters from its <custom><numeric> entries. The vehicle starts where the model
+  /// puts it (on the floor at the origin for mocap_room.xml), at rest, motors off, t = 0.
+  /// Throws ModelError naming the file and the missing or malformed item (also for a
+  /// MuJoCo compiler warning, an integrator other than Euler, or a bad override), and
+  /// std::invalid_argument for a timestep outside (0, 0.01] s or bad environment options.
   static std::unique_ptr<World> Load(const std::string& room_xml_path,
                                      const WorldOptions& options = {});
   ~World();
@@ -67,23 +77,43 @@ class World {
   const VehicleParams& params() const;
 
   /// Sets the six motor setpoints in motor units; each is clamped to
-  /// [motor_min, motor_max] (Gas_Min..Gas_Max). Index 0 is motor 1 of eq. (16).
+  /// [motor_min, motor_max] (Gas_Min..Gas_Max), except that a setpoint <= 0 (or NaN)
+  /// switches the motor off (target 0, as when disarmed). Index 0 is motor 1 of eq. (16).
+  /// The motors follow from the next Step() on.
   void SetMotorSetpoints(const RotorArray& omega_des);
-  /// Marks motor `index` (0-5) as failed (no thrust, no torque) or healthy.
+  /// Sets the six motor speeds and their setpoints at once (each through the same clamp as
+  /// SetMotorSetpoints), effective immediately: the rotor forces are recomputed for the
+  /// current state. For initial states in flight and for tests.
+  void SetMotorSpeeds(const RotorArray& omega);
+  /// Marks motor `index` (0-5) as failed (no thrust, no torque; it spins down at the rate
+  /// k_m) or healthy, from the next Step() on. Aborts on an index outside 0-5.
   void SetMotorFailed(int index, bool failed);
-  /// Replaces the environment options (wind, gusts, ground effect) from now on.
+  /// Replaces the environment options (wind, gusts, ground effect), effective immediately
+  /// (the rotor forces are recomputed), and restarts the gust process from options.seed.
+  /// Throws std::invalid_argument on bad options.
   void SetEnvironment(const EnvironmentOptions& environment);
-  /// Places the vehicle at rest at `p_world_m` with heading `yaw_rad` (about world z),
-  /// motors at `omega` (all six). Resets time to 0.
+  /// Places the vehicle at rest with its CoM at `p_world_m` and heading `yaw_rad` (about
+  /// world z), all six motors running at ClampSetpoint(omega) with that setpoint, no motor
+  /// failed, gusts restarted. Resets time to 0.
   void Reset(const Eigen::Vector3d& p_world_m, double yaw_rad, double omega);
-  /// Places the vehicle at rest on its landing gear on the floor at (x, y), motors stopped.
+  /// Places the vehicle at rest on its landing gear on the floor at (x, y), motors stopped,
+  /// settled into its contact equilibrium; resets time to 0. Without a floor geom in the
+  /// model the feet are placed at z = 0 and not settled.
   void ResetOnFloor(double x_m, double y_m, double yaw_rad);
+  /// Sets the vehicle's CoM position, attitude and velocities, keeping time, motors and
+  /// environment; for tests and scenario initial states. `q_world_body` is normalised.
+  void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_body,
+                const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_body_rad_s);
 
-  /// Advances one physics step (rotor forces, motor model, mj_step).
+  /// Advances one physics step: integrates MuJoCo's accelerations, advances the motors
+  /// (eq. (15), exact) and the gusts, then computes kinematics, contacts, rotor forces and
+  /// accelerations at the new time.
   void Step();
-  /// Steps until time() >= t_s (no step if already there).
+  /// Steps until time_s() >= t_s (no step if already there). Time is kept as an integer
+  /// number of steps, so StepTo(k * timestep_s()) lands exactly on step k.
   void StepTo(double t_s);
 
+  /// Simulation time: number of steps since the last reset times timestep_s().
   double time_s() const;
   double timestep_s() const;
   /// The truth at the current instant (computed on demand; cheap).

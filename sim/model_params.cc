@@ -1,0 +1,248 @@
+#include "sim/model_params.h"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace hexsim::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLengthTolerance_m = 1e-3;
+constexpr double kAngleTolerance_rad = 1e-3;
+
+std::string Describe(const std::string& source, const std::string& what) {
+  return source + ": " + what;
+}
+
+std::string NumericItem(const std::string& name) {
+  return "<custom><numeric name=\"" + name + "\">";
+}
+
+// One scalar <custom> numeric with its accepted range.
+struct ScalarSpec {
+  const char* name;
+  double VehicleParams::*field;
+  double min;
+  double max;
+  bool min_exclusive;
+};
+
+const ScalarSpec kScalars[] = {
+    {"k_F", &VehicleParams::k_F, 0.0, 1.0, true},
+    {"k_M", &VehicleParams::k_M, 0.0, 1.0, false},
+    {"lambda_1", &VehicleParams::lambda_1, 0.0, 1.0, false},
+    {"lambda_2_prime", &VehicleParams::lambda_2_prime, -1.0, 1.0, false},
+    {"mu_1", &VehicleParams::mu_1, -1.0, 1.0, false},
+    {"mu_2_prime", &VehicleParams::mu_2_prime, -1.0, 1.0, false},
+    {"k_m", &VehicleParams::k_m_per_s, 0.0, 1e4, true},
+    {"motor_min", &VehicleParams::motor_min, 0.0, 255.0, false},
+    {"motor_max", &VehicleParams::motor_max, 0.0, 255.0, true},
+    {"arm_length", &VehicleParams::arm_length_m, 0.0, 10.0, true},
+    {"alpha", &VehicleParams::alpha_rad, 0.0, kPi / 2.0, true},
+    {"h", &VehicleParams::h_m, -1.0, 1.0, false},
+    {"prop_radius", &VehicleParams::prop_radius_m, 0.0, 10.0, true},
+    {"omega_rad_s_per_unit", &VehicleParams::omega_rad_s_per_unit, 0.0, 1e4, true},
+};
+constexpr const char* kEpsilonName = "epsilon";
+
+// The values of numeric `name`, or throws naming it when absent.
+std::vector<double> NumericData(const mjModel* m, const std::string& source, const std::string& name) {
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, name.c_str());
+  if (id < 0) throw ModelError(Describe(source, "missing " + NumericItem(name)));
+  const int adr = m->numeric_adr[id];
+  const int size = m->numeric_size[id];
+  std::vector<double> values(m->numeric_data + adr, m->numeric_data + adr + size);
+  for (int k = 0; k < size; ++k) {
+    if (!std::isfinite(values[k])) {
+      throw ModelError(Describe(source, NumericItem(name) + " value " + std::to_string(k) + " is not finite"));
+    }
+  }
+  return values;
+}
+
+void CheckRange(const std::string& source, const ScalarSpec& spec, double value) {
+  const bool low = spec.min_exclusive ? value <= spec.min : value < spec.min;
+  if (!std::isfinite(value) || low || value > spec.max) {
+    std::ostringstream msg;
+    msg << NumericItem(spec.name) << " = " << value << " is out of range "
+        << (spec.min_exclusive ? "(" : "[") << spec.min << ", " << spec.max << "]";
+    throw ModelError(Describe(source, msg.str()));
+  }
+}
+
+int FindSite(const mjModel* m, const std::string& source, const std::string& name, int body_id) {
+  const int id = mj_name2id(m, mjOBJ_SITE, name.c_str());
+  if (id < 0) throw ModelError(Describe(source, "missing <site name=\"" + name + "\">"));
+  if (m->site_bodyid[id] != body_id) {
+    throw ModelError(Describe(source, "<site name=\"" + name + "\"> must be a direct child of body \"" +
+                                          kVehicleBodyName + "\""));
+  }
+  return id;
+}
+
+Eigen::Vector3d Vec(const mjtNum* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+}  // namespace
+
+std::string DefaultRoomModelPath() { return HEXSIM_SOURCE_DIR "/models/mocap_room.xml"; }
+
+std::string DefaultVehicleModelPath() { return HEXSIM_SOURCE_DIR "/models/hexakopter.xml"; }
+
+VehicleParams ReadVehicleParams(const mjModel* m, const std::string& source,
+                                const std::map<std::string, double>& overrides) {
+  VehicleParams p;
+  // Reject override keys that name nothing we read.
+  for (const auto& [key, value] : overrides) {
+    if (key == kMassOverrideKey) continue;
+    bool known = false;
+    for (const ScalarSpec& spec : kScalars) known = known || key == spec.name;
+    if (!known) {
+      throw ModelError(Describe(source, "vehicle override \"" + key + "\" is not a scalar " +
+                                            NumericItem(key) + " of the model"));
+    }
+  }
+  // Scalars: present, one value, finite, in range (after any override).
+  for (const ScalarSpec& spec : kScalars) {
+    const std::vector<double> data = NumericData(m, source, spec.name);
+    if (data.size() != 1) {
+      throw ModelError(Describe(source, NumericItem(spec.name) + " must have exactly one value, has " +
+                                            std::to_string(data.size())));
+    }
+    double value = data[0];
+    const auto it = overrides.find(spec.name);
+    if (it != overrides.end()) value = it->second;
+    CheckRange(source, spec, value);
+    p.*spec.field = value;
+  }
+  if (p.motor_min >= p.motor_max) {
+    throw ModelError(Describe(source, NumericItem("motor_min") + " must be below " + NumericItem("motor_max")));
+  }
+  // Spin directions: six values, each +1 or -1, three of each (eq. (16)).
+  const std::vector<double> eps = NumericData(m, source, kEpsilonName);
+  if (eps.size() != kNumRotors) {
+    throw ModelError(Describe(source, NumericItem(kEpsilonName) + " must have 6 values, has " +
+                                          std::to_string(eps.size())));
+  }
+  double sum = 0.0;
+  for (int i = 0; i < kNumRotors; ++i) {
+    if (eps[i] != 1.0 && eps[i] != -1.0) {
+      throw ModelError(Describe(source, NumericItem(kEpsilonName) + " value " + std::to_string(i) +
+                                            " must be +1 or -1"));
+    }
+    p.epsilon[i] = eps[i];
+    sum += eps[i];
+  }
+  if (sum != 0.0) {
+    throw ModelError(Describe(source, NumericItem(kEpsilonName) + " must have three +1 and three -1"));
+  }
+  // Mass: the vehicle's subtree.
+  const int body = mj_name2id(m, mjOBJ_BODY, kVehicleBodyName);
+  if (body < 0) throw ModelError(Describe(source, std::string("missing <body name=\"") + kVehicleBodyName + "\">"));
+  p.mass_kg = m->body_subtreemass[body];
+  return p;
+}
+
+VehicleGeometry ReadVehicleGeometry(const mjModel* m, const std::string& source) {
+  VehicleGeometry g;
+  // The vehicle body and its free joint.
+  g.body_id = mj_name2id(m, mjOBJ_BODY, kVehicleBodyName);
+  if (g.body_id < 0) {
+    throw ModelError(Describe(source, std::string("missing <body name=\"") + kVehicleBodyName + "\">"));
+  }
+  if (m->body_jntnum[g.body_id] != 1 || m->jnt_type[m->body_jntadr[g.body_id]] != mjJNT_FREE ||
+      m->body_parentid[g.body_id] != 0) {
+    throw ModelError(Describe(source, std::string("body \"") + kVehicleBodyName +
+                                          "\" must be a child of the world with exactly one <freejoint>"));
+  }
+  for (int b = 0; b < m->nbody; ++b) {
+    if (m->body_parentid[b] == g.body_id && b != g.body_id) {
+      throw ModelError(Describe(source, std::string("body \"") + kVehicleBodyName +
+                                            "\" must be one rigid body without child bodies"));
+    }
+  }
+  const int jnt = m->body_jntadr[g.body_id];
+  g.qpos_adr = m->jnt_qposadr[jnt];
+  g.dof_adr = m->jnt_dofadr[jnt];
+  if (m->body_mass[g.body_id] <= 0.0) {
+    throw ModelError(Describe(source, std::string("body \"") + kVehicleBodyName + "\" has no mass"));
+  }
+  g.com_body_m = Vec(m->body_ipos + 3 * g.body_id);
+
+  // Rotor hubs and thrust axes (site z), relative to the CoM.
+  for (int i = 0; i < kNumRotors; ++i) {
+    const std::string name = "rotor" + std::to_string(i + 1);
+    const int site = FindSite(m, source, name, g.body_id);
+    g.r_rotor_com_body_m[i] = Vec(m->site_pos + 3 * site) - g.com_body_m;
+    mjtNum mat[9];
+    mju_quat2Mat(mat, m->site_quat + 4 * site);
+    g.axis_rotor_body[i] = Eigen::Vector3d(mat[2], mat[5], mat[8]).normalized();
+  }
+  const int imu = FindSite(m, source, kImuSiteName, g.body_id);
+  g.r_imu_com_body_m = Vec(m->site_pos + 3 * imu) - g.com_body_m;
+
+  // The floor, when the model has one.
+  g.floor_geom_id = mj_name2id(m, mjOBJ_GEOM, kFloorGeomName);
+  if (g.floor_geom_id >= 0) {
+    if (m->geom_type[g.floor_geom_id] != mjGEOM_PLANE || m->geom_bodyid[g.floor_geom_id] != 0) {
+      throw ModelError(Describe(source, std::string("<geom name=\"") + kFloorGeomName +
+                                            "\"> must be a plane in the world body"));
+    }
+    g.floor_z_m = m->geom_pos[3 * g.floor_geom_id + 2];
+  }
+  return g;
+}
+
+void CheckVehicleGeometry(const VehicleParams& p, const VehicleGeometry& g, const std::string& source) {
+  // The geometric centre A: centroid of the hubs.
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& r : g.r_rotor_com_body_m) a += r / kNumRotors;
+  auto fail = [&](const std::string& item, double model_value, double geometry_value) {
+    std::ostringstream msg;
+    msg << item << " = " << model_value << " disagrees with the rotor sites and centre of mass ("
+        << geometry_value << ")";
+    throw ModelError(Describe(source, msg.str()));
+  };
+  if (std::hypot(a.x(), a.y()) > kLengthTolerance_m) {
+    fail("centre of mass offset from the vertical axis through A [m]", 0.0, std::hypot(a.x(), a.y()));
+  }
+  // h: A above the CoM (body z up).
+  if (std::abs(a.z() - p.h_m) > kLengthTolerance_m) fail(NumericItem("h"), p.h_m, a.z());
+  for (int i = 0; i < kNumRotors; ++i) {
+    const Eigen::Vector3d ag = g.r_rotor_com_body_m[i] - a;
+    const std::string rotor = "rotor" + std::to_string(i + 1);
+    if (std::abs(ag.z()) > kLengthTolerance_m) fail("height of " + rotor + " above A [m]", 0.0, ag.z());
+    const double l1 = std::hypot(ag.x(), ag.y());
+    if (std::abs(l1 - p.arm_length_m) > kLengthTolerance_m) fail(NumericItem("arm_length"), p.arm_length_m, l1);
+    // Clockwise from forward seen from above: the FLU angle is -(i * 60 deg).
+    const double expected = -i * kPi / 3.0;
+    const double angle = std::atan2(ag.y(), ag.x());
+    if (std::abs(std::remainder(angle - expected, 2.0 * kPi)) > kAngleTolerance_rad) {
+      fail("angle of " + rotor + " from forward [rad, FLU]", expected, angle);
+    }
+    // Arms off the x axis are at alpha from it (l_2 = l_1 sin alpha).
+    if (i % 3 != 0) {
+      const double alpha = std::atan2(std::abs(ag.y()), std::abs(ag.x()));
+      if (std::abs(alpha - p.alpha_rad) > kAngleTolerance_rad) fail(NumericItem("alpha"), p.alpha_rad, alpha);
+    }
+  }
+}
+
+void ScaleVehicleMass(mjModel* m, int body_id, double mass_kg, const std::string& source) {
+  if (!std::isfinite(mass_kg) || mass_kg <= 0.0) {
+    throw ModelError(Describe(source, std::string("vehicle override \"") + kMassOverrideKey + "\" = " +
+                                          std::to_string(mass_kg) + " must be a positive mass"));
+  }
+  const double factor = mass_kg / m->body_subtreemass[body_id];
+  m->body_mass[body_id] *= factor;
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * body_id + k] *= factor;
+  // Subtree masses, leaves first (bodies are numbered parents before children).
+  for (int b = 0; b < m->nbody; ++b) m->body_subtreemass[b] = m->body_mass[b];
+  for (int b = m->nbody - 1; b > 0; --b) m->body_subtreemass[m->body_parentid[b]] += m->body_subtreemass[b];
+  mjData* d = mj_makeData(m);
+  mj_setConst(m, d);
+  mj_deleteData(d);
+}
+
+}  // namespace hexsim::sim

@@ -1,0 +1,68 @@
+// Reading and checking the vehicle's parameters and geometry from a compiled MuJoCo model.
+//
+// The vehicle's physics constants live in models/hexakopter.xml as <custom><numeric>
+// entries; its geometry (rotor hubs, IMU, centre of mass) comes from the compiled model.
+// Everything here is in the vehicle body frame of the model (FLU, origin at the body frame).
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <map>
+#include <string>
+
+#include "sim/vehicle_params.h"
+
+namespace hexsim::sim {
+
+/// The MoCap room with the vehicle, as shipped in the source tree's models/ folder.
+std::string DefaultRoomModelPath();
+/// The vehicle alone (no floor), as shipped in the source tree's models/ folder.
+std::string DefaultVehicleModelPath();
+
+/// Names the physics core looks up in the model.
+inline constexpr const char* kVehicleBodyName = "hexakopter";
+inline constexpr const char* kImuSiteName = "imu";
+inline constexpr const char* kFloorGeomName = "floor";
+/// Key of WorldOptions::param_overrides that sets the vehicle mass (kg) instead of a
+/// <custom> numeric; the body's mass and inertia are scaled together.
+inline constexpr const char* kMassOverrideKey = "mass_kg";
+
+/// Where the vehicle's rotors and IMU are, read once from the compiled model.
+struct VehicleGeometry {
+  int body_id = -1;                 ///< the vehicle's body
+  int qpos_adr = -1;                ///< its free joint in qpos (position, then quaternion)
+  int dof_adr = -1;                 ///< its free joint in qvel (linear world, angular body)
+  Eigen::Vector3d com_body_m = Eigen::Vector3d::Zero();  ///< CoM in the body frame
+  std::array<Eigen::Vector3d, kNumRotors> r_rotor_com_body_m;  ///< hub minus CoM, body frame
+  std::array<Eigen::Vector3d, kNumRotors> axis_rotor_body;     ///< unit thrust axis (site z, up)
+  Eigen::Vector3d r_imu_com_body_m = Eigen::Vector3d::Zero();  ///< IMU site minus CoM, body frame
+  int floor_geom_id = -1;           ///< the floor plane, -1 if the model has none
+  double floor_z_m = 0.0;           ///< world height of the floor surface (0 without a floor)
+};
+
+/// Reads every vehicle <custom><numeric> of `model`, applies `overrides` (name -> value;
+/// the key "mass_kg" is handled by ScaleVehicleMass, not here) and checks each value is
+/// present, finite and in range. `source` is the model file, used in messages.
+/// Throws ModelError naming `source` and the missing, malformed or unknown item.
+VehicleParams ReadVehicleParams(const mjModel* model, const std::string& source,
+                                const std::map<std::string, double>& overrides = {});
+
+/// Finds the vehicle body, its free joint, the sites rotor1..rotor6 and imu, and the floor.
+/// Throws ModelError naming `source` and the missing or misplaced item.
+VehicleGeometry ReadVehicleGeometry(const mjModel* model, const std::string& source);
+
+/// Checks that arm_length, alpha and h of `params` agree with the rotor sites and the
+/// centre of mass in `geometry` (1 mm, 1 mrad), and that the rotors are numbered as in
+/// eq. (16) (rotor i at (i-1) x 60 deg clockwise from forward, seen from above).
+/// Throws ModelError naming `source`, the item and both values.
+void CheckVehicleGeometry(const VehicleParams& params, const VehicleGeometry& geometry,
+                          const std::string& source);
+
+/// Scales the vehicle body's mass and inertia so that its mass becomes `mass_kg` and
+/// recomputes the model's derived constants. Throws ModelError naming `source` unless
+/// `mass_kg` is finite and positive.
+void ScaleVehicleMass(mjModel* model, int body_id, double mass_kg, const std::string& source);
+
+}  // namespace hexsim::sim

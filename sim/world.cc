@@ -1,0 +1,308 @@
+#include "sim/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "sim/motor_model.h"
+#include "sim/rotor_forces.h"
+
+namespace hexsim::sim {
+
+namespace {
+
+using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+// Time a vehicle placed on the floor is given to settle into its contact equilibrium.
+constexpr double kSettleTime_s = 0.5;
+constexpr char kLoadErrorFallback[] = "MuJoCo could not load the model";
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+Eigen::Vector3d Vec(const mjtNum* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+// The lowest point of the vehicle's collision geoms along body z, relative to the CoM.
+double ContactBottomZ(const mjModel* m, const VehicleGeometry& g) {
+  double bottom = 0.0;
+  bool found = false;
+  for (int i = 0; i < m->ngeom; ++i) {
+    if (m->geom_bodyid[i] != g.body_id) continue;
+    bool collides = m->geom_contype[i] != 0 || m->geom_conaffinity[i] != 0;
+    for (int p = 0; p < m->npair && !collides; ++p) {
+      collides = m->pair_geom1[p] == i || m->pair_geom2[p] == i;
+    }
+    if (!collides) continue;
+    const double reach = m->geom_type[i] == mjGEOM_SPHERE ? m->geom_size[3 * i] : m->geom_rbound[i];
+    const double z = m->geom_pos[3 * i + 2] - g.com_body_m.z() - reach;
+    bottom = found ? std::min(bottom, z) : z;
+    found = true;
+  }
+  return bottom;
+}
+
+}  // namespace
+
+struct World::Impl {
+  Impl(std::unique_ptr<mjModel, ModelDeleter> model, const VehicleParams& p, const VehicleGeometry& g,
+       const EnvironmentOptions& env)
+      : m(std::move(model)),
+        d(mj_makeData(m.get())),
+        params(p),
+        geometry(g),
+        dt_s(m->opt.timestep),
+        decay(MotorDecay(p, m->opt.timestep)),
+        environment(env, m->opt.timestep),
+        contact_bottom_z_m(ContactBottomZ(m.get(), g)) {}
+
+  std::unique_ptr<mjModel, ModelDeleter> m;
+  std::unique_ptr<mjData, DataDeleter> d;
+  VehicleParams params;
+  VehicleGeometry geometry;
+  double dt_s;
+  double decay;  // exp(-k_m dt), eq. (15)
+  MotorState motors;
+  Environment environment;
+  double contact_bottom_z_m;
+  int64_t steps = 0;
+
+  RowMajor3 R_world_body() const { return Eigen::Map<const RowMajor3>(d->xmat + 9 * geometry.body_id); }
+  Eigen::Vector3d w_body() const { return Vec(d->qvel + geometry.dof_adr + 3); }
+  // CoM minus body origin, world frame.
+  Eigen::Vector3d r_com_world() const {
+    return Vec(d->xipos + 3 * geometry.body_id) - Vec(d->xpos + 3 * geometry.body_id);
+  }
+  // CoM velocity, world frame (the free joint's linear velocity is the body origin's).
+  Eigen::Vector3d v_com_world() const {
+    const Eigen::Vector3d w_world = R_world_body() * w_body();
+    return Vec(d->qvel + geometry.dof_adr) + w_world.cross(r_com_world());
+  }
+
+  // Rotor forces for the current kinematics into xfrc_applied (world frame, at the CoM).
+  void ApplyRotorWrench() {
+    const RowMajor3 R = R_world_body();
+    RotorInputs in;
+    in.omega = motors.omega;
+    in.failed = motors.failed;
+    in.w_body_rad_s = w_body();
+    in.v_air_body_m_s = R.transpose() * (v_com_world() - environment.wind_world_m_s());
+    if (environment.options().ground_effect) {
+      const double com_z = d->xipos[3 * geometry.body_id + 2];
+      for (int i = 0; i < kNumRotors; ++i) {
+        const double hub_z = com_z + (R * geometry.r_rotor_com_body_m[i]).z();
+        in.thrust_gain[i] = GroundEffectGain(hub_z - geometry.floor_z_m, params.prop_radius_m);
+      }
+    }
+    const BodyWrench w = RotorWrench(params, geometry.r_rotor_com_body_m, geometry.axis_rotor_body, in);
+    Eigen::Map<Eigen::Vector3d> force(d->xfrc_applied + 6 * geometry.body_id);
+    Eigen::Map<Eigen::Vector3d> torque(d->xfrc_applied + 6 * geometry.body_id + 3);
+    force = R * w.force_body_N;
+    torque = R * w.torque_body_N_m;
+  }
+
+  // Everything MuJoCo computes for the current qpos/qvel, with the rotor wrench in between.
+  void Forward() {
+    mjModel* model = m.get();
+    mjData* data = d.get();
+    mj_step1(model, data);  // positions, contacts, velocities
+    ApplyRotorWrench();
+    mj_fwdActuation(model, data);
+    mj_fwdAcceleration(model, data);
+    mj_fwdConstraint(model, data);
+    mj_sensorAcc(model, data);
+    mj_checkAcc(model, data);
+  }
+
+  // Places the CoM at p with attitude q and the given velocities.
+  void Place(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_in, const Eigen::Vector3d& v_world_m_s,
+             const Eigen::Vector3d& w_body_rad_s) {
+    const Eigen::Quaterniond q = q_in.normalized();
+    const Eigen::Vector3d r_com_world = q * geometry.com_body_m;
+    mjtNum* qpos = d->qpos + geometry.qpos_adr;
+    mjtNum* qvel = d->qvel + geometry.dof_adr;
+    const Eigen::Vector3d origin = p_world_m - r_com_world;
+    const Eigen::Vector3d v_origin = v_world_m_s - (q * w_body_rad_s).cross(r_com_world);
+    for (int k = 0; k < 3; ++k) {
+      qpos[k] = origin[k];
+      qvel[k] = v_origin[k];
+      qvel[3 + k] = w_body_rad_s[k];
+    }
+    qpos[3] = q.w();
+    qpos[4] = q.x();
+    qpos[5] = q.y();
+    qpos[6] = q.z();
+  }
+
+  // Back to t = 0 with the vehicle at rest at p, motors at `omega`.
+  void ResetTo(const Eigen::Vector3d& p_world_m, double yaw_rad, double omega) {
+    mj_resetData(m.get(), d.get());
+    steps = 0;
+    d->time = 0.0;
+    Place(p_world_m, Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ())),
+          Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    const double omega_set = ClampSetpoint(omega, params);
+    motors = MotorState{};
+    motors.omega.fill(omega_set);
+    motors.omega_des.fill(omega_set);
+    environment.Reset();
+    Forward();
+  }
+
+  void Step() {
+    // Semi-implicit Euler with the accelerations computed for the current state.
+    mj_Euler(m.get(), d.get());
+    ++steps;
+    d->time = static_cast<double>(steps) * dt_s;
+    // eq. (15) and the gusts over the same step.
+    AdvanceMotors(decay, &motors);
+    environment.Advance();
+    Forward();
+  }
+};
+
+World::World() = default;
+World::~World() = default;
+
+std::unique_ptr<World> World::Load(const std::string& room_xml_path, const WorldOptions& options) {
+  if (!std::isfinite(options.timestep_s) || options.timestep_s <= 0.0 || options.timestep_s > 0.01) {
+    throw std::invalid_argument("WorldOptions.timestep_s must be in (0, 0.01] s, got " +
+                                std::to_string(options.timestep_s));
+  }
+  ValidateEnvironment(options.environment);
+
+  // Compile the MJCF; MuJoCo's error buffer names the element and line.
+  char error[1024] = "";
+  std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(room_xml_path.c_str(), nullptr, error, sizeof error));
+  if (!m) throw ModelError(room_xml_path + ": " + (error[0] != '\0' ? error : kLoadErrorFallback));
+  if (error[0] != '\0') throw ModelError(room_xml_path + ": MuJoCo compiler warning: " + error);
+  if (m->opt.integrator != mjINT_EULER) {
+    throw ModelError(room_xml_path + ": <option integrator> must be \"Euler\" (the rotor forces are "
+                                     "applied between MuJoCo's step stages)");
+  }
+  m->opt.timestep = options.timestep_s;
+
+  // Vehicle geometry, mass override, parameters, and their consistency.
+  const VehicleGeometry geometry = ReadVehicleGeometry(m.get(), room_xml_path);
+  const auto mass = options.param_overrides.find(kMassOverrideKey);
+  if (mass != options.param_overrides.end()) {
+    ScaleVehicleMass(m.get(), geometry.body_id, mass->second, room_xml_path);
+  }
+  const VehicleParams params = ReadVehicleParams(m.get(), room_xml_path, options.param_overrides);
+  CheckVehicleGeometry(params, geometry, room_xml_path);
+
+  std::unique_ptr<World> world(new World());
+  world->impl_ = std::make_unique<Impl>(std::move(m), params, geometry, options.environment);
+  // Start from the model's own initial pose, at rest, motors off.
+  world->impl_->Forward();
+  return world;
+}
+
+const VehicleParams& World::params() const { return impl_->params; }
+
+void World::SetMotorSetpoints(const RotorArray& omega_des) {
+  for (int i = 0; i < kNumRotors; ++i) impl_->motors.omega_des[i] = ClampSetpoint(omega_des[i], impl_->params);
+}
+
+void World::SetMotorSpeeds(const RotorArray& omega) {
+  for (int i = 0; i < kNumRotors; ++i) {
+    impl_->motors.omega_des[i] = ClampSetpoint(omega[i], impl_->params);
+    impl_->motors.omega[i] = impl_->motors.omega_des[i];
+  }
+  impl_->Forward();
+}
+
+void World::SetMotorFailed(int index, bool failed) {
+  if (index < 0 || index >= kNumRotors) {
+    std::fprintf(stderr, "hexsim::sim::World::SetMotorFailed: motor index %d outside 0-5\n", index);
+    std::abort();
+  }
+  impl_->motors.failed[index] = failed;
+}
+
+void World::SetEnvironment(const EnvironmentOptions& environment) {
+  impl_->environment = Environment(environment, impl_->dt_s);
+  impl_->Forward();
+}
+
+void World::Reset(const Eigen::Vector3d& p_world_m, double yaw_rad, double omega) {
+  impl_->ResetTo(p_world_m, yaw_rad, omega);
+}
+
+void World::ResetOnFloor(double x_m, double y_m, double yaw_rad) {
+  Impl& s = *impl_;
+  // Feet just touching the floor, motors off.
+  const Eigen::Vector3d p(x_m, y_m, s.geometry.floor_z_m - s.contact_bottom_z_m);
+  s.ResetTo(p, yaw_rad, 0.0);
+  if (s.geometry.floor_geom_id < 0) return;
+  // Let the contacts settle, then start again at rest from there.
+  const int settle_steps = static_cast<int>(std::ceil(kSettleTime_s / s.dt_s));
+  for (int k = 0; k < settle_steps; ++k) s.Step();
+  const TruthState settled = Truth();
+  s.steps = 0;
+  s.d->time = 0.0;
+  s.Place(settled.p_world_m, settled.q_world_body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  mju_zero(s.d->qacc_warmstart, s.m->nv);
+  s.environment.Reset();
+  s.Forward();
+}
+
+void World::SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_body,
+                     const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_body_rad_s) {
+  impl_->Place(p_world_m, q_world_body, v_world_m_s, w_body_rad_s);
+  impl_->Forward();
+}
+
+void World::Step() { impl_->Step(); }
+
+void World::StepTo(double t_s) {
+  // The first step index at or after t_s, robust to rounding of t_s / dt.
+  const double target = std::ceil(t_s / impl_->dt_s - 1e-9);
+  while (static_cast<double>(impl_->steps) < target) impl_->Step();
+}
+
+double World::time_s() const { return static_cast<double>(impl_->steps) * impl_->dt_s; }
+
+double World::timestep_s() const { return impl_->dt_s; }
+
+TruthState World::Truth() const {
+  const Impl& s = *impl_;
+  const int body = s.geometry.body_id;
+  const RowMajor3 R = s.R_world_body();
+  TruthState t;
+  t.t_s = time_s();
+  t.p_world_m = Vec(s.d->xipos + 3 * body);
+  const mjtNum* q = s.d->xquat + 4 * body;
+  t.q_world_body = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  t.w_body_rad_s = s.w_body();
+  t.v_world_m_s = s.v_com_world();
+  t.v_body_m_s = R.transpose() * t.v_world_m_s;
+
+  // Specific force at the IMU: its acceleration minus gravity, from MuJoCo's qacc (which
+  // includes the contact forces), moved from the body origin to the IMU site.
+  const Eigen::Vector3d w_world = R * t.w_body_rad_s;
+  const Eigen::Vector3d alpha_world = R * Vec(s.d->qacc + s.geometry.dof_adr + 3);
+  const Eigen::Vector3d r_imu_world = s.r_com_world() + R * s.geometry.r_imu_com_body_m;
+  const Eigen::Vector3d a_imu_world = Vec(s.d->qacc + s.geometry.dof_adr) + alpha_world.cross(r_imu_world) +
+                                      w_world.cross(w_world.cross(r_imu_world));
+  t.f_imu_body_m_s2 = R.transpose() * (a_imu_world - Vec(s.m->opt.gravity));
+
+  t.omega = s.motors.omega;
+  t.omega_des = s.motors.omega_des;
+  for (int c = 0; c < s.d->ncon && !t.on_ground; ++c) {
+    const mjContact& con = s.d->contact[c];
+    t.on_ground = s.m->geom_bodyid[con.geom1] == body || s.m->geom_bodyid[con.geom2] == body;
+  }
+  return t;
+}
+
+const mjModel* World::model() const { return impl_->m.get(); }
+
+const mjData* World::data() const { return impl_->d.get(); }
+
+}  // namespace hexsim::sim

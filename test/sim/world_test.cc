@@ -1,0 +1,490 @@
+// Tests sim/world.cc: the MuJoCo HexaKopter in the room against the report's model.
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "test/sim/mujoco_warning_guard.h"
+
+namespace hexsim::sim {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+constexpr double kG = 9.81;
+
+// FLU <-> FRD and world (z up) <-> NED: both flip y and z.
+const Mat3 kFlip = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+
+// ZYX Euler angles (phi, theta, psi) of R_ned_frd.
+Vec3 Euler(const Mat3& R) {
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
+}
+
+Mat3 RNedFrd(const Eigen::Quaterniond& q_world_body) {
+  return kFlip * q_world_body.toRotationMatrix() * kFlip;
+}
+
+// eq. (13): Euler-angle rates from body rates (FRD).
+Vec3 EulerRates(const Vec3& e, const Vec3& pqr) {
+  const double sp = std::sin(e.x()), cp = std::cos(e.x()), tt = std::tan(e.y()), ct = std::cos(e.y());
+  Mat3 W;
+  W << 1, sp * tt, cp * tt, 0, cp, -sp, 0, sp / ct, cp / ct;
+  return W * pqr;
+}
+
+// eq. (16): motor setpoints from base and roll/pitch/yaw deltas.
+RotorArray Mix(double base, double d_phi, double d_theta, double d_psi) {
+  return {base + d_theta - d_psi,         base - d_phi + d_theta + d_psi, base - d_phi - d_theta - d_psi,
+          base - d_theta + d_psi,         base + d_phi - d_theta - d_psi, base + d_phi + d_theta + d_psi};
+}
+
+double Sum(const RotorArray& a) {
+  double s = 0.0;
+  for (double v : a) s += v;
+  return s;
+}
+
+// CoM acceleration (world) from MuJoCo's qacc of the vehicle's free joint.
+Vec3 ComAccelWorld(const World& w) {
+  const mjModel* m = w.model();
+  const mjData* d = w.data();
+  const VehicleGeometry g = ReadVehicleGeometry(m, "room");
+  const Mat3 R = w.Truth().q_world_body.toRotationMatrix();
+  const Vec3 r = R * g.com_body_m;
+  const Vec3 om = R * Vec3(d->qvel + g.dof_adr + 3);
+  const Vec3 al = R * Vec3(d->qacc + g.dof_adr + 3);
+  return Vec3(d->qacc + g.dof_adr) + al.cross(r) + om.cross(om.cross(r));
+}
+
+// Body angular acceleration (FLU) from qacc.
+Vec3 AngularAccelBody(const World& w) {
+  const VehicleGeometry g = ReadVehicleGeometry(w.model(), "room");
+  return Vec3(w.data()->qacc + g.dof_adr + 3);
+}
+
+// The vehicle's inertia about the CoM in body FLU.
+Mat3 InertiaBody(const World& w) {
+  const mjModel* m = w.model();
+  const int b = mj_name2id(m, mjOBJ_BODY, kVehicleBodyName);
+  const mjtNum* q = m->body_iquat + 4 * b;
+  const Mat3 R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  return R * Vec3(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
+}
+
+double OmegaHover(const World& w) { return std::sqrt(w.params().mass_kg * kG / (6.0 * w.params().k_F)); }
+
+class WorldTest : public ::testing::Test {
+ protected:
+  void SetUp() override { world_ = World::Load(DefaultRoomModelPath()); }
+  testing::MujocoWarningGuard guard_;
+  std::unique_ptr<World> world_;
+};
+
+TEST_F(WorldTest, HoverAtOmegaHHoldsAltitudeFor10s) {
+  // GIVEN the vehicle in free air with all six motors at omega_h, WHEN flown for 10 s,
+  // THEN the altitude changes by less than 1 cm.
+  world_->Reset(Vec3(0.5, -0.5, 1.5), 0.3, OmegaHover(*world_));
+  const double z0 = world_->Truth().p_world_m.z();
+  double worst = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    world_->StepTo(0.1 * k);
+    worst = std::max(worst, std::abs(world_->Truth().p_world_m.z() - z0));
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_NEAR(world_->time_s(), 10.0, 1e-12);
+  EXPECT_FALSE(world_->Truth().on_ground);
+}
+
+TEST_F(WorldTest, RotorDragSpecificForceInSteadyForwardFlight) {
+  // GIVEN a trimmed steady forward flight at 2 m/s (pitch, thrust and roll/pitch/yaw motor
+  // deltas solved so that every acceleration vanishes), WHEN flown for 1 s,
+  // THEN the body-x specific force is -lambda_1 (sum omega) u / m within 1% (eq. (22)).
+  const double speed = 2.0;
+  const Vec3 p0(-1.5, 0.0, 1.5);
+  world_->Reset(p0, 0.0, OmegaHover(*world_));
+  auto apply = [&](const Eigen::Matrix<double, 5, 1>& x) {
+    world_->SetMotorSpeeds(Mix(x[1], x[2], x[3], x[4]));
+    world_->SetState(p0, Eigen::Quaterniond(Eigen::AngleAxisd(x[0], Vec3::UnitY())), Vec3(speed, 0, 0), Vec3::Zero());
+    const Vec3 a = ComAccelWorld(*world_);
+    const Vec3 al = AngularAccelBody(*world_);
+    Eigen::Matrix<double, 5, 1> r;
+    r << a.x(), a.z(), al.x(), al.y(), al.z();
+    return r;
+  };
+  Eigen::Matrix<double, 5, 1> x;
+  x << 0.0, OmegaHover(*world_), 0.0, 0.0, 0.0;
+  for (int iter = 0; iter < 8; ++iter) {
+    const Eigen::Matrix<double, 5, 1> r = apply(x);
+    Eigen::Matrix<double, 5, 5> J;
+    for (int j = 0; j < 5; ++j) {
+      Eigen::Matrix<double, 5, 1> xp = x;
+      const double h = j == 0 ? 1e-7 : 1e-5;
+      xp[j] += h;
+      J.col(j) = (apply(xp) - r) / h;
+    }
+    x -= J.fullPivLu().solve(r);
+  }
+  const Eigen::Matrix<double, 5, 1> residual = apply(x);
+  ASSERT_LT(residual.norm(), 1e-9) << residual.transpose();
+  ASSERT_GT(x[0], 0.0);  // nose down into the drag
+
+  const double m = world_->params().mass_kg;
+  const double u0 = world_->Truth().v_body_m_s.x();
+  for (int k = 0; k < 1000; ++k) {
+    const TruthState t = world_->Truth();
+    const double expected = -world_->params().lambda_1 * Sum(t.omega) * t.v_body_m_s.x() / m;
+    ASSERT_NEAR(t.f_imu_body_m_s2.x(), expected, 0.01 * std::abs(expected)) << "t=" << t.t_s;
+    world_->Step();
+  }
+  // Steady: the body speed stayed put.
+  EXPECT_NEAR(world_->Truth().v_body_m_s.x(), u0, 0.01 * u0);
+}
+
+TEST_F(WorldTest, YawFollowsEq12ThirdRow) {
+  // GIVEN hover, WHEN the eps = +1 rotors (1, 3, 5) run faster than the eps = -1 rotors,
+  // THEN r (FRD) goes negative as -k_M sum(eps w^2) predicts (counter-clockwise seen from
+  // above), with the initial rate of change I^-1 N of eq. (12); and the other way round.
+  for (const double sign : {+1.0, -1.0}) {
+    const double wh = OmegaHover(*world_);
+    world_->Reset(Vec3(0, 0, 1.5), 0.0, wh);
+    const RotorArray omega = Mix(wh, 0.0, 0.0, 0.0);
+    RotorArray unbalanced = omega;
+    for (int i = 0; i < kNumRotors; ++i) unbalanced[i] += sign * world_->params().epsilon[i] * 10.0;
+    world_->SetMotorSpeeds(unbalanced);
+    double n_frd = 0.0;
+    for (int i = 0; i < kNumRotors; ++i) n_frd -= world_->params().k_M * world_->params().epsilon[i] * unbalanced[i] * unbalanced[i];
+    EXPECT_EQ(n_frd < 0.0, sign > 0.0);
+    const Vec3 alpha_frd = kFlip * InertiaBody(*world_).inverse() * kFlip * Vec3(0, 0, n_frd);
+    EXPECT_NEAR((kFlip * AngularAccelBody(*world_)).z(), alpha_frd.z(), 1e-6 * std::abs(alpha_frd.z()));
+    world_->StepTo(1.0);
+    const TruthState t = world_->Truth();
+    const double r_frd = -t.w_body_rad_s.z();
+    EXPECT_LT(sign * r_frd, -0.05) << sign;
+    const double psi = Euler(RNedFrd(t.q_world_body)).z();
+    EXPECT_LT(sign * psi, -0.02) << sign;
+  }
+}
+
+TEST_F(WorldTest, MotorStepReaches63PercentInOneOverKm) {
+  const double wh = OmegaHover(*world_);
+  world_->Reset(Vec3(0, 0, 2.0), 0.0, wh);
+  RotorArray target;
+  target.fill(180.0);
+  world_->SetMotorSetpoints(target);
+  world_->StepTo(1.0 / world_->params().k_m_per_s);
+  const TruthState t = world_->Truth();
+  for (int i = 0; i < kNumRotors; ++i) {
+    const double fraction = (t.omega[i] - wh) / (180.0 - wh);
+    EXPECT_NEAR(fraction, 1.0 - std::exp(-1.0), 0.02 * (1.0 - std::exp(-1.0))) << i;
+    EXPECT_DOUBLE_EQ(t.omega_des[i], 180.0);
+  }
+}
+
+TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
+  // GIVEN an open-loop 5 s motor-setpoint sequence from hover, WHEN simulated,
+  // THEN at every step MuJoCo's CoM acceleration, in FRD, equals eq. (11) evaluated on
+  // MuJoCo's own state and motor speeds (within 1e-6 of the size of its terms) - plus the two terms of
+  // eq. (8) that eq. (9) drops (lambda_2' Omega x k_b, zero here, and the yaw-rate rotor
+  // drag r lambda_1 sum(w_i AG_i) x k_b) - and the Euler angles advance as eq. (13).
+  const double wh = OmegaHover(*world_);
+  world_->Reset(Vec3(0, 0, 3.0), 0.0, wh);
+  const VehicleParams& p = world_->params();
+  const double m = p.mass_kg;
+  const VehicleGeometry g = ReadVehicleGeometry(world_->model(), "room");
+  Vec3 a_centre = Vec3::Zero();
+  for (const Vec3& r : g.r_rotor_com_body_m) a_centre += r / kNumRotors;
+
+  double worst_eq11 = 0.0, worst_eq13 = 0.0, max_drag = 0.0, max_extra = 0.0, max_tilt = 0.0;
+  TruthState prev = world_->Truth();
+  const double dt = world_->timestep_s();
+  const int steps = static_cast<int>(std::lround(5.0 / dt));
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    // Roll/pitch/yaw deltas faded in over 1 s so that the open-loop attitude oscillates
+    // about level instead of drifting (tilt up to ~0.15 rad, speeds up to ~1.5 m/s).
+    const double fade = t < 1.0 ? t * t * (3.0 - 2.0 * t) : 1.0;
+    world_->SetMotorSetpoints(Mix(wh + 2.0 * std::sin(2 * M_PI * 0.4 * t), fade * 2.0 * std::sin(2 * M_PI * 1.3 * t),
+                                  fade * 2.0 * std::sin(2 * M_PI * 1.7 * t), fade * 5.0 * std::sin(2 * M_PI * 0.5 * t)));
+    world_->Step();
+    const TruthState s = world_->Truth();
+    ASSERT_FALSE(s.on_ground) << "t=" << s.t_s << " z=" << s.p_world_m.z();
+
+    // eq. (11) in FRD on MuJoCo's state.
+    const Mat3 R = RNedFrd(s.q_world_body);
+    const Vec3 e = Euler(R);
+    const Vec3 v = kFlip * s.v_body_m_s;         // u v w
+    const Vec3 pqr = kFlip * s.w_body_rad_s;     // p q r
+    double sum_w = 0.0, sum_w2 = 0.0;
+    Vec3 sum_w_ag = Vec3::Zero();
+    for (int i = 0; i < kNumRotors; ++i) {
+      sum_w += s.omega[i];
+      sum_w2 += s.omega[i] * s.omega[i];
+      sum_w_ag += s.omega[i] * (kFlip * (g.r_rotor_com_body_m[i] - a_centre));
+    }
+    const Vec3 gravity(-kG * std::sin(e.y()), kG * std::sin(e.x()) * std::cos(e.y()), kG * std::cos(e.x()) * std::cos(e.y()));
+    const Vec3 drag(-p.lambda_1 * sum_w * v.x(), -p.lambda_1 * sum_w * v.y(), 0.0);
+    const Vec3 thrust(0.0, 0.0, -p.k_F * sum_w2);
+    const Vec3 k_b = Vec3::UnitZ();
+    const Vec3 extra = sum_w * p.lambda_2_prime * pqr.cross(k_b) + pqr.z() * p.lambda_1 * sum_w_ag.cross(k_b);
+    const Vec3 rhs = gravity + (drag + thrust + extra) / m;
+    const Vec3 lhs = R.transpose() * (kFlip * ComAccelWorld(*world_));  // = (u'+qw-rv, v'+ru-pw, w'+pv-qu)
+    // Relative to the size of the terms (their sum nearly cancels in hover).
+    const double scale = gravity.norm() + (drag + thrust + extra).norm() / m;
+    worst_eq11 = std::max(worst_eq11, (lhs - rhs).norm() / scale);
+    max_drag = std::max(max_drag, drag.norm() / m);
+    max_extra = std::max(max_extra, extra.norm() / m);
+    max_tilt = std::max(max_tilt, std::max(std::abs(e.x()), std::abs(e.y())));
+
+    // eq. (13): the step's Euler-angle change over dt against the rates at mid-step
+    // (MuJoCo turns the attitude at the new body rate over the whole step).
+    const Vec3 w_flu = s.w_body_rad_s;
+    const Eigen::Quaterniond q_mid =
+        prev.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * dt * w_flu.norm(), w_flu.normalized()));
+    const Vec3 rates = EulerRates(Euler(RNedFrd(q_mid)), pqr);
+    Vec3 de = Euler(R) - Euler(RNedFrd(prev.q_world_body));
+    de.z() = std::remainder(de.z(), 2 * M_PI);
+    worst_eq13 = std::max(worst_eq13, (de / dt - rates).norm() / std::max(rates.norm(), 1e-3));
+    prev = s;
+  }
+  EXPECT_LT(worst_eq11, 1e-6);
+  EXPECT_LT(worst_eq13, 1e-6);
+  std::printf("eq. (11) worst relative error %.3g, eq. (13) %.3g, max drag %.3g m/s^2, max eq. (8) extra %.3g m/s^2\n",
+              worst_eq11, worst_eq13, max_drag, max_extra);
+  // The check is meaningful: drag and tilt are far above the tolerance.
+  EXPECT_GT(max_drag, 1e-3);
+  EXPECT_GT(max_tilt, 0.02);
+  EXPECT_LT(max_tilt, 1.0);
+  RecordProperty("max_drag_m_s2", std::to_string(max_drag));
+  RecordProperty("max_eq8_extra_m_s2", std::to_string(max_extra));
+}
+
+TEST_F(WorldTest, LandedVehicleRestsAndItsImuReadsPlusG) {
+  // GIVEN the vehicle placed on the floor, WHEN left for 2 s with motors off,
+  // THEN it rests (no sinking, no creeping) and the IMU reads +g up (contact forces).
+  world_->ResetOnFloor(1.0, -0.5, 0.7);
+  const TruthState t0 = world_->Truth();
+  EXPECT_TRUE(t0.on_ground);
+  EXPECT_NEAR(t0.p_world_m.z(), 0.222, 1e-3);
+  world_->StepTo(2.0);
+  const TruthState t = world_->Truth();
+  EXPECT_TRUE(t.on_ground);
+  EXPECT_NEAR(t.p_world_m.z(), t0.p_world_m.z(), 1e-6);
+  EXPECT_NEAR(t.p_world_m.x(), 1.0, 1e-6);
+  EXPECT_LT(t.v_world_m_s.norm(), 1e-6);
+  EXPECT_NEAR(t.f_imu_body_m_s2.z(), kG, 1e-4);
+  EXPECT_NEAR(t.f_imu_body_m_s2.head<2>().norm(), 0.0, 1e-4);
+  EXPECT_EQ(t.omega, RotorArray{});
+}
+
+TEST_F(WorldTest, LandingNeitherBouncesNorSinks) {
+  // GIVEN the vehicle 5 cm above its resting height descending at 0.5 m/s, motors off
+  // (touchdown at 1.1 m/s), WHEN it lands, THEN it stays in contact, never rises above its
+  // resting height (no bounce), compresses the contact by at most 5 mm and comes to rest
+  // within 0.1 mm of the resting height (no sinking).
+  world_->ResetOnFloor(0.0, 0.0, 0.0);
+  const double rest_z = world_->Truth().p_world_m.z();
+  world_->SetState(Vec3(0, 0, rest_z + 0.05), Eigen::Quaterniond::Identity(), Vec3(0, 0, -0.5), Vec3::Zero());
+  bool touched = false;
+  double max_z = -1.0, min_z = 1.0;
+  for (int k = 0; k < 1500; ++k) {
+    world_->Step();
+    const TruthState t = world_->Truth();
+    touched = touched || t.on_ground;
+    if (touched) {
+      max_z = std::max(max_z, t.p_world_m.z());
+      min_z = std::min(min_z, t.p_world_m.z());
+      EXPECT_TRUE(t.on_ground) << t.t_s;
+    }
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_LT(max_z - rest_z, 1e-4);
+  EXPECT_GT(min_z - rest_z, -0.005);
+  EXPECT_NEAR(world_->Truth().p_world_m.z(), rest_z, 1e-4);
+}
+
+TEST_F(WorldTest, TakesOffFromTheFloor) {
+  world_->ResetOnFloor(0.0, 0.0, 0.0);
+  RotorArray climb;
+  climb.fill(160.0);
+  world_->SetMotorSetpoints(climb);
+  world_->StepTo(1.5);
+  const TruthState t = world_->Truth();
+  EXPECT_FALSE(t.on_ground);
+  EXPECT_GT(t.p_world_m.z(), 0.5);
+  EXPECT_LT(t.q_world_body.angularDistance(Eigen::Quaterniond::Identity()), 0.01);
+}
+
+TEST_F(WorldTest, FailedMotorGivesNoThrust) {
+  const double wh = OmegaHover(*world_);
+  world_->Reset(Vec3(0, 0, 2.0), 0.0, wh);
+  world_->SetMotorFailed(0, true);
+  world_->Step();
+  // One of six rotors lost: the CoM accelerates down at g/6 (the others still at ~omega_h).
+  EXPECT_NEAR(ComAccelWorld(*world_).z(), -kG / 6.0, 0.01 * kG / 6.0);
+  world_->StepTo(0.5);
+  EXPECT_LT(world_->Truth().omega[0], 1.0e-2 * wh);
+  EXPECT_NEAR(world_->Truth().omega[1], wh, 1e-9);
+  world_->SetMotorFailed(0, false);
+  world_->StepTo(1.0);
+  EXPECT_GT(world_->Truth().omega[0], 0.99 * wh);
+}
+
+TEST_F(WorldTest, WindActsThroughRotorDrag) {
+  // GIVEN hover in a 1.5 m/s wind from the south (blowing north, +x), THEN the rotors see
+  // an airspeed of -1.5 m/s and the body-x specific force is +lambda_1 (sum omega) 1.5 / m.
+  EnvironmentOptions env;
+  env.wind_world_m_s = Vec3(1.5, 0, 0);
+  world_->SetEnvironment(env);
+  const double wh = OmegaHover(*world_);
+  world_->Reset(Vec3(0, 0, 2.0), 0.0, wh);
+  const double expected = world_->params().lambda_1 * 6.0 * wh * 1.5 / world_->params().mass_kg;
+  const Vec3 f_com_body = world_->Truth().q_world_body.inverse() * (ComAccelWorld(*world_) + Vec3(0, 0, kG));
+  EXPECT_NEAR(f_com_body.x(), expected, 1e-9);
+  world_->StepTo(2.0);
+  EXPECT_GT(world_->Truth().v_world_m_s.x(), 0.05);
+}
+
+TEST_F(WorldTest, GustsAreSeededAndDeterministic) {
+  EnvironmentOptions env;
+  env.gust_std_m_s = 1.0;
+  env.gust_tau_s = 0.5;
+  env.seed = 11;
+  auto run = [&](uint64_t seed) {
+    env.seed = seed;
+    world_->SetEnvironment(env);
+    world_->Reset(Vec3(0, 0, 2.0), 0.0, OmegaHover(*world_));
+    world_->StepTo(2.0);
+    return world_->Truth();
+  };
+  const TruthState a = run(11), b = run(11), c = run(12);
+  EXPECT_EQ(a.p_world_m, b.p_world_m);
+  EXPECT_EQ(a.q_world_body.coeffs(), b.q_world_body.coeffs());
+  EXPECT_NE(a.p_world_m, c.p_world_m);
+  EXPECT_GT(a.p_world_m.head<2>().norm(), 1e-4);
+}
+
+TEST_F(WorldTest, GroundEffectRaisesThrustNearTheFloor) {
+  const double wh = OmegaHover(*world_);
+  const Vec3 p(0, 0, 0.30);  // hubs 0.345 m above the floor
+  world_->Reset(p, 0.0, wh);
+  const double a_off = ComAccelWorld(*world_).z();
+  EnvironmentOptions env;
+  env.ground_effect = true;
+  world_->SetEnvironment(env);
+  world_->Reset(p, 0.0, wh);
+  const double gain = GroundEffectGain(0.345, world_->params().prop_radius_m);
+  EXPECT_NEAR(a_off, 0.0, 1e-9);
+  EXPECT_NEAR(ComAccelWorld(*world_).z(), (gain - 1.0) * kG, 1e-6);
+}
+
+TEST_F(WorldTest, StepToLandsOnWholeSteps) {
+  world_->Reset(Vec3(0, 0, 2.0), 0.0, OmegaHover(*world_));
+  world_->StepTo(0.5);
+  EXPECT_EQ(world_->time_s(), 0.5);
+  EXPECT_EQ(world_->data()->time, 0.5);
+  world_->StepTo(0.5);
+  EXPECT_EQ(world_->time_s(), 0.5);
+  world_->StepTo(0.5004);
+  EXPECT_NEAR(world_->time_s(), 0.501, 1e-12);
+  for (int k = 0; k < 100000; ++k) world_->Step();
+  EXPECT_NEAR(world_->time_s(), 100.501, 1e-9);
+}
+
+TEST_F(WorldTest, SetpointsAreClampedAndZeroIsOff) {
+  world_->Reset(Vec3(0, 0, 2.0), 0.0, 0.0);
+  world_->SetMotorSetpoints({0.0, 3.0, 100.0, 250.0, -5.0, 229.0});
+  EXPECT_EQ(world_->Truth().omega_des, (RotorArray{0.0, 8.0, 100.0, 230.0, 0.0, 229.0}));
+}
+
+TEST(WorldOptionsTest, TimestepAndMassOverride) {
+  testing::MujocoWarningGuard guard;
+  WorldOptions o;
+  o.timestep_s = 0.002;
+  o.param_overrides = {{"mass_kg", 2.4}, {"k_F", 0.0002}};
+  const std::unique_ptr<World> w = World::Load(DefaultRoomModelPath(), o);
+  EXPECT_EQ(w->timestep_s(), 0.002);
+  EXPECT_NEAR(w->params().mass_kg, 2.4, 1e-12);
+  EXPECT_EQ(w->params().k_F, 0.0002);
+  // Hover still holds with the new mass and k_F.
+  w->Reset(Vec3(0, 0, 1.5), 0.0, std::sqrt(2.4 * kG / (6.0 * 0.0002)));
+  w->StepTo(3.0);
+  EXPECT_NEAR(w->Truth().p_world_m.z(), 1.5, 0.005);
+  o.timestep_s = 0.0;
+  EXPECT_THROW(World::Load(DefaultRoomModelPath(), o), std::invalid_argument);
+}
+
+// ------------------------------------------------------------------------ bad input
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <typename F>
+void ExpectModelError(F f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no ModelError";
+  } catch (const ModelError& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "'" << part << "' not in: " << e.what();
+    }
+  }
+}
+
+// A copy of the room in a temporary folder, with the vehicle file edited.
+std::string RoomWithVehicle(const std::string& dir_name, const std::string& vehicle_text) {
+  const std::string dir = ::testing::TempDir() + "/" + dir_name;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/hexakopter.xml") << vehicle_text;
+  std::ofstream(dir + "/mocap_room.xml") << ReadFile(DefaultRoomModelPath());
+  return dir + "/mocap_room.xml";
+}
+
+TEST(WorldLoadTest, VehicleAloneLoadsWithoutAFloor) {
+  testing::MujocoWarningGuard guard;
+  const std::unique_ptr<World> w = World::Load(DefaultVehicleModelPath());
+  w->ResetOnFloor(0.0, 0.0, 0.0);
+  EXPECT_NEAR(w->Truth().p_world_m.z(), 0.222, 1e-6);  // feet at z = 0, not settled
+  EXPECT_EQ(w->time_s(), 0.0);
+}
+
+TEST(WorldLoadTest, MissingFileNamesIt) {
+  ExpectModelError([] { World::Load("/nonexistent/room.xml"); }, {"/nonexistent/room.xml"});
+}
+
+TEST(WorldLoadTest, MalformedXmlNamesFileAndLine) {
+  std::string vehicle = ReadFile(DefaultVehicleModelPath());
+  vehicle.replace(vehicle.find("</custom>"), 9, "</custo>");
+  const std::string path = RoomWithVehicle("malformed", vehicle);
+  ExpectModelError([&] { World::Load(path); }, {path, "XML", "Line"});
+}
+
+TEST(WorldLoadTest, MissingCustomParameterNamesFileAndItem) {
+  std::string vehicle = ReadFile(DefaultVehicleModelPath());
+  const size_t at = vehicle.find("    <numeric name=\"lambda_1\"");
+  vehicle.erase(at, vehicle.find('\n', at) - at);
+  const std::string path = RoomWithVehicle("no_lambda_1", vehicle);
+  ExpectModelError([&] { World::Load(path); }, {path, "missing", "lambda_1"});
+}
+
+TEST(WorldLoadTest, UnknownOverrideNamesIt) {
+  WorldOptions o;
+  o.param_overrides = {{"k_f", 1e-4}};
+  ExpectModelError([&] { World::Load(DefaultRoomModelPath(), o); }, {"mocap_room.xml", "\"k_f\""});
+}
+
+}  // namespace
+}  // namespace hexsim::sim
