@@ -17,4 +17,8 @@ target_link_libraries(hexsim_wire PUBLIC util)
 
 # Ground Station packets and the socket transports.
 target_sources(hexsim_wire PRIVATE
+  gs_packet.cc
+  gs_stream.cc
+  socket.cc
+  time_sync.cc
 )

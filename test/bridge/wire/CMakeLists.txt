@@ -20,3 +20,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
 endif()
 
 # Ground Station packets and socket transports.
+hexsim_gtest(wire_gs_packet_test SOURCES gs_packet_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_gs_stream_test SOURCES gs_stream_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_socket_test SOURCES socket_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_time_sync_test SOURCES time_sync_test.cc LIBS hexsim_wire)

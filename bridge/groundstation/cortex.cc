@@ -1,0 +1,130 @@
+#include "bridge/groundstation/cortex.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "bridge/groundstation/random.h"
+
+namespace hexsim::groundstation {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Independent random streams of this stage.
+constexpr uint64_t kJitterStream = 1;
+constexpr uint64_t kDropoutStream = 2;
+
+void Require(bool ok, const char* field, const char* rule) {
+  if (!ok) throw std::invalid_argument(std::string("CortexParams.") + field + " " + rule);
+}
+
+}  // namespace
+
+Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
+
+double WrapPi(double angle_rad) {
+  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  a -= kPi;
+  // fmod can round to exactly +pi for inputs just below an odd multiple of pi.
+  return a >= kPi ? -kPi : a;
+}
+
+// R = Rz(psi) Ry(theta) Rx(phi): R20 = -sin(theta), R21 = cos(theta) sin(phi),
+// R22 = cos(theta) cos(phi), R10 = cos(theta) sin(psi), R00 = cos(theta) cos(psi).
+Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R) {
+  const double s = std::max(-1.0, std::min(1.0, -R(2, 0)));
+  const double theta = std::asin(s);
+  const double phi = std::atan2(R(2, 1), R(2, 2));
+  const double psi = std::atan2(R(1, 0), R(0, 0));
+  return {phi, theta, WrapPi(psi)};
+}
+
+// The Cortex Server's reformatting: world z-up / body FLU to NED / body FRD.
+CortexSample ToNed(const sim::TruthState& truth) {
+  const Eigen::Matrix3d flip = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  const Eigen::Matrix3d R_world_flu = truth.q_world_body.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_ned_frd = flip * R_world_flu * flip;
+  CortexSample s;
+  s.t_s = truth.t_s;
+  s.p_ned_m = FlipYZ(truth.p_world_m);
+  s.euler_rad = EulerZyxFromRotation(R_ned_frd);
+  s.v_body_m_s = FlipYZ(truth.v_body_m_s);
+  s.w_body_rad_s = FlipYZ(truth.w_body_rad_s);
+  return s;
+}
+
+void Validate(const CortexParams& p) {
+  Require(p.position_jitter_std_m >= 0.0, "position_jitter_std_m", "must be >= 0");
+  Require(p.angle_jitter_std_rad >= 0.0, "angle_jitter_std_rad", "must be >= 0");
+  Require(p.dropout_probability >= 0.0 && p.dropout_probability <= 1.0, "dropout_probability",
+          "must be in [0, 1]");
+  Require(p.dropout_rate_hz >= 0.0, "dropout_rate_hz", "must be >= 0");
+  Require(p.dropout_mean_s > 0.0, "dropout_mean_s", "must be > 0");
+}
+
+// Validates before any member is built from the parameters.
+static const CortexParams& Checked(const CortexParams& params) {
+  Validate(params);
+  return params;
+}
+
+CortexStage::CortexStage(const CortexParams& params)
+    : params_(Checked(params)),
+      jitter_rng_(StreamSeed(params.seed, kJitterStream)),
+      dropout_rng_(StreamSeed(params.seed, kDropoutStream)) {}
+
+void CortexStage::ScheduleDropout(double start_s, double duration_s) {
+  scheduled_.emplace_back(start_s, start_s + duration_s);
+}
+
+// Random occlusion episodes form a renewal process: gap ~ Exp(1/rate), length ~
+// Exp(mean); times are queried in non-decreasing order.
+bool CortexStage::InEpisode(double t_s) {
+  for (const auto& [start, end] : scheduled_) {
+    if (t_s >= start && t_s < end) return true;
+  }
+  if (params_.dropout_rate_hz <= 0.0) return false;
+  if (!episodes_started_) {
+    next_episode_start_s_ = t_s + Exponential(dropout_rng_, 1.0 / params_.dropout_rate_hz);
+    episodes_started_ = true;
+  }
+  while (t_s >= next_episode_start_s_) {
+    episode_end_s_ = next_episode_start_s_ + Exponential(dropout_rng_, params_.dropout_mean_s);
+    next_episode_start_s_ = episode_end_s_ + Exponential(dropout_rng_, 1.0 / params_.dropout_rate_hz);
+  }
+  return t_s < episode_end_s_;
+}
+
+std::optional<CortexSample> CortexStage::Process(const sim::TruthState& truth) {
+  ++stats_.samples;
+  // Dropouts first; the independent draw is made for every sample so the stream
+  // of draws does not depend on the episodes.
+  const bool lost_random = params_.dropout_probability > 0.0 &&
+                           std::uniform_real_distribution<double>()(dropout_rng_) <
+                               params_.dropout_probability;
+  if (InEpisode(truth.t_s)) {
+    ++stats_.dropped_episode;
+    return std::nullopt;
+  }
+  if (lost_random) {
+    ++stats_.dropped_random;
+    return std::nullopt;
+  }
+  CortexSample s = ToNed(truth);
+  // MoCap jitter on the measured pose (velocities are the Ground Station's job).
+  if (params_.position_jitter_std_m > 0.0) {
+    std::normal_distribution<double> n(0.0, params_.position_jitter_std_m);
+    for (int i = 0; i < 3; ++i) s.p_ned_m[i] += n(jitter_rng_);
+  }
+  if (params_.angle_jitter_std_rad > 0.0) {
+    std::normal_distribution<double> n(0.0, params_.angle_jitter_std_rad);
+    s.euler_rad[0] = WrapPi(s.euler_rad[0] + n(jitter_rng_));
+    s.euler_rad[1] = std::max(-kPi / 2, std::min(kPi / 2, s.euler_rad[1] + n(jitter_rng_)));
+    s.euler_rad[2] = WrapPi(s.euler_rad[2] + n(jitter_rng_));
+  }
+  return s;
+}
+
+}  // namespace hexsim::groundstation

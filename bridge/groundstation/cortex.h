@@ -1,0 +1,85 @@
+// The Cortex Server stage of the Ground Station emulator (report Section III-B1):
+// MoCap truth in MuJoCo's frame becomes NED positions and ZYX Euler angles in
+// radians. This is the one place in hexsim where MuJoCo frames become the report's
+// frames; truth.csv is written from ToNed as well.
+//
+// Frames (see sim/world.h): MuJoCo world x north, y west, z up; body FLU. NED is
+// (x, -y, -z) of world; body FRD is (x, -y, -z) of FLU.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include "bridge/groundstation/cortex_sample.h"
+#include "sim/world.h"
+
+namespace hexsim::groundstation {
+
+/// Maps a vector from MuJoCo world (x north, y west, z up) to NED, or from body FLU
+/// to body FRD: both are (x, -y, -z).
+Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v);
+
+/// ZYX Euler angles (phi, theta, psi) of a rotation matrix R_ned_frd (body FRD to
+/// NED): R = Rz(psi) Ry(theta) Rx(phi); theta in [-pi/2, pi/2], psi in [-pi, pi).
+Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R_ned_frd);
+
+/// Converts truth in MuJoCo frames to a noise-free CortexSample: position NED, ZYX
+/// Euler angles of body FRD w.r.t. NED (psi wrapped to [-pi, pi)), body velocity and
+/// rates in FRD. Precondition: `truth.q_world_body` is a unit quaternion.
+CortexSample ToNed(const sim::TruthState& truth);
+
+/// MoCap imperfections; every one is off by default.
+struct CortexParams {
+  double position_jitter_std_m = 0.0;  ///< white noise on n, e, d of each sample
+  double angle_jitter_std_rad = 0.0;   ///< white noise on phi, theta, psi of each sample
+  double dropout_probability = 0.0;    ///< independent chance that a sample is lost [0, 1]
+  double dropout_rate_hz = 0.0;        ///< occlusion episodes per second (Poisson)
+  double dropout_mean_s = 0.5;         ///< mean episode length (exponential) [s]
+  uint64_t seed = 1;                   ///< seeds every draw of this stage
+};
+
+/// Throws std::invalid_argument naming the field when a value is out of range
+/// (negative std, probability outside [0, 1], negative rate, non-positive mean).
+void Validate(const CortexParams& params);
+
+/// Counters of the Cortex stage.
+struct CortexStats {
+  uint64_t samples = 0;            ///< truth samples offered
+  uint64_t dropped_random = 0;     ///< lost by dropout_probability
+  uint64_t dropped_episode = 0;    ///< lost inside a random or scheduled occlusion
+};
+
+/// The Cortex stage: call Process with truth at the MoCap rate (200 Hz). Deterministic
+/// for a given seed and call sequence.
+class CortexStage {
+ public:
+  /// Throws std::invalid_argument (see Validate) for bad parameters.
+  explicit CortexStage(const CortexParams& params = {});
+
+  /// Converts `truth` (ToNed), adds jitter, and returns the sample, or nullopt when
+  /// the sample is lost to a dropout. Precondition: calls in non-decreasing time.
+  std::optional<CortexSample> Process(const sim::TruthState& truth);
+
+  /// Adds an occlusion from `start_s` for `duration_s` (a scenario's MoCap outage).
+  void ScheduleDropout(double start_s, double duration_s);
+
+  const CortexStats& stats() const { return stats_; }
+  const CortexParams& params() const { return params_; }
+
+ private:
+  bool InEpisode(double t_s);
+
+  CortexParams params_;
+  CortexStats stats_;
+  std::mt19937_64 jitter_rng_;
+  std::mt19937_64 dropout_rng_;
+  double next_episode_start_s_ = 0.0;
+  double episode_end_s_ = -1.0;
+  bool episodes_started_ = false;
+  std::vector<std::pair<double, double>> scheduled_;  // [start, end)
+};
+
+}  // namespace hexsim::groundstation

@@ -1,0 +1,22 @@
+// One MoCap sample in NED / body FRD: what the Cortex stage hands to the Ground
+// Station stage. Free of simulator types, so a Ground Station fed by a real MoCap
+// system can use the Ground Station stage unchanged.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace hexsim::groundstation {
+
+/// One MoCap sample in the report's frames.
+struct CortexSample {
+  double t_s = 0.0;                                          ///< time of the sample (sim time in hexsim) [s]
+  Eigen::Vector3d p_ned_m = Eigen::Vector3d::Zero();         ///< n, e, d of the CoM
+  Eigen::Vector3d euler_rad = Eigen::Vector3d::Zero();       ///< phi, theta, psi; psi in [-pi, pi)
+  Eigen::Vector3d v_body_m_s = Eigen::Vector3d::Zero();      ///< u, v, w in body FRD (truth)
+  Eigen::Vector3d w_body_rad_s = Eigen::Vector3d::Zero();    ///< p, q, r in body FRD (truth)
+};
+
+/// Wraps an angle to [-pi, pi).
+double WrapPi(double angle_rad);
+
+}  // namespace hexsim::groundstation

@@ -1,0 +1,33 @@
+#include "bridge/groundstation/dirty_derivative.h"
+
+#include <cassert>
+
+namespace hexsim::groundstation {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+DirtyDerivative::DirtyDerivative(double cutoff_hz) : tau_s_(1.0 / (2.0 * kPi * cutoff_hz)) {
+  assert(cutoff_hz > 0.0);
+}
+
+const Eigen::Vector3d& DirtyDerivative::Update(double t_s, const Eigen::Vector3d& y,
+                                               const Eigen::Vector3d* dy) {
+  if (have_prev_ && t_s > t_prev_s_) {
+    // Tustin discretisation of s / (tau s + 1).
+    const double ts = t_s - t_prev_s_;
+    const Eigen::Vector3d diff = dy != nullptr ? *dy : Eigen::Vector3d(y - y_prev_);
+    d_ = (2.0 * tau_s_ - ts) / (2.0 * tau_s_ + ts) * d_ + 2.0 / (2.0 * tau_s_ + ts) * diff;
+  }
+  have_prev_ = true;
+  t_prev_s_ = t_s;
+  y_prev_ = y;
+  return d_;
+}
+
+void DirtyDerivative::Reset() {
+  have_prev_ = false;
+  d_.setZero();
+}
+
+}  // namespace hexsim::groundstation

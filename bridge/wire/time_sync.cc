@@ -1,0 +1,175 @@
+#include "bridge/wire/time_sync.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace hexsim::wire::gs {
+namespace {
+
+constexpr double kUsPerS = 1e6;
+
+}  // namespace
+
+TimeSyncEstimator::TimeSyncEstimator(const TimeSyncParams& params) : params_(params) {
+  if (params.min_exchanges < 2) {
+    throw std::invalid_argument("TimeSyncParams.min_exchanges must be at least 2");
+  }
+  if (params.window_size < params.min_exchanges) {
+    throw std::invalid_argument("TimeSyncParams.window_size must be >= min_exchanges");
+  }
+  if (!(params.keep_fraction > 0.0 && params.keep_fraction <= 1.0)) {
+    throw std::invalid_argument("TimeSyncParams.keep_fraction must be in (0, 1]");
+  }
+  if (!(params.round_trip_outlier_sigmas > 0.0)) {
+    throw std::invalid_argument("TimeSyncParams.round_trip_outlier_sigmas must be positive");
+  }
+  if (!(params.max_round_trip_s > 0.0)) {
+    throw std::invalid_argument("TimeSyncParams.max_round_trip_s must be positive");
+  }
+  if (!(params.drift_prior_std_ppm >= 0.0)) {
+    throw std::invalid_argument("TimeSyncParams.drift_prior_std_ppm must be >= 0");
+  }
+}
+
+// One exchange: consistency checks, then the NTP offset and round trip.
+bool TimeSyncEstimator::AddExchange(const TimeSyncExchange& x) {
+  const int64_t round_trip_us = (x.t4_vehicle_us - x.t1_vehicle_us) - (x.t3_gs_us - x.t2_gs_us);
+  if (x.t4_vehicle_us < x.t1_vehicle_us || x.t3_gs_us < x.t2_gs_us || round_trip_us < 0 ||
+      static_cast<double>(round_trip_us) > params_.max_round_trip_s * kUsPerS) {
+    ++rejected_;
+    return false;
+  }
+  if (!have_t0_) {
+    t0_us_ = x.t1_vehicle_us;
+    have_t0_ = true;
+  }
+  Sample s;
+  // Midpoint of the exchange in vehicle time, relative to the fit origin.
+  s.t_s = (0.5 * static_cast<double>(x.t1_vehicle_us - t0_us_) +
+           0.5 * static_cast<double>(x.t4_vehicle_us - t0_us_)) / kUsPerS;
+  s.offset_s = 0.5 * (static_cast<double>(x.t2_gs_us - x.t1_vehicle_us) +
+                      static_cast<double>(x.t3_gs_us - x.t4_vehicle_us)) / kUsPerS;
+  s.delta_s = static_cast<double>(round_trip_us) / kUsPerS;
+  window_.push_back(s);
+  while (window_.size() > params_.window_size) window_.pop_front();
+  estimate_.t_ref_vehicle_us = x.t4_vehicle_us;
+  Refit();
+  return true;
+}
+
+bool TimeSyncEstimator::AddReply(const TimeSyncReplyMsg& reply, int64_t t4_vehicle_us) {
+  return AddExchange({reply.t1_vehicle_us, reply.t2_gs_us, reply.t3_gs_us, t4_vehicle_us});
+}
+
+// Keep the short round trips, then fit offset + drift by least squares with a
+// Gaussian prior on the drift; the noise variance comes from the residuals.
+void TimeSyncEstimator::Refit() {
+  const size_t n = window_.size();
+  estimate_.exchanges = n;
+  estimate_.valid = n >= params_.min_exchanges;
+  double min_delta = std::numeric_limits<double>::infinity();
+  for (const Sample& s : window_) min_delta = std::min(min_delta, s.delta_s);
+  estimate_.min_round_trip_s = min_delta;
+  if (!estimate_.valid) return;
+
+  // Round-trip threshold: the keep_fraction quantile of the window.
+  std::vector<double> deltas;
+  deltas.reserve(n);
+  for (const Sample& s : window_) deltas.push_back(s.delta_s);
+  const size_t keep = std::max<size_t>(
+      2, static_cast<size_t>(std::ceil(params_.keep_fraction * static_cast<double>(n))));
+  std::nth_element(deltas.begin(), deltas.begin() + (keep - 1), deltas.end());
+  double threshold = deltas[keep - 1];
+  // Outlier test: median + k robust sigmas (median absolute deviation).
+  std::nth_element(deltas.begin(), deltas.begin() + n / 2, deltas.end());
+  const double median = deltas[n / 2];
+  for (double& d : deltas) d = std::fabs(d - median);
+  std::nth_element(deltas.begin(), deltas.begin() + n / 2, deltas.end());
+  const double robust_sigma = 1.4826 * deltas[n / 2];
+  threshold = std::min(threshold, median + params_.round_trip_outlier_sigmas * robust_sigma);
+
+  std::vector<const Sample*> kept;
+  kept.reserve(n);
+  for (const Sample& s : window_) {
+    if (s.delta_s <= threshold) kept.push_back(&s);
+  }
+  const double m = static_cast<double>(kept.size());
+  t_ref_s_ = static_cast<double>(estimate_.t_ref_vehicle_us - t0_us_) / kUsPerS;
+
+  // Sums in time relative to t_ref, so `a` is the offset at the latest exchange.
+  double sx = 0, sxx = 0, sy = 0, sxy = 0;
+  for (const Sample* s : kept) {
+    const double x = s->t_s - t_ref_s_;
+    sx += x;
+    sxx += x * x;
+    sy += s->offset_s;
+    sxy += x * s->offset_s;
+  }
+  const double mean_y = sy / m;
+  double var = 0;
+  for (const Sample* s : kept) var += (s->offset_s - mean_y) * (s->offset_s - mean_y);
+  var = std::max(var / std::max(1.0, m - 1.0), 1e-18);
+
+  const double prior_std = params_.drift_prior_std_ppm * 1e-6;
+  if (prior_std == 0.0) {
+    a_ = mean_y;
+    b_ = 0.0;
+    caa_ = var / m;
+    cab_ = 0.0;
+    cbb_ = 0.0;
+  } else {
+    // Two passes: the second uses the residual variance of the first fit.
+    for (int pass = 0; pass < 2; ++pass) {
+      const double info_aa = m / var;
+      const double info_ab = sx / var;
+      const double info_bb = sxx / var + 1.0 / (prior_std * prior_std);
+      const double det = info_aa * info_bb - info_ab * info_ab;
+      caa_ = info_bb / det;
+      cab_ = -info_ab / det;
+      cbb_ = info_aa / det;
+      const double ra = sy / var, rb = sxy / var;
+      a_ = caa_ * ra + cab_ * rb;
+      b_ = cab_ * ra + cbb_ * rb;
+      double ss = 0;
+      for (const Sample* s : kept) {
+        const double r = s->offset_s - (a_ + b_ * (s->t_s - t_ref_s_));
+        ss += r * r;
+      }
+      var = std::max(ss / std::max(1.0, m - 2.0), 1e-18);
+    }
+  }
+  estimate_.offset_s = a_;
+  estimate_.drift_ppm = b_ * 1e6;
+  estimate_.offset_std_s = std::sqrt(caa_);
+  estimate_.used = kept.size();
+}
+
+double TimeSyncEstimator::OffsetAt(int64_t t_vehicle_us) const {
+  if (!valid()) return 0.0;
+  const double x = static_cast<double>(t_vehicle_us - t0_us_) / kUsPerS - t_ref_s_;
+  return a_ + b_ * x;
+}
+
+double TimeSyncEstimator::OffsetStdAt(int64_t t_vehicle_us) const {
+  if (!valid()) return std::numeric_limits<double>::infinity();
+  const double x = static_cast<double>(t_vehicle_us - t0_us_) / kUsPerS - t_ref_s_;
+  return std::sqrt(std::max(0.0, caa_ + 2.0 * x * cab_ + x * x * cbb_));
+}
+
+// gs = t + a + b (t - t_ref) in relative seconds, solved for t.
+int64_t TimeSyncEstimator::GsToVehicleUs(int64_t stamp_gs_us) const {
+  if (!valid()) return stamp_gs_us;
+  const double g = static_cast<double>(stamp_gs_us - t0_us_) / kUsPerS;
+  const double t = (g - a_ + b_ * t_ref_s_) / (1.0 + b_);
+  return t0_us_ + static_cast<int64_t>(std::llround(t * kUsPerS));
+}
+
+int64_t TimeSyncEstimator::VehicleToGsUs(int64_t t_vehicle_us) const {
+  if (!valid()) return t_vehicle_us;
+  return t_vehicle_us + static_cast<int64_t>(std::llround(OffsetAt(t_vehicle_us) * kUsPerS));
+}
+
+}  // namespace hexsim::wire::gs
