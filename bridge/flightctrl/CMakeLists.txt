@@ -1,1 +1,13 @@
-# (sources are added as the component is written)
+# hexsim_flightctrl: the emulated MikroKopter FlightCtrl board (protocol, IMU, inner
+# loop, RC transmitter, serial line timing) and its pty/serial link.
+add_library(hexsim_flightctrl STATIC
+  flightctrl_params.cc
+  imu_model.cc
+  inner_loop.cc
+  rc_transmitter.cc
+  serial_line.cc
+  flightctrl_emulator.cc
+  flightctrl_link.cc
+)
+target_include_directories(hexsim_flightctrl PUBLIC ${HEXSIM_SOURCE_DIR})
+target_link_libraries(hexsim_flightctrl PUBLIC hexsim_wire hexsim_core)

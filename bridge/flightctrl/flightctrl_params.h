@@ -1,0 +1,84 @@
+// Parameters of the emulated MikroKopter FlightCtrl board (firmware V0.84a behaviour):
+// serial link and protocol timing, the stick scales that ExternControl relies on, and
+// the gains of the board's own attitude loop, each with the MikroKopter setting it
+// stands for. Motor values are MikroKopter motor units (0-255), angles radians.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "bridge/wire/mk_messages.h"
+
+namespace hexsim::flightctrl {
+
+/// Everything the emulated board is configured with; one plain struct, SI except where
+/// a name says otherwise. The defaults are those hexfsw's default config assumes.
+struct FlightCtrlParams {
+  // --- Serial link and protocol timing --------------------------------------------
+  int baud = 57600;                    ///< UART rate, 8N1 (10 bits per byte on the line).
+  double loop_period_s = 0.002048;     ///< Inner loop period: 2 firmware ms of 1.024 ms (488 Hz).
+  double debug_lapse_s = 4.0;          ///< A `d`/`c` subscription lapses this long after its last renewal (ABO_TIMEOUT).
+  double external_timeout_s = 5.1;     ///< External control drops this long after the last PC frame (PcZugriff 255 x 20 ms).
+  double motor_test_timeout_s = 0.5;   ///< `t` values stop driving the motors this long after the last `t`.
+  wire::mk::Version version{};         ///< The `V` answer (V0.84a, protocol 11.0, no errors).
+  /// Replaces the `A` label of an analog index (0-31, at most 16 characters), e.g. to
+  /// play a board with another debug layout; empty = the layout of mk_debug_layout.h.
+  std::map<int, std::string> label_overrides;
+
+  // --- Settings in MikroKopter names ----------------------------------------------
+  /// ExternalControl: 0-247 is a fixed value, 248-255 selects Poti1..Poti8 (an RC
+  /// channel; Poti1 is the transmitter's external-control switch). External control is
+  /// honoured only while the value in effect is > 128.
+  int external_control = 248;
+  /// Stick_P: ExternControl Nick/Roll are multiplied by this before being added to the
+  /// RC nick/roll sticks (stick units).
+  double stick_p = 1.0;
+  /// Nick/roll stick sum -> angle setpoint: theta_sp = nick x this, phi_sp = roll x this.
+  /// Positive nick is nose up (theta > 0), positive roll is right side down (phi > 0).
+  double angle_rad_per_stick_unit = 0.2 * 3.14159265358979323846 / 180.0;
+  /// Yaw stick sum -> yaw rate setpoint r_sp (body FRD, positive clockwise from above).
+  double yaw_rate_rad_s_per_stick_unit = 0.01;
+  double gas_min_unit = 8.0;    ///< Gas_Min: lowest motor setpoint while the motors run.
+  double gas_max_unit = 230.0;  ///< Gas_Max: highest motor setpoint.
+  /// Step of the motor setpoints sent to the speed controllers [motor units]: BL-Ctrl
+  /// 2.0 takes 11-bit setpoints, 8 steps per unit of the 0-255 scale; 1 = 8-bit BL-Ctrl.
+  double motor_resolution_unit = 0.125;
+
+  // --- Attitude loop (the board's PID on nick/roll angle and yaw rate) -------------
+  /// Gyro_I: gain on the angle error. On the board the "I" of the gyro loop acts on the
+  /// integrated gyro, i.e. on the angle [motor units per rad].
+  double angle_gain_unit_per_rad = 60.0;
+  /// Gyro_P: gain on the measured nick/roll rate (damping) [motor units per rad/s].
+  double rate_gain_unit_per_rad_s = 10.0;
+  /// I_Faktor: gain on the time integral of the angle error [motor units per rad s].
+  double angle_integral_gain_unit_per_rad_s = 30.0;
+  /// Limit of each nick/roll integral term [motor units].
+  double angle_integral_limit_unit = 10.0;
+  /// Limit of each of delta_phi and delta_theta of eq. (16) [motor units].
+  double attitude_limit_unit = 40.0;
+  /// Gyro_Gier_P: gain on the yaw-rate error [motor units per rad/s].
+  double yaw_rate_gain_unit_per_rad_s = 60.0;
+  /// Gyro_Gier_I: gain on the integral of the yaw-rate error (heading hold) [units per rad].
+  double yaw_rate_integral_gain_unit_per_rad = 30.0;
+  /// Limit of delta_psi of eq. (16) and of its integral term [motor units].
+  double yaw_limit_unit = 25.0;
+  /// Integral terms are held at zero while the throttle in use is below this (on the ground).
+  double integrator_min_gas_unit = 40.0;
+  /// Time constant of the accelerometer correction of the gyro-integrated angles
+  /// (the board's drift compensation) [s]; <= 0 turns the correction off.
+  double acc_correction_tau_s = 2.0;
+  /// The correction is applied only while |specific force| is within this fraction of g.
+  double acc_correction_window = 0.25;
+
+  /// Battery voltage reported in the `D` frame [V].
+  double battery_voltage_V = 14.8;
+};
+
+/// Throws std::invalid_argument naming the first field that is out of range (baud not
+/// a standard rate, a non-positive period or timeout, Gas_Min >= Gas_Max, a negative or
+/// non-finite gain, ExternalControl outside 0-255, a label override outside 0-31 or
+/// longer than 16 characters).
+void ValidateFlightCtrlParams(const FlightCtrlParams& params);
+
+}  // namespace hexsim::flightctrl

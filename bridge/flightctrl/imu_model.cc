@@ -1,0 +1,128 @@
+#include "bridge/flightctrl/imu_model.h"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace hexsim::flightctrl {
+namespace {
+
+// Throws naming `name` unless `value` is finite and >= 0.
+void CheckNonNegative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw std::invalid_argument(std::string("ImuParams.") + name + " must be finite and >= 0, got " +
+                                std::to_string(value));
+  }
+}
+
+// Smoothing factor of a first-order low-pass with cut-off `hz` sampled every dt_s
+// (exact discretisation of tau dy/dt = x - y); 1 means no filtering.
+double LowpassAlpha(double hz, double dt_s) {
+  if (hz <= 0.0) return 1.0;
+  return 1.0 - std::exp(-2.0 * M_PI * hz * dt_s);
+}
+
+}  // namespace
+
+void ValidateImuParams(const ImuParams& p) {
+  CheckNonNegative(p.gyro_noise_density_rad_s_rt_hz, "gyro_noise_density_rad_s_rt_hz");
+  CheckNonNegative(p.gyro_bias_turn_on_std_rad_s, "gyro_bias_turn_on_std_rad_s");
+  CheckNonNegative(p.gyro_bias_random_walk_rad_s2_rt_hz, "gyro_bias_random_walk_rad_s2_rt_hz");
+  CheckNonNegative(p.acc_noise_density_m_s2_rt_hz, "acc_noise_density_m_s2_rt_hz");
+  CheckNonNegative(p.acc_bias_turn_on_std_m_s2, "acc_bias_turn_on_std_m_s2");
+  CheckNonNegative(p.acc_bias_random_walk_m_s3_rt_hz, "acc_bias_random_walk_m_s3_rt_hz");
+  CheckNonNegative(p.acc_vibration_m_s2_per_unit2, "acc_vibration_m_s2_per_unit2");
+  CheckNonNegative(p.gyro_range_rad_s, "gyro_range_rad_s");
+  CheckNonNegative(p.acc_range_m_s2, "acc_range_m_s2");
+  CheckNonNegative(p.gyro_lsb_rad_s, "gyro_lsb_rad_s");
+  CheckNonNegative(p.acc_lsb_m_s2, "acc_lsb_m_s2");
+  CheckNonNegative(p.gyro_lowpass_hz, "gyro_lowpass_hz");
+  CheckNonNegative(p.acc_lowpass_hz, "acc_lowpass_hz");
+  if (p.gyro_range_rad_s == 0.0) throw std::invalid_argument("ImuParams.gyro_range_rad_s must be > 0");
+  if (p.acc_range_m_s2 == 0.0) throw std::invalid_argument("ImuParams.acc_range_m_s2 must be > 0");
+}
+
+ImuParams NoiseFreeImuParams(const ImuParams& base) {
+  ImuParams p = base;
+  p.gyro_noise_density_rad_s_rt_hz = 0.0;
+  p.gyro_bias_turn_on_std_rad_s = 0.0;
+  p.gyro_bias_random_walk_rad_s2_rt_hz = 0.0;
+  p.acc_noise_density_m_s2_rt_hz = 0.0;
+  p.acc_bias_turn_on_std_m_s2 = 0.0;
+  p.acc_bias_random_walk_m_s3_rt_hz = 0.0;
+  p.acc_vibration_m_s2_per_unit2 = 0.0;
+  p.gyro_lsb_rad_s = 0.0;
+  p.acc_lsb_m_s2 = 0.0;
+  return p;
+}
+
+ImuModel::ImuModel(const ImuParams& params, uint64_t seed) : params_(params), rng_(seed) {
+  ValidateImuParams(params_);
+  // Turn-on biases: what remains after the board's calibration at power-up.
+  for (int i = 0; i < 3; ++i) gyro_bias_[i] = params_.gyro_bias_turn_on_std_rad_s * normal_(rng_);
+  for (int i = 0; i < 3; ++i) acc_bias_[i] = params_.acc_bias_turn_on_std_m_s2 * normal_(rng_);
+}
+
+double ImuModel::Digitise(double value, double range, double lsb) {
+  double v = std::fmin(std::fmax(value, -range), range);
+  if (lsb > 0.0) v = lsb * std::nearbyint(v / lsb);
+  return v;
+}
+
+const ImuReading& ImuModel::Update(const Eigen::Vector3d& w_frd_rad_s,
+                                   const Eigen::Vector3d& f_frd_m_s2,
+                                   const sim::RotorArray& omega_unit, double dt_s) {
+  assert(dt_s > 0.0);
+  const ImuParams& p = params_;
+  const double sqrt_dt = std::sqrt(dt_s);
+
+  // White noise of a density sampled over dt: std = density / sqrt(dt); vibration
+  // grows with the mean squared motor speed.
+  const double gyro_std = p.gyro_noise_density_rad_s_rt_hz / sqrt_dt;
+  double mean_omega2 = 0.0;
+  for (double w : omega_unit) mean_omega2 += w * w;
+  mean_omega2 /= static_cast<double>(omega_unit.size());
+  const double acc_white = p.acc_noise_density_m_s2_rt_hz / sqrt_dt;
+  const double acc_vib = p.acc_vibration_m_s2_per_unit2 * mean_omega2;
+  const double acc_std = std::sqrt(acc_white * acc_white + acc_vib * acc_vib);
+
+  // Raw ADC sample: truth + bias + noise, saturated and quantised.
+  Eigen::Vector3d gyro_raw, acc_raw;
+  for (int i = 0; i < 3; ++i) {
+    const double noise = gyro_std > 0.0 ? gyro_std * normal_(rng_) : 0.0;
+    gyro_raw[i] = Digitise(w_frd_rad_s[i] + gyro_bias_[i] + noise, p.gyro_range_rad_s, p.gyro_lsb_rad_s);
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double noise = acc_std > 0.0 ? acc_std * normal_(rng_) : 0.0;
+    acc_raw[i] = Digitise(f_frd_m_s2[i] + acc_bias_[i] + noise, p.acc_range_m_s2, p.acc_lsb_m_s2);
+  }
+
+  // Board low-pass. The board has been powered long before the first sample, so the
+  // filter memory starts settled on the noise-free signal (truth plus bias).
+  if (samples_ == 0) {
+    for (int i = 0; i < 3; ++i) {
+      out_.w_frd_rad_s[i] = Digitise(w_frd_rad_s[i] + gyro_bias_[i], p.gyro_range_rad_s, 0.0);
+      out_.f_frd_m_s2[i] = Digitise(f_frd_m_s2[i] + acc_bias_[i], p.acc_range_m_s2, 0.0);
+    }
+  }
+  if (dt_s != alpha_dt_s_) {  // smoothing factors cached per dt
+    gyro_alpha_ = LowpassAlpha(p.gyro_lowpass_hz, dt_s);
+    acc_alpha_ = LowpassAlpha(p.acc_lowpass_hz, dt_s);
+    alpha_dt_s_ = dt_s;
+  }
+  out_.w_frd_rad_s += gyro_alpha_ * (gyro_raw - out_.w_frd_rad_s);
+  out_.f_frd_m_s2 += acc_alpha_ * (acc_raw - out_.f_frd_m_s2);
+
+  // Bias random walks over the interval: increment std = density * sqrt(dt).
+  if (p.gyro_bias_random_walk_rad_s2_rt_hz > 0.0) {
+    for (int i = 0; i < 3; ++i) gyro_bias_[i] += p.gyro_bias_random_walk_rad_s2_rt_hz * sqrt_dt * normal_(rng_);
+  }
+  if (p.acc_bias_random_walk_m_s3_rt_hz > 0.0) {
+    for (int i = 0; i < 3; ++i) acc_bias_[i] += p.acc_bias_random_walk_m_s3_rt_hz * sqrt_dt * normal_(rng_);
+  }
+  ++samples_;
+  return out_;
+}
+
+}  // namespace hexsim::flightctrl
