@@ -1,0 +1,211 @@
+#include "fsw/estimation/state_model.h"
+
+#include <cmath>
+
+namespace hexsim::fsw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Quantities shared by f, A and B at one (x, u): bias-corrected rates, trig of the
+// Euler angles, rotor sums.
+struct Point {
+  double u, v, w, p, q, r;
+  double sphi, cphi, sth, cth, tth, spsi, cpsi;
+  double sum_omega, sum_omega2;
+};
+
+Point MakePoint(const StateVec& x, const Eigen::Vector3d& w_meas, const RotorVec& omega) {
+  Point pt;
+  pt.u = x[kU];
+  pt.v = x[kV];
+  pt.w = x[kW];
+  // Gyros minus the bias states (report Section II-C1).
+  pt.p = w_meas[0] - x[kBx];
+  pt.q = w_meas[1] - x[kBy];
+  pt.r = w_meas[2] - x[kBz];
+  pt.sphi = std::sin(x[kPhi]);
+  pt.cphi = std::cos(x[kPhi]);
+  pt.sth = std::sin(x[kTheta]);
+  pt.cth = std::cos(x[kTheta]);
+  pt.tth = pt.sth / pt.cth;
+  pt.spsi = std::sin(x[kPsi]);
+  pt.cpsi = std::cos(x[kPsi]);
+  pt.sum_omega = omega.sum();
+  pt.sum_omega2 = omega.squaredNorm();
+  return pt;
+}
+
+// Eq. (14): body-to-NED rotation.
+Eigen::Matrix3d RotationNedBody(const Point& t) {
+  Eigen::Matrix3d R;
+  R << t.cth * t.cpsi, t.sphi * t.sth * t.cpsi - t.cphi * t.spsi,
+      t.cphi * t.sth * t.cpsi + t.sphi * t.spsi,  //
+      t.cth * t.spsi, t.sphi * t.sth * t.spsi + t.cphi * t.cpsi,
+      t.cphi * t.sth * t.spsi - t.sphi * t.cpsi,  //
+      -t.sth, t.sphi * t.cth, t.cphi * t.cth;
+  return R;
+}
+
+}  // namespace
+
+double WrapPi(double angle_rad) {
+  const double two_pi = 2.0 * kPi;
+  double wrapped = angle_rad - two_pi * std::floor((angle_rad + kPi) / two_pi);
+  // Rounding can land exactly on +pi; the range is half open.
+  if (wrapped >= kPi) wrapped -= two_pi;
+  if (wrapped < -kPi) wrapped += two_pi;
+  return wrapped;
+}
+
+StateModel::StateModel(const EstimatorParams& params)
+    : params_(params), G_psd_(params.G_diag_psd), Q_psd_(params.Q_diag_psd) {}
+
+RotorVec StateModel::RotorSpeeds(const RotorVec& omega_lag, const RotorVec& motors) const {
+  return params_.motor_model == MotorModel::kFirstOrderLag ? omega_lag : motors;
+}
+
+StateVec StateModel::Derivative(const StateVec& x, const Eigen::Vector3d& w_meas,
+                                const RotorVec& omega) const {
+  const Point t = MakePoint(x, w_meas, omega);
+  const double m = params_.mass_kg;
+  const double g = params_.gravity_m_s2;
+  StateVec f;
+  // Eq. (14): position kinematics.
+  f.segment<3>(kN) = RotationNedBody(t) * Eigen::Vector3d(t.u, t.v, t.w);
+  // Eq. (11): translational dynamics with rotor drag and thrust.
+  f[kU] = t.r * t.v - t.q * t.w - g * t.sth -
+          params_.lambda1_x_N_per_unit_m_s / m * t.sum_omega * t.u;
+  f[kV] = t.p * t.w - t.r * t.u + g * t.sphi * t.cth -
+          params_.lambda1_y_N_per_unit_m_s / m * t.sum_omega * t.v;
+  f[kW] = t.q * t.u - t.p * t.v + g * t.cphi * t.cth -
+          params_.k_F_N_per_unit2 / m * t.sum_omega2;
+  // Eq. (13): Euler-angle kinematics.
+  f[kPhi] = t.p + (t.sphi * t.q + t.cphi * t.r) * t.tth;
+  f[kTheta] = t.cphi * t.q - t.sphi * t.r;
+  f[kPsi] = (t.sphi * t.q + t.cphi * t.r) / t.cth;
+  // Eq. (20): constant gyro biases.
+  f.segment<3>(kBx).setZero();
+  return f;
+}
+
+void StateModel::Jacobians(const StateVec& x, const Eigen::Vector3d& w_meas,
+                           const RotorVec& omega, JacobianA* A_out,
+                           JacobianB* B_out) const {
+  const Point t = MakePoint(x, w_meas, omega);
+  const double m = params_.mass_kg;
+  const double g = params_.gravity_m_s2;
+  const double kx = params_.lambda1_x_N_per_unit_m_s / m;
+  const double ky = params_.lambda1_y_N_per_unit_m_s / m;
+  JacobianA& A = *A_out;
+  JacobianB& B = *B_out;
+  A.setZero();
+  B.setZero();
+
+  // Position rows, eq. (14): d(R v)/dv = R and the derivatives of R in phi, theta, psi.
+  const Eigen::Vector3d vb(t.u, t.v, t.w);
+  A.block<3, 3>(kN, kU) = RotationNedBody(t);
+  Eigen::Matrix3d dR;
+  dR << 0, t.cphi * t.sth * t.cpsi + t.sphi * t.spsi, -t.sphi * t.sth * t.cpsi + t.cphi * t.spsi,
+      0, t.cphi * t.sth * t.spsi - t.sphi * t.cpsi, -t.sphi * t.sth * t.spsi - t.cphi * t.cpsi,
+      0, t.cphi * t.cth, -t.sphi * t.cth;
+  A.block<3, 1>(kN, kPhi) = dR * vb;
+  dR << -t.sth * t.cpsi, t.sphi * t.cth * t.cpsi, t.cphi * t.cth * t.cpsi,  //
+      -t.sth * t.spsi, t.sphi * t.cth * t.spsi, t.cphi * t.cth * t.spsi,    //
+      -t.cth, -t.sphi * t.sth, -t.cphi * t.sth;
+  A.block<3, 1>(kN, kTheta) = dR * vb;
+  dR << -t.cth * t.spsi, -t.sphi * t.sth * t.spsi - t.cphi * t.cpsi,
+      -t.cphi * t.sth * t.spsi + t.sphi * t.cpsi,  //
+      t.cth * t.cpsi, t.sphi * t.sth * t.cpsi - t.cphi * t.spsi,
+      t.cphi * t.sth * t.cpsi + t.sphi * t.spsi,  //
+      0, 0, 0;
+  A.block<3, 1>(kN, kPsi) = dR * vb;
+
+  // Velocity rows, eq. (11); p = p_meas - bx etc., so d/db = -d/d(rate).
+  A(kU, kU) = -kx * t.sum_omega;
+  A(kU, kV) = t.r;
+  A(kU, kW) = -t.q;
+  A(kU, kTheta) = -g * t.cth;
+  A(kU, kBy) = t.w;
+  A(kU, kBz) = -t.v;
+  A(kV, kU) = -t.r;
+  A(kV, kV) = -ky * t.sum_omega;
+  A(kV, kW) = t.p;
+  A(kV, kPhi) = g * t.cphi * t.cth;
+  A(kV, kTheta) = -g * t.sphi * t.sth;
+  A(kV, kBx) = -t.w;
+  A(kV, kBz) = t.u;
+  A(kW, kU) = t.q;
+  A(kW, kV) = -t.p;
+  A(kW, kPhi) = -g * t.sphi * t.cth;
+  A(kW, kTheta) = -g * t.cphi * t.sth;
+  A(kW, kBx) = t.v;
+  A(kW, kBy) = -t.u;
+
+  // Euler-angle rows, eq. (13).
+  const double qs_rc = t.sphi * t.q + t.cphi * t.r;  // q sin(phi) + r cos(phi)
+  const double qc_rs = t.cphi * t.q - t.sphi * t.r;  // q cos(phi) - r sin(phi)
+  const double inv_c2 = 1.0 / (t.cth * t.cth);
+  A(kPhi, kPhi) = qc_rs * t.tth;
+  A(kPhi, kTheta) = qs_rc * inv_c2;
+  A(kPhi, kBx) = -1.0;
+  A(kPhi, kBy) = -t.sphi * t.tth;
+  A(kPhi, kBz) = -t.cphi * t.tth;
+  A(kTheta, kPhi) = -qs_rc;
+  A(kTheta, kBy) = -t.cphi;
+  A(kTheta, kBz) = t.sphi;
+  A(kPsi, kPhi) = qc_rs / t.cth;
+  A(kPsi, kTheta) = qs_rc * t.sth * inv_c2;
+  A(kPsi, kBy) = -t.sphi / t.cth;
+  A(kPsi, kBz) = -t.cphi / t.cth;
+
+  // Input columns: the gyros enter exactly opposite to the biases...
+  B.block<12, 3>(0, kP) = -A.block<12, 3>(0, kBx);
+  // ...and the rotor speeds through the drag and thrust terms of eq. (11).
+  for (int i = 0; i < 6; ++i) {
+    B(kU, kM1 + i) = -kx * t.u;
+    B(kV, kM1 + i) = -ky * t.v;
+    B(kW, kM1 + i) = -2.0 * params_.k_F_N_per_unit2 / m * omega[i];
+  }
+}
+
+void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec* x_io,
+                         StateCov* P_io, RotorVec* omega_lag_io) const {
+  StateVec& x = *x_io;
+  StateCov& P = *P_io;
+  RotorVec& omega_lag = *omega_lag_io;
+  const Eigen::Vector3d w_meas = u.head<3>();
+  const RotorVec motors = u.tail<6>();
+  const double h = dt_s / substeps;
+  const bool lag = params_.motor_model == MotorModel::kFirstOrderLag;
+  const double lag_decay = lag ? std::exp(-params_.k_m_per_s * h) : 0.0;
+  if (!lag) omega_lag = motors;
+
+  JacobianA A;
+  JacobianB B;
+  for (int s = 0; s < substeps; ++s) {
+    const RotorVec omega = lag ? omega_lag : motors;
+    // Euler step of the state with f and A, B at the sub-step start.
+    const StateVec f = Derivative(x, w_meas, omega);
+    Jacobians(x, w_meas, omega, &A, &B);
+    x += h * f;
+
+    // Eq. (17): P += h (A P + P A^T + B G B^T + Q). A is zero outside rows 0-8 and
+    // columns 3-11, and B outside rows 3-8, so only those blocks are multiplied.
+    const Eigen::Matrix<double, 9, 12> AP =
+        A.block<9, 9>(0, kU) * P.block<9, 12>(kU, 0);
+    const Eigen::Matrix<double, 6, 9> Bs = B.block<6, 9>(kU, 0);
+    const Eigen::Matrix<double, 6, 6> BGBt = Bs * G_psd_.asDiagonal() * Bs.transpose();
+    P.topRows<9>() += h * AP;
+    P.leftCols<9>() += h * AP.transpose();
+    P.block<6, 6>(kU, kU) += h * BGBt;
+    P.diagonal() += h * Q_psd_;
+
+    // Eq. (15), exact for a held setpoint over the sub-step.
+    if (lag) omega_lag = motors + (omega_lag - motors) * lag_decay;
+  }
+  x[kPsi] = WrapPi(x[kPsi]);
+  P = 0.5 * (P + P.transpose()).eval();
+}
+
+}  // namespace hexsim::fsw

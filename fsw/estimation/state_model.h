@@ -1,0 +1,73 @@
+// The EKF's process model (report Section II-C1): the state of eq. (18), the input of
+// eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20) with the gyros
+// corrected by the bias states, its analytic Jacobians, and the covariance
+// prediction of eq. (17) integrated over sub-steps.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "fsw/estimation/estimator_params.h"
+
+namespace hexsim::fsw {
+
+/// State eq. (18): [n e d] NED position [m], [u v w] body FRD velocity [m/s],
+/// [phi theta psi] ZYX Euler angles of FRD w.r.t. NED [rad], [bx by bz] gyro biases [rad/s].
+using StateVec = Eigen::Matrix<double, 12, 1>;
+/// 12x12 state covariance.
+using StateCov = Eigen::Matrix<double, 12, 12>;
+/// Input eq. (19): gyros [p q r] FRD [rad/s] and six motor values [motor units].
+using InputVec = Eigen::Matrix<double, 9, 1>;
+/// Rotor speeds omega_1..omega_6 in motor units.
+using RotorVec = Eigen::Matrix<double, 6, 1>;
+/// df/dx.
+using JacobianA = Eigen::Matrix<double, 12, 12>;
+/// df/du (motor columns: with respect to the rotor speeds omega used by the model).
+using JacobianB = Eigen::Matrix<double, 12, 9>;
+
+/// Indices into StateVec.
+enum StateIndex : int {
+  kN = 0, kE, kD, kU, kV, kW, kPhi, kTheta, kPsi, kBx, kBy, kBz,
+};
+/// Indices into InputVec.
+enum InputIndex : int { kP = 0, kQ, kR, kM1 };
+
+/// Wraps an angle to [-pi, pi); `angle_rad` must be finite.
+double WrapPi(double angle_rad);
+
+/// The continuous process model f(x, u) and its Jacobians, eq. (11), (13), (14), (20).
+/// Pure functions of const parameters; the motor-lag state lives with the caller.
+class StateModel {
+ public:
+  /// Keeps a copy of `params`; precondition: they passed ValidateEstimatorParams.
+  explicit StateModel(const EstimatorParams& params);
+
+  /// x_dot = f(x, w_meas, omega): `w_meas_body_rad_s` are the raw gyros (the bias states
+  /// are subtracted here), `omega` the rotor speeds in motor units.
+  StateVec Derivative(const StateVec& x, const Eigen::Vector3d& w_meas_body_rad_s,
+                      const RotorVec& omega) const;
+
+  /// Analytic A = df/dx and B = df/d[p q r omega_1..6] at (x, w_meas, omega).
+  void Jacobians(const StateVec& x, const Eigen::Vector3d& w_meas_body_rad_s,
+                 const RotorVec& omega, JacobianA* A, JacobianB* B) const;
+
+  /// Rotor speeds at the start of an interval when `omega_lag` is the lag state and
+  /// `motors` the setpoints: `motors` themselves for kSetpointIsSpeed, else `omega_lag`.
+  RotorVec RotorSpeeds(const RotorVec& omega_lag, const RotorVec& motors) const;
+
+  /// Predicts (x, P, omega_lag) over `dt_s` >= 0 with input `u` held, in `substeps` >= 1
+  /// Euler steps of x += h f and eq. (17) P += h (A P + P A^T + B G B^T + Q); the motor lag
+  /// (eq. (15)) is integrated exactly per sub-step. psi stays wrapped to [-pi, pi) and P
+  /// symmetric.
+  void Predict(double dt_s, int substeps, const InputVec& u, StateVec* x, StateCov* P,
+               RotorVec* omega_lag) const;
+
+  /// The parameters in use.
+  const EstimatorParams& params() const { return params_; }
+
+ private:
+  EstimatorParams params_;
+  Eigen::Matrix<double, 9, 1> G_psd_;
+  Eigen::Matrix<double, 12, 1> Q_psd_;
+};
+
+}  // namespace hexsim::fsw

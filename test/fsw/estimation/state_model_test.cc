@@ -1,0 +1,200 @@
+#include "fsw/estimation/state_model.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace hexsim::fsw {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Point {
+  StateVec x;
+  Eigen::Vector3d w;
+  RotorVec omega;
+};
+
+// A random but physically plausible linearisation point.
+Point RandomPoint(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Point pt;
+  for (int i = 0; i < 12; ++i) pt.x[i] = U(rng);
+  pt.x.segment<3>(kU) *= 2.0;           // m/s
+  pt.x.segment<2>(kPhi) *= 0.6;         // roll, pitch within +-0.6 rad
+  pt.x[kPsi] *= kPi;
+  pt.x.segment<3>(kBx) *= 0.05;         // rad/s
+  for (int i = 0; i < 3; ++i) pt.w[i] = 1.5 * U(rng);
+  for (int i = 0; i < 6; ++i) pt.omega[i] = 139.0 + 40.0 * U(rng);
+  return pt;
+}
+
+// Central differences of Derivative in each state and input entry.
+void NumericJacobians(const StateModel& model, const Point& pt, JacobianA* A, JacobianB* B) {
+  const double h = 1e-6;
+  for (int j = 0; j < 12; ++j) {
+    StateVec xp = pt.x, xm = pt.x;
+    xp[j] += h;
+    xm[j] -= h;
+    A->col(j) = (model.Derivative(xp, pt.w, pt.omega) - model.Derivative(xm, pt.w, pt.omega)) /
+                (2 * h);
+  }
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Vector3d wp = pt.w, wm = pt.w;
+    wp[j] += h;
+    wm[j] -= h;
+    B->col(j) =
+        (model.Derivative(pt.x, wp, pt.omega) - model.Derivative(pt.x, wm, pt.omega)) / (2 * h);
+  }
+  for (int j = 0; j < 6; ++j) {
+    RotorVec op = pt.omega, om = pt.omega;
+    op[j] += h;
+    om[j] -= h;
+    B->col(3 + j) = (model.Derivative(pt.x, pt.w, op) - model.Derivative(pt.x, pt.w, om)) / (2 * h);
+  }
+}
+
+TEST(WrapPi, MapsIntoHalfOpenRange) {
+  // GIVEN angles around and far outside [-pi, pi)
+  // THEN they wrap to the same direction inside the half-open range
+  EXPECT_NEAR(WrapPi(0.3), 0.3, 1e-15);
+  EXPECT_NEAR(WrapPi(kPi + 0.1), -kPi + 0.1, 1e-12);
+  EXPECT_NEAR(WrapPi(-kPi - 0.1), kPi - 0.1, 1e-12);
+  EXPECT_NEAR(WrapPi(7 * kPi + 0.2), -kPi + 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(WrapPi(kPi), -kPi);
+  EXPECT_DOUBLE_EQ(WrapPi(-kPi), -kPi);
+}
+
+TEST(StateModel, AnalyticJacobiansMatchNumericalDifferentiation) {
+  // GIVEN 200 random states, gyro readings and rotor speeds, with different drag in x, y
+  EstimatorParams params;
+  params.lambda1_y_N_per_unit_m_s = 0.00013;
+  const StateModel model(params);
+  std::mt19937_64 rng(42);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Point pt = RandomPoint(rng);
+    // WHEN A and B are computed analytically and by central differences
+    JacobianA A, An;
+    JacobianB B, Bn;
+    model.Jacobians(pt.x, pt.w, pt.omega, &A, &B);
+    NumericJacobians(model, pt, &An, &Bn);
+    // THEN they agree entry by entry
+    for (int r = 0; r < 12; ++r) {
+      for (int c = 0; c < 12; ++c) {
+        ASSERT_NEAR(A(r, c), An(r, c), 1e-6 * (1.0 + std::abs(An(r, c))))
+            << "A(" << r << "," << c << ") trial " << trial;
+      }
+      for (int c = 0; c < 9; ++c) {
+        ASSERT_NEAR(B(r, c), Bn(r, c), 1e-6 * (1.0 + std::abs(Bn(r, c))))
+            << "B(" << r << "," << c << ") trial " << trial;
+      }
+    }
+  }
+}
+
+TEST(StateModel, DerivativeMatchesReportEquationsAtAKnownPoint) {
+  // GIVEN a level vehicle moving forward at 2 m/s with a pure yaw rate
+  EstimatorParams params;
+  const StateModel model(params);
+  StateVec x = StateVec::Zero();
+  x[kU] = 2.0;
+  x[kPsi] = kPi / 2;  // heading east
+  x[kBz] = 0.1;
+  const Eigen::Vector3d w(0.0, 0.0, 0.6);
+  RotorVec omega = RotorVec::Constant(139.0);
+  // WHEN f is evaluated
+  const StateVec f = model.Derivative(x, w, omega);
+  // THEN north-east motion follows eq. (14), rotor drag and the Coriolis terms eq. (11),
+  // and the yaw rate is the gyro minus its bias, eq. (13)
+  EXPECT_NEAR(f[kN], 0.0, 1e-12);
+  EXPECT_NEAR(f[kE], 2.0, 1e-12);
+  EXPECT_NEAR(f[kU], -0.0001 / 2.0 * 6 * 139.0 * 2.0, 1e-12);
+  EXPECT_NEAR(f[kV], -(0.6 - 0.1) * 2.0, 1e-12);
+  EXPECT_NEAR(f[kW], 9.81 - 0.00017 / 2.0 * 6 * 139.0 * 139.0, 1e-12);
+  EXPECT_NEAR(f[kPsi], 0.5, 1e-12);
+  EXPECT_EQ(f.segment<3>(kBx), Eigen::Vector3d::Zero());
+}
+
+TEST(StateModel, HoverIsAnEquilibrium) {
+  // GIVEN a level vehicle at rest with all rotors at hover speed and zero rates
+  EstimatorParams params;
+  const StateModel model(params);
+  const double omega_h = std::sqrt(params.mass_kg * params.gravity_m_s2 /
+                                   (6 * params.k_F_N_per_unit2));
+  InputVec u = InputVec::Zero();
+  u.tail<6>().setConstant(omega_h);
+  StateVec x = StateVec::Zero();
+  x[kN] = 1.5;
+  x[kPsi] = 0.3;
+  StateVec x0 = x;
+  StateCov P = StateCov::Identity() * 0.01;
+  RotorVec omega = RotorVec::Zero();
+  // WHEN predicted for 1 s
+  model.Predict(1.0, 40, u, &x, &P, &omega);
+  // THEN the state stays put and the covariance grows but stays symmetric
+  EXPECT_LT((x - x0).norm(), 1e-9);
+  EXPECT_GT(P(kN, kN), 0.01);
+  EXPECT_EQ(P, P.transpose());
+}
+
+TEST(StateModel, PredictOneSubstepIsOneEulerStepOfEq17) {
+  // GIVEN a random point and covariance
+  EstimatorParams params;
+  const StateModel model(params);
+  std::mt19937_64 rng(7);
+  const Point pt = RandomPoint(rng);
+  Eigen::Matrix<double, 12, 12> L = Eigen::Matrix<double, 12, 12>::Random() * 0.1;
+  const StateCov P0 = L * L.transpose() + StateCov::Identity() * 1e-3;
+  InputVec u;
+  u << pt.w, pt.omega;
+  // WHEN predicted in one sub-step of 0.01 s
+  StateVec x = pt.x;
+  StateCov P = P0;
+  RotorVec omega_lag;
+  model.Predict(0.01, 1, u, &x, &P, &omega_lag);
+  // THEN x = x0 + h f and P = P0 + h (A P0 + P0 A^T + B G B^T + Q), computed densely here
+  JacobianA A;
+  JacobianB B;
+  model.Jacobians(pt.x, pt.w, pt.omega, &A, &B);
+  StateVec x_ref = pt.x + 0.01 * model.Derivative(pt.x, pt.w, pt.omega);
+  x_ref[kPsi] = WrapPi(x_ref[kPsi]);
+  const StateCov P_ref =
+      P0 + 0.01 * (A * P0 + P0 * A.transpose() +
+                   B * params.G_diag_psd.asDiagonal() * B.transpose() +
+                   StateCov(params.Q_diag_psd.asDiagonal()));
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((P - P_ref).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(StateModel, MotorLagFollowsEq15) {
+  // GIVEN the first-order motor model with k_m = 20/s, omega starting at 100, setpoint 150
+  EstimatorParams params;
+  params.motor_model = MotorModel::kFirstOrderLag;
+  params.k_m_per_s = 20.0;
+  const StateModel model(params);
+  InputVec u = InputVec::Zero();
+  u.tail<6>().setConstant(150.0);
+  StateVec x = StateVec::Zero();
+  StateCov P = StateCov::Identity();
+  RotorVec omega = RotorVec::Constant(100.0);
+  // WHEN predicted over one time constant 1/k_m
+  model.Predict(0.05, 10, u, &x, &P, &omega);
+  // THEN omega has covered 1 - 1/e of the step, exactly
+  EXPECT_NEAR(omega[0], 150.0 - 50.0 * std::exp(-1.0), 1e-9);
+  // AND the rotor speeds the model uses are the lag state, not the setpoints
+  EXPECT_EQ(model.RotorSpeeds(omega, u.tail<6>()), omega);
+}
+
+TEST(StateModel, SetpointModelUsesSetpointsAsSpeeds) {
+  // GIVEN the report's setpoint-is-speed model
+  EstimatorParams params;
+  const StateModel model(params);
+  const RotorVec lag = RotorVec::Constant(1.0);
+  const RotorVec motors = RotorVec::Constant(140.0);
+  // THEN the rotor speeds are the setpoints
+  EXPECT_EQ(model.RotorSpeeds(lag, motors), motors);
+}
+
+}  // namespace
+}  // namespace hexsim::fsw
