@@ -1,0 +1,156 @@
+// hexfsw's configuration: every parameter the flight software uses, in one YAML file
+// (fsw/config/default.yaml). The loader rejects unknown keys, wrong types and values
+// outside their documented range with a message naming the file, the line and the
+// full key path; the effective configuration (every value, defaults included) can be
+// written back as YAML so that hexfsw prints and logs exactly what it flies with.
+//
+// SI units everywhere except in `units` (the one conversion table between MikroKopter
+// values and SI) and in `serial` (the board's own units for the debug interval).
+#pragma once
+
+#include <array>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fsw/control/controller.h"
+#include "fsw/control/trajectories.h"
+#include "fsw/estimation/estimator_params.h"
+
+namespace hexsim::fsw {
+
+/// Bad configuration input. what() is "FILE:LINE: key 'a.b.c': problem" (or names the
+/// `--set` override that carried the bad value).
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Vehicle constants (report Section II-B; omega in MikroKopter motor units 0-255).
+struct VehicleConfig {
+  double mass_kg = 2.0;                 ///< m, total mass
+  double g_m_s2 = 9.81;                 ///< gravity
+  double k_F_N_per_unit2 = 0.00017;     ///< thrust per omega^2, eq. (1)
+  double lambda_1 = 0.0001;             ///< rotor drag, N / (unit m/s), eq. (3)
+  /// Rotor drag the estimator uses on body x and y in eq. (22) (the report's lam1x,
+  /// lam1y); a value left out (or null) in YAML takes lambda_1.
+  double lam1x = 0.0001;
+  double lam1y = 0.0001;                ///< see lam1x
+  double k_m_per_s = 20.0;              ///< motor first-order rate, eq. (15)
+  double motor_min_unit = 8.0;          ///< Gas_Min of the board
+  double motor_max_unit = 230.0;        ///< Gas_Max of the board
+};
+
+/// MikroKopter debug values (`D` frame Analog[] index) to SI: value_SI = raw * scale.
+struct DebugUnits {
+  double angle_nick_rad = 0.0017453292519943296;  ///< index 0 AngleNick -> theta (0.1 deg)
+  double angle_roll_rad = 0.0017453292519943296;  ///< index 1 AngleRoll -> phi (0.1 deg)
+  double acc_nick_m_s2 = 0.01;    ///< index 2 AccNick -> specific force body x (FRD)
+  double acc_roll_m_s2 = 0.01;    ///< index 3 AccRoll -> specific force body y (FRD)
+  double yaw_gyro_rad_s = 0.001;  ///< index 4 YawGyro -> r (FRD)
+  double acc_z_m_s2 = 0.01;       ///< index 6 AccZ -> specific force body z (FRD)
+  double gas_unit = 1.0;          ///< index 7 Gas -> throttle in use, motor units
+  double voltage_V = 0.1;         ///< index 9 Voltage
+  double motor_unit = 1.0;        ///< indices 12-15, 18, 25 Motor1..6 -> motor units
+  double gyro_nick_rad_s = 0.001; ///< index 16 GyroNick -> q (FRD)
+  double gyro_roll_rad_s = 0.001; ///< index 17 GyroRoll -> p (FRD)
+};
+
+/// SI commands to ExternControl fields: field = round(value_SI / scale), then clamped.
+struct ExternControlUnits {
+  double nick_rad_per_unit = 0.0034906585039886592;  ///< theta setpoint per Nick unit (Stick_P x angle per stick unit)
+  double roll_rad_per_unit = 0.0034906585039886592;  ///< phi setpoint per Roll unit
+  double yaw_rad_s_per_unit = 0.01;  ///< yaw-rate setpoint per Yaw unit
+  int gas_min_unit = 0;              ///< lowest Gas sent while flying (motor units)
+  int gas_max_unit = 220;            ///< highest Gas sent (motor units, <= 255)
+  int nick_max_unit = 127;           ///< |Nick| limit (<= 127)
+  int roll_max_unit = 127;           ///< |Roll| limit (<= 127)
+  int yaw_max_unit = 127;            ///< |Yaw| limit (<= 127)
+};
+
+/// The conversion table between MikroKopter values and SI.
+struct UnitsConfig {
+  DebugUnits debug;
+  ExternControlUnits extern_control;
+};
+
+/// Serial link and FlightCtrl protocol housekeeping.
+struct SerialConfig {
+  int debug_interval_10ms = 2;        ///< `d` interval in firmware 10 ms units (2 = 48.8 Hz)
+  double debug_renew_s = 1.0;         ///< renew the `D` subscription this often (lapses at 4 s)
+  double request_retry_s = 0.5;       ///< resend an unanswered start-up request after this
+  double startup_timeout_s = 10.0;    ///< give up the start-up handshake after this
+  int confirm_timeout_frames = 5;     ///< a `B` not seen after this many later `b` counts as missing
+};
+
+/// The flight: arming detection and the trajectory flown after takeoff.
+struct FlightConfig {
+  double armed_motor_min_unit = 8.0;   ///< all six motor values at least this -> board armed
+  double armed_hold_s = 0.5;           ///< armed for this long before takeoff starts
+  double landed_speed_m_s = 0.1;       ///< |vertical speed| below this near the floor -> landed
+  double landed_hold_s = 1.0;          ///< landed for this long -> motors to idle
+  /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
+  /// where the previous one ended, the takeoff where the vehicle stands when armed;
+  /// the land's touchdown_d_m is set to the d of that takeoff point when the flight
+  /// starts (it is not read from YAML).
+  std::vector<TrajectorySegment> trajectory = {TakeoffParams{1.0, 0.5}, HoverParams{10.0},
+                                               LandingParams{0.0, 0.2, 0.1, 0.05}};
+};
+
+/// Ground Station camera measurements and the clock offset.
+struct CameraConfig {
+  enum class Mode { kPush, kTrigger };
+  enum class ClockOffset { kEstimate, kFixed };
+  Mode mode = Mode::kPush;            ///< GS pushes poses, or hexfsw triggers each picture
+  double rate_hz = 10.0;              ///< trigger rate (trigger mode)
+  ClockOffset clock_offset = ClockOffset::kEstimate;  ///< time-sync estimate or fixed_s
+  double fixed_offset_s = 0.0;        ///< GS clock minus vehicle clock, when fixed
+  double time_sync_period_s = 0.5;    ///< time-sync request period (estimate mode)
+  int time_sync_min_exchanges = 8;    ///< exchanges needed before the estimate is used
+};
+
+/// Failsafe timings.
+struct FailsafeConfig {
+  double camera_lost_hold_s = 1.0;    ///< no fused camera for this long -> hold on dead reckoning
+  double camera_lost_land_s = 3.0;    ///< no fused camera for this long -> descend and land
+  double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
+  double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
+  double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
+  double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
+};
+
+/// Log files.
+struct LogConfig {
+  double flush_period_s = 0.5;        ///< flush the CSV files at least this often (vehicle time)
+};
+
+/// Everything hexfsw reads from its YAML file.
+struct FswConfig {
+  VehicleConfig vehicle;
+  UnitsConfig units;
+  SerialConfig serial;
+  EstimatorParams estimator;  ///< vehicle constants are copied in from `vehicle`
+  ControllerParams control;   ///< vehicle (mass, g) is copied in from `vehicle`
+  FlightConfig flight;
+  CameraConfig camera;
+  FailsafeConfig failsafe;
+  LogConfig log;
+};
+
+/// Loads `path`, then applies each `overrides` entry ("key.path=value", value in YAML
+/// syntax) and checks every key, type and range. Keys that are absent keep the defaults
+/// of the structs above. Throws ConfigError naming the file, line and key (or the
+/// override) for the first problem found.
+FswConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Parses configuration text (for tests and tools). `name` is used in messages in place
+/// of a file name. Throws ConfigError like LoadConfig.
+FswConfig ParseConfig(const std::string& yaml_text, const std::string& name,
+                      const std::vector<std::string>& overrides = {});
+
+/// Writes the effective configuration, every value, as YAML that ParseConfig reads back
+/// to the same values.
+std::string DumpConfig(const FswConfig& config);
+
+}  // namespace hexsim::fsw

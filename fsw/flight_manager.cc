@@ -1,0 +1,263 @@
+#include "fsw/flight_manager.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace hexsim::fsw {
+namespace {
+
+// The reference that holds the estimated position and heading (used while waiting).
+TrajectorySample HoldSample(const EstimatorOutput& estimate) {
+  TrajectorySample sample;
+  sample.p_ned_m = estimate.x.segment<3>(kN);
+  sample.psi_rad = estimate.x[kPsi];
+  return sample;
+}
+
+TrajectoryStart StartAt(const EstimatorOutput& estimate) {
+  return TrajectoryStart{estimate.x.segment<3>(kN), WrapPi(estimate.x[kPsi])};
+}
+
+// The control.csv mode of a configured segment.
+FlightMode ModeOf(const TrajectorySegment& segment) {
+  if (std::holds_alternative<TakeoffParams>(segment)) return FlightMode::kTakeoff;
+  if (std::holds_alternative<HoverParams>(segment)) return FlightMode::kHover;
+  if (std::holds_alternative<LandingParams>(segment)) return FlightMode::kLand;
+  return FlightMode::kTrack;
+}
+
+std::string Format(double value) {
+  std::ostringstream out;
+  out.precision(3);
+  out << std::fixed << value;
+  return out.str();
+}
+
+}  // namespace
+
+const char* ToString(FlightMode mode) {
+  switch (mode) {
+    case FlightMode::kWait: return "wait";
+    case FlightMode::kTakeoff: return "takeoff";
+    case FlightMode::kHover: return "hover";
+    case FlightMode::kTrack: return "track";
+    case FlightMode::kLand: return "land";
+    case FlightMode::kIdle: return "idle";
+    case FlightMode::kFailsafe: return "failsafe";
+  }
+  return "?";
+}
+
+FlightManager::FlightManager(const FswConfig& config)
+    : config_(config), controller_(config.control) {}
+
+void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::string& why,
+                          FlightStep* step) {
+  phase_ = phase;
+  phase_t0_s_ = t_s;
+  landed_since_s_ = -1.0;
+  if (mode != mode_ || !why.empty()) {
+    step->event = std::string("mode ") + ToString(mode_) + " -> " + ToString(mode) +
+                  (why.empty() ? "" : ": " + why);
+  }
+  mode_ = mode;
+}
+
+// Touched down: the reference is at or below the floor and the vertical speed is small
+// for landed_hold_s.
+bool FlightManager::Landed(double t_s, const EstimatorOutput& estimate, bool past_touchdown) {
+  const double vd_m_s =
+      (RotationBodyToNed(estimate.x[kPhi], estimate.x[kTheta], estimate.x[kPsi]) *
+       estimate.x.segment<3>(kU))[2];
+  if (!past_touchdown || std::abs(vd_m_s) > config_.flight.landed_speed_m_s) {
+    landed_since_s_ = -1.0;
+    return false;
+  }
+  if (landed_since_s_ < 0.0) landed_since_s_ = t_s;
+  return t_s - landed_since_s_ >= config_.flight.landed_hold_s;
+}
+
+// One evaluation of the control law on `reference`.
+FlightStep FlightManager::Fly(double t_s, const EstimatorOutput& estimate,
+                              const TrajectorySample& reference, FlightMode mode) {
+  ControlInput in;
+  in.p_ned_m = estimate.x.segment<3>(kN);
+  in.phi_rad = estimate.x[kPhi];
+  in.theta_rad = estimate.x[kTheta];
+  in.psi_rad = estimate.x[kPsi];
+  in.v_ned_m_s = RotationBodyToNed(in.phi_rad, in.theta_rad, in.psi_rad) * estimate.x.segment<3>(kU);
+  in.q_rad_s = estimate.w_body_rad_s[1];
+  in.dt_s = last_step_t_s_ < 0.0 ? 0.0 : std::max(0.0, t_s - last_step_t_s_);
+  // The law's preconditions: keep the attitude it inverts within its domain.
+  const double kMaxAngle = 1.4;
+  in.phi_rad = std::clamp(in.phi_rad, -kMaxAngle, kMaxAngle);
+  in.theta_rad = std::clamp(in.theta_rad, -kMaxAngle, kMaxAngle);
+  const ControlOutput out = controller_.Compute(in, reference, &controller_state_);
+  FlightStep step;
+  step.mode = mode;
+  step.motors_on = true;
+  step.command = out.command;
+  step.reference = out.reference;
+  return step;
+}
+
+FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool armed,
+                               double last_camera_fused_t_s) {
+  const double camera_age_s =
+      last_camera_fused_t_s < 0.0 ? INFINITY : t_s - last_camera_fused_t_s;
+  const FailsafeConfig& fs = config_.failsafe;
+  FlightStep step;
+  std::string event;
+
+  // The estimator lost in the air: level blind descent, whatever the phase.
+  if (!estimate.initialized &&
+      (phase_ == Phase::kFlying || phase_ == Phase::kHold || phase_ == Phase::kFailsafeLand)) {
+    Enter(Phase::kBlind, FlightMode::kFailsafe, t_s, "estimator lost, level blind descent", &step);
+    event = step.event;
+  }
+
+  switch (phase_) {
+    case Phase::kWait: {
+      armed_since_s_ = armed ? (armed_since_s_ < 0.0 ? t_s : armed_since_s_) : -1.0;
+      const bool ready = estimate.initialized && armed &&
+                         t_s - armed_since_s_ >= config_.flight.armed_hold_s &&
+                         camera_age_s <= fs.camera_lost_hold_s;
+      if (ready) {
+        // Build the configured flight from where the vehicle stands; land there too.
+        const TrajectoryStart start = StartAt(estimate);
+        touchdown_d_m_ = start.p_ned_m[2];
+        std::vector<TrajectorySegment> segments = config_.flight.trajectory;
+        std::get<LandingParams>(segments.back()).touchdown_d_m = touchdown_d_m_;
+        flight_ = MakeSequence(start, segments);
+        controller_state_ = ControllerState{};
+        Enter(Phase::kFlying, FlightMode::kTakeoff, t_s,
+              "armed, takeoff from n=" + Format(start.p_ned_m[0]) + " e=" + Format(start.p_ned_m[1]) +
+                  " d=" + Format(start.p_ned_m[2]),
+              &step);
+        event = step.event;
+        break;
+      }
+      step.reference = HoldSample(estimate);
+      step.mode = mode_;
+      last_step_t_s_ = t_s;
+      return step;
+    }
+    case Phase::kIdle: {
+      step.reference = HoldSample(estimate);
+      step.mode = mode_;
+      last_step_t_s_ = t_s;
+      return step;
+    }
+    default:
+      break;
+  }
+
+  // Camera loss during takeoff, hover or tracking: hold on dead reckoning.
+  if (phase_ == Phase::kFlying && camera_age_s > fs.camera_lost_hold_s) {
+    const size_t part = flight_->PartAt(t_s - phase_t0_s_);
+    if (part + 1 < flight_->size()) {
+      hold_ = std::make_unique<HoverTrajectory>(StartAt(estimate), HoverParams{1e6});
+      Enter(Phase::kHold, FlightMode::kFailsafe, t_s,
+            "camera lost for " + Format(camera_age_s) + " s, holding on dead reckoning", &step);
+      event = step.event;
+    }
+  }
+  // Still lost: descend and land where the vehicle is.
+  if (phase_ == Phase::kHold && camera_age_s > fs.camera_lost_land_s) {
+    const TrajectoryStart start = EndOf(*hold_);
+    LandingParams land;
+    land.touchdown_d_m = touchdown_d_m_;
+    land.descent_speed_m_s = fs.failsafe_descent_m_s;
+    land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
+    if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
+      landing_ = std::make_unique<LandingTrajectory>(start, land);
+      Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
+            "camera lost for " + Format(camera_age_s) + " s, failsafe landing", &step);
+    } else {
+      Enter(Phase::kIdle, FlightMode::kIdle, t_s, "camera lost at the floor, motors to idle", &step);
+    }
+    event = step.event;
+  }
+
+  FlightStep out;
+  switch (phase_) {
+    case Phase::kFlying: {
+      const double t_rel = t_s - phase_t0_s_;
+      const size_t part = flight_->PartAt(t_rel);
+      const FlightMode mode = ModeOf(config_.flight.trajectory[part]);
+      if (mode != mode_) {
+        Enter(Phase::kFlying, mode, phase_t0_s_, "", &step);
+        event = step.event;
+      }
+      out = Fly(t_s, estimate, flight_->At(t_rel), mode);
+      const auto* land = dynamic_cast<const LandingTrajectory*>(&flight_->part(flight_->size() - 1));
+      const bool past_touchdown =
+          part + 1 == flight_->size() &&
+          t_rel - flight_->part_start_s(part) >= (land ? land->touchdown_time_s() : 0.0);
+      if (Landed(t_s, estimate, past_touchdown) ||
+          t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "landed, motors to idle", &step);
+        event = step.event;
+        out = FlightStep{};
+        out.reference = HoldSample(estimate);
+      }
+      break;
+    }
+    case Phase::kHold:
+      out = Fly(t_s, estimate, hold_->At(t_s - phase_t0_s_), FlightMode::kFailsafe);
+      break;
+    case Phase::kFailsafeLand: {
+      const double t_rel = t_s - phase_t0_s_;
+      out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
+      if (Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||
+          t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "failsafe landing done, motors to idle", &step);
+        event = step.event;
+        out = FlightStep{};
+        out.reference = HoldSample(estimate);
+      }
+      break;
+    }
+    case Phase::kBlind: {
+      if (estimate.initialized) {
+        // The estimator is back: land properly from where it says the vehicle is.
+        LandingParams land;
+        land.touchdown_d_m = touchdown_d_m_;
+        land.descent_speed_m_s = fs.failsafe_descent_m_s;
+        land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
+        const TrajectoryStart start = StartAt(estimate);
+        if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
+          landing_ = std::make_unique<LandingTrajectory>(start, land);
+          Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
+                "estimator back, failsafe landing", &step);
+          out = Fly(t_s, estimate, landing_->At(0.0), FlightMode::kFailsafe);
+        } else {
+          Enter(Phase::kIdle, FlightMode::kIdle, t_s, "estimator back at the floor, motors to idle",
+                &step);
+          out.reference = HoldSample(estimate);
+        }
+        event = step.event;
+        break;
+      }
+      if (t_s - phase_t0_s_ > fs.blind_descent_max_s) {
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "blind descent over, motors to idle", &step);
+        event = step.event;
+        break;
+      }
+      out.mode = FlightMode::kFailsafe;
+      out.motors_on = true;
+      out.command.thrust_N = fs.blind_thrust_fraction * config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
+      break;
+    }
+    default:
+      break;
+  }
+  out.mode = mode_;
+  out.event = event;
+  if (!out.motors_on) out.command = AttitudeCommand{};
+  last_step_t_s_ = t_s;
+  return out;
+}
+
+}  // namespace hexsim::fsw

@@ -1,0 +1,443 @@
+#include "fsw/flight_software.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "bridge/wire/clock.h"
+#include "bridge/wire/mk_frame.h"
+#include "bridge/wire/mk_messages.h"
+#include "bridge/wire/serial_port.h"
+#include "bridge/wire/socket.h"
+#include "fsw/board_units.h"
+#include "fsw/config.h"
+#include "fsw/fc_session.h"
+#include "fsw/flight_manager.h"
+#include "fsw/gs_client.h"
+#include "fsw/logging.h"
+
+namespace hexsim::fsw {
+namespace {
+
+namespace mk = wire::mk;
+
+// How long one wait for serial bytes may last before timeouts are checked (wall clock);
+// it bounds how late a D silence or a signal is noticed.
+constexpr int kPollMs = 50;
+// Longest wait for room in the serial output buffer.
+constexpr int kWriteTimeoutMs = 200;
+// Vehicle-time period of the counters line in events.log.
+constexpr double kStatsPeriodS = 10.0;
+
+std::string Fixed(double value, int digits) {
+  std::ostringstream out;
+  out.precision(digits);
+  out << std::fixed << value;
+  return out.str();
+}
+
+// One run of the flight software with its open devices and logs.
+class App {
+ public:
+  App(const FswConfig& config, std::unique_ptr<wire::Clock> clock, std::unique_ptr<RunLog> log,
+      std::unique_ptr<GsClient> gs, std::unique_ptr<wire::SerialPort> port)
+      : config_(config),
+        clock_(std::move(clock)),
+        log_(std::move(log)),
+        gs_(std::move(gs)),
+        port_(std::move(port)),
+        session_(config.serial),
+        decoder_(mk::FrameDecoderParams{mk::kFcAddress}),
+        estimator_(std::make_unique<Estimator>(config.estimator)),
+        flight_(config) {}
+
+  /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
+  int Run(const volatile std::sig_atomic_t* stop_signal) {
+    try {
+      return Loop(stop_signal);
+    } catch (const std::exception& e) {
+      const double t_s = Now();
+      SendRelease();
+      Event(t_s, EventLevel::kError, "hexfsw", std::string("internal error: ") + e.what());
+      log_->Flush();
+      std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
+      return kExitInternal;
+    }
+  }
+
+ private:
+  int Loop(const volatile std::sig_atomic_t* stop_signal);
+  double Now() const { return clock_->NowUs() * 1e-6; }
+  bool SendBurst(const std::vector<mk::Message>& burst);
+  std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
+  void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
+  int LinkLost(double t_s, const std::string& why);
+  void SendRelease();
+  void LogStats(double t_s);
+  void Event(double t_s, EventLevel level, const std::string& source, const std::string& text) {
+    log_->Event(t_s, level, source, text);
+  }
+
+  const FswConfig& config_;
+  std::unique_ptr<wire::Clock> clock_;
+  std::unique_ptr<RunLog> log_;
+  std::unique_ptr<GsClient> gs_;
+  std::unique_ptr<wire::SerialPort> port_;
+  FcSession session_;
+  mk::FrameDecoder decoder_;
+  std::unique_ptr<Estimator> estimator_;
+  std::deque<ImuSample> recent_imu_;  // the latest IMU samples, for re-anchoring on the ground
+  uint64_t ground_anchors_ = 0;
+  double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
+  FlightManager flight_;
+  std::vector<uint8_t> tx_;
+  std::vector<mk::Frame> rx_frames_;
+  std::vector<CameraMeasurement> cameras_;
+  uint64_t undecodable_ = 0;
+  double next_stats_t_s_ = 0.0;
+  bool stats_started_ = false;
+};
+
+// Encodes the frames and writes them in one write() call.
+bool App::SendBurst(const std::vector<mk::Message>& burst) {
+  tx_.clear();
+  uint8_t frame[mk::kMaxFrameBytes];
+  for (const mk::Message& message : burst) {
+    const size_t size = mk::Encode(message, mk::kFcAddress, frame, sizeof(frame));
+    tx_.insert(tx_.end(), frame, frame + size);
+  }
+  if (tx_.empty()) return true;
+  const wire::IoResult result = port_->WriteAll(tx_.data(), tx_.size(), kWriteTimeoutMs);
+  return result.status == wire::IoStatus::kOk;
+}
+
+// Best effort on the way out: hand control back to the RC pilot (Config bit 0 clear).
+void App::SendRelease() {
+  if (!port_->is_open()) return;
+  mk::ExternControl release;
+  release.frame = session_.next_frame();
+  const mk::EncodedFrame frame = mk::Encode(release);
+  port_->WriteAll(frame.data(), frame.size, kWriteTimeoutMs);
+}
+
+int App::LinkLost(double t_s, const std::string& why) {
+  SendRelease();
+  Event(t_s, EventLevel::kError, "fc_link", "serial link lost: " + why);
+  LogStats(t_s);
+  log_->Flush();
+  std::fprintf(stderr, "hexfsw: serial link lost: %s\n", why.c_str());
+  return kExitLinkLost;
+}
+
+void App::LogStats(double t_s) {
+  const FcCounters& fc = session_.counters();
+  const mk::FrameDecoderStats& rx = decoder_.stats();
+  const GsCounters& gs = gs_->counters();
+  const EstimatorCounters& est = estimator_->counters();
+  std::ostringstream out;
+  out << "D=" << fc.debug_frames << " b=" << fc.extern_sent << " B=" << fc.confirms
+      << " B_missing=" << fc.confirms_missing << " B_unexpected=" << fc.confirms_unexpected
+      << " d_renewals=" << fc.renewals << " rx_rejected=" << rx.rejected()
+      << " rx_undecodable=" << undecodable_ << " poses=" << gs.poses
+      << " pose_duplicates=" << gs.duplicates << " pose_no_clock=" << gs.no_time
+      << " gs_rejected=" << gs_->decoder_stats().total_rejected()
+      << " sync_replies=" << gs.sync_replies << " triggers=" << gs.triggers
+      << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
+      << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
+      << " acc_gated=" << est.acc_gated << " ground_anchors=" << ground_anchors_;
+  if (gs_->has_clock_offset()) out << " gs_offset_s=" << Fixed(gs_->offset_s(t_s), 6);
+  Event(t_s, EventLevel::kInfo, "stats", out.str());
+}
+
+// The answer to one D frame, in the order of docs/lockstep.md.
+void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst) {
+  // 1. Ground Station packets first, so camera fixes land at a deterministic frame.
+  cameras_.clear();
+  gs_->Drain(t_s, &cameras_);
+  for (const CameraMeasurement& m : cameras_) {
+    CameraRow row;
+    row.t_s = t_s;
+    row.seq = m.seq;
+    row.stamp_gs_s = m.stamp_gs_us * 1e-6;
+    row.t_img_s = m.t_img_s;
+    row.delay_s = m.has_time ? t_s - m.t_img_s : 0.0;
+    row.n_m = m.p_ned_m[0];
+    row.e_m = m.p_ned_m[1];
+    row.d_m = m.p_ned_m[2];
+    row.psi_rad = m.psi_rad;
+    if (m.duplicate) {
+      row.status = "duplicate";
+    } else if (!m.has_time) {
+      row.status = "no_clock";
+    } else {
+      // On the ground before takeoff (and after landing) the vehicle rests on the floor,
+      // which the process model does not know: with thrust below the weight it would
+      // predict a fall. Each camera fix there re-anchors the filter: a fresh start from
+      // the fix, the latest IMU samples giving attitude and gyro bias at rest.
+      const bool on_ground = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
+      if (on_ground && estimator_->initialized()) {
+        estimator_ = std::make_unique<Estimator>(config_.estimator);
+        for (const ImuSample& sample : recent_imu_) estimator_->AddImu(sample);
+        ++ground_anchors_;
+      }
+      const CameraStatus status = estimator_->AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
+      if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
+        last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
+      }
+      row.status = ToString(status);
+    }
+    log_->Camera(row);
+  }
+  // 2. The IMU frame, then the flight state machine and the controller.
+  const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
+  estimator_->AddImu(board.imu);
+  recent_imu_.push_back(board.imu);
+  while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
+    recent_imu_.pop_front();
+  }
+  const EstimatorOutput estimate = estimator_->Output();
+  if (estimate.initialized) {
+    EstimateRow row;
+    row.t_s = t_s;
+    for (int i = 0; i < 12; ++i) {
+      row.x[i] = estimate.x[i];
+      row.P_diag[i] = estimate.P_diag[i];
+    }
+    row.innov_acc_x = estimate.innov_acc_m_s2[0];
+    row.innov_acc_y = estimate.innov_acc_m_s2[1];
+    row.cam_age_s = estimate.cam_age_s;
+    log_->Estimate(row);
+  }
+  bool armed = true;
+  for (int i = 0; i < 6; ++i) armed = armed && board.imu.motors[i] >= config_.flight.armed_motor_min_unit;
+  // The newest camera fix in use: fused or initialised from here, or fused later by the
+  // estimator when the IMU passed its time.
+  if (estimate.cam_age_s >= 0.0) {
+    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, estimate.t_s - estimate.cam_age_s);
+  }
+  const double last_fused_t_s = last_fix_t_img_s_;
+  const FlightStep step = flight_.Step(t_s, estimate, armed, last_fused_t_s);
+  if (!step.event.empty()) Event(t_s, EventLevel::kInfo, "flight", step.event);
+  const ExternControlFields fields =
+      step.motors_on ? ToExternControl(step.command, config_.vehicle, config_.units.extern_control)
+                     : ExternControlFields{};
+  // 3. Ground Station packets due now, before the serial answer.
+  gs_->SendDue(t_s);
+  // 4. The serial burst: housekeeping, then the ExternControl frame last.
+  session_.AnswerDebug(t_s, MakeExternControl(fields, 0, true), burst);
+  ControlRow row;
+  row.t_s = t_s;
+  for (int i = 0; i < 3; ++i) {
+    row.ref_p_ned_m[i] = step.reference.p_ned_m[i];
+    row.ref_v_ned_m_s[i] = step.reference.v_ned_m_s[i];
+  }
+  row.ref_psi_rad = step.reference.psi_rad;
+  row.thrust_N = step.command.thrust_N;
+  row.phi_cmd_rad = step.command.phi_rad;
+  row.theta_cmd_rad = step.command.theta_rad;
+  row.r_cmd_rad_s = step.command.r_rad_s;
+  row.nick = fields.nick;
+  row.roll = fields.roll;
+  row.yaw = fields.yaw;
+  row.gas = fields.gas;
+  row.frame = session_.last_frame();
+  row.mode = ToString(step.mode);
+  log_->Control(row);
+}
+
+// Handles one frame from the board; returns an exit code when the run must end.
+std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
+  mk::Message message;
+  const mk::DecodeStatus status = mk::Decode(frame, &message);
+  if (status != mk::DecodeStatus::kOk) {
+    ++undecodable_;
+    return std::nullopt;
+  }
+  std::vector<mk::Message> burst;
+  const FcEvent event = session_.OnMessage(message, t_s, &burst);
+  switch (event) {
+    case FcEvent::kRefused: {
+      const std::string why = session_.refusal();
+      Event(t_s, EventLevel::kError, "fc_link", "refusing to fly: " + why);
+      log_->Flush();
+      std::fprintf(stderr, "hexfsw: refusing to fly: %s\n", why.c_str());
+      return kExitRefused;
+    }
+    case FcEvent::kHandshakeDone: {
+      const mk::Version& v = session_.version();
+      Event(t_s, EventLevel::kInfo, "fc_link",
+            "FlightCtrl firmware " + std::to_string(v.sw_major) + "." + std::to_string(v.sw_minor) +
+                " protocol " + std::to_string(v.proto_major) + "." + std::to_string(v.proto_minor) +
+                ", debug layout recognised; subscribing to D every " +
+                std::to_string(config_.serial.debug_interval_10ms) + " x 10.24 ms");
+      for (uint8_t error : v.hardware_error) {
+        if (error != 0) {
+          Event(t_s, EventLevel::kWarn, "fc_link", "board reports hardware error bits");
+          break;
+        }
+      }
+      break;
+    }
+    case FcEvent::kDebug:
+      AnswerDebug(std::get<mk::DebugOut>(message), t_s, &burst);
+      break;
+    case FcEvent::kNone:
+      break;
+  }
+  if (!burst.empty() && !SendBurst(burst)) return LinkLost(t_s, "cannot write to " + port_->path());
+  return std::nullopt;
+}
+
+int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
+  const double t_start_s = Now();
+  Event(t_start_s, EventLevel::kInfo, "fc_link",
+        "serial " + port_->path() + " at " + std::to_string(port_->baud()) + " baud; sending v");
+  if (!SendBurst(session_.Start(t_start_s))) {
+    return LinkLost(t_start_s, "cannot write to " + port_->path());
+  }
+  uint8_t buffer[4096];
+  while (true) {
+    // Stop on SIGINT/SIGTERM: give control back, flush, exit 0.
+    if (*stop_signal != 0) {
+      const double t_s = Now();
+      SendRelease();
+      Event(t_s, EventLevel::kInfo, "hexfsw",
+            std::string("stopped by signal ") + strsignal(static_cast<int>(*stop_signal)));
+      LogStats(t_s);
+      log_->Flush();
+      return kExitOk;
+    }
+    // Read what arrived; the receipt time stamps every frame in it.
+    if (port_->WaitReadable(kPollMs)) {
+      const wire::IoResult result = port_->Read(buffer, sizeof(buffer));
+      const double t_s = Now();
+      if (result.status == wire::IoStatus::kDisconnected || result.status == wire::IoStatus::kError) {
+        return LinkLost(t_s, wire::DescribeIo(result, port_->path()));
+      }
+      rx_frames_.clear();
+      decoder_.Feed(buffer, result.bytes, [&](const mk::Frame& frame) { rx_frames_.push_back(frame); });
+      for (const mk::Frame& frame : rx_frames_) {
+        if (const std::optional<int> code = HandleFrame(frame, t_s)) return *code;
+      }
+    }
+    // Timeouts, in the configured clock.
+    const double t_s = Now();
+    if (session_.phase() == FcPhase::kRunning) {
+      if (t_s - session_.last_debug_t_s() > config_.failsafe.d_frame_silence_s) {
+        return LinkLost(t_s, "no D frame for " + Fixed(t_s - session_.last_debug_t_s(), 3) + " s");
+      }
+      if (!stats_started_ || t_s >= next_stats_t_s_) {
+        if (stats_started_) LogStats(t_s);
+        stats_started_ = true;
+        next_stats_t_s_ = t_s + kStatsPeriodS;
+      }
+    } else {
+      if (session_.StartupTimedOut(t_s)) {
+        const std::string why = "no answer from the FlightCtrl on " + port_->path() + " within " +
+                                Fixed(config_.serial.startup_timeout_s, 1) + " s";
+        Event(t_s, EventLevel::kError, "fc_link", why);
+        log_->Flush();
+        std::fprintf(stderr, "hexfsw: start-up failed: %s\n", why.c_str());
+        return kExitStartup;
+      }
+      std::vector<mk::Message> retry;
+      if (session_.RetryDue(t_s, &retry)) {
+        Event(t_s, EventLevel::kWarn, "fc_link", "no answer yet, resending the request");
+        if (!SendBurst(retry)) return LinkLost(t_s, "cannot write to " + port_->path());
+      }
+    }
+  }
+}
+
+// Prints the effective configuration and records it in the log directory.
+void PublishConfig(const FswConfig& config, const FswOptions& options, RunLog* log, double t_s) {
+  const std::string text = DumpConfig(config);
+  std::printf("# hexfsw effective configuration (from %s)\n%s", options.config_path.c_str(),
+              text.c_str());
+  std::fflush(stdout);
+  log->WriteFile("fsw.yaml", text);
+  log->Event(t_s, EventLevel::kInfo, "config", "loaded " + options.config_path);
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) log->Event(t_s, EventLevel::kInfo, "config", line);
+}
+
+}  // namespace
+
+int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_t* stop_signal) {
+  // Configuration and clock: bad input is exit code 2.
+  FswConfig config;
+  try {
+    config = LoadConfig(options.config_path, options.overrides);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "hexfsw: configuration error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::unique_ptr<wire::Clock> clock;
+  try {
+    clock = wire::MakeClock(options.clock_spec);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hexfsw: --clock: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: cannot open the clock: %s\n", e.what());
+    return kExitStartup;
+  }
+  // Devices and files: failures are exit code 3.
+  std::unique_ptr<RunLog> log;
+  try {
+    log = std::make_unique<RunLog>(options.log_dir, config.log.flush_period_s);
+    log->SetEcho(stderr, EventLevel::kWarn);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: cannot open the logs: %s\n", e.what());
+    return kExitStartup;
+  }
+  const double t0_s = clock->NowUs() * 1e-6;
+  std::unique_ptr<GsClient> gs;
+  try {
+    gs = std::make_unique<GsClient>(options.gs_url, config.camera);
+  } catch (const std::invalid_argument& e) {
+    log->Event(t0_s, EventLevel::kError, "gs_link", std::string("--gs: ") + e.what());
+    std::fprintf(stderr, "hexfsw: --gs: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log->Event(t0_s, EventLevel::kError, "gs_link", e.what());
+    std::fprintf(stderr, "hexfsw: cannot listen for the Ground Station: %s\n", e.what());
+    return kExitStartup;
+  }
+  std::printf("gs listening on %s\n", gs->connect_url().c_str());
+  std::fflush(stdout);
+  log->Event(t0_s, EventLevel::kInfo, "gs_link", "listening on " + gs->connect_url());
+  try {
+    PublishConfig(config, options, log.get(), t0_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: cannot write the logs: %s\n", e.what());
+    return kExitStartup;
+  }
+  std::unique_ptr<wire::SerialPort> port;
+  try {
+    port = std::make_unique<wire::SerialPort>(options.serial_device, wire::SerialPortParams{options.baud});
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "hexfsw: --baud: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log->Event(t0_s, EventLevel::kError, "fc_link", e.what());
+    std::fprintf(stderr, "hexfsw: cannot open the serial port: %s\n", e.what());
+    return kExitStartup;
+  }
+  // The flight: every remaining failure is logged before the exit.
+  try {
+    App app(config, std::move(clock), std::move(log), std::move(gs), std::move(port));
+    return app.Run(stop_signal);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace hexsim::fsw

@@ -1,0 +1,70 @@
+// hexfsw: the HexaKopter flight software. The same binary flies the real vehicle
+// (--serial /dev/ttyUSB0 --clock monotonic) and the simulated one (a pty from hexsim
+// and --clock sim:PATH); see fsw/flight_software.h for the exit codes.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+
+#include "bridge/wire/serial_port.h"
+#include "fsw/flight_software.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void OnStopSignal(int signal_number) { g_stop_signal = signal_number; }
+
+// SIGINT/SIGTERM end the run cleanly; no SA_RESTART, so a blocking wait returns at once.
+void InstallSignalHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  // A Ground Station that goes away must not kill the flight software.
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  hexsim::fsw::FswOptions options;
+  CLI::App app{"hexfsw: HexaKopter flight software (EKF + flatness/LQR control)"};
+  app.add_option("--serial", options.serial_device, "serial device of the FlightCtrl (e.g. /dev/ttyUSB0)")
+      ->required();
+  app.add_option("--baud", options.baud, "serial baud rate")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            int baud = 0;
+            try {
+              baud = std::stoi(text);
+            } catch (const std::exception&) {
+              return std::string("not a number: " + text);
+            }
+            return hexsim::wire::IsStandardBaud(baud) ? std::string()
+                                                      : "not a standard baud rate: " + text;
+          },
+          "BAUD"))
+      ->capture_default_str();
+  app.add_option("--gs", options.gs_url, "Ground Station listen URL, tcp://HOST:PORT or udp://HOST:PORT")
+      ->required();
+  app.add_option("--config", options.config_path, "configuration YAML (fsw/config/default.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--log", options.log_dir, "log directory (created when missing)")->required();
+  app.add_option("--clock", options.clock_spec, "time source: monotonic | sim:PATH")
+      ->capture_default_str();
+  app.add_option("--set", options.overrides, "override one config value, KEY.PATH=VALUE (repeatable)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return hexsim::fsw::kExitBadInput;
+  }
+  InstallSignalHandlers();
+  return hexsim::fsw::RunFlightSoftware(options, &g_stop_signal);
+}
