@@ -1,1 +1,12 @@
-# (sources are added as the component is written)
+# Off-screen rendering (OSMesa + MuJoCo), video writing and flight recordings.
+add_library(hexsim_render STATIC
+  osmesa_context.cc
+  png_writer.cc
+  recording.cc
+  renderer.cc
+  run_log.cc
+  video_bench.cc
+  video_writer.cc)
+target_include_directories(hexsim_render PUBLIC ${HEXSIM_SOURCE_DIR})
+target_link_libraries(hexsim_render PUBLIC
+  hexsim_core mujoco::mujoco Eigen3::Eigen PkgConfig::OSMESA Threads::Threads)
