@@ -1,10 +1,25 @@
-# hexsim_app: scenario loading, the lockstep runner, metrics, child-process management.
+# hexsim_app: scenario loading, the lockstep runner, metrics, child-process management
+# and the subcommands of the hexsim CLI.
 add_library(hexsim_app STATIC
   yaml_reader.cc
   csv_table.cc
   metrics.cc
   child_process.cc
+  suite.cc
+  scenario.cc
+  runner.cc
+  run_command.cc
+  test_command.cc
+  report_command.cc
+  bench_command.cc
+  fc_emulator_command.cc
 )
 target_include_directories(hexsim_app PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_app PUBLIC yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(hexsim_app PUBLIC
+  hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire
+  yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
+
+# The one user-facing command line tool.
+add_executable(hexsim main.cc)
+target_link_libraries(hexsim PRIVATE hexsim_app)

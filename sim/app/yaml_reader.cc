@@ -26,7 +26,8 @@ YAML::Node LoadYamlFile(const std::string& path) {
 }
 
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
-    : node_(node), file_(std::move(file)), path_(std::move(path)) {
+    : node_(node.IsDefined() ? node : YAML::Node()), file_(std::move(file)),
+      path_(std::move(path)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw Error("", "expected a mapping of keys to values");
   }
@@ -53,7 +54,9 @@ InputError YamlMap::Error(const std::string& key, const std::string& problem) co
 
 YAML::Node YamlMap::Child(const std::string& key) const {
   if (!node_.IsMap()) return YAML::Node();
-  return node_[key];
+  const YAML::Node& map = node_;
+  const YAML::Node child = map[key];
+  return child.IsDefined() ? child : YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool YamlMap::Has(const std::string& key) const {
@@ -178,6 +181,10 @@ void YamlMap::Finish() const {
   for (const auto& key : Keys()) {
     if (read_.count(key) == 0) throw Error(key, "unknown key");
   }
+}
+
+void ReadNumbers(YamlMap& map, std::initializer_list<NumberField> fields) {
+  for (const NumberField& f : fields) *f.value = map.Number(f.key, *f.value, f.lo, f.hi);
 }
 
 }  // namespace hexsim::app

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <initializer_list>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -76,5 +77,17 @@ class YamlMap {
   std::string path_;
   std::set<std::string> read_;
 };
+
+/// One numeric field of a parameter struct bound to a YAML key, for ReadNumbers().
+struct NumberField {
+  const char* key;
+  double* value;
+  double lo = -1e300;
+  double hi = 1e300;
+};
+
+/// Reads each of `fields` from `map` (keeping the struct's value when the key is
+/// absent). Throws InputError like YamlMap::Number().
+void ReadNumbers(YamlMap& map, std::initializer_list<NumberField> fields);
 
 }  // namespace hexsim::app

@@ -11,3 +11,14 @@ endfunction()
 # MikroKopter wire: decoder throughput and D-frame encode cost.
 hexsim_bench(wire_bench SOURCES wire_bench.cc LIBS hexsim_wire benchmark::benchmark)
 
+# Estimator: IMU prediction + accelerometer update, delayed camera replay.
+hexsim_bench(ekf_bench SOURCES ekf_bench.cc LIBS hexfsw_estimation benchmark::benchmark)
+
+# Flight video: render + encode frames per second (640x480, 30 fps by default).
+hexsim_bench(render_bench SOURCES render_bench.cc LIBS hexsim_render)
+
+# Physics: steps/s of the room + vehicle model, bare mj_step vs the rotor-force plugin.
+hexsim_bench(physics_bench SOURCES physics_bench.cc LIBS hexsim_core)
+
+# FlightCtrl emulator: per-IMU-frame cost (sensor model + D encode + pty write).
+hexsim_bench(flightctrl_bench SOURCES flightctrl_bench.cc LIBS hexsim_flightctrl)

@@ -1,0 +1,85 @@
+#include "sim/app/bench_command.h"
+
+#include <sys/resource.h>
+#include <time.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "sim/app/runner.h"
+#include "sim/app/yaml_reader.h"
+
+namespace hexsim::app {
+namespace {
+
+double WallNow_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Bare physics: the same model stepped for `duration_s` at hover setpoints.
+double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model, double duration_s) {
+  sim::WorldOptions options = scenario.world;
+  options.param_overrides = scenario.vehicle;
+  auto world = sim::World::Load(model, options);
+  const sim::VehicleParams& vp = world->params();
+  const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
+  world->Reset(Eigen::Vector3d(0, 0, 1), 0.0, omega_h);
+  sim::RotorArray hover;
+  hover.fill(omega_h);
+  world->SetMotorSetpoints(hover);
+  const double start = WallNow_s();
+  world->StepTo(duration_s);
+  return duration_s / (WallNow_s() - start);
+}
+
+}  // namespace
+
+CLI::App* SetupBench(CLI::App& app, BenchOptions* options) {
+  CLI::App* cmd = app.add_subcommand("bench", "Measure closed-loop speed against bare physics");
+  cmd->add_option("--scenario", options->scenario_path, "Scenario to fly (default: bench hover)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--duration", options->duration_s, "Simulated seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", options->out_dir, "Run directory")->capture_default_str();
+  cmd->add_flag("--video", options->video, "Also render and encode a 640x480 30 fps video");
+  return cmd;
+}
+
+int RunBench(const BenchOptions& options) {
+  const std::string path = options.scenario_path.empty()
+                               ? std::string(HEXSIM_SOURCE_DIR "/scenarios/bench/hover.yaml")
+                               : options.scenario_path;
+  Scenario scenario;
+  try {
+    scenario = LoadScenario(path, {"duration_s=" + std::to_string(options.duration_s)});
+  } catch (const InputError& e) {
+    std::cerr << "hexsim bench: " << e.what() << "\n";
+    return kRunBadInput;
+  }
+  RunConfig config;
+  config.out_dir = options.out_dir;
+  config.fsw_path = DefaultFswPath();
+  config.fsw_config_path = DefaultFswConfigPath();
+  config.room_model_path = sim::DefaultRoomModelPath();
+  const RunOutcome outcome = RunScenario(scenario, config);
+  if (outcome.exit_code >= kRunBadInput) {
+    std::cerr << "hexsim bench: the flight failed: " << outcome.message << "\n";
+    return outcome.exit_code;
+  }
+  const double closed_loop = outcome.sim_time_s / outcome.wall_time_s;
+  rusage self{}, children{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &children);
+  const double physics_only = PhysicsOnlyFactor(scenario, config.room_model_path, options.duration_s);
+  std::printf("sim_time_s=%.1f wall_time_s=%.2f\n", outcome.sim_time_s, outcome.wall_time_s);
+  std::printf("realtime_factor=%.1f physics_only_factor=%.1f ratio=%.3f\n", closed_loop,
+              physics_only, closed_loop / physics_only);
+  std::printf("peak_rss_hexsim_MB=%.1f peak_rss_hexfsw_MB=%.1f\n", self.ru_maxrss / 1024.0,
+              children.ru_maxrss / 1024.0);
+  return 0;
+}
+
+}  // namespace hexsim::app

@@ -1,0 +1,40 @@
+// hexsim: the software-in-the-loop simulator's one command-line tool.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "sim/app/bench_command.h"
+#include "sim/app/fc_emulator_command.h"
+#include "sim/app/report_command.h"
+#include "sim/app/run_command.h"
+#include "sim/app/test_command.h"
+
+int main(int argc, char** argv) {
+  using namespace hexsim::app;
+  CLI::App app{"hexsim: software-in-the-loop simulator for the MikroKopter HexaKopter"};
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_cmd = SetupRun(app, &run);
+  SuiteOptions suite;
+  CLI::App* test_cmd = SetupTest(app, &suite);
+  ReportOptions report;
+  CLI::App* report_cmd = SetupReport(app, &report);
+  BenchOptions bench;
+  CLI::App* bench_cmd = SetupBench(app, &bench);
+  FcEmulatorOptions fc_emulator;
+  CLI::App* fc_emulator_cmd = SetupFcEmulator(app, &fc_emulator);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Bad flags are bad input: exit code 2, as for a bad scenario.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (*run_cmd) return RunRun(run);
+  if (*test_cmd) return RunSuite(suite);
+  if (*report_cmd) return RunReport(report);
+  if (*bench_cmd) return RunBench(bench);
+  if (*fc_emulator_cmd) return RunFcEmulator(fc_emulator);
+  return 2;
+}

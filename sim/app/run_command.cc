@@ -1,0 +1,101 @@
+#include "sim/app/run_command.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "sim/app/report_command.h"
+#include "sim/app/runner.h"
+#include "sim/app/yaml_reader.h"
+#include "sim/vehicle_params.h"
+
+namespace hexsim::app {
+
+CLI::App* SetupRun(CLI::App& app, RunOptions* options) {
+  CLI::App* cmd = app.add_subcommand("run", "Fly one scenario closed-loop with hexfsw");
+  cmd->add_option("scenario", options->scenario_path, "Scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", options->out_dir, "Run directory to write")->required();
+  cmd->add_flag("--realtime", options->realtime, "Pace simulation time to the wall clock");
+  cmd->add_option("--seed", options->seed, "Override the scenario's seed")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--set", options->set, "Override a scenario key: key.path=value");
+  cmd->add_option("--fsw", options->fsw_path, "hexfsw executable (default: next to hexsim)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--fsw-config", options->fsw_config_path,
+                  "Base hexfsw config (default: fsw/config/default.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--model", options->model_path, "Room model (default: models/mocap_room.xml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--timeout", options->timeout_s, "Wall-clock limit on any wait for hexfsw [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--video", options->video, "Render video.mp4 of the flight");
+  cmd->add_option("--fps", options->fps, "Video frame rate")->check(CLI::Range(1.0, 120.0));
+  cmd->add_option("--size", options->size, "Video size WxH (up to 1280x720)");
+  cmd->add_option("--view", options->view, "Video view: chase, top or room:N");
+  cmd->add_flag("--report", options->report, "Write report.html after the flight");
+  cmd->add_flag("--quiet", options->quiet, "No progress line");
+  return cmd;
+}
+
+int RunRun(const RunOptions& options) {
+  Scenario scenario;
+  std::vector<std::string> set = options.set;
+  if (options.seed >= 0) set.push_back("seed=" + std::to_string(options.seed));
+  try {
+    scenario = LoadScenario(options.scenario_path, set);
+  } catch (const InputError& e) {
+    std::cerr << "hexsim run: " << e.what() << "\n";
+    return kRunBadInput;
+  }
+  RunConfig config;
+  config.out_dir = options.out_dir;
+  config.fsw_path = options.fsw_path.empty() ? DefaultFswPath() : options.fsw_path;
+  config.fsw_config_path =
+      options.fsw_config_path.empty() ? DefaultFswConfigPath() : options.fsw_config_path;
+  config.room_model_path = options.model_path.empty() ? sim::DefaultRoomModelPath() : options.model_path;
+  config.realtime = options.realtime;
+  config.answer_timeout_s = options.timeout_s;
+  config.progress = !options.quiet && ::isatty(STDERR_FILENO);
+
+  RunOutcome outcome;
+  try {
+    outcome = RunScenario(scenario, config);
+  } catch (const InputError& e) {
+    std::cerr << "hexsim run: " << e.what() << "\n";
+    return kRunBadInput;
+  } catch (const sim::ModelError& e) {
+    std::cerr << "hexsim run: " << e.what() << "\n";
+    return kRunBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "hexsim run: " << e.what() << "\n";
+    return kRunBadInput;
+  }
+  if (!outcome.message.empty()) std::cerr << "hexsim run: " << outcome.message << "\n";
+  if (!outcome.metrics.is_null()) {
+    const auto& m = outcome.metrics;
+    std::printf("%s: %s  sim %.1f s in %.2f s wall (realtime factor %.0fx)\n",
+                scenario.name.c_str(), m["pass"].get<bool>() ? "PASS" : "FAIL",
+                outcome.sim_time_s, outcome.wall_time_s, m["realtime_factor"].get<double>());
+    for (const char* axis : {"n", "e", "d"}) {
+      std::printf("  %s: estimation error mean %+.4f std %.4f | tracking error mean %+.4f std %.4f\n",
+                  axis, m["estimation"][axis]["mean"].get<double>(),
+                  m["estimation"][axis]["std"].get<double>(),
+                  m["tracking"][axis]["mean"].get<double>(),
+                  m["tracking"][axis]["std"].get<double>());
+    }
+    for (const auto& f : m["failed"]) std::printf("  failed: %s\n", f.get<std::string>().c_str());
+    std::printf("  run directory: %s\n", options.out_dir.c_str());
+  }
+  if (options.report && outcome.exit_code != kRunBadInput) {
+    ReportOptions report;
+    report.run_dir = options.out_dir;
+    RunReport(report);
+  }
+  return outcome.exit_code;
+}
+
+}  // namespace hexsim::app

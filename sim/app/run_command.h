@@ -1,0 +1,35 @@
+// `hexsim run SCENARIO --out DIR`: one closed-loop flight (see runner.h).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hexsim::app {
+
+/// Options of `hexsim run`.
+struct RunOptions {
+  std::string scenario_path;
+  std::string out_dir;
+  bool realtime = false;
+  int64_t seed = -1;                  ///< -1: the scenario's seed
+  std::vector<std::string> set;       ///< key.path=value overrides
+  std::string fsw_path;               ///< default: hexfsw next to hexsim
+  std::string fsw_config_path;        ///< default: fsw/config/default.yaml
+  std::string model_path;             ///< default: models/mocap_room.xml
+  double timeout_s = 10.0;
+  bool video = false;
+  double fps = 0.0;                   ///< 0: the scenario's render.fps
+  std::string size;                   ///< WxH, empty: the scenario's render.size
+  std::string view;                   ///< empty: the scenario's render.view
+  bool report = false;
+  bool quiet = false;
+};
+
+/// Adds the `run` subcommand to `app`; it fills `options` when parsed.
+CLI::App* SetupRun(CLI::App& app, RunOptions* options);
+/// Loads the scenario, flies it, prints a summary; returns the exit code of runner.h.
+int RunRun(const RunOptions& options);
+
+}  // namespace hexsim::app

@@ -1,0 +1,530 @@
+#include "sim/app/runner.h"
+
+#include <signal.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+#include "bridge/flightctrl/flightctrl_emulator.h"
+#include "bridge/groundstation/gs_emulator.h"
+#include "bridge/wire/clock.h"
+#include "bridge/wire/pty.h"
+#include "bridge/wire/socket.h"
+#include "sim/app/child_process.h"
+#include "sim/app/csv_table.h"
+#include "sim/app/yaml_reader.h"
+
+namespace hexsim::app {
+namespace fs = std::filesystem;
+namespace {
+
+volatile sig_atomic_t g_stop_signal = 0;
+void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+double WallNow_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int64_t ToUs(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
+
+// The failure that ended a run early.
+struct RunAbort {
+  int exit_code;
+  std::string message;
+};
+
+// hexsim's own event log: one flushed line per event.
+class EventLog {
+ public:
+  explicit EventLog(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
+    if (out_ == nullptr) throw std::runtime_error("cannot write " + path);
+  }
+  ~EventLog() { std::fclose(out_); }
+  void Write(double t_s, const char* level, const std::string& message) {
+    std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, message.c_str());
+    std::fflush(out_);
+  }
+
+ private:
+  std::FILE* out_;
+};
+
+// truth.csv: the Cortex stage's NED truth, no corruption, at the MoCap rate.
+class TruthWriter {
+ public:
+  explicit TruthWriter(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
+    if (out_ == nullptr) throw std::runtime_error("cannot write " + path);
+    std::fputs("t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,"
+               "r_rad_s,omega_1,omega_2,omega_3,omega_4,omega_5,omega_6,omega_des_1,omega_des_2,"
+               "omega_des_3,omega_des_4,omega_des_5,omega_des_6,acc_x_m_s2,acc_y_m_s2,"
+               "acc_z_m_s2\n",
+               out_);
+  }
+  ~TruthWriter() { std::fclose(out_); }
+  void Write(const sim::TruthState& truth, const groundstation::CortexSample& ned) {
+    std::fprintf(out_, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+                 truth.t_s, ned.p_ned_m.x(), ned.p_ned_m.y(), ned.p_ned_m.z(), ned.euler_rad.x(),
+                 ned.euler_rad.y(), ned.euler_rad.z(), ned.v_body_m_s.x(), ned.v_body_m_s.y(),
+                 ned.v_body_m_s.z(), ned.w_body_rad_s.x(), ned.w_body_rad_s.y(),
+                 ned.w_body_rad_s.z());
+    for (double w : truth.omega) std::fprintf(out_, ",%.6g", w);
+    for (double w : truth.omega_des) std::fprintf(out_, ",%.6g", w);
+    // Specific force in body FRD = (x, -y, -z) of the simulator's body FLU.
+    std::fprintf(out_, ",%.9g,%.9g,%.9g\n", truth.f_imu_body_m_s2.x(), -truth.f_imu_body_m_s2.y(),
+                 -truth.f_imu_body_m_s2.z());
+  }
+  void Flush() { std::fflush(out_); }
+
+ private:
+  std::FILE* out_;
+};
+
+// Reads the port hexfsw prints on stdout ("gs listening on tcp://127.0.0.1:PORT").
+std::string WaitForGsUrl(const std::string& stdout_path, ChildProcess* fsw, double timeout_s,
+                         const std::string& stderr_path) {
+  const std::regex pattern(R"(gs listening on ((tcp|udp)://[0-9.]+:[0-9]+))");
+  const double deadline = WallNow_s() + timeout_s;
+  while (WallNow_s() < deadline) {
+    std::ifstream in(stdout_path);
+    std::string line;
+    std::smatch match;
+    while (std::getline(in, line)) {
+      if (std::regex_search(line, match, pattern)) return match[1];
+    }
+    ChildExit exit;
+    if (fsw->Poll(&exit)) {
+      throw RunAbort{kRunFswFailed, "hexfsw exited during start-up (" + exit.Describe() +
+                                        "); its stderr ends:\n" + TailOfFile(stderr_path, 15)};
+    }
+    usleep(5000);
+  }
+  throw RunAbort{kRunFswFailed, "hexfsw did not report its Ground Station port within " +
+                                    std::to_string(timeout_s) + " s; its stderr ends:\n" +
+                                    TailOfFile(stderr_path, 15)};
+}
+
+// One closed-loop flight.
+class LockstepRun {
+ public:
+  LockstepRun(const Scenario& scenario, const RunConfig& config)
+      : scenario_(scenario), config_(config) {}
+
+  RunOutcome Run();
+
+ private:
+  void Start();
+  void StepOnce();
+  void ApplyFaults(double t_s);
+  bool FaultActive(const std::string& type, double t_s) const;
+  void DeliverDue(double t_s);
+  void ReadFromFsw(double t_s, bool* got_bytes);
+  void DrainGsLink(double t_s);
+  void WaitForAnswer(double t_s, bool first_frame);
+  void CheckFswAlive(double t_s);
+  void PrintProgress(double t_s, double wall_s, bool final_line);
+  nlohmann::json Finish(double wall_s);
+
+  const Scenario& scenario_;
+  const RunConfig& config_;
+  std::unique_ptr<sim::World> world_;
+  std::unique_ptr<flightctrl::FlightCtrlEmulator> fc_;
+  std::unique_ptr<groundstation::GroundStationEmulator> gs_;
+  std::unique_ptr<wire::PtyPair> pty_;
+  std::unique_ptr<wire::SimClockWriter> clock_;
+  std::unique_ptr<wire::PacketLink> gs_link_;
+  std::unique_ptr<ChildProcess> fsw_;
+  std::unique_ptr<EventLog> events_;
+  std::unique_ptr<TruthWriter> truth_;
+  std::string fsw_stdout_, fsw_stderr_;
+  double next_cortex_s_ = 0.0;
+  double next_flush_s_ = 1.0;
+  double last_progress_wall_s_ = 0.0;
+  double wall_start_s_ = 0.0;
+  std::vector<bool> fault_started_, fault_ended_;
+  uint64_t frames_dropped_by_faults_ = 0;
+  uint64_t answers_awaited_ = 0;
+  double pos_error_m_ = 0.0;
+};
+
+void LockstepRun::Start() {
+  fs::create_directories(config_.out_dir);
+  const std::string& out = config_.out_dir;
+  events_ = std::make_unique<EventLog>(out + "/sim_events.log");
+
+  // Resolved scenario and effective flight-software config, before anything can fail.
+  {
+    std::ofstream resolved(out + "/scenario.yaml");
+    resolved << scenario_.resolved << "\n";
+  }
+  WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
+
+  // The world and the two emulators.
+  sim::WorldOptions world_options = scenario_.world;
+  world_options.param_overrides = scenario_.vehicle;
+  world_ = sim::World::Load(config_.room_model_path, world_options);
+  // NED and MuJoCo's world differ by the flip of y and z (cortex.h), its own inverse;
+  // a heading about "down" is minus the yaw about MuJoCo's "up".
+  const Eigen::Vector3d p_world = groundstation::FlipYZ(scenario_.initial.p_ned_m);
+  const double yaw_world = -scenario_.initial.psi_rad;
+  if (scenario_.initial.on_floor) {
+    world_->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
+  } else {
+    // In the air at hover speed.
+    const sim::VehicleParams& vp = world_->params();
+    const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
+    world_->Reset(p_world, yaw_world, omega_h);
+  }
+  fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
+                                                          scenario_.rc, scenario_.seed);
+  gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
+  for (const FaultSpec& f : scenario_.faults) {
+    if (f.type == "mocap_outage") gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
+  }
+  fault_started_.assign(scenario_.faults.size(), false);
+  fault_ended_.assign(scenario_.faults.size(), false);
+
+  // The serial line, the sim clock and the flight software.
+  pty_ = std::make_unique<wire::PtyPair>();
+  clock_ = std::make_unique<wire::SimClockWriter>(out + "/sim_clock");
+  clock_->Publish(0);
+  truth_ = std::make_unique<TruthWriter>(out + "/truth.csv");
+  fsw_stdout_ = out + "/hexfsw.stdout";
+  fsw_stderr_ = out + "/hexfsw.stderr";
+  std::remove(fsw_stdout_.c_str());
+  std::remove(fsw_stderr_.c_str());
+  const std::string clock_spec =
+      config_.realtime ? std::string("monotonic") : "sim:" + clock_->path();
+  const std::vector<std::string> argv = {
+      config_.fsw_path, "--serial", pty_->slave_path(), "--gs", "tcp://127.0.0.1:0",
+      "--config", out + "/fsw_config.yaml", "--log", out, "--clock", clock_spec};
+  std::string command;
+  for (const auto& a : argv) command += a + " ";
+  events_->Write(0.0, "INFO", "starting " + command);
+  fsw_ = std::make_unique<ChildProcess>(argv, fsw_stdout_, fsw_stderr_);
+
+  // The Ground Station connects to hexfsw's listening socket.
+  const std::string url = WaitForGsUrl(fsw_stdout_, fsw_.get(), config_.answer_timeout_s,
+                                       fsw_stderr_);
+  gs_link_ = wire::ConnectLink(url);
+  if (!gs_link_->WaitConnected(static_cast<int>(config_.answer_timeout_s * 1000))) {
+    throw RunAbort{kRunFswFailed, "cannot connect the Ground Station to hexfsw at " + url};
+  }
+  events_->Write(0.0, "INFO", "ground station connected to " + url);
+}
+
+bool LockstepRun::FaultActive(const std::string& type, double t_s) const {
+  for (const FaultSpec& f : scenario_.faults) {
+    if (f.type != type || t_s < f.t_s) continue;
+    if (f.duration_s <= 0.0 || t_s < f.t_s + f.duration_s) return true;
+  }
+  return false;
+}
+
+void LockstepRun::ApplyFaults(double t_s) {
+  for (size_t i = 0; i < scenario_.faults.size(); ++i) {
+    const FaultSpec& f = scenario_.faults[i];
+    if (!fault_started_[i] && t_s >= f.t_s) {
+      fault_started_[i] = true;
+      std::ostringstream text;
+      text << "fault " << f.type << " starts";
+      if (f.type == "motor_failure") {
+        world_->SetMotorFailed(f.motor - 1, true);
+        text << " (motor " << f.motor << ")";
+      } else if (f.type == "gs_clock_step") {
+        gs_->ground_station().StepClock(t_s, f.value_s);
+        text << " (" << f.value_s << " s)";
+      }
+      events_->Write(t_s, "WARN", text.str());
+    }
+    if (fault_started_[i] && !fault_ended_[i] && f.duration_s > 0.0 &&
+        t_s >= f.t_s + f.duration_s) {
+      fault_ended_[i] = true;
+      if (f.type == "motor_failure") world_->SetMotorFailed(f.motor - 1, false);
+      events_->Write(t_s, "INFO", "fault " + f.type + " ends");
+    }
+  }
+}
+
+void LockstepRun::CheckFswAlive(double t_s) {
+  ChildExit exit;
+  if (fsw_->Poll(&exit)) {
+    std::ostringstream text;
+    text << "hexfsw " << (exit.signaled ? "crashed" : "exited") << " at t=" << std::fixed
+         << std::setprecision(3) << t_s << " s (" << exit.Describe() << "); its stderr ends:\n"
+         << TailOfFile(fsw_stderr_, 15);
+    throw RunAbort{kRunFswFailed, text.str()};
+  }
+}
+
+void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
+  uint8_t buffer[4096];
+  for (;;) {
+    const wire::IoResult r = pty_->ReadMaster(buffer, sizeof(buffer));
+    if (r.status == wire::IoStatus::kOk && r.bytes > 0) {
+      *got_bytes = true;
+      // A stalled line loses what hexfsw sends.
+      if (FaultActive("serial_stall", t_s)) continue;
+      fc_->OnRxBytes(buffer, r.bytes, t_s);
+      continue;
+    }
+    if (r.status == wire::IoStatus::kWouldBlock || r.status == wire::IoStatus::kOk) return;
+    // The slave side closed: hexfsw is gone or closed its port.
+    CheckFswAlive(t_s);
+    return;
+  }
+}
+
+void LockstepRun::DrainGsLink(double t_s) {
+  uint8_t buffer[4096];
+  gs_link_->Service(t_s);
+  for (;;) {
+    const size_t n = gs_link_->Receive(buffer, sizeof(buffer));
+    if (n == 0) return;
+    gs_->OnVehicleBytes(buffer, n, t_s);
+  }
+}
+
+void LockstepRun::WaitForAnswer(double t_s, bool first_frame) {
+  // Lockstep: no physics step until hexfsw has answered (docs/lockstep.md).
+  const double deadline = WallNow_s() + config_.answer_timeout_s;
+  const uint64_t frames_before = fc_->rx_counters().framing.frames_ok;
+  auto answered = [&] {
+    return first_frame ? fc_->rx_counters().framing.frames_ok > frames_before
+                       : !fc_->awaiting_answer();
+  };
+  while (!answered()) {
+    if (g_stop_signal != 0) return;
+    if (pty_->WaitMasterReadable(20)) {
+      bool got = false;
+      ReadFromFsw(t_s, &got);
+      continue;
+    }
+    CheckFswAlive(t_s);
+    if (WallNow_s() > deadline) {
+      std::ostringstream text;
+      text << "hexfsw did not answer within " << config_.answer_timeout_s
+           << " s of wall time (waiting at t=" << std::fixed << std::setprecision(3) << t_s
+           << " s for its " << (first_frame ? "first frame" : "answer to the last frame")
+           << "); its stderr ends:\n"
+           << TailOfFile(fsw_stderr_, 15);
+      throw RunAbort{kRunFswFailed, text.str()};
+    }
+  }
+  ++answers_awaited_;
+  DrainGsLink(t_s);
+}
+
+void LockstepRun::DeliverDue(double t_s) {
+  // Ground Station packets whose delivery time has come.
+  std::vector<uint8_t> packet;
+  while (gs_->PopDue(t_s, &packet)) {
+    clock_->Publish(ToUs(t_s));
+    gs_link_->Send(packet.data(), packet.size());
+  }
+  // Serial frames whose last byte has crossed the line.
+  flightctrl::TxFrame frame;
+  while (fc_->PopDueTx(t_s, &frame)) {
+    const bool hiccup = frame.command == 'D' && FaultActive("imu_hiccup", t_s);
+    if (hiccup || FaultActive("serial_stall", t_s)) {
+      ++frames_dropped_by_faults_;
+      fc_->ClearAwaitedAnswers();
+      continue;
+    }
+    clock_->Publish(ToUs(t_s));
+    const wire::IoResult r = pty_->WriteAllMaster(frame.frame.data(), frame.frame.size,
+                                                  static_cast<int>(config_.answer_timeout_s * 1000));
+    if (r.status != wire::IoStatus::kOk) {
+      CheckFswAlive(t_s);
+      throw RunAbort{kRunFswFailed, wire::DescribeIo(r, "pty " + pty_->slave_path())};
+    }
+    if (fc_->awaiting_answer()) WaitForAnswer(t_s, false);
+  }
+}
+
+void LockstepRun::StepOnce() {
+  fc_->BeforePhysicsStep(*world_);
+  world_->Step();
+  fc_->AfterPhysicsStep(*world_);
+  const double t = world_->time_s();
+  ApplyFaults(t);
+
+  // The Cortex stage at the MoCap rate: truth.csv and the Ground Station's input.
+  if (t + 1e-9 >= next_cortex_s_) {
+    next_cortex_s_ += 1.0 / scenario_.mocap_rate_hz;
+    const sim::TruthState truth = world_->Truth();
+    const groundstation::CortexSample ned = groundstation::ToNed(truth);
+    truth_->Write(truth, ned);
+    gs_->OnCortexTruth(truth);
+  }
+  DeliverDue(t);
+  bool got = false;
+  ReadFromFsw(t, &got);
+  if (got) DrainGsLink(t);
+  for (const StepObserver& observer : config_.observers) observer(*world_);
+  if (t >= next_flush_s_) {
+    truth_->Flush();
+    next_flush_s_ += 1.0;
+  }
+}
+
+void LockstepRun::PrintProgress(double t_s, double wall_s, bool final_line) {
+  if (!config_.progress) return;
+  if (!final_line && wall_s - last_progress_wall_s_ < 0.25) return;
+  last_progress_wall_s_ = wall_s;
+  const double elapsed = std::max(1e-9, wall_s - wall_start_s_);
+  std::fprintf(stderr, "\r%s  t=%7.2f/%.0f s  rtf=%6.1fx  ext=%s%s", scenario_.name.c_str(), t_s,
+               scenario_.duration_s, t_s / elapsed, fc_->external_control_active() ? "on " : "off",
+               final_line ? "\n" : "");
+  std::fflush(stderr);
+}
+
+nlohmann::json LockstepRun::Finish(double wall_s) {
+  nlohmann::json m = ComputeErrorMetrics(config_.out_dir, scenario_.metrics);
+  m["scenario"] = scenario_.name;
+  m["seed"] = scenario_.seed;
+  m["sim_time_s"] = world_->time_s();
+  m["wall_time_s"] = wall_s;
+  m["realtime_factor"] = world_->time_s() / std::max(1e-9, wall_s);
+  const sim::VehicleParams& vp = world_->params();
+  m["vehicle"] = {{"mass_kg", vp.mass_kg}, {"k_F", vp.k_F}, {"lambda_1", vp.lambda_1}};
+
+  // Counts: camera updates from hexfsw's camera.csv, frames from the board's decoder.
+  nlohmann::json counts;
+  try {
+    const CsvTable camera = CsvTable::Read(config_.out_dir + "/camera.csv");
+    for (const char* status : {"fused", "gated", "stale", "duplicate"}) {
+      counts[std::string("camera_") + status] = 0;
+    }
+    for (const std::string& status : camera.TextColumn("status")) {
+      counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
+    }
+  } catch (const InputError& e) {
+    events_->Write(world_->time_s(), "WARN", e.what());
+  }
+  const flightctrl::FlightCtrlRxCounters& rx = fc_->rx_counters();
+  counts["serial_frames_from_fsw"] = rx.framing.frames_ok;
+  counts["serial_frames_rejected"] = rx.rejected();
+  counts["extern_control_frames"] = rx.extern_control;
+  counts["debug_frames_sent"] = fc_->tx_counters().debug_out;
+  counts["frames_dropped_by_faults"] = frames_dropped_by_faults_;
+  counts["lockstep_answers"] = answers_awaited_;
+  const groundstation::GroundStationStats& gs = gs_->ground_station().stats();
+  counts["gs_packets_sent"] = gs.packets_sent;
+  counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
+  counts["gs_poses_suppressed"] = gs.poses_suppressed;
+  m["counts"] = counts;
+
+  // The scenario's expect bounds.
+  const std::vector<std::string> failed = CheckExpectations(m, scenario_.expect);
+  nlohmann::json expect = nlohmann::json::array();
+  for (const ExpectBound& b : scenario_.expect) {
+    double value = NAN;
+    LookupMetric(m, b.metric, &value);
+    expect.push_back({{"metric", b.metric}, {"min", b.min}, {"max", b.max}, {"value", value},
+                      {"pass", !(std::isnan(value) || value < b.min || value > b.max)}});
+  }
+  m["expect"] = expect;
+  m["failed"] = failed;
+  m["pass"] = failed.empty();
+  std::ofstream(config_.out_dir + "/metrics.json") << std::setw(2) << m << "\n";
+  return m;
+}
+
+RunOutcome LockstepRun::Run() {
+  RunOutcome outcome;
+  wall_start_s_ = WallNow_s();
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+  signal(SIGPIPE, SIG_IGN);
+  g_stop_signal = 0;
+  try {
+    Start();
+    WaitForAnswer(0.0, true);
+    const double dt = world_->timestep_s();
+    const long steps = std::lround(scenario_.duration_s / dt);
+    for (long i = 0; i < steps && g_stop_signal == 0; ++i) {
+      StepOnce();
+      const double wall = WallNow_s();
+      if (config_.realtime) {
+        const double ahead = world_->time_s() - (wall - wall_start_s_);
+        if (ahead > 0.0) usleep(static_cast<useconds_t>(ahead * 1e6));
+      }
+      PrintProgress(world_->time_s(), wall, false);
+    }
+    PrintProgress(world_->time_s(), WallNow_s(), true);
+    if (g_stop_signal != 0) {
+      outcome.exit_code = kRunInterrupted;
+      outcome.message = std::string("interrupted by ") + strsignal(g_stop_signal);
+      events_->Write(world_->time_s(), "WARN", outcome.message);
+    }
+  } catch (const RunAbort& abort) {
+    outcome.exit_code = abort.exit_code;
+    outcome.message = abort.message;
+    if (events_) events_->Write(world_ ? world_->time_s() : 0.0, "ERROR", abort.message);
+  }
+  // End hexfsw cleanly so it flushes its logs; it dies with us in any case.
+  if (fsw_) {
+    const ChildExit exit = fsw_->Terminate(SIGTERM, 5.0);
+    if (events_) events_->Write(world_->time_s(), "INFO", "hexfsw ended: " + exit.Describe());
+  }
+  if (truth_) truth_->Flush();
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+
+  outcome.wall_time_s = WallNow_s() - wall_start_s_;
+  outcome.sim_time_s = world_ ? world_->time_s() : 0.0;
+  if (outcome.exit_code == kRunPassed) {
+    outcome.metrics = Finish(outcome.wall_time_s);
+    if (!outcome.metrics["pass"].get<bool>()) outcome.exit_code = kRunExpectFailed;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+std::string DefaultFswConfigPath() { return HEXSIM_SOURCE_DIR "/fsw/config/default.yaml"; }
+
+std::string SelfExecutablePath() {
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0) return "hexsim";
+  self[n] = '\0';
+  return self;
+}
+
+std::string DefaultFswPath() {
+  return (fs::path(SelfExecutablePath()).parent_path() / "hexfsw").string();
+}
+
+void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
+                             const std::string& out_path) {
+  YAML::Node config = LoadYamlFile(base_config_path);
+  MergeYaml(config, scenario.fsw);
+  std::ofstream out(out_path);
+  out << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
+      << base_config_path << " with the scenario's fsw overrides.\n"
+      << config << "\n";
+  if (!out) throw InputError(out_path + ": cannot write");
+}
+
+RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config) {
+  LockstepRun run(scenario, config);
+  return run.Run();
+}
+
+}  // namespace hexsim::app

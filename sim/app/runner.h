@@ -1,0 +1,70 @@
+// Closed-loop software-in-the-loop runs: the physics, the emulated FlightCtrl on a
+// pty, the emulated Ground Station on a loopback socket, and the unchanged hexfsw
+// binary as a child process, stepped in lockstep (docs/lockstep.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/app/scenario.h"
+#include "sim/world.h"
+
+namespace hexsim::app {
+
+/// Exit codes of `hexsim run` (and of RunScenario's outcome).
+enum RunExitCode : int {
+  kRunPassed = 0,        ///< the flight completed and every expect bound held
+  kRunExpectFailed = 1,  ///< the flight completed but an expect bound failed
+  kRunBadInput = 2,      ///< bad scenario, config or flag
+  kRunFswFailed = 3,     ///< hexfsw exited, crashed or stopped answering
+  kRunInterrupted = 130, ///< Ctrl-C (SIGINT) or SIGTERM
+};
+
+/// Called once per physics step after the step, with the world (read-only). The
+/// video recorder hangs here; it must not change anything the flight depends on.
+using StepObserver = std::function<void(const sim::World&)>;
+
+/// How to run a loaded scenario.
+struct RunConfig {
+  std::string out_dir;                ///< run directory (created)
+  std::string fsw_path;               ///< the hexfsw executable
+  std::string fsw_config_path;        ///< base config (fsw/config/default.yaml)
+  std::string room_model_path;        ///< models/mocap_room.xml
+  bool realtime = false;              ///< pace simulation time to the wall clock
+  double answer_timeout_s = 10.0;     ///< wall-clock limit on any wait for hexfsw
+  bool progress = false;              ///< print a progress line (on a terminal)
+  std::vector<StepObserver> observers;
+};
+
+/// What a run produced.
+struct RunOutcome {
+  int exit_code = kRunPassed;
+  std::string message;        ///< why the run ended early, empty when it completed
+  nlohmann::json metrics;     ///< the content of metrics.json (when the run completed)
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+};
+
+/// Runs `scenario` to its end (or to the first failure) and writes the run directory of
+/// docs/run_outputs.md. Never throws for a failing hexfsw: the outcome says which
+/// failure it was, with hexfsw's stderr tail in the message. Throws InputError or
+/// sim::ModelError for bad input found before the flight starts.
+RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);
+
+/// Writes `scenario`'s flight-software overrides merged into the base config at
+/// `base_config_path` to `out_path`. Throws InputError naming the base file when it is
+/// unreadable.
+void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
+                             const std::string& out_path);
+
+/// Source-tree default of the flight-software config, used when none is given.
+std::string DefaultFswConfigPath();
+/// The running executable's path (/proc/self/exe).
+std::string SelfExecutablePath();
+/// hexfsw next to the running hexsim executable.
+std::string DefaultFswPath();
+
+}  // namespace hexsim::app

@@ -1,0 +1,134 @@
+#include "sim/app/scenario.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sim/app/yaml_reader.h"
+
+namespace hexsim::app {
+namespace {
+
+std::string WriteScenario(const std::string& name, const std::string& text) {
+  const std::string path =
+      std::string(::testing::TempDir()) + name + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string LoadError(const std::string& text) {
+  try {
+    LoadScenario(WriteScenario("bad", text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, EveryShippedScenarioLoads) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(HEXSIM_SOURCE_DIR "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(LoadScenario(entry.path().string()));
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(ScenarioTest, ReadsSectionsIntoComponentParameters) {
+  const Scenario s = LoadScenario(WriteScenario("full", R"(
+name: full
+duration_s: 12.5
+seed: 42
+initial: {position_ned_m: [1.5, -0.5, 0.0], psi_rad: 0.3}
+environment: {wind_ned_m_s: [1.0, 2.0, 0.5]}
+rc:
+  arm_s: 1.0
+  throttle_unit: 210
+  events: [{t_s: 5, channel: throttle, value: 50, ramp_s: 2}]
+imu: {noise_free: true}
+ground_station:
+  mode: trigger
+  sampling: {rate_hz: 2.0}
+  link: {processing_delay_s: 0.1, downlink: {mean_s: 0.19, std_s: 0.06}}
+  noise: {position_std_m: 0.02}
+  clock: {offset_s: 0.25}
+  faults: {keep_one_in_n: 5}
+faults:
+  - {type: motor_failure, t_s: 3, motor: 2}
+  - {type: mocap_outage, t_s: 4, duration_s: 1}
+expect:
+  estimation.n.std: {max: 0.05}
+fsw: {camera: {mode: trigger}}
+)"));
+  EXPECT_EQ(s.name, "full");
+  EXPECT_DOUBLE_EQ(s.duration_s, 12.5);
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_DOUBLE_EQ(s.initial.p_ned_m.x(), 1.5);
+  // Wind NED (1, 2, 0.5) is MuJoCo world (1, -2, -0.5).
+  EXPECT_DOUBLE_EQ(s.world.environment.wind_world_m_s.y(), -2.0);
+  EXPECT_DOUBLE_EQ(s.world.environment.wind_world_m_s.z(), -0.5);
+  EXPECT_DOUBLE_EQ(s.rc.throttle_unit, 210.0);
+  ASSERT_EQ(s.rc.events.size(), 1u);
+  EXPECT_EQ(s.rc.events[0].channel, flightctrl::RcChannel::kThrottle);
+  EXPECT_DOUBLE_EQ(s.imu.gyro_noise_density_rad_s_rt_hz, 0.0);
+  EXPECT_EQ(s.ground_station.ground_station.mode, groundstation::GroundStationMode::kTrigger);
+  EXPECT_DOUBLE_EQ(s.ground_station.ground_station.sampling.rate_hz, 2.0);
+  EXPECT_DOUBLE_EQ(s.ground_station.ground_station.clock.offset_s, 0.25);
+  EXPECT_EQ(s.ground_station.ground_station.faults.keep_one_in_n, 5);
+  ASSERT_EQ(s.faults.size(), 2u);
+  EXPECT_EQ(s.faults[0].motor, 2);
+  ASSERT_EQ(s.expect.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.expect[0].max, 0.05);
+  EXPECT_EQ(s.fsw["camera"]["mode"].as<std::string>(), "trigger");
+}
+
+TEST(ScenarioTest, UnknownKeyNamesFileLineAndKey) {
+  const std::string e = LoadError("name: x\nduration_s: 5\nground_station:\n  noise:\n    positon_std_m: 1\n");
+  EXPECT_NE(e.find(":5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("ground_station.noise.positon_std_m"), std::string::npos) << e;
+}
+
+TEST(ScenarioTest, TypeAndRangeErrors) {
+  EXPECT_NE(LoadError("name: x\nduration_s: five\n").find("duration_s"), std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nrc: {throttle_unit: 300}\n").find("outside"),
+            std::string::npos);
+  EXPECT_NE(LoadError("duration_s: 5\n").find("'name'"), std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nfaults: [{type: meteor, t_s: 1}]\n").find("meteor"),
+            std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nfaults: [{type: motor_failure, t_s: 1}]\n")
+                .find("motor"),
+            std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nrender: {view: room:9}\n").find("room:9"),
+            std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nground_station: {link: {drop_probability: 2}}\n")
+                .find("drop_probability"),
+            std::string::npos);
+}
+
+TEST(ScenarioTest, SetOverridesApplyBeforeValidation) {
+  const std::string path = WriteScenario("set", "name: x\nduration_s: 5\n");
+  const Scenario s = LoadScenario(path, {"duration_s=7", "ground_station.sampling.rate_hz=2",
+                                         "fsw.camera.rate_hz=3"});
+  EXPECT_DOUBLE_EQ(s.duration_s, 7.0);
+  EXPECT_DOUBLE_EQ(s.ground_station.ground_station.sampling.rate_hz, 2.0);
+  EXPECT_DOUBLE_EQ(s.fsw["camera"]["rate_hz"].as<double>(), 3.0);
+  EXPECT_THROW(LoadScenario(path, {"noequals"}), InputError);
+  EXPECT_THROW(LoadScenario(path, {"typo_key=1"}), InputError);
+}
+
+TEST(MergeYamlTest, MapsMergeListsReplace) {
+  YAML::Node base = YAML::Load("a: {b: 1, c: 2}\nl: [1, 2, 3]\n");
+  MergeYaml(base, YAML::Load("a: {c: 5, d: 6}\nl: [9]\n"));
+  EXPECT_EQ(base["a"]["b"].as<int>(), 1);
+  EXPECT_EQ(base["a"]["c"].as<int>(), 5);
+  EXPECT_EQ(base["a"]["d"].as<int>(), 6);
+  EXPECT_EQ(base["l"].size(), 1u);
+}
+
+}  // namespace
+}  // namespace hexsim::app
