@@ -2,7 +2,7 @@ name: demo
 description: >
   Take off from the south of the room, hover, fly a smooth 2 m line north at up to
   0.5 m/s, hover and land; 10 Hz camera with the report's delays and noise.
-duration_s: 40
+duration_s: 28
 seed: 1
 initial:
   position_ned_m: [-1.0, 0.0, 0.0]

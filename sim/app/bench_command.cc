@@ -8,6 +8,8 @@
 
 #include "sim/app/runner.h"
 #include "sim/app/yaml_reader.h"
+#include "sim/render/render_error.h"
+#include "sim/render/video_bench.h"
 
 namespace hexsim::app {
 namespace {
@@ -79,6 +81,22 @@ int RunBench(const BenchOptions& options) {
               physics_only, closed_loop / physics_only);
   std::printf("peak_rss_hexsim_MB=%.1f peak_rss_hexfsw_MB=%.1f\n", self.ru_maxrss / 1024.0,
               children.ru_maxrss / 1024.0);
+  if (options.video) {
+    render::VideoBenchOptions video;
+    video.recording.fps = 30.0;
+    video.recording.render.width_px = 640;
+    video.recording.render.height_px = 480;
+    try {
+      const render::VideoBenchResult r = render::RunVideoBench(video);
+      std::printf("video_frames=%d render_fps=%.1f render_encode_fps=%.1f video_realtime_factor=%.2f "
+                  "render_cpu_ms_per_frame=%.2f encoder_cpu_ms_per_frame=%.2f\n",
+                  r.frames, r.render_fps, r.render_encode_fps, r.realtime_factor,
+                  r.render_cpu_ms_per_frame, r.encoder_cpu_ms_per_frame);
+    } catch (const std::exception& e) {
+      std::cerr << "hexsim bench: video benchmark failed: " << e.what() << "\n";
+      return 1;
+    }
+  }
   return 0;
 }
 

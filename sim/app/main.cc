@@ -4,6 +4,7 @@
 
 #include "sim/app/bench_command.h"
 #include "sim/app/fc_emulator_command.h"
+#include "sim/app/render_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
 #include "sim/app/test_command.h"
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   CLI::App* test_cmd = SetupTest(app, &suite);
   ReportOptions report;
   CLI::App* report_cmd = SetupReport(app, &report);
+  RenderOptions render;
+  CLI::App* render_cmd = SetupRender(app, &render);
   BenchOptions bench;
   CLI::App* bench_cmd = SetupBench(app, &bench);
   FcEmulatorOptions fc_emulator;
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
   if (*run_cmd) return RunRun(run);
   if (*test_cmd) return RunSuite(suite);
   if (*report_cmd) return RunReport(report);
+  if (*render_cmd) return RunRender(render);
   if (*bench_cmd) return RunBench(bench);
   if (*fc_emulator_cmd) return RunFcEmulator(fc_emulator);
   return 2;

@@ -74,15 +74,26 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
   const std::vector<double>& t_truth = truth.Column("t_s");
   nlohmann::json out;
 
-  // Estimation error, estimate minus truth interpolated at the estimate's time.
+  // Which estimate rows fall in flight: the control mode in force at their time.
   const std::vector<double>& t_est = estimate.Column("t_s");
+  const std::vector<double>& t_ctl = control.Column("t_s");
+  const std::vector<std::string>& mode = control.TextColumn("mode");
+  std::vector<bool> in_flight(t_est.size(), false);
+  for (size_t i = 0, c = 0; i < t_est.size(); ++i) {
+    while (c + 1 < t_ctl.size() && t_ctl[c + 1] <= t_est[i]) ++c;
+    in_flight[i] = !t_ctl.empty() && t_ctl[c] <= t_est[i] &&
+                   std::find(options.flight_modes.begin(), options.flight_modes.end(), mode[c]) !=
+                       options.flight_modes.end();
+  }
+
+  // Estimation error, estimate minus truth interpolated at the estimate's time.
   for (const StateColumn& s : kStates) {
     const std::vector<double>& est = estimate.Column(s.estimate);
     const std::vector<double>& tru = truth.Column(s.truth);
     std::vector<double> errors;
     size_t hint = 0;
     for (size_t i = 0; i < t_est.size(); ++i) {
-      if (t_est[i] < options.start_s || t_est[i] > t_truth.back()) continue;
+      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > t_truth.back()) continue;
       if (s.angle) {
         errors.push_back(WrapPi(est[i] - InterpolateAngle(t_truth, tru, t_est[i], &hint)));
       } else {
@@ -93,8 +104,6 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
   }
 
   // Tracking error, truth minus reference, over the rows flown in a tracking mode.
-  const std::vector<double>& t_ctl = control.Column("t_s");
-  const std::vector<std::string>& mode = control.TextColumn("mode");
   const struct {
     const char* name;
     const char* ref;

@@ -34,6 +34,9 @@ struct MetricsOptions {
   double start_s = 0.0;  ///< ignore everything before this time (start-up transient)
   /// control.csv modes whose rows count for the tracking error.
   std::vector<std::string> tracking_modes = {"hover", "track"};
+  /// Modes in which the estimation error counts (the vehicle is flying): an estimate
+  /// row counts when the latest control.csv row at or before it has one of these.
+  std::vector<std::string> flight_modes = {"takeoff", "hover", "track", "land", "failsafe"};
 };
 
 /// Reads truth.csv, estimate.csv and control.csv of `run_dir` and returns the

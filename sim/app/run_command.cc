@@ -33,9 +33,7 @@ CLI::App* SetupRun(CLI::App& app, RunOptions* options) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--video", options->video, "Render video.mp4 of the flight");
-  cmd->add_option("--fps", options->fps, "Video frame rate")->check(CLI::Range(1.0, 120.0));
-  cmd->add_option("--size", options->size, "Video size WxH (up to 1280x720)");
-  cmd->add_option("--view", options->view, "Video view: chase, top or room:N");
+  AddVideoFlags(cmd, &options->video_flags);
   cmd->add_flag("--report", options->report, "Write report.html after the flight");
   cmd->add_flag("--quiet", options->quiet, "No progress line");
   return cmd;
@@ -89,6 +87,14 @@ int RunRun(const RunOptions& options) {
     }
     for (const auto& f : m["failed"]) std::printf("  failed: %s\n", f.get<std::string>().c_str());
     std::printf("  run directory: %s\n", options.out_dir.c_str());
+  }
+  // The video is rendered from the run's logs, so it shows the estimate's ghost and
+  // the reference exactly as flown, and cannot change the flight.
+  if ((options.video || scenario.render.enabled) && outcome.sim_time_s > 0.0) {
+    const int render_code =
+        RenderRunDirectory(options.out_dir, "", scenario.render, options.video_flags,
+                           scenario.faults, config.room_model_path);
+    if (render_code != 0 && outcome.exit_code == kRunPassed) return render_code;
   }
   if (options.report && outcome.exit_code != kRunBadInput) {
     ReportOptions report;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/app/render_command.h"
+
 namespace hexsim::app {
 
 /// Options of `hexsim run`.
@@ -19,10 +21,8 @@ struct RunOptions {
   std::string fsw_config_path;        ///< default: fsw/config/default.yaml
   std::string model_path;             ///< default: models/mocap_room.xml
   double timeout_s = 10.0;
-  bool video = false;
-  double fps = 0.0;                   ///< 0: the scenario's render.fps
-  std::string size;                   ///< WxH, empty: the scenario's render.size
-  std::string view;                   ///< empty: the scenario's render.view
+  bool video = false;                 ///< render video.mp4 (also when render.enabled)
+  VideoFlags video_flags;             ///< override the scenario's render settings
   bool report = false;
   bool quiet = false;
 };

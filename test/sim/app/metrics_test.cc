@@ -67,6 +67,13 @@ TEST_F(MetricsTest, TrackingCountsOnlyTrackingModes) {
   EXPECT_NEAR(m["tracking"]["n"]["mean"].get<double>(), 0.2, 1e-9);
 }
 
+TEST_F(MetricsTest, EstimationCountsOnlyFlightModes) {
+  MetricsOptions options;
+  options.flight_modes = {"hover"};
+  const nlohmann::json m = ComputeErrorMetrics(dir_, options);
+  EXPECT_EQ(m["estimation"]["n"]["samples"].get<size_t>(), 300u);
+}
+
 TEST_F(MetricsTest, StartTimeExcludesTransient) {
   MetricsOptions options;
   options.start_s = 5.0;
