@@ -366,11 +366,9 @@ void LockstepRun::StepOnce() {
     truth_->Write(truth, ned);
     gs_->OnCortexTruth(truth);
   }
+  // hexfsw only ever sends in answer to a frame (docs/lockstep.md), so its bytes are
+  // read while an answer is awaited, never polled for on every step.
   DeliverDue(t);
-  bool got = false;
-  ReadFromFsw(t, &got);
-  if (got) DrainGsLink(t);
-  for (const StepObserver& observer : config_.observers) observer(*world_);
   if (t >= next_flush_s_) {
     truth_->Flush();
     next_flush_s_ += 1.0;

@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,10 +22,6 @@ enum RunExitCode : int {
   kRunInterrupted = 130, ///< Ctrl-C (SIGINT) or SIGTERM
 };
 
-/// Called once per physics step after the step, with the world (read-only). The
-/// video recorder hangs here; it must not change anything the flight depends on.
-using StepObserver = std::function<void(const sim::World&)>;
-
 /// How to run a loaded scenario.
 struct RunConfig {
   std::string out_dir;                ///< run directory (created)
@@ -36,7 +31,6 @@ struct RunConfig {
   bool realtime = false;              ///< pace simulation time to the wall clock
   double answer_timeout_s = 10.0;     ///< wall-clock limit on any wait for hexfsw
   bool progress = false;              ///< print a progress line (on a terminal)
-  std::vector<StepObserver> observers;
 };
 
 /// What a run produced.
