@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "sim/app/csv_table.h"
@@ -52,7 +53,11 @@ constexpr StateColumn kStates[] = {
 ErrorStats ComputeStats(const std::vector<double>& errors) {
   ErrorStats s;
   s.samples = errors.size();
-  if (errors.empty()) return s;
+  // No samples, no statistic: NaN (null in metrics.json) fails any expect bound on it.
+  if (errors.empty()) {
+    s.mean = s.std = s.rms = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  }
   double sum = 0.0, sum_sq = 0.0;
   for (double e : errors) {
     sum += e;

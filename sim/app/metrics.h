@@ -18,7 +18,8 @@ struct ErrorStats {
   size_t samples = 0;
 };
 
-/// Computes ErrorStats of `errors` (population std). Empty input gives zeros.
+/// Computes ErrorStats of `errors` (population std). Empty input gives NaN statistics
+/// with samples = 0, so that an expect bound on them fails.
 ErrorStats ComputeStats(const std::vector<double>& errors);
 
 /// One `expect` bound on a metric, addressed by its dotted path in metrics.json

@@ -91,6 +91,14 @@ TEST(MetricsExpectTest, BoundsPassAndFail) {
   EXPECT_NE(failed[2].find("no such metric"), std::string::npos);
 }
 
+TEST(ComputeStatsTest, EmptyInputFailsEveryBound) {
+  const ErrorStats s = ComputeStats({});
+  EXPECT_EQ(s.samples, 0u);
+  EXPECT_TRUE(std::isnan(s.std));
+  nlohmann::json m = {{"tracking", {{"n", {{"std", s.std}}}}}};
+  EXPECT_EQ(CheckExpectations(m, {{"tracking.n.std", 0.0, 0.05}}).size(), 1u);
+}
+
 TEST(ComputeStatsTest, KnownValues) {
   const ErrorStats s = ComputeStats({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
