@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
+#include "sim/app/metrics.h"
 #include "sim/app/report_command.h"
 #include "sim/app/runner.h"
 #include "sim/app/yaml_reader.h"
@@ -78,12 +80,16 @@ int RunRun(const RunOptions& options) {
     std::printf("%s: %s  sim %.1f s in %.2f s wall (realtime factor %.0fx)\n",
                 scenario.name.c_str(), m["pass"].get<bool>() ? "PASS" : "FAIL",
                 outcome.sim_time_s, outcome.wall_time_s, m["realtime_factor"].get<double>());
-    for (const char* axis : {"n", "e", "d"}) {
+    auto value = [&m](const std::string& path) {
+      double v = NAN;
+      LookupMetric(m, path, &v);
+      return v;
+    };
+    for (const std::string axis : {"n", "e", "d"}) {
       std::printf("  %s: estimation error mean %+.4f std %.4f | tracking error mean %+.4f std %.4f\n",
-                  axis, m["estimation"][axis]["mean"].get<double>(),
-                  m["estimation"][axis]["std"].get<double>(),
-                  m["tracking"][axis]["mean"].get<double>(),
-                  m["tracking"][axis]["std"].get<double>());
+                  axis.c_str(), value("estimation." + axis + ".mean"),
+                  value("estimation." + axis + ".std"), value("tracking." + axis + ".mean"),
+                  value("tracking." + axis + ".std"));
     }
     for (const auto& f : m["failed"]) std::printf("  failed: %s\n", f.get<std::string>().c_str());
     std::printf("  run directory: %s\n", options.out_dir.c_str());
