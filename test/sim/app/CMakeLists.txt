@@ -10,3 +10,4 @@ set_tests_properties(flight_report_tool PROPERTIES LABELS unit)
 
 hexsim_gtest(app_scenario_test SOURCES scenario_test.cc LIBS hexsim_app)
 hexsim_gtest(app_fc_emulator_command_test SOURCES fc_emulator_command_test.cc LIBS hexsim_app)
+hexsim_gtest(app_run_video_test SOURCES run_video_test.cc LABELS flight)
