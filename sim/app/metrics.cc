@@ -5,18 +5,13 @@
 #include <limits>
 #include <sstream>
 
+#include "bridge/groundstation/cortex_sample.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
-}
+using groundstation::WrapPi;
 
 // Interpolates an angle across a +-pi wrap by interpolating the wrapped step.
 double InterpolateAngle(const std::vector<double>& t, const std::vector<double>& a, double tq,
