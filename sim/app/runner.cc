@@ -445,6 +445,23 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   counts["debug_frames_sent"] = fc_->tx_counters().debug_out;
   counts["frames_dropped_by_faults"] = frames_dropped_by_faults_;
   counts["lockstep_answers"] = answers_awaited_;
+  // hexfsw's own counters: the last "stats:" line of its events.log (key=value pairs).
+  {
+    std::ifstream log(config_.out_dir + "/events.log");
+    std::string line, last;
+    while (std::getline(log, line)) {
+      if (line.find(" stats: ") != std::string::npos) last = line;
+    }
+    std::istringstream fields(last.substr(last.find(" stats: ") + 8));
+    std::string field;
+    while (!last.empty() && fields >> field) {
+      const size_t eq = field.find('=');
+      if (eq == std::string::npos) continue;
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str() + eq + 1, &end);
+      if (end != nullptr && *end == '\0') counts["fsw_" + field.substr(0, eq)] = value;
+    }
+  }
   const groundstation::GroundStationStats& gs = gs_->ground_station().stats();
   counts["gs_packets_sent"] = gs.packets_sent;
   counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
