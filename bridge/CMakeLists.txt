@@ -2,3 +2,4 @@
 # Ground Station emulator. They use bridge/wire and the sim core's sample types.
 add_subdirectory(flightctrl)
 add_subdirectory(groundstation)
+add_subdirectory(hexgs)

@@ -1,11 +1,20 @@
-# hexsim_groundstation: the Ground Station emulator (Cortex stage, Ground Station
-# stage, time-sync service), transport-agnostic; the runner moves the bytes.
-add_library(hexsim_groundstation STATIC
-  cortex.cc
+# hexsim_gs_stage: the Ground Station stage (sampling, dirty derivative, corruption,
+# time-sync service) on CortexSample input. No simulator types and no MuJoCo, so the
+# hardware relay bridge/hexgs uses exactly the code the emulator uses.
+add_library(hexsim_gs_stage STATIC
+  cortex_sample.cc
   dirty_derivative.cc
-  gs_emulator.cc
   ground_station.cc
   random.cc
 )
+target_include_directories(hexsim_gs_stage PUBLIC ${HEXSIM_SOURCE_DIR})
+target_link_libraries(hexsim_gs_stage PUBLIC hexsim_wire Eigen3::Eigen)
+
+# hexsim_groundstation: the Ground Station emulator (Cortex stage on simulator truth +
+# the Ground Station stage), transport-agnostic; the runner moves the bytes.
+add_library(hexsim_groundstation STATIC
+  cortex.cc
+  gs_emulator.cc
+)
 target_include_directories(hexsim_groundstation PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_groundstation PUBLIC hexsim_wire hexsim_core)
+target_link_libraries(hexsim_groundstation PUBLIC hexsim_gs_stage hexsim_core)

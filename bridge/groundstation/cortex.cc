@@ -23,24 +23,6 @@ void Require(bool ok, const char* field, const char* rule) {
 
 Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
-double WrapPi(double angle_rad) {
-  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  a -= kPi;
-  // fmod can round to exactly +pi for inputs just below an odd multiple of pi.
-  return a >= kPi ? -kPi : a;
-}
-
-// R = Rz(psi) Ry(theta) Rx(phi): R20 = -sin(theta), R21 = cos(theta) sin(phi),
-// R22 = cos(theta) cos(phi), R10 = cos(theta) sin(psi), R00 = cos(theta) cos(psi).
-Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R) {
-  const double s = std::max(-1.0, std::min(1.0, -R(2, 0)));
-  const double theta = std::asin(s);
-  const double phi = std::atan2(R(2, 1), R(2, 2));
-  const double psi = std::atan2(R(1, 0), R(0, 0));
-  return {phi, theta, WrapPi(psi)};
-}
-
 // The Cortex Server's reformatting: world z-up / body FLU to NED / body FRD.
 CortexSample ToNed(const sim::TruthState& truth) {
   const Eigen::Matrix3d flip = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();

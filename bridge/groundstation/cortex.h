@@ -22,10 +22,6 @@ namespace hexsim::groundstation {
 /// to body FRD: both are (x, -y, -z).
 Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v);
 
-/// ZYX Euler angles (phi, theta, psi) of a rotation matrix R_ned_frd (body FRD to
-/// NED): R = Rz(psi) Ry(theta) Rx(phi); theta in [-pi/2, pi/2], psi in [-pi, pi).
-Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R_ned_frd);
-
 /// Converts truth in MuJoCo frames to a noise-free CortexSample: position NED, ZYX
 /// Euler angles of body FRD w.r.t. NED (psi wrapped to [-pi, pi)), body velocity and
 /// rates in FRD. Precondition: `truth.q_world_body` is a unit quaternion.

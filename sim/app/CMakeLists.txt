@@ -14,10 +14,11 @@ add_library(hexsim_app STATIC
   bench_command.cc
   render_command.cc
   fc_emulator_command.cc
+  gs_emulator_command.cc
 )
 target_include_directories(hexsim_app PUBLIC ${HEXSIM_SOURCE_DIR})
 target_link_libraries(hexsim_app PUBLIC
-  hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire
+  hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire
   yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 

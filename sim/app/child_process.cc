@@ -107,6 +107,7 @@ ChildExit ChildProcess::Terminate(int signal, double grace_s) {
   ChildExit e;
   if (Poll(&e)) return e;
   ::kill(pid_, signal);
+  ::kill(pid_, SIGCONT);  // a stopped child acts on the signal only once it runs again
   for (double waited = 0.0; waited < grace_s; waited += 0.01) {
     if (Poll(&e)) return e;
     SleepSeconds(0.01);

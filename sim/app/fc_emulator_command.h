@@ -24,13 +24,28 @@ struct FcEmulatorOptions {
   bool noise_free = false;      ///< IMU without noise, bias, vibration or quantisation
   std::string clock_path;       ///< also publish sim time to this sim-clock file
   double status_interval_s = 0.0;  ///< print a status line to stderr this often; 0 = never
+  /// Also send the simulated room's MoCap pose stream (bridge/hexgs/mocap_pose.h, the
+  /// room's native frame: world x north, y west, z up; body FLU) to this UDP URL.
+  std::string mocap_url;
+  double mocap_rate_hz = 200.0;  ///< MoCap frame rate of that stream
+  std::string mocap_record_path; ///< also record the stream to this pose CSV
+  /// A `b` answering a `D` later than this after the `D` was queued counts as a missed
+  /// ExternControl deadline (so does a `D` never answered) [s].
+  double answer_deadline_s = 0.05;
 };
+
+/// Adds the options of the emulated board (every FcEmulatorOptions field) to `cmd`;
+/// shared by `fc-emulator` and `gs-emulator`.
+void AddFcEmulatorOptions(CLI::App* cmd, FcEmulatorOptions* options);
 
 /// Adds the `fc-emulator` subcommand to `app`; it fills `options` when parsed
 /// (exactly one of --pty and --device is required).
 CLI::App* SetupFcEmulator(CLI::App& app, FcEmulatorOptions* options);
 
-/// Runs the emulated board until the duration has passed or SIGINT/SIGTERM arrives.
+/// Runs the emulated board until the duration has passed or SIGINT/SIGTERM arrives;
+/// with `mocap_url` set it also sends one pose datagram per MoCap frame of its world.
+/// Status lines (and the final one) report the answer latency of `b` to `D` and the
+/// number of missed deadlines (`late=`).
 /// Returns 0 on a clean stop, 2 on bad input (missing device, bad model, bad option
 /// value; the message names the path or option) and 1 when the device disappears.
 int RunFcEmulator(const FcEmulatorOptions& options);

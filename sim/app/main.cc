@@ -4,6 +4,7 @@
 
 #include "sim/app/bench_command.h"
 #include "sim/app/fc_emulator_command.h"
+#include "sim/app/gs_emulator_command.h"
 #include "sim/app/render_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
   CLI::App* bench_cmd = SetupBench(app, &bench);
   FcEmulatorOptions fc_emulator;
   CLI::App* fc_emulator_cmd = SetupFcEmulator(app, &fc_emulator);
+  GsEmulatorOptions gs_emulator;
+  CLI::App* gs_emulator_cmd = SetupGsEmulator(app, &gs_emulator);
 
   try {
     app.parse(argc, argv);
@@ -40,5 +43,6 @@ int main(int argc, char** argv) {
   if (*render_cmd) return RunRender(render);
   if (*bench_cmd) return RunBench(bench);
   if (*fc_emulator_cmd) return RunFcEmulator(fc_emulator);
+  if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
   return 2;
 }

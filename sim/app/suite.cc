@@ -87,6 +87,14 @@ GoldenFile ReadGolden(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed golden file: " + e.what());
   }
+  if (!golden.metrics.is_object()) {
+    throw InputError(path + ": 'metrics' must map metric paths to numbers");
+  }
+  for (const auto& [metric, value] : golden.metrics.items()) {
+    if (!value.is_number()) {
+      throw InputError(path + ": golden metric '" + metric + "' is not a number");
+    }
+  }
   return golden;
 }
 
@@ -216,14 +224,19 @@ int RunSuite(const SuiteOptions& options) {
       for (const auto& f : c.metrics["failed"]) c.failures.push_back(f.get<std::string>());
     }
     const std::string golden_path = GoldenPathFor(c.scenario);
-    if (!c.metrics.is_null() && c.failures.empty() && options.update_golden) {
-      GoldenFile previous;
-      if (fs::exists(golden_path)) previous = ReadGolden(golden_path);
-      WriteGolden(golden_path, MakeGolden(c.metrics, previous));
-    } else if (!c.metrics.is_null() && fs::exists(golden_path)) {
-      for (const auto& f : CompareWithGolden(c.metrics, ReadGolden(golden_path))) {
-        c.failures.push_back(f);
+    // A broken golden file fails its scenario, never the whole suite.
+    try {
+      if (!c.metrics.is_null() && c.failures.empty() && options.update_golden) {
+        GoldenFile previous;
+        if (fs::exists(golden_path)) previous = ReadGolden(golden_path);
+        WriteGolden(golden_path, MakeGolden(c.metrics, previous));
+      } else if (!c.metrics.is_null() && fs::exists(golden_path)) {
+        for (const auto& f : CompareWithGolden(c.metrics, ReadGolden(golden_path))) {
+          c.failures.push_back(f);
+        }
       }
+    } catch (const std::exception& e) {
+      c.failures.push_back(e.what());
     }
     const bool pass = c.failures.empty();
     failed += pass ? 0 : 1;

@@ -1,0 +1,14 @@
+# hexsim_hexgs: the Ground Station relay for real flights (MoCap pose stream, axis
+# mapping, the Ground Station stage). No MuJoCo, no simulator code.
+add_library(hexsim_hexgs STATIC
+  axis_mapping.cc
+  hexgs_config.cc
+  mocap_pose.cc
+  relay.cc
+)
+target_include_directories(hexsim_hexgs PUBLIC ${HEXSIM_SOURCE_DIR})
+target_link_libraries(hexsim_hexgs PUBLIC hexsim_gs_stage hexsim_wire yaml-cpp Eigen3::Eigen)
+
+# hexgs: the relay executable (runs on the ground computer beside the MoCap system).
+add_executable(hexgs main.cc)
+target_link_libraries(hexgs PRIVATE hexsim_hexgs CLI11::CLI11)

@@ -1,0 +1,98 @@
+// The Ground Station relay at the heart of hexgs: MoCap poses (mocap_pose.h) in, the
+// axis mapping to NED, then exactly the emulator's Ground Station stage
+// (bridge/groundstation/ground_station.h: dirty-derivative velocities, push or trigger
+// mode, time-sync replies, optional corruption) and its packets out.
+//
+// Transport- and clock-agnostic like the stage: the caller passes the relay time (on
+// hardware CLOCK_MONOTONIC of the ground computer, which is then the Ground Station
+// clock that hexfsw's time sync measures) and moves the bytes:
+//   relay.OnPose(pose, t_receive_s);              // each datagram from the MoCap bridge
+//   relay.OnVehicleBytes(bytes, n, t_read_s);     // bytes hexfsw sent (time sync, triggers)
+//   while (relay.PopDue(t_now_s, &packet)) link.Send(packet);
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bridge/groundstation/ground_station.h"
+#include "bridge/hexgs/axis_mapping.h"
+#include "bridge/hexgs/mocap_pose.h"
+
+namespace hexsim::hexgs {
+
+/// Which instant a MoCap sample is taken to be valid at, in relay time.
+enum class SampleTime {
+  /// t = arrival time - latency_s: for a MoCap stream whose own clock is unknown.
+  kReceive,
+  /// t = MoCap time + offset, the offset being the smallest arrival minus MoCap time
+  /// seen so far minus latency_s: keeps the MoCap system's frame spacing, assumes its
+  /// clock runs at the ground computer's rate.
+  kSource,
+};
+
+/// The Ground Station stage without any synthetic corruption: no processing or link
+/// delay, no noise, no drops, no clock offset, zero time-sync turnaround (the real link
+/// and the real MoCap add their own). Sampling as the emulator (push at 10 Hz).
+groundstation::GroundStationParams HardwareGroundStationParams();
+
+/// Everything the relay is configured with.
+struct RelayParams {
+  AxisMappingParams mapping;
+  SampleTime sample_time = SampleTime::kReceive;
+  double latency_s = 0.0;  ///< MoCap latency (exposure to datagram) subtracted from sample times [s]
+  groundstation::GroundStationParams ground_station = HardwareGroundStationParams();
+};
+
+/// Counters of the relay's MoCap input.
+struct RelayStats {
+  uint64_t poses = 0;          ///< tracked poses passed to the Ground Station stage
+  uint64_t untracked = 0;      ///< LOST records (body not seen)
+  uint64_t sequence_gaps = 0;  ///< MoCap frames missing from the stream (sequence jumps)
+  uint64_t out_of_order = 0;   ///< records not later than the previous one, discarded
+};
+
+/// The relay. Not thread-safe; times must not decrease (except as described for OnPose).
+class Relay {
+ public:
+  /// Throws std::invalid_argument naming the field for a bad mapping, a negative
+  /// latency or bad Ground Station parameters.
+  explicit Relay(const RelayParams& params = {});
+
+  /// Takes a MoCap record that arrived at relay time `t_receive_s`. A tracked pose
+  /// becomes a CortexSample at its sample time (see SampleTime) for the Ground Station
+  /// stage; an untracked one only lets time pass. A record whose sample time is not
+  /// later than the previous one's is counted and discarded. Returns the sample fed to
+  /// the stage, or nullptr.
+  const groundstation::CortexSample* OnPose(const MocapPose& pose, double t_receive_s);
+
+  /// Bytes the vehicle sent, read at relay time `t_s` (see GroundStation::OnVehicleBytes).
+  void OnVehicleBytes(const uint8_t* data, size_t size, double t_s) {
+    stage_.OnVehicleBytes(data, size, t_s);
+  }
+
+  /// Moves the next packet due by `t_s` into `*packet`; false if none is due.
+  bool PopDue(double t_s, std::vector<uint8_t>* packet) { return stage_.PopDue(t_s, packet); }
+
+  /// Earliest relay time at which PopDue has work; +infinity when nothing is pending.
+  double NextEventTime() const { return stage_.NextEventTime(); }
+
+  const RelayStats& stats() const { return stats_; }
+  const groundstation::GroundStation& stage() const { return stage_; }
+  const AxisMapping& mapping() const { return mapping_; }
+
+ private:
+  RelayParams params_;
+  AxisMapping mapping_;
+  groundstation::GroundStation stage_;
+  RelayStats stats_;
+  groundstation::CortexSample last_sample_;
+  bool have_sample_ = false;
+  bool have_sequence_ = false;
+  uint64_t last_sequence_ = 0;
+  bool have_offset_ = false;
+  double source_offset_s_ = 0.0;
+  double last_t_s_ = 0.0;
+  bool have_time_ = false;
+};
+
+}  // namespace hexsim::hexgs
