@@ -422,6 +422,19 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   m["sim_time_s"] = world_->time_s();
   m["wall_time_s"] = wall_s;
   m["realtime_factor"] = world_->time_s() / std::max(1e-9, wall_s);
+  // Where the flight ended: expect bounds can ask for "landed upright, motors idle".
+  {
+    const sim::TruthState truth = world_->Truth();
+    const groundstation::CortexSample ned = groundstation::ToNed(truth);
+    double omega_max = 0.0;
+    for (double w : truth.omega) omega_max = std::max(omega_max, w);
+    const bool upright = std::cos(ned.euler_rad.x()) * std::cos(ned.euler_rad.y()) > 0.9;
+    m["final"] = {{"n_m", ned.p_ned_m.x()},       {"e_m", ned.p_ned_m.y()},
+                  {"d_m", ned.p_ned_m.z()},       {"tilt_rad", std::acos(std::min(1.0,
+                      std::cos(ned.euler_rad.x()) * std::cos(ned.euler_rad.y())))},
+                  {"upright", upright},           {"on_ground", truth.on_ground},
+                  {"motor_max_unit", omega_max}};
+  }
   const sim::VehicleParams& vp = world_->params();
   m["vehicle"] = {{"mass_kg", vp.mass_kg}, {"k_F", vp.k_F}, {"lambda_1", vp.lambda_1}};
 

@@ -68,10 +68,6 @@ std::vector<std::string> GoldenMetricPaths(const nlohmann::json& metrics) {
       }
     }
   }
-  for (const char* count : {"counts.camera_fused", "counts.camera_gated"}) {
-    double v = 0;
-    if (LookupMetric(metrics, count, &v)) paths.emplace_back(count);
-  }
   return paths;
 }
 

@@ -20,7 +20,8 @@ struct GoldenFile {
 };
 
 /// The metric paths a golden file records: mean and std of every estimation and
-/// tracking error, plus the camera-update counts.
+/// tracking error (counts are bounded by each scenario's `expect` instead: a tolerance
+/// band made for errors is meaningless on a count of 0 or 1).
 std::vector<std::string> GoldenMetricPaths(const nlohmann::json& metrics);
 
 /// Reads a golden file. Throws InputError naming the file when it is malformed.
