@@ -125,13 +125,22 @@ struct LogConfig {
   double flush_period_s = 0.5;        ///< flush the CSV files at least this often (vehicle time)
 };
 
+/// hexfsw's built-in controller parameters: ControllerParams' own defaults with the
+/// position-error integrator on, which removes the steady hover offset that the board's
+/// own attitude bias (its accelerometer drift compensation) leaves.
+inline ControllerParams DefaultFswControllerParams() {
+  ControllerParams params;
+  params.lqr.use_integrator = true;
+  return params;
+}
+
 /// Everything hexfsw reads from its YAML file.
 struct FswConfig {
   VehicleConfig vehicle;
   UnitsConfig units;
   SerialConfig serial;
   EstimatorParams estimator;  ///< vehicle constants are copied in from `vehicle`
-  ControllerParams control;   ///< vehicle (mass, g) is copied in from `vehicle`
+  ControllerParams control = DefaultFswControllerParams();  ///< vehicle (mass, g) is copied in from `vehicle`
   FlightConfig flight;
   CameraConfig camera;
   FailsafeConfig failsafe;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -94,6 +95,7 @@ class App {
   std::unique_ptr<Estimator> estimator_;
   std::deque<ImuSample> recent_imu_;  // the latest IMU samples, for re-anchoring on the ground
   uint64_t ground_anchors_ = 0;
+  double floor_d_m_ = std::numeric_limits<double>::infinity();  // d of the vehicle at rest
   double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
   FlightManager flight_;
   std::vector<uint8_t> tx_;
@@ -183,6 +185,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
       const bool on_ground = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
       if (on_ground && estimator_->initialized()) {
         estimator_ = std::make_unique<Estimator>(config_.estimator);
+        estimator_->SetFloor(floor_d_m_);
         for (const ImuSample& sample : recent_imu_) estimator_->AddImu(sample);
         ++ground_anchors_;
       }
@@ -196,7 +199,24 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   }
   // 2. The IMU frame, then the flight state machine and the controller.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
+  const bool resting = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
+  const bool was_initialized = estimator_->initialized();
+  const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
   estimator_->AddImu(board.imu);
+  // On the floor the gear carries the weight the process model does not know about, so
+  // between two re-anchoring camera fixes the prediction would fall at nearly g. The
+  // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
+  // sample, with the attitude and covariance the filter propagated.
+  if (resting && was_initialized && estimator_->initialized()) {
+    StateVec x_rest = estimator_->state();
+    x_rest.segment<3>(kN) = p_rest_ned_m;
+    x_rest.segment<3>(kU).setZero();
+    const StateCov P_rest = estimator_->covariance();
+    estimator_->InitializeAt(board.imu, x_rest, P_rest);
+    // Where it rests is the floor it cannot sink through once the motors spin up.
+    floor_d_m_ = p_rest_ned_m[2];
+    estimator_->SetFloor(floor_d_m_);
+  }
   recent_imu_.push_back(board.imu);
   while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
     recent_imu_.pop_front();

@@ -79,7 +79,7 @@ control:                       # flatness feedforward + LQR feedback, eq. (24)-(
     q_int_per_m2_s2: [0.5, 0.5, 1.0]     # position-error integrals (integrator only)
     r_acc_per_m2_s4: [1.0, 1.0, 1.0]     # n'' e'' d''
     r_psi_rate_per_rad2_s2: 1.0          # psi'
-    use_integrator: false
+    use_integrator: true         # removes the hover offset the board's own attitude bias leaves
   integral_limit_m_s: 1.0      # anti-windup clamp on each position-error integral
   limits:                      # saturations (the report's Saturate calls)
     accel_max_horizontal_m_s2: 3.0

@@ -1,6 +1,7 @@
 #include "fsw/estimation/estimator.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -201,6 +202,11 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
   initialized_ = true;
 }
 
+void Estimator::SetFloor(double floor_d_m) {
+  assert(!std::isnan(floor_d_m));
+  floor_d_m_ = floor_d_m;
+}
+
 EstimatorOutput Estimator::Output() const {
   EstimatorOutput out;
   out.initialized = initialized_;
@@ -367,6 +373,16 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
         if (result == UpdateResult::kGated) ++counters_.acc_gated;
         if (result == UpdateResult::kSingular) ++counters_.acc_singular;
       }
+    }
+    // Ground contact: the vehicle cannot be below the floor nor move down into it.
+    if (x[kD] > floor_d_m_) {
+      x[kD] = floor_d_m_;
+      // NED down velocity = third row of eq. (14) times (u, v, w); remove it if downward.
+      const Eigen::Vector3d down_in_body(-std::sin(x[kTheta]),
+                                         std::sin(x[kPhi]) * std::cos(x[kTheta]),
+                                         std::cos(x[kPhi]) * std::cos(x[kTheta]));
+      const double v_down_m_s = down_in_body.dot(x.segment<3>(kU));
+      if (v_down_m_s > 0.0) x.segment<3>(kU) -= v_down_m_s * down_in_body;
     }
     next.x = x;
     next.P = P;

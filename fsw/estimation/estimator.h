@@ -29,6 +29,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -151,6 +152,14 @@ class Estimator {
   /// std::invalid_argument when a value is non-finite.
   void InitializeAt(const ImuSample& sample, const StateVec& x, const StateCov& P);
 
+  /// Sets the floor the vehicle cannot sink through (the NED d of its reference point
+  /// when it rests on the gear): after each IMU step the estimate is kept at d <= this,
+  /// with no downward NED velocity while at it. The process model knows no ground
+  /// contact, so without it a vehicle still on the floor while its thrust builds up (or
+  /// after a touchdown) is predicted to fall through. +infinity (the default) turns the
+  /// constraint off; it survives resets. Aborts (assert) on NaN.
+  void SetFloor(double floor_d_m);
+
   /// True once initialised (and not reset since).
   bool initialized() const { return initialized_; }
   /// Time of the newest IMU sample [s]; meaningful when initialized().
@@ -187,6 +196,7 @@ class Estimator {
 
   bool initialized_ = false;
   double t_now_s_ = 0.0;
+  double floor_d_m_ = std::numeric_limits<double>::infinity();  // see SetFloor
   StateVec x_ = StateVec::Zero();
   StateCov P_ = StateCov::Zero();
   Eigen::Vector3d innov_acc_ = Eigen::Vector3d::Zero();

@@ -338,6 +338,32 @@ ImuSample HoverSample(double t_s) {
   return s;
 }
 
+TEST(EstimatorRobustness, FloorStopsAVehicleOnTheGroundFromFallingThrough) {
+  // GIVEN two filters at rest on the floor (d = 0) with the motors at idle, thrust far
+  // below the weight, one of them told where the floor is
+  EstimatorParams params;
+  Estimator free_fall(params);
+  Estimator on_floor(params);
+  on_floor.SetFloor(0.0);
+  ImuSample s = HoverSample(0.0);
+  s.motors.setConstant(8.0);
+  for (Estimator* est : {&free_fall, &on_floor}) {
+    est->InitializeAt(s, StateVec::Zero(), params.P0_diag.asDiagonal());
+  }
+  // WHEN 0.5 s of IMU samples pass without a camera fix
+  for (int i = 1; i <= 20; ++i) {
+    s.t_s = 0.025 * i;
+    free_fall.AddImu(s);
+    on_floor.AddImu(s);
+  }
+  // THEN the unconstrained filter falls at nearly g while the other stays on the floor
+  // with no downward velocity
+  EXPECT_GT(free_fall.state()[kD], 1.0);
+  EXPECT_GT(free_fall.state()[kW], 4.0);
+  EXPECT_LE(on_floor.state()[kD], 0.0);
+  EXPECT_NEAR(on_floor.state()[kW], 0.0, 1e-9);
+}
+
 TEST(EstimatorRobustness, CameraOutlierIsGatedThenOverriddenAfterConsecutiveRejections) {
   // GIVEN a settled filter with a 2-fix override limit
   EstimatorParams params;
