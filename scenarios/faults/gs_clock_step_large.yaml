@@ -1,0 +1,30 @@
+name: gs_clock_step_large
+description: >
+  Hover at 1 m; at t = 12 s the Ground Station clock jumps 0.25 s ahead. The
+  time-sync estimate must follow the step before the stamp error destabilises the
+  delayed fusion.
+duration_s: 30
+seed: 20
+initial:
+  position_ned_m: [0.0, 0.0, 0.0]
+  on_floor: true
+rc:
+  arm_s: 0.5
+  throttle_unit: 220
+fsw:
+  flight:
+    trajectory:
+      - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}
+      - {type: hover, duration_s: 3600.0}
+      - {type: land, descent_speed_m_s: 0.3, touchdown_speed_m_s: 0.1, sink_m: 0.05}
+faults:
+  - {type: gs_clock_step, t_s: 12.0, value_s: 0.25}
+metrics:
+  start_s: 8
+expect:
+  tracking.n.std: {max: 0.05}
+  tracking.e.std: {max: 0.05}
+  tracking.d.std: {max: 0.04}
+  estimation.n.std: {max: 0.04}
+  estimation.e.std: {max: 0.04}
+  tracking.n.samples: {min: 900}

@@ -1,0 +1,29 @@
+name: fault_motor_failure
+description: >
+  Hover at 1 m; at t = 12 s motor 3 (back-right) stops for good. Neither the board
+  nor the flight software is told. With the board's stock mixer and attitude loop
+  the vehicle does not keep its attitude on five motors: it rolls over and comes
+  down near the hover point; the flight software leaves the hover within about a
+  second (camera fixes gated, hold, then motors to idle at the floor). The bounds
+  check the hover before the failure and that the flight ended; the golden file
+  records the rest. (scenarios/faults/motor_failure_fly_on.yaml asks for more.)
+duration_s: 30
+seed: 9
+initial:
+  position_ned_m: [0.0, 0.0, 0.0]
+  on_floor: true
+rc:
+  arm_s: 0.5
+  throttle_unit: 220
+fsw:
+  flight:
+    trajectory:
+      - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}
+      - {type: hover, duration_s: 3600.0}
+      - {type: land, descent_speed_m_s: 0.3, touchdown_speed_m_s: 0.1, sink_m: 0.05}
+faults:
+  - {type: motor_failure, t_s: 12.0, motor: 3}
+metrics:
+  start_s: 8
+expect:
+  tracking.n.samples: {min: 150, max: 300}

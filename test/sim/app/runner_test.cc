@@ -1,0 +1,504 @@
+// Closed-loop runs through the real `hexsim run` and `hexfsw` executables:
+// determinism of the lockstep run (also with the other core busy), and what a run
+// does when hexfsw dies, hangs or loses its link, or when the scenario is bad
+// (sim/app/runner.cc, sim/app/run_command.cc).
+#include "sim/app/runner.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/app/child_process.h"
+#include "sim/app/csv_table.h"
+
+namespace hexsim::app {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kHexsim = HEXSIM_BIN_DIR "/hexsim";
+const std::string kHexfsw = HEXSIM_BIN_DIR "/hexfsw";
+
+// A short flight with every random stage on: IMU noise, MoCap jitter, camera noise
+// and link delays, gusts. Take off, hover, and a line, so the controller works.
+constexpr const char* kFlight = R"(name: runner_flight
+duration_s: 10
+seed: 5
+initial: {position_ned_m: [0.0, 0.0, 0.0], on_floor: true}
+environment: {wind_ned_m_s: [0.5, 0.0, 0.0], gust_std_m_s: 0.3, gust_tau_s: 1.0}
+rc: {arm_s: 0.5, throttle_unit: 220}
+mocap: {position_jitter_std_m: 0.0005}
+fsw:
+  flight:
+    trajectory:
+      - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}
+      - {type: smooth_line, end_ned_m: [0.5, 0.5, -1.0], max_speed_m_s: 0.5,
+         max_accel_m_s2: 0.5, hover_before_s: 0.5, hover_after_s: 0.5}
+      - {type: hover, duration_s: 3600.0}
+      - {type: land, descent_speed_m_s: 0.3, touchdown_speed_m_s: 0.1, sink_m: 0.05}
+metrics: {start_s: 5}
+)";
+
+// A scratch folder for this test binary's scenarios and run directories.
+std::string Scratch() {
+  static const std::string dir = [] {
+    const std::string d =
+        std::string(::testing::TempDir()) + "hexsim_runner_test_" + std::to_string(::getpid());
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  const std::string path = Scratch() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+size_t LineCount(const std::string& path) {
+  const std::string text = ReadBytes(path);
+  return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// One finished (or still running) `hexsim` process with its captured output.
+struct HexsimRun {
+  std::unique_ptr<ChildProcess> process;
+  std::string out_path, err_path;
+  ChildExit exit;
+  bool finished = false;
+
+  // Waits up to `timeout_s` for the process to end; returns false if it did not.
+  bool Wait(double timeout_s) {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (process->Poll(&exit)) return finished = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+  int code() const { return exit.exited ? exit.code : 128 + exit.signal; }
+  std::string err() const { return ReadBytes(err_path); }
+};
+
+// Starts `hexsim ARGS...` with stdout/stderr captured in the scratch folder.
+HexsimRun StartHexsim(const std::string& tag, const std::vector<std::string>& args) {
+  HexsimRun run;
+  run.out_path = Scratch() + "/" + tag + ".hexsim.stdout";
+  run.err_path = Scratch() + "/" + tag + ".hexsim.stderr";
+  std::remove(run.out_path.c_str());
+  std::remove(run.err_path.c_str());
+  std::vector<std::string> argv = {kHexsim};
+  argv.insert(argv.end(), args.begin(), args.end());
+  run.process = std::make_unique<ChildProcess>(argv, run.out_path, run.err_path);
+  return run;
+}
+
+// Runs `hexsim ARGS...` to its end (at most `timeout_s` of wall time).
+HexsimRun RunHexsim(const std::string& tag, const std::vector<std::string>& args,
+                    double timeout_s = 60.0) {
+  HexsimRun run = StartHexsim(tag, args);
+  EXPECT_TRUE(run.Wait(timeout_s)) << "hexsim " << tag << " did not end in " << timeout_s << " s";
+  return run;
+}
+
+// Parent pid and command name from /proc/PID/stat; false when PID is gone.
+bool ReadStat(pid_t pid, pid_t* ppid, std::string* comm, char* state) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(in, text)) return false;
+  const size_t open = text.find('('), close = text.rfind(')');
+  if (open == std::string::npos || close == std::string::npos) return false;
+  *comm = text.substr(open + 1, close - open - 1);
+  std::istringstream rest(text.substr(close + 2));
+  long parent = 0;
+  rest >> *state >> parent;
+  *ppid = static_cast<pid_t>(parent);
+  return true;
+}
+
+std::vector<pid_t> AllPids() {
+  std::vector<pid_t> pids;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (!name.empty() && name.find_first_not_of("0123456789") == std::string::npos) {
+      pids.push_back(static_cast<pid_t>(std::stol(name)));
+    }
+  }
+  return pids;
+}
+
+// The hexfsw child of `parent`, waiting up to `timeout_s` for it; -1 if none.
+pid_t FindFswChild(pid_t parent, double timeout_s) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (pid_t pid : AllPids()) {
+      pid_t ppid = 0;
+      std::string comm;
+      char state = '?';
+      if (ReadStat(pid, &ppid, &comm, &state) && ppid == parent && comm == "hexfsw") return pid;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1;
+}
+
+// Processes (other than zombies) whose command line mentions `needle`.
+std::vector<pid_t> ProcessesMentioning(const std::string& needle) {
+  std::vector<pid_t> found;
+  for (pid_t pid : AllPids()) {
+    std::string cmdline = ReadBytes("/proc/" + std::to_string(pid) + "/cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(needle) != std::string::npos) found.push_back(pid);
+  }
+  return found;
+}
+
+// True once `pid` no longer exists (a reaped process), waiting up to `timeout_s`.
+bool Gone(pid_t pid, double timeout_s) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  do {
+    if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
+// Waits until the run's truth.csv has at least `rows` rows (it is flushed every
+// simulated second), up to `timeout_s`.
+bool WaitForTruthRows(const std::string& run_dir, size_t rows, double timeout_s) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (LineCount(run_dir + "/truth.csv") > rows) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+// A child process that keeps one core busy until destroyed.
+class BusyLoop {
+ public:
+  BusyLoop() : pid_(::fork()) {
+    if (pid_ == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      volatile uint64_t spin = 0;
+      for (;;) spin = spin + 1;
+    }
+  }
+  ~BusyLoop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  BusyLoop(const BusyLoop&) = delete;
+  BusyLoop& operator=(const BusyLoop&) = delete;
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_;
+};
+
+// Checks what every failed run must leave behind: the run's logs so far, and no
+// process of the run still alive.
+void ExpectLogsAndNoOrphans(const std::string& run_dir, pid_t fsw_pid) {
+  EXPECT_GT(LineCount(run_dir + "/truth.csv"), 1u) << "truth.csv has no rows";
+  EXPECT_GT(fs::file_size(run_dir + "/events.log"), 0u) << "hexfsw's events.log is empty";
+  EXPECT_GT(fs::file_size(run_dir + "/sim_events.log"), 0u);
+  EXPECT_NE(ReadBytes(run_dir + "/sim_events.log").find(" ERROR hexsim: "), std::string::npos)
+      << "the failure is not in sim_events.log";
+  if (fsw_pid > 0) {
+    EXPECT_TRUE(Gone(fsw_pid, 2.0)) << "hexfsw pid " << fsw_pid << " still exists";
+  }
+  EXPECT_TRUE(ProcessesMentioning(run_dir).empty()) << "a process of run " << run_dir << " remains";
+}
+
+// --- Determinism -------------------------------------------------------------
+
+TEST(RunnerTest, SameSeedGivesByteIdenticalTruthAndEstimateFiveTimesWithABusyCore) {
+  const std::string scenario = WriteFile("determinism.yaml", kFlight);
+  std::vector<std::string> truth, estimate;
+  {
+    BusyLoop busy;
+    ASSERT_GT(busy.pid(), 0);
+    for (int i = 0; i < 5; ++i) {
+      const std::string dir = Scratch() + "/det_" + std::to_string(i);
+      HexsimRun run = RunHexsim("det" + std::to_string(i),
+                                {"run", scenario, "--out", dir, "--quiet"});
+      ASSERT_EQ(run.code(), kRunPassed) << run.err();
+      truth.push_back(ReadBytes(dir + "/truth.csv"));
+      estimate.push_back(ReadBytes(dir + "/estimate.csv"));
+    }
+  }
+  // 10 s at the 200 Hz Cortex rate; about 48.8 Hz of IMU frames for most of it.
+  EXPECT_GE(std::count(truth[0].begin(), truth[0].end(), '\n'), 2000);
+  EXPECT_GE(std::count(estimate[0].begin(), estimate[0].end(), '\n'), 300);
+  for (int i = 1; i < 5; ++i) {
+    EXPECT_TRUE(truth[i] == truth[0]) << "truth.csv of run " << i << " differs from run 0";
+    EXPECT_TRUE(estimate[i] == estimate[0]) << "estimate.csv of run " << i << " differs from run 0";
+  }
+
+  // The comparison can fail: another seed gives other noise, hence other files.
+  const std::string dir = Scratch() + "/det_seed";
+  HexsimRun other = RunHexsim("det_seed", {"run", scenario, "--out", dir, "--quiet", "--seed", "6"});
+  ASSERT_EQ(other.code(), kRunPassed) << other.err();
+  EXPECT_FALSE(ReadBytes(dir + "/truth.csv") == truth[0]);
+  EXPECT_FALSE(ReadBytes(dir + "/estimate.csv") == estimate[0]);
+}
+
+// --- hexfsw failures ---------------------------------------------------------
+
+TEST(RunnerTest, HexfswKilledMidRunEndsTheRunWithExitCode3AndItsStderrTail) {
+  const std::string scenario = WriteFile("kill.yaml", kFlight);
+  const std::string dir = Scratch() + "/killed";
+  HexsimRun run = StartHexsim("killed", {"run", scenario, "--out", dir, "--quiet",
+                                         "--set", "duration_s=600"});
+  const pid_t fsw = FindFswChild(run.process->pid(), 10.0);
+  ASSERT_GT(fsw, 0) << "no hexfsw child of hexsim found";
+  // Two simulated seconds flown (truth.csv is flushed every second), then SIGKILL.
+  ASSERT_TRUE(WaitForTruthRows(dir, 400, 20.0));
+  ASSERT_EQ(::kill(fsw, SIGKILL), 0);
+  ASSERT_TRUE(run.Wait(20.0));
+
+  EXPECT_EQ(run.code(), kRunFswFailed);
+  const std::string err = run.err();
+  EXPECT_NE(err.find("hexfsw crashed at t="), std::string::npos) << err;
+  EXPECT_NE(err.find("killed by signal"), std::string::npos) << err;
+  EXPECT_NE(err.find("its stderr ends:"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/metrics.json")) << "an aborted run must not claim metrics";
+  ExpectLogsAndNoOrphans(dir, fsw);
+}
+
+TEST(RunnerTest, HexfswStoppedMidRunTimesOutWithExitCode3) {
+  const std::string scenario = WriteFile("stop.yaml", kFlight);
+  const std::string dir = Scratch() + "/stopped";
+  HexsimRun run = StartHexsim("stopped", {"run", scenario, "--out", dir, "--quiet", "--timeout",
+                                          "2", "--set", "duration_s=600"});
+  const pid_t fsw = FindFswChild(run.process->pid(), 10.0);
+  ASSERT_GT(fsw, 0) << "no hexfsw child of hexsim found";
+  ASSERT_TRUE(WaitForTruthRows(dir, 400, 20.0));
+  ASSERT_EQ(::kill(fsw, SIGSTOP), 0);
+  const auto stopped_at = std::chrono::steady_clock::now();
+  ASSERT_TRUE(run.Wait(30.0));
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped_at).count();
+
+  EXPECT_EQ(run.code(), kRunFswFailed);
+  const std::string err = run.err();
+  EXPECT_NE(err.find("hexfsw did not answer within 2 s of wall time"), std::string::npos) << err;
+  EXPECT_NE(err.find("its stderr ends:"), std::string::npos) << err;
+  // The timeout is honoured (with room for a loaded machine); the stopped child is
+  // ended, not waited on forever.
+  EXPECT_GE(waited_s, 1.9);
+  EXPECT_LT(waited_s, 15.0);
+  ExpectLogsAndNoOrphans(dir, fsw);
+}
+
+TEST(RunnerTest, FswThatNeverStartsTimesOutWithExitCode3) {
+  const std::string scenario = WriteFile("mute.yaml", kFlight);
+  // A flight-software stand-in that never opens its Ground Station port.
+  // It keeps its arguments (and so the run directory) in its command line.
+  const std::string fake = WriteFile("mute_fsw.sh", "#!/bin/sh\nwhile :; do sleep 0.05; done\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const std::string dir = Scratch() + "/mute";
+  const auto start = std::chrono::steady_clock::now();
+  HexsimRun run = RunHexsim("mute", {"run", scenario, "--out", dir, "--quiet", "--timeout", "2",
+                                     "--fsw", fake});
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(run.code(), kRunFswFailed);
+  EXPECT_NE(run.err().find("did not report its Ground Station port within"), std::string::npos)
+      << run.err();
+  EXPECT_LT(waited_s, 15.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_TRUE(ProcessesMentioning(fake).empty()) << "the stand-in still runs";
+}
+
+
+TEST(RunnerTest, InterruptEndsBothProcessesWithExitCode130AndFlushedLogs) {
+  const std::string scenario = WriteFile("interrupt.yaml", kFlight);
+  const std::string dir = Scratch() + "/interrupted";
+  HexsimRun run = StartHexsim("interrupted", {"run", scenario, "--out", dir, "--quiet",
+                                              "--set", "duration_s=600"});
+  const pid_t fsw = FindFswChild(run.process->pid(), 10.0);
+  ASSERT_GT(fsw, 0);
+  ASSERT_TRUE(WaitForTruthRows(dir, 400, 20.0));
+  ASSERT_EQ(::kill(run.process->pid(), SIGINT), 0);
+  ASSERT_TRUE(run.Wait(20.0));
+  EXPECT_EQ(run.code(), kRunInterrupted);
+  EXPECT_NE(run.err().find("interrupted"), std::string::npos) << run.err();
+  EXPECT_TRUE(Gone(fsw, 2.0));
+  EXPECT_TRUE(ProcessesMentioning(dir).empty());
+  EXPECT_GT(LineCount(dir + "/truth.csv"), 400u);
+  EXPECT_GT(LineCount(dir + "/estimate.csv"), 50u);
+}
+
+// --- Bad input ---------------------------------------------------------------
+
+TEST(RunnerTest, UnknownScenarioKeyIsExitCode2NamingFileLineAndKey) {
+  std::string text = kFlight;
+  text.replace(text.find("environment:"), 12, "enviroment:");
+  const std::string scenario = WriteFile("unknown_key.yaml", text);
+  const std::string dir = Scratch() + "/unknown_key";
+  HexsimRun run = RunHexsim("unknown_key", {"run", scenario, "--out", dir, "--quiet"});
+  EXPECT_EQ(run.code(), kRunBadInput);
+  const std::string err = run.err();
+  EXPECT_NE(err.find(scenario + ":5:"), std::string::npos) << err;
+  EXPECT_NE(err.find("enviroment"), std::string::npos) << err;
+  EXPECT_NE(err.find("unknown key"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/truth.csv")) << "no flight may start on bad input";
+}
+
+TEST(RunnerTest, ScenarioTypeErrorIsExitCode2NamingFileLineAndKey) {
+  std::string text = kFlight;
+  text.replace(text.find("duration_s: 10"), 14, "duration_s: ten");
+  const std::string scenario = WriteFile("type_error.yaml", text);
+  const std::string dir = Scratch() + "/type_error";
+  HexsimRun run = RunHexsim("type_error", {"run", scenario, "--out", dir, "--quiet"});
+  EXPECT_EQ(run.code(), kRunBadInput);
+  const std::string err = run.err();
+  EXPECT_NE(err.find(scenario + ":2:"), std::string::npos) << err;
+  EXPECT_NE(err.find("duration_s"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/truth.csv"));
+}
+
+TEST(RunnerTest, SetOverrideTypeErrorIsExitCode2NamingTheKey) {
+  const std::string scenario = WriteFile("set_error.yaml", kFlight);
+  const std::string dir = Scratch() + "/set_error";
+  HexsimRun run = RunHexsim("set_error", {"run", scenario, "--out", dir, "--quiet", "--set",
+                                          "environment.gust_std_m_s=[1, 2]"});
+  EXPECT_EQ(run.code(), kRunBadInput);
+  EXPECT_NE(run.err().find("gust_std_m_s"), std::string::npos) << run.err();
+}
+
+TEST(RunnerTest, BadFswOverrideIsReportedWithHexfswsMessage) {
+  // The fsw: block is checked by hexfsw itself; hexsim reports its start-up exit with
+  // the stderr tail, which names the key.
+  std::string text = kFlight;
+  text.replace(text.find("fsw:\n"), 5, "fsw:\n  control: {lqr: {q_pos_per_m3: [1, 1, 1]}}\n");
+  const std::string scenario = WriteFile("fsw_error.yaml", text);
+  const std::string dir = Scratch() + "/fsw_error";
+  HexsimRun run = RunHexsim("fsw_error", {"run", scenario, "--out", dir, "--quiet"});
+  EXPECT_EQ(run.code(), kRunFswFailed);
+  const std::string err = run.err();
+  EXPECT_NE(err.find("hexfsw exited during start-up (exit code 2)"), std::string::npos) << err;
+  EXPECT_NE(err.find("q_pos_per_m3"), std::string::npos) << err;
+  EXPECT_TRUE(ProcessesMentioning(dir).empty());
+}
+
+// --- Failsafe outcomes of the regression flights -----------------------------
+
+// The end of a flight as its logs tell it.
+struct FlightEnd {
+  std::vector<std::string> modes;  // control.csv modes in order, repeats removed
+  double n_m = 0, e_m = 0, d_m = 0, tilt_rad = 0;
+  double d_rest_m = 0;             // truth d of the first row (standing on the gear)
+  double max_motor_unit = 0;       // largest motor speed in the last row
+  double max_excursion_m = 0;      // largest horizontal distance from the start
+};
+
+FlightEnd ReadFlightEnd(const std::string& dir) {
+  FlightEnd end;
+  const CsvTable control = CsvTable::Read(dir + "/control.csv");
+  for (const std::string& mode : control.TextColumn("mode")) {
+    if (end.modes.empty() || end.modes.back() != mode) end.modes.push_back(mode);
+  }
+  const CsvTable truth = CsvTable::Read(dir + "/truth.csv");
+  const std::vector<double>& n = truth.Column("n_m");
+  const std::vector<double>& e = truth.Column("e_m");
+  const size_t last = n.size() - 1;
+  end.n_m = n[last];
+  end.e_m = e[last];
+  end.d_m = truth.Column("d_m")[last];
+  end.d_rest_m = truth.Column("d_m")[0];
+  end.tilt_rad = std::hypot(truth.Column("phi_rad")[last], truth.Column("theta_rad")[last]);
+  for (int i = 1; i <= 6; ++i) {
+    end.max_motor_unit =
+        std::max(end.max_motor_unit, truth.Column("omega_" + std::to_string(i))[last]);
+  }
+  for (size_t i = 0; i < n.size(); ++i) {
+    end.max_excursion_m = std::max(end.max_excursion_m, std::hypot(n[i] - n[0], e[i] - e[0]));
+  }
+  return end;
+}
+
+// Runs a regression scenario by name and returns its end.
+FlightEnd FlyRegression(const std::string& name) {
+  const std::string dir = Scratch() + "/" + name;
+  HexsimRun run = RunHexsim(name, {"run", HEXSIM_SOURCE_DIR "/scenarios/regression/" + name + ".yaml",
+                                   "--out", dir, "--quiet"});
+  EXPECT_TRUE(run.code() == kRunPassed || run.code() == kRunExpectFailed) << run.err();
+  return ReadFlightEnd(dir);
+}
+
+std::string Joined(const std::vector<std::string>& parts) {
+  std::string text;
+  for (const std::string& p : parts) text += (text.empty() ? "" : " ") + p;
+  return text;
+}
+
+constexpr double kIdleMotorUnit = 15.0;  // Gas_Min 8 plus attitude-loop trim: idling
+
+TEST(FailsafeTest, TakeoffAndLandingEndsIdleUprightWhereItStarted) {
+  const FlightEnd end = FlyRegression("takeoff_landing");
+  EXPECT_EQ(Joined(end.modes), "wait takeoff hover land idle");
+  EXPECT_NEAR(end.d_m, end.d_rest_m, 0.03) << "not standing on the floor";
+  EXPECT_LT(end.tilt_rad, 0.05);
+  EXPECT_LT(std::hypot(end.n_m - 0.5, end.e_m + 0.5), 0.15) << "landed away from the take-off point";
+  EXPECT_LT(end.max_motor_unit, kIdleMotorUnit);
+}
+
+TEST(FailsafeTest, MocapOutageLongerThanTheLandTimeLandsAndStaysDown) {
+  // 4 s without fixes: hold after camera_lost_hold_s (1 s), failsafe landing after
+  // camera_lost_land_s (3 s), idle at the floor; no take-off when the fixes return.
+  const FlightEnd end = FlyRegression("fault_mocap_outage");
+  EXPECT_EQ(Joined(end.modes), "wait takeoff hover failsafe idle");
+  const std::string events = ReadBytes(Scratch() + "/fault_mocap_outage/events.log");
+  const size_t hold = events.find("holding on dead reckoning");
+  const size_t land = events.find("failsafe landing");
+  ASSERT_NE(hold, std::string::npos);
+  ASSERT_NE(land, std::string::npos);
+  EXPECT_LT(hold, land);
+  EXPECT_NEAR(end.d_m, end.d_rest_m, 0.03) << "not standing on the floor";
+  EXPECT_LT(end.tilt_rad, 0.05) << "not upright";
+  EXPECT_LT(end.max_excursion_m, 2.0) << "dead reckoning drifted too far";
+  EXPECT_LT(end.max_motor_unit, kIdleMotorUnit);
+}
+
+
+TEST(FailsafeTest, ShortFaultsDoNotInterruptTheHover) {
+  for (const char* name : {"fault_imu_hiccup", "fault_serial_stall", "fault_gs_clock_step"}) {
+    SCOPED_TRACE(name);
+    const FlightEnd end = FlyRegression(name);
+    EXPECT_EQ(Joined(end.modes), "wait takeoff hover");
+    EXPECT_LT(end.tilt_rad, 0.1);
+    EXPECT_NEAR(end.d_m, -1.0 + end.d_rest_m, 0.1) << "not at the 1 m hover";
+  }
+}
+
+}  // namespace
+}  // namespace hexsim::app
