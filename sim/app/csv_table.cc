@@ -30,53 +30,76 @@ bool ParseNumber(const std::string& text, double* value) {
 }  // namespace
 
 CsvTable CsvTable::Read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
+  // Two streaming passes keep memory to the numbers themselves (a 10-minute run has
+  // hundreds of thousands of cells): the first checks the shape and finds the text
+  // columns, the second stores the values.
   CsvTable table;
   table.path_ = path;
-  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (content.empty()) throw InputError(path + ": file is empty (no header line)");
-  // A file that does not end in a newline was cut mid-row: drop that row.
-  if (content.back() != '\n') {
-    const size_t last = content.find_last_of('\n');
-    table.truncated_ = last != std::string::npos;
-    content = last == std::string::npos ? content : content.substr(0, last + 1);
+  std::vector<std::string> names;
+  std::vector<bool> numeric;
+  size_t complete_rows = 0;
+  {
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": cannot open file");
+    std::string header;
+    if (!std::getline(in, header) || header.empty()) {
+      throw InputError(path + ": file is empty (no header line)");
+    }
+    names = SplitCells(header);
+    numeric.assign(names.size(), true);
+    std::string line;
+    int line_no = 1;
+    while (std::getline(in, line)) {
+      ++line_no;
+      // A last line without its newline was cut mid-row (a run that was killed).
+      if (in.eof()) {
+        table.truncated_ = !line.empty();
+        break;
+      }
+      if (line.empty()) continue;
+      const std::vector<std::string> cells = SplitCells(line);
+      if (cells.size() != names.size()) {
+        throw InputError(path + ":" + std::to_string(line_no) + ": expected " +
+                         std::to_string(names.size()) + " cells, found " +
+                         std::to_string(cells.size()));
+      }
+      double value = 0.0;
+      for (size_t c = 0; c < cells.size(); ++c) {
+        if (numeric[c] && !ParseNumber(cells[c], &value)) numeric[c] = false;
+      }
+      ++complete_rows;
+    }
   }
-  std::istringstream lines(content);
-  std::string header;
-  std::getline(lines, header);
-  const std::vector<std::string> names = SplitCells(header);
-  if (names.empty()) throw InputError(path + ":1: empty header line");
-
-  std::vector<std::vector<std::string>> cells_by_column(names.size());
+  std::ifstream in(path);
   std::string line;
-  int line_no = 1;
-  while (std::getline(lines, line)) {
-    ++line_no;
+  std::getline(in, line);
+  for (size_t c = 0; c < names.size(); ++c) {
+    if (numeric[c]) {
+      table.numeric_[names[c]].reserve(complete_rows);
+    } else {
+      table.text_[names[c]].reserve(complete_rows);
+    }
+  }
+  while (table.rows_ < complete_rows && std::getline(in, line)) {
     if (line.empty()) continue;
     std::vector<std::string> cells = SplitCells(line);
-    if (cells.size() != names.size()) {
-      throw InputError(path + ":" + std::to_string(line_no) + ": expected " +
-                       std::to_string(names.size()) + " cells, found " +
-                       std::to_string(cells.size()));
+    for (size_t c = 0; c < names.size(); ++c) {
+      if (numeric[c]) {
+        double value = 0.0;
+        ParseNumber(cells[c], &value);
+        table.numeric_[names[c]].push_back(value);
+      } else {
+        table.text_[names[c]].push_back(std::move(cells[c]));
+      }
     }
-    for (size_t c = 0; c < names.size(); ++c) cells_by_column[c].push_back(std::move(cells[c]));
     ++table.rows_;
-  }
-  // A column is numeric when every cell parses as a number.
-  for (size_t c = 0; c < names.size(); ++c) {
-    std::vector<double> numbers(cells_by_column[c].size());
-    bool numeric = true;
-    for (size_t r = 0; r < numbers.size() && numeric; ++r) {
-      numeric = ParseNumber(cells_by_column[c][r], &numbers[r]);
-    }
-    if (numeric) table.numeric_[names[c]] = std::move(numbers);
-    table.text_[names[c]] = std::move(cells_by_column[c]);
   }
   return table;
 }
 
-bool CsvTable::Has(const std::string& name) const { return text_.count(name) != 0; }
+bool CsvTable::Has(const std::string& name) const {
+  return numeric_.count(name) != 0 || text_.count(name) != 0;
+}
 
 const std::vector<double>& CsvTable::Column(const std::string& name) const {
   const auto it = numeric_.find(name);
@@ -89,7 +112,10 @@ const std::vector<double>& CsvTable::Column(const std::string& name) const {
 
 const std::vector<std::string>& CsvTable::TextColumn(const std::string& name) const {
   const auto it = text_.find(name);
-  if (it == text_.end()) throw InputError(path_ + ": missing column '" + name + "'");
+  if (it == text_.end()) {
+    throw InputError(path_ + ": " + (Has(name) ? "numeric" : "missing") + " column '" + name +
+                     "' where text was expected");
+  }
   return it->second;
 }
 

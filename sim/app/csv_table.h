@@ -10,8 +10,8 @@ namespace hexsim::app {
 /// A numeric CSV table held column-wise.
 class CsvTable {
  public:
-  /// Reads `path`. Non-numeric cells (for example a `mode` column) are kept as text in
-  /// text columns. A truncated last line (a run that was killed) is dropped and
+  /// Reads `path`. A column whose cells are all numbers is numeric; any other (for
+  /// example a `mode` column) is kept as text. A truncated last line (a run that was killed) is dropped and
   /// reported by truncated_last_line(). Throws InputError naming the file when it is
   /// missing, empty, or a row has the wrong number of cells (with its line number).
   static CsvTable Read(const std::string& path);
@@ -20,7 +20,8 @@ class CsvTable {
   bool Has(const std::string& name) const;
   /// The numeric column `name`. Throws InputError naming the file and column if absent.
   const std::vector<double>& Column(const std::string& name) const;
-  /// The text column `name` (every cell as written). Throws like Column().
+  /// The text column `name` (a column with a non-numeric cell; every cell as written).
+  /// Throws InputError naming the file and column when it is absent or numeric.
   const std::vector<std::string>& TextColumn(const std::string& name) const;
   size_t rows() const { return rows_; }
   bool truncated_last_line() const { return truncated_; }
