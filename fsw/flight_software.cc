@@ -78,6 +78,7 @@ class App {
   bool SendBurst(const std::vector<mk::Message>& burst);
   std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
   void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
+  void AfterAnswer(double t_s);
   int LinkLost(double t_s, const std::string& why);
   void SendRelease();
   void LogStats(double t_s);
@@ -100,7 +101,8 @@ class App {
   FlightManager flight_;
   std::vector<uint8_t> tx_;
   std::vector<mk::Frame> rx_frames_;
-  std::vector<CameraMeasurement> cameras_;
+  std::vector<CameraMeasurement> cameras_;  // read at the D frame being answered
+  ControlRow pending_control_;              // its control.csv row, written after the answer
   uint64_t undecodable_ = 0;
   double next_stats_t_s_ = 0.0;
   bool stats_started_ = false;
@@ -157,11 +159,81 @@ void App::LogStats(double t_s) {
   Event(t_s, EventLevel::kInfo, "stats", out.str());
 }
 
-// The answer to one D frame, in the order of docs/lockstep.md.
+// The answer to one D frame, in the order of docs/lockstep.md: everything the
+// ExternControl command needs, and nothing more, so that the board gets its answer
+// as early as possible. The slower work (camera fusion, logs) follows the answer in
+// AfterAnswer().
 void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst) {
-  // 1. Ground Station packets first, so camera fixes land at a deterministic frame.
+  // 1. Ground Station packets are read first, so camera fixes land at a deterministic
+  //    frame; they are fused after the answer (AfterAnswer), in time for the next one.
   cameras_.clear();
   gs_->Drain(t_s, &cameras_);
+  // 2. The IMU frame, then the flight state machine and the controller.
+  const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
+  const bool resting = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
+  const bool was_initialized = estimator_->initialized();
+  const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
+  estimator_->AddImu(board.imu);
+  // On the floor the gear carries the weight the process model does not know about, so
+  // between two re-anchoring camera fixes the prediction would fall at nearly g. The
+  // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
+  // sample, with the attitude and covariance the filter propagated.
+  if (resting && was_initialized && estimator_->initialized()) {
+    StateVec x_rest = estimator_->state();
+    x_rest.segment<3>(kN) = p_rest_ned_m;
+    x_rest.segment<3>(kU).setZero();
+    const StateCov P_rest = estimator_->covariance();
+    estimator_->InitializeAt(board.imu, x_rest, P_rest);
+    // Where it rests is the floor it cannot sink through once the motors spin up.
+    floor_d_m_ = p_rest_ned_m[2];
+    estimator_->SetFloor(floor_d_m_);
+  }
+  recent_imu_.push_back(board.imu);
+  while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
+    recent_imu_.pop_front();
+  }
+  const EstimatorOutput estimate = estimator_->Output();
+  bool armed = true;
+  for (int i = 0; i < 6; ++i) armed = armed && board.imu.motors[i] >= config_.flight.armed_motor_min_unit;
+  // The newest camera fix in use: fused or initialised earlier, or fused later by the
+  // estimator when the IMU passed its time.
+  if (estimate.cam_age_s >= 0.0) {
+    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, estimate.t_s - estimate.cam_age_s);
+  }
+  const double last_fused_t_s = last_fix_t_img_s_;
+  const FlightStep step = flight_.Step(t_s, estimate, armed, last_fused_t_s);
+  if (!step.event.empty()) Event(t_s, EventLevel::kInfo, "flight", step.event);
+  const ExternControlFields fields =
+      step.motors_on ? ToExternControl(step.command, config_.vehicle, config_.units.extern_control)
+                     : ExternControlFields{};
+  // 3. Ground Station packets due now, before the serial answer.
+  gs_->SendDue(t_s);
+  // 4. The serial burst: housekeeping, then the ExternControl frame last.
+  session_.AnswerDebug(t_s, MakeExternControl(fields, 0, true), burst);
+  ControlRow& row = pending_control_;
+  row.t_s = t_s;
+  for (int i = 0; i < 3; ++i) {
+    row.ref_p_ned_m[i] = step.reference.p_ned_m[i];
+    row.ref_v_ned_m_s[i] = step.reference.v_ned_m_s[i];
+  }
+  row.ref_psi_rad = step.reference.psi_rad;
+  row.thrust_N = step.command.thrust_N;
+  row.phi_cmd_rad = step.command.phi_rad;
+  row.theta_cmd_rad = step.command.theta_rad;
+  row.r_cmd_rad_s = step.command.r_rad_s;
+  row.nick = fields.nick;
+  row.roll = fields.roll;
+  row.yaw = fields.yaw;
+  row.gas = fields.gas;
+  row.frame = session_.last_frame();
+  row.mode = ToString(step.mode);
+}
+
+// After the answer to the D frame at `t_s` has been written: fuses the camera packets
+// read at that frame (through the delayed-update buffer) and writes the frame's log rows.
+// Uses no clock: everything is stamped `t_s`, so the logs do not depend on how long this
+// takes while the board runs on.
+void App::AfterAnswer(double t_s) {
   for (const CameraMeasurement& m : cameras_) {
     CameraRow row;
     row.t_s = t_s;
@@ -197,30 +269,8 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
     }
     log_->Camera(row);
   }
-  // 2. The IMU frame, then the flight state machine and the controller.
-  const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
-  const bool resting = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
-  const bool was_initialized = estimator_->initialized();
-  const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
-  estimator_->AddImu(board.imu);
-  // On the floor the gear carries the weight the process model does not know about, so
-  // between two re-anchoring camera fixes the prediction would fall at nearly g. The
-  // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
-  // sample, with the attitude and covariance the filter propagated.
-  if (resting && was_initialized && estimator_->initialized()) {
-    StateVec x_rest = estimator_->state();
-    x_rest.segment<3>(kN) = p_rest_ned_m;
-    x_rest.segment<3>(kU).setZero();
-    const StateCov P_rest = estimator_->covariance();
-    estimator_->InitializeAt(board.imu, x_rest, P_rest);
-    // Where it rests is the floor it cannot sink through once the motors spin up.
-    floor_d_m_ = p_rest_ned_m[2];
-    estimator_->SetFloor(floor_d_m_);
-  }
-  recent_imu_.push_back(board.imu);
-  while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
-    recent_imu_.pop_front();
-  }
+  cameras_.clear();
+  // The estimate at t_s with every measurement received up to t_s.
   const EstimatorOutput estimate = estimator_->Output();
   if (estimate.initialized) {
     EstimateRow row;
@@ -234,41 +284,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
     row.cam_age_s = estimate.cam_age_s;
     log_->Estimate(row);
   }
-  bool armed = true;
-  for (int i = 0; i < 6; ++i) armed = armed && board.imu.motors[i] >= config_.flight.armed_motor_min_unit;
-  // The newest camera fix in use: fused or initialised from here, or fused later by the
-  // estimator when the IMU passed its time.
-  if (estimate.cam_age_s >= 0.0) {
-    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, estimate.t_s - estimate.cam_age_s);
-  }
-  const double last_fused_t_s = last_fix_t_img_s_;
-  const FlightStep step = flight_.Step(t_s, estimate, armed, last_fused_t_s);
-  if (!step.event.empty()) Event(t_s, EventLevel::kInfo, "flight", step.event);
-  const ExternControlFields fields =
-      step.motors_on ? ToExternControl(step.command, config_.vehicle, config_.units.extern_control)
-                     : ExternControlFields{};
-  // 3. Ground Station packets due now, before the serial answer.
-  gs_->SendDue(t_s);
-  // 4. The serial burst: housekeeping, then the ExternControl frame last.
-  session_.AnswerDebug(t_s, MakeExternControl(fields, 0, true), burst);
-  ControlRow row;
-  row.t_s = t_s;
-  for (int i = 0; i < 3; ++i) {
-    row.ref_p_ned_m[i] = step.reference.p_ned_m[i];
-    row.ref_v_ned_m_s[i] = step.reference.v_ned_m_s[i];
-  }
-  row.ref_psi_rad = step.reference.psi_rad;
-  row.thrust_N = step.command.thrust_N;
-  row.phi_cmd_rad = step.command.phi_rad;
-  row.theta_cmd_rad = step.command.theta_rad;
-  row.r_cmd_rad_s = step.command.r_rad_s;
-  row.nick = fields.nick;
-  row.roll = fields.roll;
-  row.yaw = fields.yaw;
-  row.gas = fields.gas;
-  row.frame = session_.last_frame();
-  row.mode = ToString(step.mode);
-  log_->Control(row);
+  log_->Control(pending_control_);
 }
 
 // Handles one frame from the board; returns an exit code when the run must end.
@@ -311,6 +327,7 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
       break;
   }
   if (!burst.empty() && !SendBurst(burst)) return LinkLost(t_s, "cannot write to " + port_->path());
+  if (event == FcEvent::kDebug) AfterAnswer(t_s);
   return std::nullopt;
 }
 

@@ -58,6 +58,8 @@ double GsClient::GsToVehicleS(int64_t stamp_gs_us) const {
 }
 
 void GsClient::Drain(double t_s, std::vector<CameraMeasurement>* out) {
+  // Called at every D frame; most have no packet waiting.
+  if (!channel_.link().Ready()) return;
   channel_.Service(t_s);
   scratch_.clear();
   channel_.Drain(&scratch_);

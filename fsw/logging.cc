@@ -105,26 +105,34 @@ void RunLog::Flush() {
 }
 
 void RunLog::Estimate(const EstimateRow& row) {
-  std::fprintf(estimate_, "%.6f", row.t_s);
-  for (double value : row.x) std::fprintf(estimate_, ",%.9g", value);
-  for (double value : row.P_diag) std::fprintf(estimate_, ",%.9g", value);
-  std::fprintf(estimate_, ",%.9g,%.9g,%.6f\n", row.innov_acc_x, row.innov_acc_y, row.cam_age_s);
+  line_.Fixed(row.t_s, 6);
+  for (double value : row.x) line_.General(value, 9);
+  for (double value : row.P_diag) line_.General(value, 9);
+  line_.General(row.innov_acc_x, 9).General(row.innov_acc_y, 9).Fixed(row.cam_age_s, 6);
+  line_.WriteTo(estimate_);
   MaybeFlush(row.t_s);
 }
 
 void RunLog::Control(const ControlRow& row) {
-  std::fprintf(control_, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d,%s\n",
-               row.t_s, row.ref_p_ned_m[0], row.ref_p_ned_m[1], row.ref_p_ned_m[2],
-               row.ref_v_ned_m_s[0], row.ref_v_ned_m_s[1], row.ref_v_ned_m_s[2], row.ref_psi_rad,
-               row.thrust_N, row.phi_cmd_rad, row.theta_cmd_rad, row.r_cmd_rad_s, row.nick, row.roll,
-               row.yaw, row.gas, row.frame, row.mode.c_str());
+  line_.Fixed(row.t_s, 6);
+  for (double value : row.ref_p_ned_m) line_.General(value, 9);
+  for (double value : row.ref_v_ned_m_s) line_.General(value, 9);
+  for (double value : {row.ref_psi_rad, row.thrust_N, row.phi_cmd_rad, row.theta_cmd_rad,
+                       row.r_cmd_rad_s}) {
+    line_.General(value, 9);
+  }
+  for (int value : {row.nick, row.roll, row.yaw, row.gas, row.frame}) line_.Int(value);
+  line_.Text(row.mode);
+  line_.WriteTo(control_);
   MaybeFlush(row.t_s);
 }
 
 void RunLog::Camera(const CameraRow& row) {
-  std::fprintf(camera_, "%.6f,%u,%.6f,%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%s\n", row.t_s, row.seq,
-               row.stamp_gs_s, row.t_img_s, row.delay_s, row.n_m, row.e_m, row.d_m, row.psi_rad,
-               row.status.c_str());
+  line_.Fixed(row.t_s, 6).Int(row.seq);
+  for (double value : {row.stamp_gs_s, row.t_img_s, row.delay_s}) line_.Fixed(value, 6);
+  for (double value : {row.n_m, row.e_m, row.d_m, row.psi_rad}) line_.General(value, 9);
+  line_.Text(row.status);
+  line_.WriteTo(camera_);
   MaybeFlush(row.t_s);
 }
 

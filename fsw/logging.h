@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <string>
 
+#include "bridge/wire/csv_line.h"
+
 namespace hexsim::fsw {
 
 /// One row of estimate.csv: the filter output at an IMU frame.
@@ -109,6 +111,7 @@ class RunLog {
   std::FILE* events_ = nullptr;
   std::FILE* echo_ = nullptr;
   EventLevel echo_level_ = EventLevel::kWarn;
+  wire::CsvLine line_;  // the row being formatted
 };
 
 }  // namespace hexsim::fsw

@@ -205,6 +205,8 @@ std::unique_ptr<World> World::Load(const std::string& room_xml_path, const World
 
 const VehicleParams& World::params() const { return impl_->params; }
 
+const RotorArray& World::motor_setpoints() const { return impl_->motors.omega_des; }
+
 void World::SetMotorSetpoints(const RotorArray& omega_des) {
   for (int i = 0; i < kNumRotors; ++i) impl_->motors.omega_des[i] = ClampSetpoint(omega_des[i], impl_->params);
 }

@@ -81,6 +81,8 @@ class World {
   /// switches the motor off (target 0, as when disarmed). Index 0 is motor 1 of eq. (16).
   /// The motors follow from the next Step() on.
   void SetMotorSetpoints(const RotorArray& omega_des);
+  /// The six setpoints in effect (after the clamp), motor units.
+  const RotorArray& motor_setpoints() const;
   /// Sets the six motor speeds and their setpoints at once (each through the same clamp as
   /// SetMotorSetpoints), effective immediately: the rotor forces are recomputed for the
   /// current state. For initial states in flight and for tests.

@@ -124,10 +124,7 @@ IoResult WriteAllFd(int fd, const uint8_t* data, size_t size, int timeout_ms) {
 
 bool WaitReadableFd(int fd, int timeout_ms) {
   pollfd pfd{fd, POLLIN, 0};
-  int ready;
-  do {
-    ready = ::poll(&pfd, 1, timeout_ms);
-  } while (ready < 0 && errno == EINTR);
+  const int ready = ::poll(&pfd, 1, timeout_ms);  // EINTR: false, the caller looks again
   return ready > 0 && (pfd.revents & (POLLIN | POLLHUP | POLLERR | POLLNVAL)) != 0;
 }
 

@@ -41,7 +41,9 @@ IoResult WriteFd(int fd, const uint8_t* data, size_t size);
 IoResult WriteAllFd(int fd, const uint8_t* data, size_t size, int timeout_ms);
 
 /// Waits up to `timeout_ms` (negative: forever) until `fd` is readable or hung up.
-/// Returns true when a read would not block (data, EOF or an error is pending).
+/// Returns true when a read would not block (data, EOF or an error is pending); false
+/// on timeout and when a signal ended the wait early, so that a loop around it sees a
+/// stop flag set by a signal handler at once.
 bool WaitReadableFd(int fd, int timeout_ms);
 
 /// Returns true when `baud` is one of the standard termios rates (50 ... 4000000).

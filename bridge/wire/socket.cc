@@ -191,6 +191,14 @@ class TcpListenLink final : public PacketLink {
   bool is_datagram() const override { return false; }
   std::string local_url() const override { return url_.ToString(); }
   int fd() const override { return peer_.open() ? peer_.fd() : listen_fd_; }
+  bool Ready() const override {
+    pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {peer_.open() ? peer_.fd() : -1, POLLIN, 0}};
+    int r;
+    do {
+      r = ::poll(fds, 2, 0);
+    } while (r < 0 && errno == EINTR);
+    return r != 0;  // an error says "look": Service and Receive report it
+  }
 
  private:
   // Accepts one pending connection; true when it replaced an existing peer.
@@ -266,6 +274,10 @@ class TcpConnectLink final : public PacketLink {
     return local.ToString();
   }
   int fd() const override { return peer_.fd(); }
+  bool Ready() const override {
+    if (connecting_ || !peer_.open()) return true;
+    return PollFd(peer_.fd(), POLLIN, 0);
+  }
 
  private:
   void Attempt() {
@@ -383,6 +395,7 @@ class UdpLink final : public PacketLink {
     return local.ToString();
   }
   int fd() const override { return fd_; }
+  bool Ready() const override { return PollFd(fd_, POLLIN, 0); }
 
  private:
   bool Refused() {

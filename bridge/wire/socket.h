@@ -103,6 +103,12 @@ class PacketLink {
   /// a listener's listening socket; -1 while a client has no socket.
   virtual int fd() const = 0;
 
+  /// True when Service or Receive may have something to do now: bytes to receive, a
+  /// closed peer, a connection to accept, a connect in progress or to retry. One
+  /// poll(2) that never blocks, so a caller draining the link often can skip Service
+  /// and Receive (each a system call or two) when it answers false.
+  virtual bool Ready() const = 0;
+
   /// Blocks up to `timeout_ms` (wall clock, for tools and tests) until bytes can be
   /// received, a listener has a connection to accept, or a client's connect
   /// completes; returns true if so.

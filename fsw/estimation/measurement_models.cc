@@ -15,8 +15,10 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x_
   using Mat12M = Eigen::Matrix<double, 12, M>;
 
   // Innovation covariance S = H P H^T + R.
-  const Mat12M PHt = P * m.H.transpose();
-  MatM S = m.H * PHt;
+  // Every product below is small and fixed-size: lazyProduct keeps Eigen off its blocked
+  // GEMM path, which costs several times more at these sizes.
+  const Mat12M PHt = P.lazyProduct(m.H.transpose());
+  MatM S = m.H.lazyProduct(PHt);
   S.diagonal() += m.R_var;
   const Eigen::LLT<MatM> llt(S);
   if (llt.info() != Eigen::Success) return UpdateResult::kSingular;
@@ -34,9 +36,10 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x_
 
   // Joseph form, expanded so that every product is 12 x M:
   // (I - K H) P (I - K H)^T = Mj - (Mj H^T) K^T with Mj = P - K (H P), H P = PHt^T.
-  const StateCov Mj = P - K * PHt.transpose();
-  P = Mj - (Mj * m.H.transpose()) * K.transpose() +
-      K * m.R_var.asDiagonal() * K.transpose();
+  const StateCov Mj = P - K.lazyProduct(PHt.transpose());
+  const Mat12M MjHt = Mj.lazyProduct(m.H.transpose());
+  const Mat12M KR = K * m.R_var.asDiagonal();
+  P = Mj - MjHt.lazyProduct(K.transpose()) + KR.lazyProduct(K.transpose());
   P = 0.5 * (P + P.transpose()).eval();
   return UpdateResult::kFused;
 }

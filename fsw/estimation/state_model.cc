@@ -192,10 +192,12 @@ void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec*
 
     // Eq. (17): P += h (A P + P A^T + B G B^T + Q). A is zero outside rows 0-8 and
     // columns 3-11, and B outside rows 3-8, so only those blocks are multiplied.
+    // The blocks are small and fixed: coefficient-wise products (lazyProduct) are several
+    // times faster here than Eigen's blocked GEMM path.
     const Eigen::Matrix<double, 9, 12> AP =
-        A.block<9, 9>(0, kU) * P.block<9, 12>(kU, 0);
-    const Eigen::Matrix<double, 6, 9> Bs = B.block<6, 9>(kU, 0);
-    const Eigen::Matrix<double, 6, 6> BGBt = Bs * G_psd_.asDiagonal() * Bs.transpose();
+        A.block<9, 9>(0, kU).lazyProduct(P.block<9, 12>(kU, 0));
+    const Eigen::Matrix<double, 6, 9> BsG = B.block<6, 9>(kU, 0) * G_psd_.asDiagonal();
+    const Eigen::Matrix<double, 6, 6> BGBt = BsG.lazyProduct(B.block<6, 9>(kU, 0).transpose());
     P.topRows<9>() += h * AP;
     P.leftCols<9>() += h * AP.transpose();
     P.block<6, 6>(kU, kU) += h * BGBt;

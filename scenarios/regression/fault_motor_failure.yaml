@@ -4,9 +4,11 @@ description: >
   nor the flight software is told. With the board's stock mixer and attitude loop
   the vehicle does not keep its attitude on five motors: it rolls over and comes
   down near the hover point; the flight software leaves the hover within about a
-  second (camera fixes gated, hold, then motors to idle at the floor). The bounds
-  check the hover before the failure and that the flight ended; the golden file
-  records the rest. (scenarios/faults/motor_failure_fly_on.yaml asks for more.)
+  second (camera fixes gated, hold, then motors to idle at the floor). The metrics
+  (and so the golden file) cover the hover before the failure: what follows is a
+  tumble whose error statistics change with any small change anywhere, which would
+  make the golden band meaningless. The bounds check that the flight ran to its end
+  and came down. (scenarios/faults/motor_failure_fly_on.yaml asks for more.)
 duration_s: 30
 seed: 9
 initial:
@@ -25,5 +27,7 @@ faults:
   - {type: motor_failure, t_s: 12.0, motor: 3}
 metrics:
   start_s: 8
+  end_s: 12
 expect:
   tracking.n.samples: {min: 150, max: 300}
+  final.d_m: {min: -0.3}

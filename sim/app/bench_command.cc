@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "sim/app/runner.h"
 #include "sim/app/yaml_reader.h"
@@ -20,20 +21,21 @@ double WallNow_s() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Bare physics: the same model stepped for `duration_s` at hover setpoints.
-double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model, double duration_s) {
+// Bare physics: the same model, from the same initial state, stepped through the motor
+// setpoints the closed loop applied at each step, so that it does the same physics work
+// (the same flight, the same floor contacts) without the loop around it.
+double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model,
+                         const std::vector<sim::RotorArray>& setpoints_per_step) {
   sim::WorldOptions options = scenario.world;
   options.param_overrides = scenario.vehicle;
   auto world = sim::World::Load(model, options);
-  const sim::VehicleParams& vp = world->params();
-  const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
-  world->Reset(Eigen::Vector3d(0, 0, 1), 0.0, omega_h);
-  sim::RotorArray hover;
-  hover.fill(omega_h);
-  world->SetMotorSetpoints(hover);
+  PlaceVehicle(scenario, world.get());
   const double start = WallNow_s();
-  world->StepTo(duration_s);
-  return duration_s / (WallNow_s() - start);
+  for (const sim::RotorArray& setpoints : setpoints_per_step) {
+    world->SetMotorSetpoints(setpoints);
+    world->Step();
+  }
+  return world->time_s() / (WallNow_s() - start);
 }
 
 }  // namespace
@@ -66,21 +68,31 @@ int RunBench(const BenchOptions& options) {
   config.fsw_path = DefaultFswPath();
   config.fsw_config_path = DefaultFswConfigPath();
   config.room_model_path = sim::DefaultRoomModelPath();
+  std::vector<sim::RotorArray> setpoints;
+  setpoints.reserve(static_cast<size_t>(options.duration_s / scenario.world.timestep_s) + 1);
+  config.setpoints_per_step = &setpoints;
   const RunOutcome outcome = RunScenario(scenario, config);
   if (outcome.exit_code >= kRunBadInput) {
     std::cerr << "hexsim bench: the flight failed: " << outcome.message << "\n";
     return outcome.exit_code;
   }
-  const double closed_loop = outcome.sim_time_s / outcome.wall_time_s;
   rusage self{}, children{};
   getrusage(RUSAGE_SELF, &self);
   getrusage(RUSAGE_CHILDREN, &children);
-  const double physics_only = PhysicsOnlyFactor(scenario, config.room_model_path, options.duration_s);
-  std::printf("sim_time_s=%.1f wall_time_s=%.2f\n", outcome.sim_time_s, outcome.wall_time_s);
+  const double closed_loop = outcome.sim_time_s / outcome.flight_wall_s;
+  const double physics_only = PhysicsOnlyFactor(scenario, config.room_model_path, setpoints);
+  const double shutdown_s = outcome.wall_time_s - outcome.startup_wall_s - outcome.flight_wall_s;
+  std::printf("sim_time_s=%.1f flight_wall_s=%.3f startup_wall_s=%.3f shutdown_wall_s=%.3f\n",
+              outcome.sim_time_s, outcome.flight_wall_s, outcome.startup_wall_s, shutdown_s);
   std::printf("realtime_factor=%.1f physics_only_factor=%.1f ratio=%.3f\n", closed_loop,
               physics_only, closed_loop / physics_only);
+  std::printf("realtime_factor_with_startup=%.1f\n", outcome.sim_time_s / outcome.wall_time_s);
   std::printf("peak_rss_hexsim_MB=%.1f peak_rss_hexfsw_MB=%.1f\n", self.ru_maxrss / 1024.0,
               children.ru_maxrss / 1024.0);
+  const auto seconds = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
+  std::printf("cpu_hexsim_s=%.3f cpu_hexfsw_s=%.3f (user + system, whole run)\n",
+              seconds(self.ru_utime) + seconds(self.ru_stime),
+              seconds(children.ru_utime) + seconds(children.ru_stime));
   if (options.video) {
     render::VideoBenchOptions video;
     video.recording.fps = 30.0;

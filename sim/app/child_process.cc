@@ -108,9 +108,12 @@ ChildExit ChildProcess::Terminate(int signal, double grace_s) {
   if (Poll(&e)) return e;
   ::kill(pid_, signal);
   ::kill(pid_, SIGCONT);  // a stopped child acts on the signal only once it runs again
-  for (double waited = 0.0; waited < grace_s; waited += 0.01) {
+  // Most children exit within milliseconds: look every millisecond at first, then every 10.
+  for (double waited = 0.0; waited < grace_s;) {
     if (Poll(&e)) return e;
-    SleepSeconds(0.01);
+    const double slice_s = waited < 0.05 ? 0.001 : 0.01;
+    SleepSeconds(slice_s);
+    waited += slice_s;
   }
   ::kill(pid_, SIGKILL);
   int status = 0;

@@ -93,7 +93,10 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> errors;
     size_t hint = 0;
     for (size_t i = 0; i < t_est.size(); ++i) {
-      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > t_truth.back()) continue;
+      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
+          t_est[i] > t_truth.back()) {
+        continue;
+      }
       if (s.angle) {
         errors.push_back(WrapPi(est[i] - InterpolateAngle(t_truth, tru, t_est[i], &hint)));
       } else {
@@ -119,7 +122,9 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> errors;
     size_t hint = 0;
     for (size_t i = 0; i < t_ctl.size(); ++i) {
-      if (t_ctl[i] < options.start_s || t_ctl[i] > t_truth.back()) continue;
+      if (t_ctl[i] < options.start_s || t_ctl[i] > options.end_s || t_ctl[i] > t_truth.back()) {
+        continue;
+      }
       if (std::find(options.tracking_modes.begin(), options.tracking_modes.end(), mode[i]) ==
           options.tracking_modes.end()) {
         continue;

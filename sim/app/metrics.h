@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@ struct ExpectBound {
 /// What the metrics cover.
 struct MetricsOptions {
   double start_s = 0.0;  ///< ignore everything before this time (start-up transient)
+  double end_s = std::numeric_limits<double>::infinity();  ///< and everything after this one
   /// control.csv modes whose rows count for the tracking error.
   std::vector<std::string> tracking_modes = {"hover", "track"};
   /// Modes in which the estimation error counts (the vehicle is flying): an estimate

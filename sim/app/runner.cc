@@ -17,6 +17,7 @@
 #include "bridge/flightctrl/flightctrl_emulator.h"
 #include "bridge/groundstation/gs_emulator.h"
 #include "bridge/wire/clock.h"
+#include "bridge/wire/csv_line.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
 #include "sim/app/child_process.h"
@@ -73,21 +74,23 @@ class TruthWriter {
   }
   ~TruthWriter() { std::fclose(out_); }
   void Write(const sim::TruthState& truth, const groundstation::CortexSample& ned) {
-    std::fprintf(out_, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
-                 truth.t_s, ned.p_ned_m.x(), ned.p_ned_m.y(), ned.p_ned_m.z(), ned.euler_rad.x(),
-                 ned.euler_rad.y(), ned.euler_rad.z(), ned.v_body_m_s.x(), ned.v_body_m_s.y(),
-                 ned.v_body_m_s.z(), ned.w_body_rad_s.x(), ned.w_body_rad_s.y(),
-                 ned.w_body_rad_s.z());
-    for (double w : truth.omega) std::fprintf(out_, ",%.6g", w);
-    for (double w : truth.omega_des) std::fprintf(out_, ",%.6g", w);
+    line_.Fixed(truth.t_s, 6);
+    for (const Eigen::Vector3d* v : {&ned.p_ned_m, &ned.euler_rad, &ned.v_body_m_s, &ned.w_body_rad_s}) {
+      for (int i = 0; i < 3; ++i) line_.General((*v)[i], 9);
+    }
+    for (double w : truth.omega) line_.General(w, 6);
+    for (double w : truth.omega_des) line_.General(w, 6);
     // Specific force in body FRD = (x, -y, -z) of the simulator's body FLU.
-    std::fprintf(out_, ",%.9g,%.9g,%.9g\n", truth.f_imu_body_m_s2.x(), -truth.f_imu_body_m_s2.y(),
-                 -truth.f_imu_body_m_s2.z());
+    line_.General(truth.f_imu_body_m_s2.x(), 9)
+        .General(-truth.f_imu_body_m_s2.y(), 9)
+        .General(-truth.f_imu_body_m_s2.z(), 9);
+    line_.WriteTo(out_);
   }
   void Flush() { std::fflush(out_); }
 
  private:
   std::FILE* out_;
+  wire::CsvLine line_;
 };
 
 // Reads the port hexfsw prints on stdout ("gs listening on tcp://127.0.0.1:PORT").
@@ -154,6 +157,7 @@ class LockstepRun {
   std::vector<bool> fault_started_, fault_ended_;
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
+  std::vector<uint8_t> tx_batch_;  // the serial bytes due in one step
 };
 
 void LockstepRun::Start() {
@@ -172,18 +176,7 @@ void LockstepRun::Start() {
   sim::WorldOptions world_options = scenario_.world;
   world_options.param_overrides = scenario_.vehicle;
   world_ = sim::World::Load(config_.room_model_path, world_options);
-  // NED and MuJoCo's world differ by the flip of y and z (cortex.h), its own inverse;
-  // a heading about "down" is minus the yaw about MuJoCo's "up".
-  const Eigen::Vector3d p_world = groundstation::FlipYZ(scenario_.initial.p_ned_m);
-  const double yaw_world = -scenario_.initial.psi_rad;
-  if (scenario_.initial.on_floor) {
-    world_->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
-  } else {
-    // In the air at hover speed.
-    const sim::VehicleParams& vp = world_->params();
-    const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
-    world_->Reset(p_world, yaw_world, omega_h);
-  }
+  PlaceVehicle(scenario_, world_.get());
   fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
                                                           scenario_.rc, scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
@@ -275,6 +268,8 @@ void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
       // A stalled line loses what hexfsw sends.
       if (FaultActive("serial_stall", t_s)) continue;
       fc_->OnRxBytes(buffer, r.bytes, t_s);
+      // A short read took everything there was; the caller polls again if needed.
+      if (r.bytes < sizeof(buffer)) return;
       continue;
     }
     if (r.status == wire::IoStatus::kWouldBlock || r.status == wire::IoStatus::kOk) return;
@@ -285,6 +280,8 @@ void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
 }
 
 void LockstepRun::DrainGsLink(double t_s) {
+  // Called after every answer; hexfsw only now and then has a packet for the Ground Station.
+  if (!gs_link_->Ready()) return;
   uint8_t buffer[4096];
   gs_link_->Service(t_s);
   for (;;) {
@@ -331,7 +328,9 @@ void LockstepRun::DeliverDue(double t_s) {
     clock_->Publish(ToUs(t_s));
     gs_link_->Send(packet.data(), packet.size());
   }
-  // Serial frames whose last byte has crossed the line.
+  // Serial frames whose last byte has crossed the line, in one write: frames due in the
+  // same step (a B confirm and the next D) arrive together, as they would from a UART.
+  tx_batch_.clear();
   flightctrl::TxFrame frame;
   while (fc_->PopDueTx(t_s, &frame)) {
     const bool hiccup = frame.command == 'D' && FaultActive("imu_hiccup", t_s);
@@ -340,19 +339,22 @@ void LockstepRun::DeliverDue(double t_s) {
       fc_->ClearAwaitedAnswers();
       continue;
     }
-    clock_->Publish(ToUs(t_s));
-    const wire::IoResult r = pty_->WriteAllMaster(frame.frame.data(), frame.frame.size,
-                                                  static_cast<int>(config_.answer_timeout_s * 1000));
-    if (r.status != wire::IoStatus::kOk) {
-      CheckFswAlive(t_s);
-      throw RunAbort{kRunFswFailed, wire::DescribeIo(r, "pty " + pty_->slave_path())};
-    }
-    if (fc_->awaiting_answer()) WaitForAnswer(t_s, false);
+    tx_batch_.insert(tx_batch_.end(), frame.frame.data(), frame.frame.data() + frame.frame.size);
   }
+  if (tx_batch_.empty()) return;
+  clock_->Publish(ToUs(t_s));
+  const wire::IoResult r = pty_->WriteAllMaster(tx_batch_.data(), tx_batch_.size(),
+                                                static_cast<int>(config_.answer_timeout_s * 1000));
+  if (r.status != wire::IoStatus::kOk) {
+    CheckFswAlive(t_s);
+    throw RunAbort{kRunFswFailed, wire::DescribeIo(r, "pty " + pty_->slave_path())};
+  }
+  if (fc_->awaiting_answer()) WaitForAnswer(t_s, false);
 }
 
 void LockstepRun::StepOnce() {
   fc_->BeforePhysicsStep(*world_);
+  if (config_.setpoints_per_step) config_.setpoints_per_step->push_back(world_->motor_setpoints());
   world_->Step();
   fc_->AfterPhysicsStep(*world_);
   const double t = world_->time_s();
@@ -511,6 +513,7 @@ RunOutcome LockstepRun::Run() {
   try {
     Start();
     WaitForAnswer(0.0, true);
+    outcome.startup_wall_s = WallNow_s() - wall_start_s_;
     const double dt = world_->timestep_s();
     const long steps = std::lround(scenario_.duration_s / dt);
     for (long i = 0; i < steps && g_stop_signal == 0; ++i) {
@@ -522,6 +525,7 @@ RunOutcome LockstepRun::Run() {
       }
       PrintProgress(world_->time_s(), wall, false);
     }
+    outcome.flight_wall_s = WallNow_s() - wall_start_s_ - outcome.startup_wall_s;
     PrintProgress(world_->time_s(), WallNow_s(), true);
     if (g_stop_signal != 0) {
       outcome.exit_code = kRunInterrupted;
@@ -552,6 +556,21 @@ RunOutcome LockstepRun::Run() {
 }
 
 }  // namespace
+
+void PlaceVehicle(const Scenario& scenario, sim::World* world) {
+  // NED and MuJoCo's world differ by the flip of y and z (cortex.h), its own inverse;
+  // a heading about "down" is minus the yaw about MuJoCo's "up".
+  const Eigen::Vector3d p_world = groundstation::FlipYZ(scenario.initial.p_ned_m);
+  const double yaw_world = -scenario.initial.psi_rad;
+  if (scenario.initial.on_floor) {
+    world->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
+  } else {
+    // In the air at hover speed.
+    const sim::VehicleParams& vp = world->params();
+    const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
+    world->Reset(p_world, yaw_world, omega_h);
+  }
+}
 
 std::string DefaultFswConfigPath() { return HEXSIM_SOURCE_DIR "/fsw/config/default.yaml"; }
 

@@ -31,6 +31,9 @@ struct RunConfig {
   bool realtime = false;              ///< pace simulation time to the wall clock
   double answer_timeout_s = 10.0;     ///< wall-clock limit on any wait for hexfsw
   bool progress = false;              ///< print a progress line (on a terminal)
+  /// When set, receives the motor setpoints in effect at every physics step, so that a
+  /// benchmark can replay the same physics without the loop (hexsim bench).
+  std::vector<sim::RotorArray>* setpoints_per_step = nullptr;
 };
 
 /// What a run produced.
@@ -39,7 +42,9 @@ struct RunOutcome {
   std::string message;        ///< why the run ended early, empty when it completed
   nlohmann::json metrics;     ///< the content of metrics.json (when the run completed)
   double sim_time_s = 0.0;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;     ///< the whole run: start-up, flight, shutdown
+  double startup_wall_s = 0.0;  ///< until hexfsw answered its first frame
+  double flight_wall_s = 0.0;   ///< the lockstep flight itself: first to last physics step
 };
 
 /// Runs `scenario` to its end (or to the first failure) and writes the run directory of
@@ -53,6 +58,10 @@ RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);
 /// unreadable.
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path);
+
+/// Puts the vehicle of `world` in the scenario's initial state: on the floor, or in the
+/// air at hover speed (scenario.initial, NED, converted to MuJoCo's world).
+void PlaceVehicle(const Scenario& scenario, sim::World* world);
 
 /// Source-tree default of the flight-software config, used when none is given.
 std::string DefaultFswConfigPath();

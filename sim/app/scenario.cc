@@ -324,6 +324,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& s
 
   YamlMap metrics = top.Map("metrics");
   s.metrics.start_s = metrics.Number("start_s", s.metrics.start_s, 0, kBig);
+  s.metrics.end_s = metrics.Number("end_s", s.metrics.end_s, 0, kBig);
+  if (s.metrics.end_s <= s.metrics.start_s) {
+    throw metrics.Error("end_s", "must be later than start_s");
+  }
   metrics.Finish();
 
   s.render = ReadRender(top.Map("render"));

@@ -1,4 +1,5 @@
 hexsim_gtest(wire_clock_test SOURCES clock_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_csv_line_test SOURCES csv_line_test.cc LIBS hexsim_wire)
 
 # MikroKopter protocol and serial transports.
 hexsim_gtest(wire_mk_frame_test SOURCES mk_frame_test.cc LIBS hexsim_wire)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,39 @@ TEST(SocketTest, TcpListenConnectAndExchangePackets) {
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].sequence, 99U);
   EXPECT_EQ(server.decoder_stats().total_rejected(), 0U);
+}
+
+TEST(SocketTest, ReadySaysWhenThereIsSomethingToReceiveOrAccept) {
+  PacketChannel server(ListenLink("tcp://127.0.0.1:0"));
+  EXPECT_FALSE(server.link().Ready());  // nobody has connected
+  auto client = std::make_unique<PacketChannel>(ConnectLink(server.link().local_url()));
+  ASSERT_TRUE(client->link().WaitConnected(2000));
+  // A pending connection is something to do.
+  for (int i = 0; i < 100 && !server.link().Ready(); ++i) server.link().WaitReadable(10);
+  EXPECT_TRUE(server.link().Ready());
+  ASSERT_TRUE(server.link().WaitConnected(2000));
+  EXPECT_FALSE(server.link().Ready());
+  EXPECT_FALSE(client->link().Ready());
+  ASSERT_TRUE(client->Send(Request(1, 10)));
+  for (int i = 0; i < 100 && !server.link().Ready(); ++i) server.link().WaitReadable(10);
+  EXPECT_TRUE(server.link().Ready());
+  EXPECT_EQ(ReceiveCount(server, 1).size(), 1u);
+  EXPECT_FALSE(server.link().Ready());
+  // A peer that went away is something to notice.
+  client.reset();
+  for (int i = 0; i < 100 && !server.link().Ready(); ++i) server.link().WaitReadable(10);
+  EXPECT_TRUE(server.link().Ready());
+}
+
+TEST(SocketTest, UdpReadyOnlyWithADatagramWaiting) {
+  PacketChannel server(ListenLink("udp://127.0.0.1:0"));
+  PacketChannel client(ConnectLink(server.link().local_url()));
+  EXPECT_FALSE(server.link().Ready());
+  ASSERT_TRUE(client.Send(Request(1, 10)));
+  for (int i = 0; i < 100 && !server.link().Ready(); ++i) server.link().WaitReadable(10);
+  EXPECT_TRUE(server.link().Ready());
+  EXPECT_EQ(ReceiveCount(server, 1).size(), 1u);
+  EXPECT_FALSE(server.link().Ready());
 }
 
 TEST(SocketTest, ConnectBeforeListenRetriesOnService) {

@@ -81,6 +81,18 @@ TEST_F(MetricsTest, StartTimeExcludesTransient) {
   EXPECT_LT(m["estimation"]["n"]["samples"].get<size_t>(), 210u);
 }
 
+TEST_F(MetricsTest, EndTimeExcludesWhatFollows) {
+  MetricsOptions all, window;
+  window.start_s = 5.0;
+  window.end_s = 6.0;
+  const nlohmann::json a = ComputeErrorMetrics(dir_, all);
+  const nlohmann::json w = ComputeErrorMetrics(dir_, window);
+  const size_t in_window = w["estimation"]["n"]["samples"].get<size_t>();
+  EXPECT_GT(in_window, 0u);
+  EXPECT_LT(in_window, a["estimation"]["n"]["samples"].get<size_t>() / 5);
+  EXPECT_LT(w["tracking"]["n"]["samples"].get<size_t>(), a["tracking"]["n"]["samples"].get<size_t>() / 5);
+}
+
 TEST(MetricsExpectTest, BoundsPassAndFail) {
   nlohmann::json m = {{"estimation", {{"n", {{"std", 0.03}}}}}, {"counts", {{"fused", 10}}}};
   EXPECT_TRUE(CheckExpectations(m, {{"estimation.n.std", 0.0, 0.05}}).empty());

@@ -105,6 +105,8 @@ TEST(ScenarioTest, TypeAndRangeErrors) {
             std::string::npos);
   EXPECT_NE(LoadError("name: x\nduration_s: 5\nrender: {view: room:9}\n").find("room:9"),
             std::string::npos);
+  EXPECT_NE(LoadError("name: x\nduration_s: 5\nmetrics: {start_s: 4, end_s: 3}\n").find("end_s"),
+            std::string::npos);
   EXPECT_NE(LoadError("name: x\nduration_s: 5\nground_station: {link: {drop_probability: 2}}\n")
                 .find("drop_probability"),
             std::string::npos);
