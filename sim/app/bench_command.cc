@@ -1,12 +1,18 @@
 #include "sim/app/bench_command.h"
 
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <time.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <vector>
 
+#include "bridge/wire/pty.h"
+#include "bridge/wire/serial_port.h"
 #include "sim/app/runner.h"
 #include "sim/app/yaml_reader.h"
 #include "sim/render/render_error.h"
@@ -36,6 +42,55 @@ double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model,
     world->Step();
   }
   return world->time_s() / (WallNow_s() - start);
+}
+
+// The cost of the lockstep's serial round trip itself on this machine: a D-sized frame
+// written to a pty master, read by another process on the slave, answered with a
+// b-sized frame and read back, with nothing computed in between. Returns microseconds
+// per round trip, or NaN when the measurement could not be made.
+double PtyRoundTripUs(int round_trips) {
+  constexpr size_t kDebugBytes = 94, kAnswerBytes = 22;
+  wire::PtyPair pty;
+  int ready[2];
+  if (pipe(ready) != 0) return NAN;
+  const pid_t child = fork();
+  if (child < 0) return NAN;
+  if (child == 0) {
+    wire::SerialPort port(pty.slave_path());  // opening flushes what is pending
+    const char go = 1;
+    if (write(ready[1], &go, 1) != 1) _exit(1);
+    uint8_t buffer[256] = {};
+    for (int i = 0; i < round_trips; ++i) {
+      for (size_t got = 0; got < kDebugBytes;) {
+        if (!port.WaitReadable(2000)) _exit(1);
+        got += port.Read(buffer, sizeof buffer).bytes;
+      }
+      if (port.WriteAll(buffer, kAnswerBytes, 2000).status != wire::IoStatus::kOk) _exit(1);
+    }
+    _exit(0);
+  }
+  char go = 0;
+  bool ok = read(ready[0], &go, 1) == 1;
+  close(ready[0]);
+  close(ready[1]);
+  uint8_t frame[kDebugBytes] = {'#'};
+  uint8_t buffer[256];
+  // The first round trip is not timed.
+  double start = WallNow_s();
+  for (int i = 0; i < round_trips && ok; ++i) {
+    if (i == 1) start = WallNow_s();
+    ok = pty.WriteAllMaster(frame, sizeof frame, 2000).status == wire::IoStatus::kOk;
+    for (size_t got = 0; ok && got < kAnswerBytes;) {
+      ok = pty.WaitMasterReadable(2000);
+      if (ok) got += pty.ReadMaster(buffer, sizeof buffer).bytes;
+    }
+  }
+  const double elapsed = WallNow_s() - start;
+  int status = 0;
+  if (!ok) ::kill(child, SIGKILL);
+  waitpid(child, &status, 0);
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return NAN;
+  return elapsed / (round_trips - 1) * 1e6;
 }
 
 }  // namespace
@@ -87,6 +142,14 @@ int RunBench(const BenchOptions& options) {
   std::printf("realtime_factor=%.1f physics_only_factor=%.1f ratio=%.3f\n", closed_loop,
               physics_only, closed_loop / physics_only);
   std::printf("realtime_factor_with_startup=%.1f\n", outcome.sim_time_s / outcome.wall_time_s);
+  // What the machine allows at best: the bare physics plus one bare pty round trip per
+  // answered frame, with no emulation, no estimator, no controller and no logs.
+  const double round_trip_us = PtyRoundTripUs(2000);
+  const double answers = outcome.metrics["counts"].value("lockstep_answers", 0.0);
+  const double floor_wall_s = outcome.sim_time_s / physics_only + answers * round_trip_us * 1e-6;
+  std::printf("pty_round_trip_us=%.1f lockstep_answers=%.0f lockstep_ceiling_factor=%.1f "
+              "(bare physics + bare pty round trips)\n",
+              round_trip_us, answers, outcome.sim_time_s / floor_wall_s);
   std::printf("peak_rss_hexsim_MB=%.1f peak_rss_hexfsw_MB=%.1f\n", self.ru_maxrss / 1024.0,
               children.ru_maxrss / 1024.0);
   const auto seconds = [](const timeval& tv) { return tv.tv_sec + 1e-6 * tv.tv_usec; };
