@@ -30,15 +30,16 @@ double WallNow_s() {
 // Bare physics: the same model, from the same initial state, stepped through the motor
 // setpoints the closed loop applied at each step, so that it does the same physics work
 // (the same flight, the same floor contacts) without the loop around it.
-double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model,
-                         const std::vector<sim::RotorArray>& setpoints_per_step) {
+double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model, long steps,
+                         const std::vector<SetpointChange>& changes) {
   sim::WorldOptions options = scenario.world;
   options.param_overrides = scenario.vehicle;
   auto world = sim::World::Load(model, options);
   PlaceVehicle(scenario, world.get());
   const double start = WallNow_s();
-  for (const sim::RotorArray& setpoints : setpoints_per_step) {
-    world->SetMotorSetpoints(setpoints);
+  size_t next = 0;
+  for (long step = 0; step < steps; ++step) {
+    if (next < changes.size() && changes[next].step == step) world->SetMotorSetpoints(changes[next++].omega_des);
     world->Step();
   }
   return world->time_s() / (WallNow_s() - start);
@@ -123,9 +124,8 @@ int RunBench(const BenchOptions& options) {
   config.fsw_path = DefaultFswPath();
   config.fsw_config_path = DefaultFswConfigPath();
   config.room_model_path = sim::DefaultRoomModelPath();
-  std::vector<sim::RotorArray> setpoints;
-  setpoints.reserve(static_cast<size_t>(options.duration_s / scenario.world.timestep_s) + 1);
-  config.setpoints_per_step = &setpoints;
+  std::vector<SetpointChange> setpoints;
+  config.setpoint_changes = &setpoints;
   const RunOutcome outcome = RunScenario(scenario, config);
   if (outcome.exit_code >= kRunBadInput) {
     std::cerr << "hexsim bench: the flight failed: " << outcome.message << "\n";
@@ -135,7 +135,8 @@ int RunBench(const BenchOptions& options) {
   getrusage(RUSAGE_SELF, &self);
   getrusage(RUSAGE_CHILDREN, &children);
   const double closed_loop = outcome.sim_time_s / outcome.flight_wall_s;
-  const double physics_only = PhysicsOnlyFactor(scenario, config.room_model_path, setpoints);
+  const long steps = std::lround(outcome.sim_time_s / scenario.world.timestep_s);
+  const double physics_only = PhysicsOnlyFactor(scenario, config.room_model_path, steps, setpoints);
   const double shutdown_s = outcome.wall_time_s - outcome.startup_wall_s - outcome.flight_wall_s;
   std::printf("sim_time_s=%.1f flight_wall_s=%.3f startup_wall_s=%.3f shutdown_wall_s=%.3f\n",
               outcome.sim_time_s, outcome.flight_wall_s, outcome.startup_wall_s, shutdown_s);

@@ -158,6 +158,7 @@ class LockstepRun {
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
   std::vector<uint8_t> tx_batch_;  // the serial bytes due in one step
+  long steps_taken_ = 0;
 };
 
 void LockstepRun::Start() {
@@ -354,7 +355,12 @@ void LockstepRun::DeliverDue(double t_s) {
 
 void LockstepRun::StepOnce() {
   fc_->BeforePhysicsStep(*world_);
-  if (config_.setpoints_per_step) config_.setpoints_per_step->push_back(world_->motor_setpoints());
+  if (std::vector<SetpointChange>* changes = config_.setpoint_changes) {
+    if (changes->empty() || changes->back().omega_des != world_->motor_setpoints()) {
+      changes->push_back({steps_taken_, world_->motor_setpoints()});
+    }
+  }
+  ++steps_taken_;
   world_->Step();
   fc_->AfterPhysicsStep(*world_);
   const double t = world_->time_s();

@@ -22,6 +22,12 @@ enum RunExitCode : int {
   kRunInterrupted = 130, ///< Ctrl-C (SIGINT) or SIGTERM
 };
 
+/// The motor setpoints in effect from physics step `step` (0 = the first) on.
+struct SetpointChange {
+  long step = 0;
+  sim::RotorArray omega_des{};
+};
+
 /// How to run a loaded scenario.
 struct RunConfig {
   std::string out_dir;                ///< run directory (created)
@@ -31,9 +37,9 @@ struct RunConfig {
   bool realtime = false;              ///< pace simulation time to the wall clock
   double answer_timeout_s = 10.0;     ///< wall-clock limit on any wait for hexfsw
   bool progress = false;              ///< print a progress line (on a terminal)
-  /// When set, receives the motor setpoints in effect at every physics step, so that a
-  /// benchmark can replay the same physics without the loop (hexsim bench).
-  std::vector<sim::RotorArray>* setpoints_per_step = nullptr;
+  /// When set, receives the motor setpoints of every physics step where they changed,
+  /// so that a benchmark can replay the same physics without the loop (hexsim bench).
+  std::vector<SetpointChange>* setpoint_changes = nullptr;
 };
 
 /// What a run produced.
