@@ -568,6 +568,8 @@ void VisitConfig(V& v, FswConfig& c) {
     v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
     v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
     v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
+    v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);
+    v.Num("tilt_failure_s", x.tilt_failure_s, 0.0, 10);
   });
   v.Section("log", [&] { v.Num("flush_period_s", c.log.flush_period_s, 0.01, 1.0); });
 }

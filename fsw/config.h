@@ -118,6 +118,10 @@ struct FailsafeConfig {
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
   double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
   double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
+  /// Attitude failure (a tumble, e.g. after a motor failure): estimated tilt (the angle
+  /// between body down and NED down) above this for tilt_failure_s in the air -> motors off.
+  double tilt_failure_rad = 1.05;
+  double tilt_failure_s = 0.3;        ///< ... for this long
 };
 
 /// Log files.

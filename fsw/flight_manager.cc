@@ -110,6 +110,33 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   FlightStep step;
   std::string event;
 
+  // Attitude failure in the air (a tumble: a motor or propeller lost): no attitude the
+  // controller can command brings the vehicle back, so stop the motors rather than drive
+  // a vehicle on its side or back across the room (PX4's attitude failure detector does
+  // the same). The tilt is the angle between body down and NED down.
+  const bool airborne_phase = phase_ == Phase::kFlying || phase_ == Phase::kHold ||
+                              phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
+  if (airborne_phase && estimate.initialized) {
+    const double cos_tilt = std::cos(estimate.x[kPhi]) * std::cos(estimate.x[kTheta]);
+    const double tilt_rad = std::acos(std::clamp(cos_tilt, -1.0, 1.0));
+    if (tilt_rad > fs.tilt_failure_rad) {
+      if (tilted_since_s_ < 0.0) tilted_since_s_ = t_s;
+      if (t_s - tilted_since_s_ >= fs.tilt_failure_s) {
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s,
+              "attitude failure: tilt " + Format(tilt_rad * 180.0 / M_PI) + " deg for " +
+                  Format(t_s - tilted_since_s_) + " s, motors off",
+              &step);
+        tilted_since_s_ = -1.0;
+        step.reference = HoldSample(estimate);
+        step.mode = mode_;
+        last_step_t_s_ = t_s;
+        return step;
+      }
+    } else {
+      tilted_since_s_ = -1.0;
+    }
+  }
+
   // The estimator lost in the air: level blind descent, whatever the phase.
   if (!estimate.initialized &&
       (phase_ == Phase::kFlying || phase_ == Phase::kHold || phase_ == Phase::kFailsafeLand)) {

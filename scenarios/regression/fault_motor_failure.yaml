@@ -2,13 +2,15 @@ name: fault_motor_failure
 description: >
   Hover at 1 m; at t = 12 s motor 3 (back-right) stops for good. Neither the board
   nor the flight software is told. With the board's stock mixer and attitude loop
-  the vehicle does not keep its attitude on five motors: it rolls over and comes
-  down near the hover point; the flight software leaves the hover within about a
-  second (camera fixes gated, hold, then motors to idle at the floor). The metrics
-  (and so the golden file) cover the hover before the failure: what follows is a
-  tumble whose error statistics change with any small change anywhere, which would
-  make the golden band meaningless. The bounds check that the flight ran to its end
-  and came down. (scenarios/faults/motor_failure_fly_on.yaml asks for more.)
+  the vehicle does not keep its attitude on five motors: it rolls over. The flight
+  software's attitude-failure detector (failsafe.tilt_failure_rad/_s) sees the tilt
+  and sends Gas 0 about 0.3 s later; the vehicle comes down near the hover point
+  with the motors at the board's minimum (its attitude loop still runs while the
+  board is armed). The metrics (and so the golden file) cover the hover before the
+  failure: what follows is a tumble whose error statistics change with any small
+  change anywhere, which would make a golden band meaningless. The bounds check
+  that the flight ran to its end, came down, and that the thrust was cut.
+  (scenarios/faults/motor_failure_fly_on.yaml asks for more: flying on.)
 duration_s: 30
 seed: 9
 initial:
@@ -31,3 +33,4 @@ metrics:
 expect:
   tracking.n.samples: {min: 150, max: 300}
   final.d_m: {min: -0.3}
+  final.motor_max_unit: {max: 60}

@@ -145,5 +145,43 @@ TEST(FlightManagerTest, EstimatorLossGivesLevelBlindDescentThenIdle) {
   EXPECT_FALSE(step.motors_on);
 }
 
+TEST(FlightManagerTest, TumbleStopsTheMotorsButABriefTiltDoesNot) {
+  const FswConfig config = ParseConfig("", "default");
+  FlightManager manager(config);
+  ScriptedVehicle vehicle;
+  FlightStep step;
+  double t = 0.0;
+  for (; t < 6.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+  }
+  ASSERT_EQ(step.mode, FlightMode::kHover);
+  // A tilt beyond the limit for less than tilt_failure_s: the flight goes on.
+  vehicle.estimate.x[kPhi] = config.failsafe.tilt_failure_rad + 0.05;
+  const double brief_end_s = t + 0.5 * config.failsafe.tilt_failure_s;
+  for (; t < brief_end_s; t += kDt) step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  vehicle.estimate.x[kPhi] = 0.0;
+  step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  t += kDt;
+  EXPECT_EQ(step.mode, FlightMode::kHover);
+  EXPECT_TRUE(step.motors_on);
+  // Tilted past the limit (here pitched over) and staying there: motors off.
+  vehicle.estimate.x[kTheta] = -(config.failsafe.tilt_failure_rad + 0.05);
+  const double tilt_start_s = t;
+  for (; step.mode == FlightMode::kHover && t < tilt_start_s + 2.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  }
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_FALSE(step.motors_on);
+  EXPECT_NE(step.event.find("attitude failure"), std::string::npos) << step.event;
+  EXPECT_NEAR(t - kDt - tilt_start_s, config.failsafe.tilt_failure_s, 1.5 * kDt);
+  // And they stay off.
+  vehicle.estimate.x[kTheta] = 0.0;
+  for (double end = t + 2.0; t < end; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    EXPECT_FALSE(step.motors_on);
+  }
+}
+
 }  // namespace
 }  // namespace hexsim::fsw
