@@ -31,6 +31,31 @@ struct ScriptedVehicle {
   }
 };
 
+// Flies the default flight from *t_s (armed, camera fixes 0.3 s old) until `end_s`;
+// returns the last step, *t_s the time after it.
+FlightStep FlyUntil(double end_s, FlightManager* manager, ScriptedVehicle* vehicle, double* t_s) {
+  FlightStep step;
+  for (; *t_s < end_s; *t_s += kDt) {
+    step = manager->Step(*t_s, vehicle->estimate, true, *t_s - 0.3);
+    vehicle->Follow(step);
+  }
+  return step;
+}
+
+// The default flight flown to its hover (t = 6 s).
+class HoveringTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    step = FlyUntil(6.0, &manager, &vehicle, &t);
+    ASSERT_EQ(step.mode, FlightMode::kHover);
+  }
+  const FswConfig config = ParseConfig("", "default");
+  FlightManager manager{config};
+  ScriptedVehicle vehicle;
+  double t = 0.0;
+  FlightStep step;
+};
+
 TEST(FlightManagerTest, WaitTakeoffHoverLandIdle) {
   // GIVEN the default flight (takeoff 1 m, hover 10 s, land) and a board armed at t = 1 s
   FlightManager manager(ParseConfig("", "default"));
@@ -120,17 +145,7 @@ TEST(FlightManagerTest, CameraLossHoldsThenLands) {
   EXPECT_TRUE(saw_land);
 }
 
-TEST(FlightManagerTest, EstimatorLossGivesLevelBlindDescentThenIdle) {
-  const FswConfig config = ParseConfig("", "default");
-  FlightManager manager(config);
-  ScriptedVehicle vehicle;
-  FlightStep step;
-  double t = 0.0;
-  for (; t < 6.0; t += kDt) {
-    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
-    vehicle.Follow(step);
-  }
-  ASSERT_EQ(step.mode, FlightMode::kHover);
+TEST_F(HoveringTest, EstimatorLossGivesLevelBlindDescentThenIdle) {
   vehicle.estimate.initialized = false;
   step = manager.Step(t, vehicle.estimate, true, t - 0.3);
   EXPECT_EQ(step.mode, FlightMode::kFailsafe);
@@ -145,17 +160,7 @@ TEST(FlightManagerTest, EstimatorLossGivesLevelBlindDescentThenIdle) {
   EXPECT_FALSE(step.motors_on);
 }
 
-TEST(FlightManagerTest, TumbleStopsTheMotorsButABriefTiltDoesNot) {
-  const FswConfig config = ParseConfig("", "default");
-  FlightManager manager(config);
-  ScriptedVehicle vehicle;
-  FlightStep step;
-  double t = 0.0;
-  for (; t < 6.0; t += kDt) {
-    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
-    vehicle.Follow(step);
-  }
-  ASSERT_EQ(step.mode, FlightMode::kHover);
+TEST_F(HoveringTest, TumbleStopsTheMotorsButABriefTiltDoesNot) {
   // A tilt beyond the limit for less than tilt_failure_s: the flight goes on.
   vehicle.estimate.x[kPhi] = config.failsafe.tilt_failure_rad + 0.05;
   const double brief_end_s = t + 0.5 * config.failsafe.tilt_failure_s;
