@@ -77,7 +77,7 @@ struct UnitsConfig {
 
 /// Serial link and FlightCtrl protocol housekeeping.
 struct SerialConfig {
-  int debug_interval_10ms = 2;        ///< `d` interval in firmware 10 ms units (2 = 48.8 Hz)
+  int debug_interval_10ms = 2;        ///< `d` interval in firmware 10 ms units (2: about 45 Hz, the firmware adding 1-2 ms)
   double debug_renew_s = 1.0;         ///< renew the `D` subscription this often (lapses at 4 s)
   double request_retry_s = 0.5;       ///< resend an unanswered start-up request after this
   double startup_timeout_s = 10.0;    ///< give up the start-up handshake after this

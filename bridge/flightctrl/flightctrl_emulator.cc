@@ -17,6 +17,19 @@ namespace layout = wire::mk::layout;
 
 // Tolerance when comparing sim times that come from sums of steps.
 constexpr double kTimeEps_s = 1e-9;
+
+// The firmware's millisecond counter (timer0.c: CountMilliseconds) ticks every
+// 1.024 ms; the `d`/`c` intervals count 10 of its ticks.
+constexpr double kFirmwareTick_s = mk::kIntervalUnitS / 10.0;
+
+// When a firmware delay started at `t_s` for `delay_s` expires: SetDelay(n) returns
+// CountMilliseconds + n + 1 and CheckDelay is true once CountMilliseconds has passed
+// it (timer0.c), so the delay ends n + 1 to n + 2 ticks later, on a tick.
+double FirmwareDelayEnd_s(double t_s, double delay_s) {
+  const double ticks_now = std::floor(t_s / kFirmwareTick_s + kTimeEps_s);
+  const double ticks = std::round(delay_s / kFirmwareTick_s);
+  return (ticks_now + ticks + 2.0) * kFirmwareTick_s;
+}
 // At most this many delivered frames are remembered as awaiting an answer.
 constexpr size_t kMaxAwaited = 16;
 
@@ -239,13 +252,13 @@ void FlightCtrlEmulator::ServiceSubscriptions(double t_s) {
   if (debug_interval_s_ > 0.0 && t_s - debug_renewed_s_ > params_.debug_lapse_s) debug_interval_s_ = 0.0;
   if (data3d_interval_s_ > 0.0 && t_s - data3d_renewed_s_ > params_.debug_lapse_s) data3d_interval_s_ = 0.0;
 
-  // A due frame goes out once the TX line is idle; the schedule keeps its grid unless
-  // it fell a whole interval behind.
+  // As the firmware's DatenUebertragung (uart.c): a frame whose timer has expired goes
+  // out once the TX line is idle, and its timer restarts from that moment, so the
+  // period is the interval plus one to two firmware ticks plus any wait for the line.
   if (debug_interval_s_ > 0.0 && t_s + kTimeEps_s >= debug_next_s_ && tx_line_.IdleAt(t_s + kTimeEps_s)) {
     Queue(MakeDebugOut(), t_s);
     imu_frame_counter_ = (imu_frame_counter_ + 1) % layout::kImuSampleModulo;
-    debug_next_s_ += debug_interval_s_;
-    if (debug_next_s_ <= t_s) debug_next_s_ = t_s + debug_interval_s_;
+    debug_next_s_ = FirmwareDelayEnd_s(t_s, debug_interval_s_);
   }
   if (data3d_interval_s_ > 0.0 && t_s + kTimeEps_s >= data3d_next_s_ && tx_line_.IdleAt(t_s + kTimeEps_s)) {
     mk::Data3d c;
@@ -253,8 +266,7 @@ void FlightCtrlEmulator::ServiceSubscriptions(double t_s) {
     c.angle_0p1deg = {ToS16(a.nick_rad() * kRadToDeg * 10.0), ToS16(a.roll_rad() * kRadToDeg * 10.0),
                       ToS16(a.heading_rad() * kRadToDeg * 10.0)};
     Queue(c, t_s);
-    data3d_next_s_ += data3d_interval_s_;
-    if (data3d_next_s_ <= t_s) data3d_next_s_ = t_s + data3d_interval_s_;
+    data3d_next_s_ = FirmwareDelayEnd_s(t_s, data3d_interval_s_);
   }
 }
 

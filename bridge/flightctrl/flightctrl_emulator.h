@@ -90,7 +90,9 @@ struct FlightCtrlTxCounters {
 /// - `v` -> `V` (params.version); `a` idx -> `A` idx + label of mk_debug_layout.h or
 ///   of params.label_overrides (idx >= 32 is counted and not answered); `t` -> motor test values for motors 1-6
 ///   and `T`, only while the motors are off (else counted and not answered).
-/// - `d` n: `D` every n x 10.24 ms, the first at once when the interval changes, 0
+/// - `d` n: `D` every n x 10.24 ms as the firmware times it (its timer restarts when a
+///   `D` goes out and ends one to two 1.024 ms ticks late, and a `D` waits for an idle
+///   line: n = 2 gives about 45 Hz), the first at once when the interval changes, 0
 ///   stops; lapses params.debug_lapse_s after the last `d`. `c` n: the same for `C`
 ///   (board nick, roll and gyro-integrated heading). `D` Status bytes are 0;
 ///   ImuSample counts the `D` frames sent (0 for the first), mod 32768.

@@ -39,7 +39,7 @@ units:
     yaw_max_unit: 127          # |Yaw| limit
 
 serial:
-  debug_interval_10ms: 2       # `d` interval, firmware 10 ms units of 10.24 ms (2 = 48.8 Hz)
+  debug_interval_10ms: 2       # `d` interval in units of 10.24 ms; the firmware adds 1-2 ms (2: about 45 Hz)
   debug_renew_s: 1.0           # renew the D subscription this often (it lapses after 4 s)
   request_retry_s: 0.5         # resend an unanswered start-up request after this
   startup_timeout_s: 10.0      # give up the start-up handshake after this

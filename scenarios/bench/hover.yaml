@@ -1,7 +1,7 @@
 name: bench_hover
 description: >
   The benchmark flight: take off to 1 m and hover for the rest of the run (physics
-  1 kHz, IMU 48.8 Hz, camera 10 Hz), hexfsw as a separate process. `hexsim bench`
+  1 kHz, IMU about 45 Hz, camera 10 Hz), hexfsw as a separate process. `hexsim bench`
   sets the duration.
 duration_s: 60
 seed: 7

@@ -33,4 +33,4 @@ expect:
   estimation.e.std: {max: 0.06}
   estimation.u.std: {max: 0.15}
   estimation.v.std: {max: 0.15}
-  tracking.n.samples: {min: 1400}
+  tracking.n.samples: {min: 1300}

@@ -11,7 +11,7 @@
 namespace hexsim::fsw {
 namespace {
 
-constexpr double kDt = 0.0205;  // D frames at 48.8 Hz
+constexpr double kDt = 0.0205;  // about one D period (2 x 10.24 ms; the board adds 1-2 ms)
 
 // A scripted vehicle: it sits at `p` until the flight starts, then is exactly where the
 // reference of the previous step said (level, heading 0).

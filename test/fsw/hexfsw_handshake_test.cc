@@ -35,7 +35,7 @@ TEST(HexfswHandshakeTest, CompletesHandshakeAndAnswersEveryDebugFrame) {
   EXPECT_EQ(rx.label_request, mk::layout::kCheckedIndices.size());
   EXPECT_GE(rx.debug_request, 1u);
   EXPECT_EQ(rx.rejected(), 0u);
-  EXPECT_GE(rig.debug_delivered, 90);  // 48.8 Hz for about 2 s
+  EXPECT_GE(rig.debug_delivered, 80);  // about 45 Hz for about 2 s
   EXPECT_EQ(rx.extern_control, static_cast<uint64_t>(rig.debug_delivered));
   ASSERT_TRUE(rig.emulator().last_extern_control().has_value());
   EXPECT_EQ(rig.emulator().last_extern_control()->frame, (rig.debug_delivered - 1) % 255 + 1);

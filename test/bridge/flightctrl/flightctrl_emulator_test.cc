@@ -165,20 +165,22 @@ TEST(FlightCtrlEmulatorTest, DebugFramesComeAtTheRequestedIntervalWithLineTime) 
   b.RunTo(1.5);
   const auto d = b.Sent('D');
   // First D at once (first step after the request's 10-byte line time, 1.74 ms), then
-  // on a 20.48 ms grid.
-  ASSERT_GE(d.size(), 48u);
-  EXPECT_LE(d.size(), 50u);
+  // each one 21 to 22 firmware ticks of 1.024 ms after the previous one (SetDelay(20)
+  // from the moment it went out), on the first 1 ms step after that.
+  ASSERT_GE(d.size(), 44u);
+  EXPECT_LE(d.size(), 47u);
   EXPECT_NEAR(d[0].queued_s, 0.502, 1e-9);
   for (size_t i = 0; i < d.size(); ++i) {
     EXPECT_EQ(d[i].frame.size, 94u);
     EXPECT_NEAR(d[i].delivery_s - d[i].queued_s, 94 * kByte_s, 1e-12);
     if (i > 0) {
       const double gap = d[i].queued_s - d[i - 1].queued_s;
-      EXPECT_TRUE(std::abs(gap - 0.020) < 1e-9 || std::abs(gap - 0.021) < 1e-9) << gap;
+      EXPECT_GE(gap, 21 * 0.001024 - 1e-9) << i;
+      EXPECT_LE(gap, 22 * 0.001024 + 0.001 + 1e-9) << i;
     }
   }
   const double mean_gap = (d.back().queued_s - d.front().queued_s) / (d.size() - 1);
-  EXPECT_NEAR(mean_gap, 0.02048, 0.0005);
+  EXPECT_NEAR(mean_gap, 21.5 * 0.001024, 0.0008);
   EXPECT_DOUBLE_EQ(b.emu.debug_interval_s(), 2 * mk::kIntervalUnitS);
 }
 

@@ -118,13 +118,14 @@ TEST(FlightCtrlLinkTest, ClientGetsVersionDebugAndConfirmThroughARealPty) {
   EXPECT_EQ(version, FlightCtrlParams{}.version);
   EXPECT_EQ(rig.clock_at_read_us[0], 106000);  // the sim clock was published first
 
-  // WHEN it subscribes to D every 20.48 ms at t = 0.2 s.
+  // WHEN it subscribes to D every 2 x 10.24 ms at t = 0.2 s.
   rig.ClientSend(mk::DebugRequest{2});
   rig.RunTo(1.2);
-  // THEN D frames arrive every 20-21 ms of sim time, 94 bytes each, with the layout.
+  // THEN D frames arrive every 22-23 ms of sim time (21-22 firmware ticks of 1.024 ms,
+  // on 1 ms steps), 94 bytes each, with the layout.
   auto d = rig.Got('D');
-  ASSERT_GE(d.size(), 47u);
-  EXPECT_LE(d.size(), 50u);
+  ASSERT_GE(d.size(), 43u);
+  EXPECT_LE(d.size(), 46u);
   EXPECT_NEAR(d[0].t_s, 0.220, 1e-9);  // read 0.201, taken 0.20274, queued 0.203, 16.3 ms on the line
   for (size_t i = 0; i < d.size(); ++i) {
     EXPECT_EQ(d[i].frame.wire_size, 94);
@@ -135,7 +136,7 @@ TEST(FlightCtrlLinkTest, ClientGetsVersionDebugAndConfirmThroughARealPty) {
     EXPECT_EQ(out.analog[layout::kVoltage], 148);
     if (i > 0) {
       const double gap = d[i].t_s - d[i - 1].t_s;
-      EXPECT_TRUE(std::abs(gap - 0.020) < 1e-9 || std::abs(gap - 0.021) < 1e-9) << gap;
+      EXPECT_TRUE(std::abs(gap - 0.022) < 1e-9 || std::abs(gap - 0.023) < 1e-9) << gap;
     }
   }
 

@@ -254,7 +254,7 @@ TEST(RunnerTest, SameSeedGivesByteIdenticalTruthAndEstimateFiveTimesWithABusyCor
       estimate.push_back(ReadBytes(dir + "/estimate.csv"));
     }
   }
-  // 10 s at the 200 Hz Cortex rate; about 48.8 Hz of IMU frames for most of it.
+  // 10 s at the 200 Hz Cortex rate; about 45 Hz of IMU frames for most of it.
   EXPECT_GE(std::count(truth[0].begin(), truth[0].end(), '\n'), 2000);
   EXPECT_GE(std::count(estimate[0].begin(), estimate[0].end(), '\n'), 300);
   for (int i = 1; i < 5; ++i) {
