@@ -559,6 +559,10 @@ void VisitConfig(V& v, FswConfig& c) {
     v.Num("fixed_offset_s", x.fixed_offset_s, -1e6, 1e6);
     v.Num("time_sync_period_s", x.time_sync_period_s, 0.01, 60);
     v.Int("time_sync_min_exchanges", x.time_sync_min_exchanges, 1, 10000);
+    v.Choice("gs_read", x.gs_read,
+             Choices<CameraConfig::GsRead>{{"auto", CameraConfig::GsRead::kAuto},
+                                           {"d_frame", CameraConfig::GsRead::kAtDFrame},
+                                           {"on_arrival", CameraConfig::GsRead::kOnArrival}});
   });
   v.Section("failsafe", [&] {
     FailsafeConfig& x = c.failsafe;

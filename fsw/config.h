@@ -102,12 +102,17 @@ struct FlightConfig {
 struct CameraConfig {
   enum class Mode { kPush, kTrigger };
   enum class ClockOffset { kEstimate, kFixed };
+  /// When Ground Station packets are read: at each D frame (the lockstep's deterministic
+  /// order), as soon as they arrive (exact time-sync stamps on the vehicle), or auto:
+  /// on arrival with --clock monotonic, at D frames with --clock sim.
+  enum class GsRead { kAuto, kAtDFrame, kOnArrival };
   Mode mode = Mode::kPush;            ///< GS pushes poses, or hexfsw triggers each picture
   double rate_hz = 10.0;              ///< trigger rate (trigger mode)
   ClockOffset clock_offset = ClockOffset::kEstimate;  ///< time-sync estimate or fixed_s
   double fixed_offset_s = 0.0;        ///< GS clock minus vehicle clock, when fixed
   double time_sync_period_s = 0.5;    ///< time-sync request period (estimate mode)
   int time_sync_min_exchanges = 8;    ///< exchanges needed before the estimate is used
+  GsRead gs_read = GsRead::kAuto;     ///< when Ground Station packets are read
 };
 
 /// Failsafe timings.

@@ -1,5 +1,7 @@
 #include "fsw/flight_software.h"
 
+#include <poll.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -47,8 +49,9 @@ std::string Fixed(double value, int digits) {
 class App {
  public:
   App(const FswConfig& config, std::unique_ptr<wire::Clock> clock, std::unique_ptr<RunLog> log,
-      std::unique_ptr<GsClient> gs, std::unique_ptr<wire::SerialPort> port)
+      std::unique_ptr<GsClient> gs, std::unique_ptr<wire::SerialPort> port, bool gs_on_arrival)
       : config_(config),
+        gs_on_arrival_(gs_on_arrival),
         clock_(std::move(clock)),
         log_(std::move(log)),
         gs_(std::move(gs)),
@@ -86,7 +89,10 @@ class App {
     log_->Event(t_s, level, source, text);
   }
 
+  bool WaitForInput(int timeout_ms);
+
   const FswConfig& config_;
+  const bool gs_on_arrival_;  // read Ground Station packets when they arrive (camera.gs_read)
   std::unique_ptr<wire::Clock> clock_;
   std::unique_ptr<RunLog> log_;
   std::unique_ptr<GsClient> gs_;
@@ -101,7 +107,7 @@ class App {
   FlightManager flight_;
   std::vector<uint8_t> tx_;
   std::vector<mk::Frame> rx_frames_;
-  std::vector<CameraMeasurement> cameras_;  // read at the D frame being answered
+  std::vector<CameraMeasurement> cameras_;  // read since the last D frame, fused after its answer
   ControlRow pending_control_;              // its control.csv row, written after the answer
   uint64_t undecodable_ = 0;
   double next_stats_t_s_ = 0.0;
@@ -164,9 +170,9 @@ void App::LogStats(double t_s) {
 // as early as possible. The slower work (camera fusion, logs) follows the answer in
 // AfterAnswer().
 void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst) {
-  // 1. Ground Station packets are read first, so camera fixes land at a deterministic
-  //    frame; they are fused after the answer (AfterAnswer), in time for the next one.
-  cameras_.clear();
+  // 1. Ground Station packets are read first (those not read on arrival), so camera
+  //    fixes land at a deterministic frame; they are fused after the answer
+  //    (AfterAnswer), in time for the next one.
   gs_->Drain(t_s, &cameras_);
   // 2. The IMU frame, then the flight state machine and the controller.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
@@ -331,8 +337,22 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
   return std::nullopt;
 }
 
+// Waits up to `timeout_ms` for serial bytes; true when there are some. With gs_read
+// on arrival, Ground Station packets that arrive meanwhile are read at once, stamped
+// with the time they came (time-sync replies need it), and kept for the next D frame.
+bool App::WaitForInput(int timeout_ms) {
+  if (!gs_on_arrival_) return port_->WaitReadable(timeout_ms);
+  pollfd fds[2] = {{port_->fd(), POLLIN, 0}, {gs_->fd(), POLLIN, 0}};
+  if (::poll(fds, 2, timeout_ms) <= 0) return false;  // timeout, or a signal to look at
+  if (fds[1].revents != 0) gs_->Drain(Now(), &cameras_);
+  return fds[0].revents != 0;
+}
+
 int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
   const double t_start_s = Now();
+  Event(t_start_s, EventLevel::kInfo, "gs_link",
+        gs_on_arrival_ ? "Ground Station packets read on arrival"
+                       : "Ground Station packets read at each D frame (lockstep order)");
   Event(t_start_s, EventLevel::kInfo, "fc_link",
         "serial " + port_->path() + " at " + std::to_string(port_->baud()) + " baud; sending v");
   if (!SendBurst(session_.Start(t_start_s))) {
@@ -351,7 +371,7 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
       return kExitOk;
     }
     // Read what arrived; the receipt time stamps every frame in it.
-    if (port_->WaitReadable(kPollMs)) {
+    if (WaitForInput(kPollMs)) {
       const wire::IoResult result = port_->Read(buffer, sizeof(buffer));
       const double t_s = Now();
       if (result.status == wire::IoStatus::kDisconnected || result.status == wire::IoStatus::kError) {
@@ -469,7 +489,10 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
   }
   // The flight: every remaining failure is logged before the exit.
   try {
-    App app(config, std::move(clock), std::move(log), std::move(gs), std::move(port));
+    const bool gs_on_arrival =
+        config.camera.gs_read == CameraConfig::GsRead::kOnArrival ||
+        (config.camera.gs_read == CameraConfig::GsRead::kAuto && options.clock_spec == "monotonic");
+    App app(config, std::move(clock), std::move(log), std::move(gs), std::move(port), gs_on_arrival);
     return app.Run(stop_signal);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());

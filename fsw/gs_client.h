@@ -73,6 +73,10 @@ class GsClient {
   double offset_s(double t_s) const;
   /// The time-sync estimator (for logs).
   const wire::gs::TimeSyncEstimator& time_sync() const { return time_sync_; }
+  /// The descriptor that turns readable when Drain has something to do (the connection,
+  /// or the listening socket while none is open).
+  int fd() const { return channel_.link().fd(); }
+
   /// True while a Ground Station is connected.
   bool connected() const { return channel_.link().connected(); }
   const GsCounters& counters() const { return counters_; }

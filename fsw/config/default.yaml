@@ -120,6 +120,9 @@ camera:
   fixed_offset_s: 0.0          # Ground Station clock minus vehicle clock, when fixed
   time_sync_period_s: 0.5      # time-sync request period (estimate mode)
   time_sync_min_exchanges: 8   # exchanges before the estimate is used
+  gs_read: auto                # when GS packets are read: on_arrival (exact time-sync
+                               # stamps) | d_frame (lockstep order) | auto: on_arrival
+                               # with --clock monotonic, d_frame with --clock sim
 
 failsafe:
   camera_lost_hold_s: 1.0      # no fused camera this long: hold position on dead reckoning

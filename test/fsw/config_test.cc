@@ -45,7 +45,8 @@ TEST(ConfigTest, DumpParsesBackToTheSameValues) {
 vehicle: {mass_kg: 2.25, lambda_1: 0.00012}
 estimator: {accel_model: traditional, delay_compensation: false, substeps: 7,
             P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3]}
-camera: {mode: trigger, rate_hz: 4, clock_offset: fixed, fixed_offset_s: -0.25}
+camera: {mode: trigger, rate_hz: 4, clock_offset: fixed, fixed_offset_s: -0.25, gs_read: on_arrival}
+failsafe: {tilt_failure_rad: 0.9, tilt_failure_s: 0.5}
 control: {lqr: {use_integrator: true}}
 flight:
   trajectory:
@@ -76,6 +77,9 @@ flight:
   EXPECT_DOUBLE_EQ(again.estimator.P0_diag[11], 0.3);
   EXPECT_EQ(again.camera.mode, CameraConfig::Mode::kTrigger);
   EXPECT_DOUBLE_EQ(again.camera.fixed_offset_s, -0.25);
+  EXPECT_EQ(again.camera.gs_read, CameraConfig::GsRead::kOnArrival);
+  EXPECT_DOUBLE_EQ(again.failsafe.tilt_failure_rad, 0.9);
+  EXPECT_DOUBLE_EQ(again.failsafe.tilt_failure_s, 0.5);
   EXPECT_TRUE(again.control.lqr.use_integrator);
   ASSERT_EQ(again.flight.trajectory.size(), 7u);
   const auto& waypoints = std::get<WaypointsParams>(again.flight.trajectory[2]);
@@ -102,6 +106,8 @@ TEST(ConfigTest, WrongTypeNamesKeyAndLine) {
               HasSubstr("test.yaml:2: key 'estimator.accel_model': expected one of {rotor_drag, traditional}"));
   EXPECT_THAT(ErrorOf("estimator:\n  R_cam_var: [1, 2, 3]\n"),
               HasSubstr("test.yaml:2: key 'estimator.R_cam_var': expected a list of 4 numbers, got a list of 3"));
+  EXPECT_THAT(ErrorOf("camera:\n  gs_read: sometimes\n"),
+              HasSubstr("test.yaml:2: key 'camera.gs_read': expected one of {auto, d_frame, on_arrival}"));
   EXPECT_THAT(ErrorOf("vehicle: 3\n"), HasSubstr("test.yaml:1: key 'vehicle': expected a mapping"));
   EXPECT_THAT(ErrorOf("vehicle:\n  mass_kg: .nan\n"), HasSubstr("expected a finite number"));
 }
