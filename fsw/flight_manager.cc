@@ -122,6 +122,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     if (tilt_rad > fs.tilt_failure_rad) {
       if (tilted_since_s_ < 0.0) tilted_since_s_ = t_s;
       if (t_s - tilted_since_s_ >= fs.tilt_failure_s) {
+        terminated_ = true;
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
               "attitude failure: tilt " + Format(tilt_rad * 180.0 / M_PI) + " deg for " +
                   Format(t_s - tilted_since_s_) + " s, motors off",
@@ -135,6 +136,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     } else {
       tilted_since_s_ = -1.0;
     }
+  } else {
+    tilted_since_s_ = -1.0;  // only a continuous tilt in the air counts
   }
 
   // The estimator lost in the air: level blind descent, whatever the phase.

@@ -1,7 +1,8 @@
 // The flight's state machine and failsafes: wait for the estimator and the board's
 // arming, take off, fly the configured trajectory, land, idle; camera loss -> hold
 // position on dead reckoning, then descend and land; estimator loss -> level blind
-// descent; a tumble (tilt beyond the limit in the air) -> motors off. Each IMU frame it picks the reference and evaluates the flatness + LQR law
+// descent; a tumble (tilt beyond the limit in the air) -> motors off. Each IMU
+// frame it picks the reference and evaluates the flatness + LQR law
 // (fsw/control); it reads no clock and does no I/O.
 #pragma once
 
@@ -46,6 +47,9 @@ class FlightManager {
 
   /// The current mode.
   FlightMode mode() const { return mode_; }
+  /// True while the vehicle rests on the floor with the motors off: waiting, or idle
+  /// after a landing (not after motors were stopped in the air by the attitude failure).
+  bool resting() const { return phase_ == Phase::kWait || (phase_ == Phase::kIdle && !terminated_); }
 
  private:
   enum class Phase { kWait, kFlying, kHold, kFailsafeLand, kBlind, kIdle };
@@ -66,6 +70,7 @@ class FlightManager {
   double landed_since_s_ = -1.0;
   double touchdown_d_m_ = 0.0;    // d of the takeoff point
   double tilted_since_s_ = -1.0;  // start of the current over-tilt in the air, -1: none
+  bool terminated_ = false;       // motors stopped in the air (attitude failure)
   std::unique_ptr<SequenceTrajectory> flight_;   // the configured trajectory
   std::unique_ptr<Trajectory> hold_;             // failsafe hold
   std::unique_ptr<LandingTrajectory> landing_;   // failsafe landing

@@ -109,6 +109,7 @@ class App {
   std::vector<mk::Frame> rx_frames_;
   std::vector<CameraMeasurement> cameras_;  // read since the last D frame, fused after its answer
   ControlRow pending_control_;              // its control.csv row, written after the answer
+  bool resting_at_frame_ = false;           // on the floor at that frame, before its flight step
   uint64_t undecodable_ = 0;
   double next_stats_t_s_ = 0.0;
   bool stats_started_ = false;
@@ -176,7 +177,8 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   gs_->Drain(t_s, &cameras_);
   // 2. The IMU frame, then the flight state machine and the controller.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
-  const bool resting = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
+  const bool resting = flight_.resting();
+  resting_at_frame_ = resting;
   const bool was_initialized = estimator_->initialized();
   const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
   estimator_->AddImu(board.imu);
@@ -260,8 +262,7 @@ void App::AfterAnswer(double t_s) {
       // which the process model does not know: with thrust below the weight it would
       // predict a fall. Each camera fix there re-anchors the filter: a fresh start from
       // the fix, the latest IMU samples giving attitude and gyro bias at rest.
-      const bool on_ground = flight_.mode() == FlightMode::kWait || flight_.mode() == FlightMode::kIdle;
-      if (on_ground && estimator_->initialized()) {
+      if (resting_at_frame_ && estimator_->initialized()) {
         estimator_ = std::make_unique<Estimator>(config_.estimator);
         estimator_->SetFloor(floor_d_m_);
         for (const ImuSample& sample : recent_imu_) estimator_->AddImu(sample);
@@ -332,8 +333,10 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
     case FcEvent::kNone:
       break;
   }
-  if (!burst.empty() && !SendBurst(burst)) return LinkLost(t_s, "cannot write to " + port_->path());
+  const bool sent = burst.empty() || SendBurst(burst);
+  // The frame's fusion and log rows follow the answer, and are kept when it failed.
   if (event == FcEvent::kDebug) AfterAnswer(t_s);
+  if (!sent) return LinkLost(t_s, "cannot write to " + port_->path());
   return std::nullopt;
 }
 

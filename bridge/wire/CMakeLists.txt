@@ -11,6 +11,7 @@ target_sources(hexsim_wire PRIVATE
   mk_debug_layout.cc
   serial_port.cc
   pty.cc
+  pty_answerer.cc
 )
 # openpty() lives in libutil.
 target_link_libraries(hexsim_wire PUBLIC util)

@@ -4,8 +4,9 @@
 // the flight software its estimate/control/camera rows with it, every IMU frame or
 // MoCap sample, so the formatting is on the closed loop's critical path.
 //
-// A line that would overflow the buffer is cut at the last whole field and marked
-// overflowed(); the writers size their lines far below kCapacity.
+// A line that would overflow the buffer is cut after the last whole field that fit
+// (every later field of that line is left out, so no column shifts) and marked
+// overflowed() until it is written; the writers size their lines far below kCapacity.
 #pragma once
 
 #include <charconv>
@@ -57,18 +58,20 @@ class CsvLine {
     std::fwrite(buffer_, 1, size_, out);
     size_ = 0;
     fields_ = 0;
+    overflowed_ = false;
   }
 
   /// The line so far, without the newline.
   std::string_view view() const { return std::string_view(buffer_, size_); }
 
-  /// True when a field did not fit and was left out.
+  /// True when a field of the current line did not fit (it and all later ones are left out).
   bool overflowed() const { return overflowed_; }
 
  private:
   // Writes the separator and one field; leaves one byte free for the newline.
   template <typename Format>
   CsvLine& Put(Format format) {
+    if (overflowed_) return *this;
     char* const end = buffer_ + kCapacity - 1;
     char* first = buffer_ + size_;
     if (fields_ > 0) {

@@ -47,13 +47,19 @@ void SetNoDelay(int fd) {
 }
 
 // Polls `fd` for `events` for up to `timeout_ms`; true if any requested event is set.
+// poll(2) retried on EINTR; the number of ready descriptors, or -1 on an error.
+int PollRetrying(pollfd* fds, nfds_t count, int timeout_ms) {
+  int r;
+  do {
+    r = ::poll(fds, count, timeout_ms);
+  } while (r < 0 && errno == EINTR);
+  return r;
+}
+
 bool PollFd(int fd, short events, int timeout_ms) {
   if (fd < 0) return false;
   pollfd p{fd, events, 0};
-  int r;
-  do {
-    r = ::poll(&p, 1, timeout_ms);
-  } while (r < 0 && errno == EINTR);
+  const int r = PollRetrying(&p, 1, timeout_ms);
   return r > 0 && (p.revents & (events | POLLERR | POLLHUP)) != 0;
 }
 
@@ -193,11 +199,7 @@ class TcpListenLink final : public PacketLink {
   int fd() const override { return peer_.open() ? peer_.fd() : listen_fd_; }
   bool Ready() const override {
     pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {peer_.open() ? peer_.fd() : -1, POLLIN, 0}};
-    int r;
-    do {
-      r = ::poll(fds, 2, 0);
-    } while (r < 0 && errno == EINTR);
-    return r != 0;  // an error says "look": Service and Receive report it
+    return PollRetrying(fds, 2, 0) != 0;  // an error says "look": Service and Receive report it
   }
 
  private:

@@ -1,9 +1,6 @@
 #include "sim/app/bench_command.h"
 
-#include <signal.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <time.h>
 
 #include <cmath>
@@ -12,7 +9,7 @@
 #include <vector>
 
 #include "bridge/wire/pty.h"
-#include "bridge/wire/serial_port.h"
+#include "bridge/wire/pty_answerer.h"
 #include "sim/app/runner.h"
 #include "sim/app/yaml_reader.h"
 #include "sim/render/render_error.h"
@@ -51,47 +48,30 @@ double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model, lon
 // per round trip, or NaN when the measurement could not be made.
 double PtyRoundTripUs(int round_trips) {
   constexpr size_t kDebugBytes = 94, kAnswerBytes = 22;
-  wire::PtyPair pty;
-  int ready[2];
-  if (pipe(ready) != 0) return NAN;
-  const pid_t child = fork();
-  if (child < 0) return NAN;
-  if (child == 0) {
-    wire::SerialPort port(pty.slave_path());  // opening flushes what is pending
-    const char go = 1;
-    if (write(ready[1], &go, 1) != 1) _exit(1);
-    uint8_t buffer[256] = {};
-    for (int i = 0; i < round_trips; ++i) {
-      for (size_t got = 0; got < kDebugBytes;) {
-        if (!port.WaitReadable(2000)) _exit(1);
-        got += port.Read(buffer, sizeof buffer).bytes;
+  try {
+    wire::PtyPair pty;
+    wire::PtyAnswerer client(pty.slave_path(), kDebugBytes, std::vector<uint8_t>(kAnswerBytes, '#'),
+                             round_trips);
+    uint8_t frame[kDebugBytes] = {'#'};
+    uint8_t buffer[256];
+    // The first round trip is not timed.
+    double start = WallNow_s();
+    bool ok = true;
+    for (int i = 0; i < round_trips && ok; ++i) {
+      if (i == 1) start = WallNow_s();
+      ok = pty.WriteAllMaster(frame, sizeof frame, 2000).status == wire::IoStatus::kOk;
+      for (size_t got = 0; ok && got < kAnswerBytes;) {
+        ok = pty.WaitMasterReadable(2000);
+        if (ok) got += pty.ReadMaster(buffer, sizeof buffer).bytes;
       }
-      if (port.WriteAll(buffer, kAnswerBytes, 2000).status != wire::IoStatus::kOk) _exit(1);
     }
-    _exit(0);
+    const double elapsed = WallNow_s() - start;
+    if (!ok || !client.Finish()) return NAN;
+    return elapsed / (round_trips - 1) * 1e6;
+  } catch (const std::exception& e) {
+    std::cerr << "hexsim bench: no pty round trip measured: " << e.what() << "\n";
+    return NAN;
   }
-  char go = 0;
-  bool ok = read(ready[0], &go, 1) == 1;
-  close(ready[0]);
-  close(ready[1]);
-  uint8_t frame[kDebugBytes] = {'#'};
-  uint8_t buffer[256];
-  // The first round trip is not timed.
-  double start = WallNow_s();
-  for (int i = 0; i < round_trips && ok; ++i) {
-    if (i == 1) start = WallNow_s();
-    ok = pty.WriteAllMaster(frame, sizeof frame, 2000).status == wire::IoStatus::kOk;
-    for (size_t got = 0; ok && got < kAnswerBytes;) {
-      ok = pty.WaitMasterReadable(2000);
-      if (ok) got += pty.ReadMaster(buffer, sizeof buffer).bytes;
-    }
-  }
-  const double elapsed = WallNow_s() - start;
-  int status = 0;
-  if (!ok) ::kill(child, SIGKILL);
-  waitpid(child, &status, 0);
-  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return NAN;
-  return elapsed / (round_trips - 1) * 1e6;
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
-// `hexsim bench`: measures a closed-loop hover (physics 1 kHz, IMU ~49 Hz, camera
-// 10 Hz, hexfsw as a separate process) against bare physics stepping of the same
-// model for the same simulated time, and prints
-// `realtime_factor=X physics_only_factor=Y ratio=X/Y` plus the peak resident memory of
-// hexsim and of hexfsw. Figures are printed, never asserted.
+// `hexsim bench`: flies a closed-loop hover (physics 1 kHz, IMU about 45 Hz, camera
+// 10 Hz, hexfsw as a separate process) and prints, as key=value lines: the real-time
+// factor of the flight loop (first answered IMU frame to last step; start-up and
+// shutdown printed apart), the factor of bare physics replaying the loop's recorded
+// motor setpoints from the same initial state and their ratio, a bare pty round trip
+// and the lockstep ceiling it sets with the bare physics, the peak resident memory
+// and CPU time of hexsim and of hexfsw. Figures are printed, never asserted.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -133,6 +133,7 @@ class LockstepRun {
   void DeliverDue(double t_s);
   void ReadFromFsw(double t_s, bool* got_bytes);
   void DrainGsLink(double t_s);
+  void WriteBatch(double t_s);  // writes tx_batch_ (if any) and waits for the answer it asks for
   void WaitForAnswer(double t_s, bool first_frame);
   void CheckFswAlive(double t_s);
   void PrintProgress(double t_s, double wall_s, bool final_line);
@@ -269,7 +270,8 @@ void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
       // A stalled line loses what hexfsw sends.
       if (FaultActive("serial_stall", t_s)) continue;
       fc_->OnRxBytes(buffer, r.bytes, t_s);
-      // A short read took everything there was; the caller polls again if needed.
+      // Read once per wake: what is still on its way is read at the next one (the
+      // caller waits until the whole answer is in).
       if (r.bytes < sizeof(buffer)) return;
       continue;
     }
@@ -337,15 +339,23 @@ void LockstepRun::DeliverDue(double t_s) {
     const bool hiccup = frame.command == 'D' && FaultActive("imu_hiccup", t_s);
     if (hiccup || FaultActive("serial_stall", t_s)) {
       ++frames_dropped_by_faults_;
+      // A lost frame is not awaited; frames already taken for this step still are, so
+      // they go out (and are answered) first.
+      WriteBatch(t_s);
       fc_->ClearAwaitedAnswers();
       continue;
     }
     tx_batch_.insert(tx_batch_.end(), frame.frame.data(), frame.frame.data() + frame.frame.size);
   }
+  WriteBatch(t_s);
+}
+
+void LockstepRun::WriteBatch(double t_s) {
   if (tx_batch_.empty()) return;
   clock_->Publish(ToUs(t_s));
   const wire::IoResult r = pty_->WriteAllMaster(tx_batch_.data(), tx_batch_.size(),
                                                 static_cast<int>(config_.answer_timeout_s * 1000));
+  tx_batch_.clear();
   if (r.status != wire::IoStatus::kOk) {
     CheckFswAlive(t_s);
     throw RunAbort{kRunFswFailed, wire::DescribeIo(r, "pty " + pty_->slave_path())};

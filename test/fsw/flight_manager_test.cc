@@ -11,7 +11,7 @@
 namespace hexsim::fsw {
 namespace {
 
-constexpr double kDt = 0.0205;  // about one D period (2 x 10.24 ms; the board adds 1-2 ms)
+constexpr double kDt = 0.0205;  // the test's frame period, near the board's D period
 
 // A scripted vehicle: it sits at `p` until the flight starts, then is exactly where the
 // reference of the previous step said (level, heading 0).
@@ -186,6 +186,39 @@ TEST_F(HoveringTest, TumbleStopsTheMotorsButABriefTiltDoesNot) {
     step = manager.Step(t, vehicle.estimate, true, t - 0.3);
     EXPECT_FALSE(step.motors_on);
   }
+}
+
+TEST_F(HoveringTest, OnlyAContinuousTiltInTheAirCountsAndATerminatedVehicleIsNotResting) {
+  EXPECT_FALSE(manager.resting());
+  const double over_rad = config.failsafe.tilt_failure_rad + 0.05;
+  // Tilted for most of the limit, then the estimate is lost for a while (blind descent).
+  vehicle.estimate.x[kPhi] = over_rad;
+  for (const double end = t + 0.8 * config.failsafe.tilt_failure_s; t < end; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  }
+  vehicle.estimate.initialized = false;
+  for (const double end = t + 0.5; t < end; t += kDt) step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  ASSERT_EQ(step.mode, FlightMode::kFailsafe);
+  // Back, still tilted: the count starts again, it does not trip at once.
+  vehicle.estimate.initialized = true;
+  const double back_s = t;
+  for (; step.mode != FlightMode::kIdle && t < back_s + 2.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  }
+  ASSERT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_GE(t - kDt - back_s, config.failsafe.tilt_failure_s - 1e-9);
+  // Motors stopped in the air: idle, but not resting on the floor.
+  EXPECT_FALSE(manager.resting());
+}
+
+TEST(FlightManagerTest, RestingWhileWaitingAndAfterALanding) {
+  FlightManager manager(ParseConfig("", "default"));
+  ScriptedVehicle vehicle;
+  EXPECT_TRUE(manager.resting());
+  double t = 0.0;
+  const FlightStep step = FlyUntil(60.0, &manager, &vehicle, &t);
+  ASSERT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_TRUE(manager.resting());
 }
 
 }  // namespace

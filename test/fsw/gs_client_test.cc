@@ -143,7 +143,7 @@ TEST(GsClientTest, TriggersAtTheConfiguredRateAndUsesTheTriggerTime) {
   camera.fixed_offset_s = -1.0;
   GsClient client("tcp://127.0.0.1:0", camera);
   GroundStation station(&client);
-  // D frames at about 45 Hz for 1 s: about 10 triggers, on the 0.1 s grid on average.
+  // D frames every 20.5 ms for 1 s: about 10 triggers, on the 0.1 s grid on average.
   int sent = 0;
   for (int k = 0; k < 49; ++k) sent += client.SendDue(3.0 + k * 0.0205);
   EXPECT_EQ(sent, 10);

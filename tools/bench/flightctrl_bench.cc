@@ -4,9 +4,6 @@
 // in lockstep: a client process waits for each D and answers it, and the answer is read
 // outside the timing. The same frames drained by the writing thread itself are printed
 // for comparison. Prints figures as key=value.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +13,7 @@
 #include "bridge/flightctrl/flightctrl_emulator.h"
 #include "bridge/flightctrl/flightctrl_link.h"
 #include "bridge/wire/mk_messages.h"
+#include "bridge/wire/pty_answerer.h"
 #include "bridge/wire/serial_port.h"
 
 namespace {
@@ -68,32 +66,12 @@ FrameCost MeasureFrames(const RcScript& rc, const ImuTruth& truth, int frames, C
   std::unique_ptr<FlightCtrlLink> link = FlightCtrlLink::CreatePty(&board);
   const mk::EncodedFrame request = mk::Encode(mk::DebugRequest{1}, mk::kFcAddress);
   const mk::EncodedFrame answer = mk::Encode(mk::ExternControl{}, mk::kFcAddress);  // Frame 0: no B
-  pid_t client_pid = -1;
+  std::unique_ptr<hexsim::wire::PtyAnswerer> answerer;
   std::unique_ptr<hexsim::wire::SerialPort> client;
   if (pattern == ClientPattern::kAnsweringProcess) {
-    int ready[2];
-    if (pipe(ready) != 0) std::abort();
-    client_pid = fork();
-    if (client_pid == 0) {
-      // The client: wait for each whole D frame, answer it with one ExternControl.
-      hexsim::wire::SerialPort port(link->device_path());
-      const char go = 1;
-      if (write(ready[1], &go, 1) != 1) _exit(1);  // the port is open (and flushed)
-      std::vector<uint8_t> buffer(4096);
-      for (int i = 0; i < frames; ++i) {
-        size_t got = 0;
-        while (got < 94) {
-          if (!port.WaitReadable(2000)) _exit(1);
-          got += port.Read(buffer.data(), buffer.size()).bytes;
-        }
-        port.WriteAll(answer.data(), answer.size, 2000);
-      }
-      _exit(0);
-    }
-    char go = 0;
-    if (read(ready[0], &go, 1) != 1) std::abort();
-    close(ready[0]);
-    close(ready[1]);
+    // Another process waits for each whole D frame and answers it with one ExternControl.
+    answerer = std::make_unique<hexsim::wire::PtyAnswerer>(
+        link->device_path(), 94, std::vector<uint8_t>(answer.data(), answer.data() + answer.size), frames);
   } else {
     client = std::make_unique<hexsim::wire::SerialPort>(link->device_path());
   }
@@ -125,7 +103,10 @@ FrameCost MeasureFrames(const RcScript& rc, const ImuTruth& truth, int frames, C
       }
     }
   }
-  if (client_pid > 0) waitpid(client_pid, nullptr, 0);
+  if (answerer && !answerer->Finish()) {
+    std::fprintf(stderr, "flightctrl_bench: the answering process failed\n");
+    std::exit(1);
+  }
   cost.frame_us = frame_ns_total / frames / 1000.0;
   cost.write_ns = write_ns_total / frames;
   cost.board_us = (frame_ns_total - write_ns_total) / frames / 1000.0;

@@ -184,6 +184,22 @@ TEST(FlightCtrlEmulatorTest, DebugFramesComeAtTheRequestedIntervalWithLineTime) 
   EXPECT_DOUBLE_EQ(b.emu.debug_interval_s(), 2 * mk::kIntervalUnitS);
 }
 
+TEST(FlightCtrlEmulatorTest, Data3dFramesFollowTheFirmwareTimerToo) {
+  Board b;
+  b.RunTo(0.5);
+  b.Send(mk::Data3dRequest{5});  // 5 x 10.24 ms
+  b.RunTo(2.5);
+  const auto c = b.Sent('C');
+  // SetDelay(50) from each send: 51 to 52 ticks of 1.024 ms, on the next 1 ms step.
+  ASSERT_GE(c.size(), 36u);
+  EXPECT_LE(c.size(), 39u);
+  for (size_t i = 1; i < c.size(); ++i) {
+    const double gap = c[i].queued_s - c[i - 1].queued_s;
+    EXPECT_GE(gap, 51 * 0.001024 - 1e-9) << i;
+    EXPECT_LE(gap, 52 * 0.001024 + 0.001 + 1e-9) << i;
+  }
+}
+
 TEST(FlightCtrlEmulatorTest, DebugSubscriptionLapsesAfterFourSecondsUnlessRenewed) {
   Board b;
   b.Send(mk::DebugRequest{10});

@@ -7,6 +7,7 @@ hexsim_gtest(wire_mk_messages_test SOURCES mk_messages_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_mk_debug_layout_test SOURCES mk_debug_layout_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_serial_port_test SOURCES serial_port_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_pty_test SOURCES pty_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_pty_answerer_test SOURCES pty_answerer_test.cc LIBS hexsim_wire)
 # libFuzzer target for the frame decoder; clang only, not part of the test run:
 #   build/<dir>/bin/mk_decoder_fuzz -max_total_time=60
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)

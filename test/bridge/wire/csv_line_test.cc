@@ -77,5 +77,19 @@ TEST(CsvLineTest, AnOverlongLineKeepsItsWholeFieldsAndSaysSo) {
   std::fclose(out);
 }
 
+TEST(CsvLineTest, FieldsAfterOneThatDidNotFitAreLeftOutAndTheNextLineIsClean) {
+  CsvLine line;
+  line.Int(1).Text(std::string(CsvLine::kCapacity + 10, 'y')).Int(2).Fixed(3.0, 1);
+  EXPECT_TRUE(line.overflowed());
+  EXPECT_EQ(line.view(), "1");  // not "1,2,3.0": no column moves left
+  std::FILE* out = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  line.WriteTo(out);
+  std::fclose(out);
+  EXPECT_FALSE(line.overflowed());
+  line.Int(4).Fixed(std::nan(""), 2).General(-std::nan(""), 9);
+  EXPECT_EQ(line.view(), "4," + Printf("%.2f", std::nan("")) + "," + Printf("%.9g", -std::nan("")));
+}
+
 }  // namespace
 }  // namespace hexsim::wire

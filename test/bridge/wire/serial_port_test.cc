@@ -1,9 +1,12 @@
 #include "bridge/wire/serial_port.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/time.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -83,6 +86,27 @@ TEST(SerialPortTest, ReadWithoutDataWouldBlock) {
   EXPECT_EQ(port.Read(buf, sizeof buf).status, IoStatus::kWouldBlock);
   EXPECT_FALSE(port.WaitReadable(0));
   EXPECT_EQ(port.Read(buf, 0).status, IoStatus::kOk);
+}
+
+void IgnoreAlarm(int) {}
+
+TEST(SerialPortTest, ASignalEndsTheWaitAtOnce) {
+  // A loop around WaitReadable must see a stop flag set by a signal handler at once,
+  // not after its whole timeout.
+  PtyPair pty;
+  SerialPort port(pty.slave_path());
+  struct sigaction action {};
+  action.sa_handler = IgnoreAlarm;  // no SA_RESTART
+  struct sigaction old {};
+  sigaction(SIGALRM, &action, &old);
+  itimerval timer{};
+  timer.it_value.tv_usec = 50000;
+  setitimer(ITIMER_REAL, &timer, nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(port.WaitReadable(5000));
+  const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sigaction(SIGALRM, &old, nullptr);
+  EXPECT_LT(waited_s, 2.0);
 }
 
 TEST(SerialPortTest, DisappearingDeviceIsReported) {
