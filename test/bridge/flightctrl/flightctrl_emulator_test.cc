@@ -158,6 +158,16 @@ TEST(FlightCtrlEmulatorTest, LabelOverridesPlayABoardWithAnotherLayout) {
   EXPECT_THROW(FlightCtrlEmulator(p, ImuParams{}, RcScript{}, 1), std::invalid_argument);
 }
 
+// Frames sent on a firmware timer of `ticks` (SetDelay(ticks) from each send, ticks of
+// 1.024 ms) follow each other after ticks + 1 to ticks + 2 ticks, on the next 1 ms step.
+void ExpectFirmwareTimerGaps(const std::vector<TxFrame>& frames, int ticks) {
+  for (size_t i = 1; i < frames.size(); ++i) {
+    const double gap = frames[i].queued_s - frames[i - 1].queued_s;
+    EXPECT_GE(gap, (ticks + 1) * 0.001024 - 1e-9) << i;
+    EXPECT_LE(gap, (ticks + 2) * 0.001024 + 0.001 + 1e-9) << i;
+  }
+}
+
 TEST(FlightCtrlEmulatorTest, DebugFramesComeAtTheRequestedIntervalWithLineTime) {
   Board b;
   b.RunTo(0.5);
@@ -173,12 +183,8 @@ TEST(FlightCtrlEmulatorTest, DebugFramesComeAtTheRequestedIntervalWithLineTime) 
   for (size_t i = 0; i < d.size(); ++i) {
     EXPECT_EQ(d[i].frame.size, 94u);
     EXPECT_NEAR(d[i].delivery_s - d[i].queued_s, 94 * kByte_s, 1e-12);
-    if (i > 0) {
-      const double gap = d[i].queued_s - d[i - 1].queued_s;
-      EXPECT_GE(gap, 21 * 0.001024 - 1e-9) << i;
-      EXPECT_LE(gap, 22 * 0.001024 + 0.001 + 1e-9) << i;
-    }
   }
+  ExpectFirmwareTimerGaps(d, 20);
   const double mean_gap = (d.back().queued_s - d.front().queued_s) / (d.size() - 1);
   EXPECT_NEAR(mean_gap, 21.5 * 0.001024, 0.0008);
   EXPECT_DOUBLE_EQ(b.emu.debug_interval_s(), 2 * mk::kIntervalUnitS);
@@ -190,14 +196,9 @@ TEST(FlightCtrlEmulatorTest, Data3dFramesFollowTheFirmwareTimerToo) {
   b.Send(mk::Data3dRequest{5});  // 5 x 10.24 ms
   b.RunTo(2.5);
   const auto c = b.Sent('C');
-  // SetDelay(50) from each send: 51 to 52 ticks of 1.024 ms, on the next 1 ms step.
   ASSERT_GE(c.size(), 36u);
   EXPECT_LE(c.size(), 39u);
-  for (size_t i = 1; i < c.size(); ++i) {
-    const double gap = c[i].queued_s - c[i - 1].queued_s;
-    EXPECT_GE(gap, 51 * 0.001024 - 1e-9) << i;
-    EXPECT_LE(gap, 52 * 0.001024 + 0.001 + 1e-9) << i;
-  }
+  ExpectFirmwareTimerGaps(c, 50);
 }
 
 TEST(FlightCtrlEmulatorTest, DebugSubscriptionLapsesAfterFourSecondsUnlessRenewed) {
