@@ -404,6 +404,7 @@ TEST_F(WorldTest, SetpointsAreClampedAndZeroIsOff) {
   world_->Reset(Vec3(0, 0, 2.0), 0.0, 0.0);
   world_->SetMotorSetpoints({0.0, 3.0, 100.0, 250.0, -5.0, 229.0});
   EXPECT_EQ(world_->Truth().omega_des, (RotorArray{0.0, 8.0, 100.0, 230.0, 0.0, 229.0}));
+  EXPECT_EQ(world_->motor_setpoints(), world_->Truth().omega_des);
 }
 
 TEST(WorldOptionsTest, TimestepAndMassOverride) {

@@ -119,6 +119,28 @@ TEST(SocketTest, ReadySaysWhenThereIsSomethingToReceiveOrAccept) {
   EXPECT_TRUE(server.link().Ready());
 }
 
+TEST(SocketTest, AClientIsReadyWhileItHasAConnectionToMakeOrData) {
+  auto server = std::make_unique<PacketChannel>(ListenLink("tcp://127.0.0.1:0"));
+  PacketChannel client(ConnectLink(server->link().local_url()));
+  ASSERT_TRUE(client.link().WaitConnected(2000));
+  ASSERT_TRUE(server->link().WaitConnected(2000));
+  EXPECT_FALSE(client.link().Ready());
+  ASSERT_TRUE(server->Send(Request(1, 10)));
+  for (int i = 0; i < 100 && !client.link().Ready(); ++i) client.link().WaitReadable(10);
+  EXPECT_TRUE(client.link().Ready());
+  EXPECT_EQ(ReceiveCount(client, 1).size(), 1u);
+  EXPECT_FALSE(client.link().Ready());
+  // The server goes away: the client notices on its next drain and is ready to retry.
+  server.reset();
+  for (int i = 0; i < 100 && client.link().connected(); ++i) {
+    client.link().WaitReadable(10);
+    std::vector<Packet> got;
+    client.Drain(&got);
+  }
+  EXPECT_FALSE(client.link().connected());
+  EXPECT_TRUE(client.link().Ready());
+}
+
 TEST(SocketTest, UdpReadyOnlyWithADatagramWaiting) {
   PacketChannel server(ListenLink("udp://127.0.0.1:0"));
   PacketChannel client(ConnectLink(server.link().local_url()));
