@@ -90,6 +90,7 @@ class App {
   }
 
   bool WaitForInput(int timeout_ms);
+  std::optional<int> ReadAndHandle();
 
   const FswConfig& config_;
   const bool gs_on_arrival_;  // read Ground Station packets when they arrive (camera.gs_read)
@@ -292,6 +293,13 @@ void App::AfterAnswer(double t_s) {
     log_->Estimate(row);
   }
   log_->Control(pending_control_);
+  // The counters line every kStatsPeriodS, at a D frame's time, so that events.log
+  // comes out the same in every lockstep run.
+  if (!stats_started_ || t_s >= next_stats_t_s_) {
+    if (stats_started_) LogStats(t_s);
+    stats_started_ = true;
+    next_stats_t_s_ = t_s + kStatsPeriodS;
+  }
 }
 
 // Handles one frame from the board; returns an exit code when the run must end.
@@ -340,6 +348,23 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
   return std::nullopt;
 }
 
+// Reads the serial bytes there are and handles their frames, stamped with the time of
+// the read; returns an exit code when the run must end.
+std::optional<int> App::ReadAndHandle() {
+  uint8_t buffer[4096];
+  const wire::IoResult result = port_->Read(buffer, sizeof(buffer));
+  const double t_s = Now();
+  if (result.status == wire::IoStatus::kDisconnected || result.status == wire::IoStatus::kError) {
+    return LinkLost(t_s, wire::DescribeIo(result, port_->path()));
+  }
+  rx_frames_.clear();
+  decoder_.Feed(buffer, result.bytes, [&](const mk::Frame& frame) { rx_frames_.push_back(frame); });
+  for (const mk::Frame& frame : rx_frames_) {
+    if (const std::optional<int> code = HandleFrame(frame, t_s)) return code;
+  }
+  return std::nullopt;
+}
+
 // Waits up to `timeout_ms` for serial bytes; true when there are some. With gs_read
 // on arrival, Ground Station packets that arrive meanwhile are read at once, stamped
 // with the time they came (time-sync replies need it), and kept for the next D frame.
@@ -361,10 +386,14 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
   if (!SendBurst(session_.Start(t_start_s))) {
     return LinkLost(t_start_s, "cannot write to " + port_->path());
   }
-  uint8_t buffer[4096];
   while (true) {
     // Stop on SIGINT/SIGTERM: give control back, flush, exit 0.
     if (*stop_signal != 0) {
+      // First what the board sent before the stop (a last `B`), so that the final
+      // counters do not depend on when the signal came.
+      while (port_->WaitReadable(0)) {
+        if (const std::optional<int> code = ReadAndHandle()) return *code;
+      }
       const double t_s = Now();
       SendRelease();
       Event(t_s, EventLevel::kInfo, "hexfsw",
@@ -375,27 +404,13 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
     }
     // Read what arrived; the receipt time stamps every frame in it.
     if (WaitForInput(kPollMs)) {
-      const wire::IoResult result = port_->Read(buffer, sizeof(buffer));
-      const double t_s = Now();
-      if (result.status == wire::IoStatus::kDisconnected || result.status == wire::IoStatus::kError) {
-        return LinkLost(t_s, wire::DescribeIo(result, port_->path()));
-      }
-      rx_frames_.clear();
-      decoder_.Feed(buffer, result.bytes, [&](const mk::Frame& frame) { rx_frames_.push_back(frame); });
-      for (const mk::Frame& frame : rx_frames_) {
-        if (const std::optional<int> code = HandleFrame(frame, t_s)) return *code;
-      }
+      if (const std::optional<int> code = ReadAndHandle()) return *code;
     }
     // Timeouts, in the configured clock.
     const double t_s = Now();
     if (session_.phase() == FcPhase::kRunning) {
       if (t_s - session_.last_debug_t_s() > config_.failsafe.d_frame_silence_s) {
         return LinkLost(t_s, "no D frame for " + Fixed(t_s - session_.last_debug_t_s(), 3) + " s");
-      }
-      if (!stats_started_ || t_s >= next_stats_t_s_) {
-        if (stats_started_) LogStats(t_s);
-        stats_started_ = true;
-        next_stats_t_s_ = t_s + kStatsPeriodS;
       }
     } else {
       if (session_.StartupTimedOut(t_s)) {

@@ -239,9 +239,23 @@ void ExpectLogsAndNoOrphans(const std::string& run_dir, pid_t fsw_pid) {
 
 // --- Determinism -------------------------------------------------------------
 
+// events.log without the lines that name this run's directory, pty or port.
+std::string StableEvents(const std::string& text) {
+  std::istringstream lines(text);
+  std::string out;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("config: loaded") != std::string::npos || line.find("listening on") != std::string::npos ||
+        line.find("fc_link: serial ") != std::string::npos) {
+      continue;
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
 TEST(RunnerTest, SameSeedGivesByteIdenticalTruthAndEstimateFiveTimesWithABusyCore) {
   const std::string scenario = WriteFile("determinism.yaml", kFlight);
-  std::vector<std::string> truth, estimate;
+  std::vector<std::string> truth, estimate, control, camera, events;
   {
     BusyLoop busy;
     ASSERT_GT(busy.pid(), 0);
@@ -252,6 +266,9 @@ TEST(RunnerTest, SameSeedGivesByteIdenticalTruthAndEstimateFiveTimesWithABusyCor
       ASSERT_EQ(run.code(), kRunPassed) << run.err();
       truth.push_back(ReadBytes(dir + "/truth.csv"));
       estimate.push_back(ReadBytes(dir + "/estimate.csv"));
+      control.push_back(ReadBytes(dir + "/control.csv"));
+      camera.push_back(ReadBytes(dir + "/camera.csv"));
+      events.push_back(StableEvents(ReadBytes(dir + "/events.log")));
     }
   }
   // 10 s at the 200 Hz Cortex rate; about 45 Hz of IMU frames for most of it.
@@ -260,7 +277,11 @@ TEST(RunnerTest, SameSeedGivesByteIdenticalTruthAndEstimateFiveTimesWithABusyCor
   for (int i = 1; i < 5; ++i) {
     EXPECT_TRUE(truth[i] == truth[0]) << "truth.csv of run " << i << " differs from run 0";
     EXPECT_TRUE(estimate[i] == estimate[0]) << "estimate.csv of run " << i << " differs from run 0";
+    EXPECT_TRUE(control[i] == control[0]) << "control.csv of run " << i << " differs from run 0";
+    EXPECT_TRUE(camera[i] == camera[0]) << "camera.csv of run " << i << " differs from run 0";
+    EXPECT_EQ(events[i], events[0]) << "events.log of run " << i << " differs from run 0";
   }
+  EXPECT_NE(events[0].find(" stats: "), std::string::npos);
 
   // The comparison can fail: another seed gives other noise, hence other files.
   const std::string dir = Scratch() + "/det_seed";
