@@ -559,6 +559,7 @@ void VisitConfig(V& v, FswConfig& c) {
     v.Num("fixed_offset_s", x.fixed_offset_s, -1e6, 1e6);
     v.Num("time_sync_period_s", x.time_sync_period_s, 0.01, 60);
     v.Int("time_sync_min_exchanges", x.time_sync_min_exchanges, 1, 10000);
+    v.Num("time_sync_step_threshold", x.time_sync_step_threshold, 0, 1000);
     v.Choice("gs_read", x.gs_read,
              Choices<CameraConfig::GsRead>{{"auto", CameraConfig::GsRead::kAuto},
                                            {"d_frame", CameraConfig::GsRead::kAtDFrame},

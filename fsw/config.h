@@ -112,6 +112,7 @@ struct CameraConfig {
   double fixed_offset_s = 0.0;        ///< GS clock minus vehicle clock, when fixed
   double time_sync_period_s = 0.5;    ///< time-sync request period (estimate mode)
   int time_sync_min_exchanges = 8;    ///< exchanges needed before the estimate is used
+  double time_sync_step_threshold = 12.0;  ///< CUSUM threshold of the GS clock-step test (0: off)
   GsRead gs_read = GsRead::kAuto;     ///< when Ground Station packets are read
 };
 

@@ -159,7 +159,8 @@ void App::LogStats(double t_s) {
       << " rx_undecodable=" << undecodable_ << " poses=" << gs.poses
       << " pose_duplicates=" << gs.duplicates << " pose_no_clock=" << gs.no_time
       << " gs_rejected=" << gs_->decoder_stats().total_rejected()
-      << " sync_replies=" << gs.sync_replies << " triggers=" << gs.triggers
+      << " sync_replies=" << gs.sync_replies << " gs_clock_steps=" << gs_->time_sync().clock_steps()
+      << " triggers=" << gs.triggers
       << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
       << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
       << " acc_gated=" << est.acc_gated << " ground_anchors=" << ground_anchors_;

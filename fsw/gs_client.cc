@@ -20,6 +20,7 @@ gs::TimeSyncParams SyncParams(const CameraConfig& camera) {
   gs::TimeSyncParams params;
   params.min_exchanges = static_cast<size_t>(camera.time_sync_min_exchanges);
   params.window_size = std::max(params.window_size, params.min_exchanges);
+  params.step_cusum_threshold = camera.time_sync_step_threshold;
   return params;
 }
 

@@ -32,6 +32,9 @@ TimeSyncEstimator::TimeSyncEstimator(const TimeSyncParams& params) : params_(par
   if (!(params.drift_prior_std_ppm >= 0.0)) {
     throw std::invalid_argument("TimeSyncParams.drift_prior_std_ppm must be >= 0");
   }
+  if (!(params.step_cusum_threshold >= 0.0)) {
+    throw std::invalid_argument("TimeSyncParams.step_cusum_threshold must be >= 0");
+  }
 }
 
 // One exchange: consistency checks, then the NTP offset and round trip.
@@ -53,8 +56,36 @@ bool TimeSyncEstimator::AddExchange(const TimeSyncExchange& x) {
   s.offset_s = 0.5 * (static_cast<double>(x.t2_gs_us - x.t1_vehicle_us) +
                       static_cast<double>(x.t3_gs_us - x.t4_vehicle_us)) / kUsPerS;
   s.delta_s = static_cast<double>(round_trip_us) / kUsPerS;
+  // Clock-step test on the residual against the fit so far (Page's CUSUM). Replies
+  // whose round trip the fit leaves out as outliers do not count.
+  size_t restart_from = 0;  // > 0: restart the window from this many latest exchanges
+  if (params_.step_cusum_threshold > 0.0 && valid() && !restarted_ && scatter_s_ > 0.0 &&
+      s.delta_s <= round_trip_limit_s_) {
+    const int64_t t_mid_us = x.t1_vehicle_us + (x.t4_vehicle_us - x.t1_vehicle_us) / 2;
+    const double sigma = std::hypot(scatter_s_, OffsetStdAt(t_mid_us));
+    const double z = std::clamp((s.offset_s - OffsetAt(t_mid_us)) / sigma, -4.0, 4.0);
+    constexpr double kSlack = 0.5;
+    cusum_up_ = std::max(0.0, cusum_up_ + z - kSlack);
+    cusum_down_ = std::max(0.0, cusum_down_ - z - kSlack);
+    run_up_ = cusum_up_ > 0.0 ? run_up_ + 1 : 0;
+    run_down_ = cusum_down_ > 0.0 ? run_down_ + 1 : 0;
+    if (cusum_up_ > params_.step_cusum_threshold) restart_from = run_up_;
+    if (cusum_down_ > params_.step_cusum_threshold) restart_from = run_down_;
+  }
   window_.push_back(s);
   while (window_.size() > params_.window_size) window_.pop_front();
+  if (restart_from > 0) {
+    // The latest exchanges of the run are after the step; the run's first ones may be
+    // noise from before it.
+    constexpr size_t kKeep = 4;
+    restart_from = std::min({std::max<size_t>(restart_from, 2), kKeep, window_.size()});
+    window_.erase(window_.begin(), window_.end() - static_cast<std::ptrdiff_t>(restart_from));
+    cusum_up_ = cusum_down_ = 0.0;
+    run_up_ = run_down_ = 0;
+    restarted_ = true;
+    ++clock_steps_;
+  }
+  if (window_.size() >= params_.min_exchanges) restarted_ = false;
   estimate_.t_ref_vehicle_us = x.t4_vehicle_us;
   Refit();
   return true;
@@ -69,7 +100,8 @@ bool TimeSyncEstimator::AddReply(const TimeSyncReplyMsg& reply, int64_t t4_vehic
 void TimeSyncEstimator::Refit() {
   const size_t n = window_.size();
   estimate_.exchanges = n;
-  estimate_.valid = n >= params_.min_exchanges;
+  // After a clock step the exchanges that showed it are enough to go on with.
+  estimate_.valid = n >= (restarted_ ? 2 : params_.min_exchanges);
   double min_delta = std::numeric_limits<double>::infinity();
   for (const Sample& s : window_) min_delta = std::min(min_delta, s.delta_s);
   estimate_.min_round_trip_s = min_delta;
@@ -141,6 +173,8 @@ void TimeSyncEstimator::Refit() {
       var = std::max(ss / std::max(1.0, m - 2.0), 1e-18);
     }
   }
+  scatter_s_ = std::sqrt(var);
+  round_trip_limit_s_ = threshold;
   estimate_.offset_s = a_;
   estimate_.drift_ppm = b_ * 1e6;
   estimate_.offset_std_s = std::sqrt(caa_);

@@ -13,6 +13,13 @@
 // drift by weighted least squares with a Gaussian prior on the drift (so a short
 // window does not turn delay noise into drift). Its uncertainty is the fit's standard
 // error at the requested time, from the scatter of the kept exchanges.
+//
+// Clock steps: each new exchange's residual against the current fit, in units of the
+// fit's scatter (clipped at 4 so that one delayed reply weighs little), feeds a
+// two-sided CUSUM test (Page) with slack 0.5. When either sum passes
+// `step_cusum_threshold` the Ground Station clock has been set: the window restarts
+// from the latest exchanges of that run (at most 4), instead of averaging the step away
+// over minutes, and the test rests until the window holds min_exchanges again.
 #pragma once
 
 #include <cstddef>
@@ -38,6 +45,10 @@ struct TimeSyncParams {
   double max_round_trip_s = 5.0;     ///< exchanges with a longer round trip are refused
   /// Prior standard deviation of the drift [parts per million]; 0 fits no drift.
   double drift_prior_std_ppm = 20.0;
+  /// CUSUM threshold [fit-scatter units] of the clock-step test; 0: never restart. At 12
+  /// a false step is expected about once in 10^5 exchanges; a step of 2.5 scatters is
+  /// found after about 7.
+  double step_cusum_threshold = 12.0;
 };
 
 /// One completed exchange, all in microseconds.
@@ -99,6 +110,9 @@ class TimeSyncEstimator {
   /// Exchanges refused by AddExchange.
   uint64_t rejected() const { return rejected_; }
 
+  /// Clock steps detected (window restarts).
+  uint64_t clock_steps() const { return clock_steps_; }
+
  private:
   struct Sample {
     double t_s;        // vehicle time of the exchange midpoint, relative to t0_us_
@@ -117,6 +131,13 @@ class TimeSyncEstimator {
   double a_ = 0.0, b_ = 0.0;
   double caa_ = 0.0, cab_ = 0.0, cbb_ = 0.0;
   uint64_t rejected_ = 0;
+  // Clock-step test: the two sums and the exchanges since each last left zero.
+  double cusum_up_ = 0.0, cusum_down_ = 0.0;
+  size_t run_up_ = 0, run_down_ = 0;
+  double scatter_s_ = 0.0;        // residual standard deviation of the last fit
+  double round_trip_limit_s_ = 0.0;  // round trips above this were left out of it
+  bool restarted_ = false;        // the window restarted at a clock step
+  uint64_t clock_steps_ = 0;
 };
 
 }  // namespace hexsim::wire::gs

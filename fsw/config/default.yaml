@@ -120,6 +120,8 @@ camera:
   fixed_offset_s: 0.0          # Ground Station clock minus vehicle clock, when fixed
   time_sync_period_s: 0.5      # time-sync request period (estimate mode)
   time_sync_min_exchanges: 8   # exchanges before the estimate is used
+  time_sync_step_threshold: 12 # CUSUM of the exchanges' residuals (in fit scatters) above
+                               # this: the GS clock was set, restart the fit (0: never)
   gs_read: auto                # when GS packets are read: on_arrival (exact time-sync
                                # stamps) | d_frame (lockstep order) | auto: on_arrival
                                # with --clock monotonic, d_frame with --clock sim

@@ -2,8 +2,9 @@ name: fault_gs_clock_step
 description: >
   Hover at 1 m; at t = 12 s the Ground Station clock jumps 0.1 s ahead. Camera
   stamps then disagree with the vehicle clock until the time-sync estimate follows
-  the step; shows the delayed fusion tolerates a 0.1 s stamp error while it does.
-  (scenarios/faults/gs_clock_step_large.yaml steps 0.25 s.)
+  the step (hexfsw's clock-step test restarts the offset fit); shows the delayed
+  fusion tolerates a 0.1 s stamp error meanwhile.
+  (fault_gs_clock_step_large.yaml steps 0.25 s.)
 duration_s: 30
 seed: 20
 initial:
@@ -34,3 +35,5 @@ expect:
   estimation.d.std: {max: 0.03}
   tracking.n.samples: {min: 900}
   counts.camera_fused: {min: 200}
+  counts.fsw_gs_clock_steps: {min: 1, max: 1}
+  counts.fsw_gs_offset_s: {min: 0.06, max: 0.14}

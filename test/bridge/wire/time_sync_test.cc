@@ -153,6 +153,47 @@ TEST(TimeSyncTest, InconsistentExchangesAreRefused) {
   EXPECT_FALSE(est.valid());
 }
 
+// The Ground Station clock is set forward by 0.25 s in the middle of a flight (the
+// report's delays): the estimate follows within a few exchanges instead of averaging
+// the step away over the 512-exchange window.
+TEST(TimeSyncTest, AClockStepRestartsTheWindowWithinAFewExchanges) {
+  TimeSyncEstimator est;
+  ReportDelay delay{std::mt19937_64(21)};
+  for (int i = 0; i < 300; ++i) est.AddExchange(Exchange(0.5 * i, 0.1, 0.0, delay));
+  ASSERT_NEAR(est.OffsetAt(est.estimate().t_ref_vehicle_us), 0.1, 0.01);
+  EXPECT_EQ(est.clock_steps(), 0u);
+  int exchanges_after = 0;
+  for (int i = 300; i < 320; ++i, ++exchanges_after) {
+    est.AddExchange(Exchange(0.5 * i, 0.35, 0.0, delay));
+    if (est.clock_steps() > 0) break;
+  }
+  EXPECT_EQ(est.clock_steps(), 1u);
+  EXPECT_LE(exchanges_after + 1, 6);  // a step of about 4 scatters (0.25 s against 0.06 s)
+  EXPECT_TRUE(est.valid());
+  for (int i = 320; i < 340; ++i) est.AddExchange(Exchange(0.5 * i, 0.35, 0.0, delay));
+  EXPECT_NEAR(est.OffsetAt(est.estimate().t_ref_vehicle_us), 0.35, 0.02);
+  EXPECT_EQ(est.clock_steps(), 1u);
+
+  // Switched off, the same step is still mostly the old offset 20 exchanges later.
+  TimeSyncParams off;
+  off.step_cusum_threshold = 0.0;
+  TimeSyncEstimator slow(off);
+  ReportDelay same{std::mt19937_64(21)};
+  for (int i = 0; i < 340; ++i) slow.AddExchange(Exchange(0.5 * i, i < 300 ? 0.1 : 0.35, 0.0, same));
+  EXPECT_LT(slow.OffsetAt(slow.estimate().t_ref_vehicle_us), 0.2);
+}
+
+// No false steps: 20,000 exchanges over the report's link, ten seeds, offset and drift
+// constant.
+TEST(TimeSyncTest, NoClockStepIsSeenWhereThereIsNone) {
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    TimeSyncEstimator est;
+    ReportDelay delay{std::mt19937_64(seed)};
+    for (int i = 0; i < 2000; ++i) est.AddExchange(Exchange(0.5 * i, -0.4, 10.0, delay));
+    EXPECT_EQ(est.clock_steps(), 0u) << "seed " << seed;
+  }
+}
+
 TEST(TimeSyncTest, BadParametersNameTheField) {
   TimeSyncParams p;
   p.keep_fraction = 0.0;
@@ -164,6 +205,9 @@ TEST(TimeSyncTest, BadParametersNameTheField) {
   }
   p = TimeSyncParams{};
   p.window_size = 3;
+  EXPECT_THROW(TimeSyncEstimator{p}, std::invalid_argument);
+  p = TimeSyncParams{};
+  p.step_cusum_threshold = -1.0;
   EXPECT_THROW(TimeSyncEstimator{p}, std::invalid_argument);
 }
 

@@ -512,7 +512,8 @@ TEST(FailsafeTest, MocapOutageLongerThanTheLandTimeLandsAndStaysDown) {
 
 
 TEST(FailsafeTest, ShortFaultsDoNotInterruptTheHover) {
-  for (const char* name : {"fault_imu_hiccup", "fault_serial_stall", "fault_gs_clock_step"}) {
+  for (const char* name : {"fault_imu_hiccup", "fault_serial_stall", "fault_gs_clock_step",
+                           "fault_gs_clock_step_large"}) {
     SCOPED_TRACE(name);
     const FlightEnd end = FlyRegression(name);
     EXPECT_EQ(Joined(end.modes), "wait takeoff hover");

@@ -1,8 +1,9 @@
-name: gs_clock_step_large
+name: fault_gs_clock_step_large
 description: >
   Hover at 1 m; at t = 12 s the Ground Station clock jumps 0.25 s ahead. The
   time-sync estimate must follow the step before the stamp error destabilises the
-  delayed fusion.
+  delayed fusion: hexfsw's clock-step test restarts the offset fit a few exchanges
+  after the step (events.log stats: gs_clock_steps, gs_offset_s).
 duration_s: 30
 seed: 20
 initial:
@@ -28,3 +29,5 @@ expect:
   estimation.n.std: {max: 0.04}
   estimation.e.std: {max: 0.04}
   tracking.n.samples: {min: 900}
+  counts.fsw_gs_clock_steps: {min: 1, max: 1}
+  counts.fsw_gs_offset_s: {min: 0.2, max: 0.3}
