@@ -179,8 +179,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   gs_->Drain(t_s, &cameras_);
   // 2. The IMU frame, then the flight state machine and the controller.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
-  const bool resting = flight_.resting();
-  resting_at_frame_ = resting;
+  resting_at_frame_ = flight_.resting();
   const bool was_initialized = estimator_->initialized();
   const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
   estimator_->AddImu(board.imu);
@@ -188,7 +187,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   // between two re-anchoring camera fixes the prediction would fall at nearly g. The
   // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
   // sample, with the attitude and covariance the filter propagated.
-  if (resting && was_initialized && estimator_->initialized()) {
+  if (resting_at_frame_ && was_initialized && estimator_->initialized()) {
     StateVec x_rest = estimator_->state();
     x_rest.segment<3>(kN) = p_rest_ned_m;
     x_rest.segment<3>(kU).setZero();
@@ -508,9 +507,10 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
   }
   // The flight: every remaining failure is logged before the exit.
   try {
+    const bool sim_clock = dynamic_cast<const wire::SimClockReader*>(clock.get()) != nullptr;
     const bool gs_on_arrival =
         config.camera.gs_read == CameraConfig::GsRead::kOnArrival ||
-        (config.camera.gs_read == CameraConfig::GsRead::kAuto && options.clock_spec == "monotonic");
+        (config.camera.gs_read == CameraConfig::GsRead::kAuto && !sim_clock);
     App app(config, std::move(clock), std::move(log), std::move(gs), std::move(port), gs_on_arrival);
     return app.Run(stop_signal);
   } catch (const std::exception& e) {

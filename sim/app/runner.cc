@@ -159,7 +159,6 @@ class LockstepRun {
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
   std::vector<uint8_t> tx_batch_;  // the serial bytes due in one step
-  long steps_taken_ = 0;
 };
 
 void LockstepRun::Start() {
@@ -367,10 +366,10 @@ void LockstepRun::StepOnce() {
   fc_->BeforePhysicsStep(*world_);
   if (std::vector<SetpointChange>* changes = config_.setpoint_changes) {
     if (changes->empty() || changes->back().omega_des != world_->motor_setpoints()) {
-      changes->push_back({steps_taken_, world_->motor_setpoints()});
+      const long step = std::lround(world_->time_s() / world_->timestep_s());
+      changes->push_back({step, world_->motor_setpoints()});
     }
   }
-  ++steps_taken_;
   world_->Step();
   fc_->AfterPhysicsStep(*world_);
   const double t = world_->time_s();
