@@ -149,6 +149,33 @@ class TcpPeer {
   std::vector<uint8_t> backlog_;
 };
 
+// Sends one packet on a connected peer, counting it; a connection that failed is
+// closed and counted as lost.
+bool SendOnPeer(TcpPeer* peer, const uint8_t* data, size_t size, LinkStats* stats) {
+  bool failed = false;
+  if (!peer->Send(data, size, stats, &failed)) {
+    if (failed) {
+      peer->Close();
+      ++stats->disconnects;
+    }
+    ++stats->send_failures;
+    return false;
+  }
+  ++stats->sends;
+  return true;
+}
+
+// Receives from a connected peer; a peer that closed or failed is closed and counted.
+size_t ReceiveOnPeer(TcpPeer* peer, uint8_t* buffer, size_t capacity, LinkStats* stats) {
+  bool lost = false;
+  const size_t n = peer->Receive(buffer, capacity, stats, &lost);
+  if (lost) {
+    peer->Close();
+    ++stats->disconnects;
+  }
+  return n;
+}
+
 // TCP listening end: one peer at a time, the newest connection wins.
 class TcpListenLink final : public PacketLink {
  public:
@@ -174,23 +201,14 @@ class TcpListenLink final : public PacketLink {
   bool Send(const uint8_t* data, size_t size) override {
     TryAccept();
     if (!peer_.open()) return Refused();
-    bool failed = false;
-    if (!peer_.Send(data, size, &stats_, &failed)) {
-      if (failed) Lose();
-      return Refused();
-    }
-    ++stats_.sends;
-    return true;
+    return SendOnPeer(&peer_, data, size, &stats_);
   }
 
   size_t Receive(uint8_t* buffer, size_t capacity) override {
     // A replacing connection ends the old stream: return 0 so the caller sees it.
     if (TryAccept()) return 0;
     if (!peer_.open()) return 0;
-    bool lost = false;
-    const size_t n = peer_.Receive(buffer, capacity, &stats_, &lost);
-    if (lost) Lose();
-    return n;
+    return ReceiveOnPeer(&peer_, buffer, capacity, &stats_);
   }
 
   bool connected() const override { return peer_.open(); }
@@ -212,10 +230,6 @@ class TcpListenLink final : public PacketLink {
     peer_.Adopt(fd);
     ++stats_.connects;
     return replaced;
-  }
-  void Lose() {
-    peer_.Close();
-    ++stats_.disconnects;
   }
   bool Refused() {
     ++stats_.send_failures;
@@ -247,22 +261,13 @@ class TcpConnectLink final : public PacketLink {
   bool Send(const uint8_t* data, size_t size) override {
     if (connecting_) CheckConnect();
     if (!connected()) return Refused();
-    bool failed = false;
-    if (!peer_.Send(data, size, &stats_, &failed)) {
-      if (failed) Lose();
-      return Refused();
-    }
-    ++stats_.sends;
-    return true;
+    return SendOnPeer(&peer_, data, size, &stats_);
   }
 
   size_t Receive(uint8_t* buffer, size_t capacity) override {
     if (connecting_) CheckConnect();
     if (!connected()) return 0;
-    bool lost = false;
-    const size_t n = peer_.Receive(buffer, capacity, &stats_, &lost);
-    if (lost) Lose();
-    return n;
+    return ReceiveOnPeer(&peer_, buffer, capacity, &stats_);
   }
 
   bool connected() const override { return peer_.open() && !connecting_; }
@@ -312,10 +317,6 @@ class TcpConnectLink final : public PacketLink {
     }
   }
 
-  void Lose() {
-    peer_.Close();
-    ++stats_.disconnects;
-  }
   bool Refused() {
     ++stats_.send_failures;
     return false;
