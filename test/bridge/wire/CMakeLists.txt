@@ -1,3 +1,4 @@
+hexsim_gtest(wire_check_test SOURCES check_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_clock_test SOURCES clock_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_csv_line_test SOURCES csv_line_test.cc LIBS hexsim_wire)
 
