@@ -43,6 +43,7 @@ enable_testing()
 include(GoogleTest)
 
 add_subdirectory(bridge/wire)
+add_subdirectory(bridge/schema)
 add_subdirectory(sim)
 add_subdirectory(bridge)
 add_subdirectory(fsw)

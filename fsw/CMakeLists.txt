@@ -15,7 +15,7 @@ add_library(hexfsw_app STATIC
 )
 target_include_directories(hexfsw_app PUBLIC ${HEXSIM_SOURCE_DIR})
 target_link_libraries(hexfsw_app PUBLIC hexsim_wire hexfsw_estimation hexfsw_control
-  Eigen3::Eigen yaml-cpp)
+  hexsim_schema Eigen3::Eigen yaml-cpp)
 
 # hexfsw: the executable that flies the vehicle and, unchanged, the simulation.
 add_executable(hexfsw main.cc)

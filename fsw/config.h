@@ -10,10 +10,11 @@
 
 #include <array>
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "bridge/schema/schema.h"
+#include "bridge/wire/check.h"
 #include "fsw/control/controller.h"
 #include "fsw/control/trajectories.h"
 #include "fsw/estimation/estimator_params.h"
@@ -22,10 +23,7 @@ namespace hexsim::fsw {
 
 /// Bad configuration input. what() is "FILE:LINE: key 'a.b.c': problem" (or names the
 /// `--set` override that carried the bad value).
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using ConfigError = hexsim::InputError;
 
 /// Vehicle constants (report Section II-B; omega in MikroKopter motor units 0-255).
 struct VehicleConfig {
@@ -156,6 +154,121 @@ struct FswConfig {
   FailsafeConfig failsafe;
   LogConfig log;
 };
+
+// ---------------------------------------------------------------------------------
+// The schema (bridge/schema/schema.h): key names, ranges and nesting of every
+// parameter, beside the structs; the components' own parts (estimator, controller,
+// trajectory segments) are declared beside theirs.
+
+template <class V>
+void VisitParams(V& v, VehicleConfig& x) {
+  v.Num("mass_kg", x.mass_kg, 0.1, 50);
+  v.Num("g_m_s2", x.g_m_s2, 9.7, 9.9);
+  v.Num("k_F_N_per_unit2", x.k_F_N_per_unit2, 1e-7, 1e-1);
+  v.Num("lambda_1", x.lambda_1, 0, 1e-1);
+  v.Num("lam1x", x.lam1x, 0, 1e-1);
+  v.Num("lam1y", x.lam1y, 0, 1e-1);
+  v.Num("k_m_per_s", x.k_m_per_s, 0.1, 1000);
+  v.Num("motor_min_unit", x.motor_min_unit, 0, 255);
+  v.Num("motor_max_unit", x.motor_max_unit, 1, 255);
+}
+
+template <class V>
+void VisitParams(V& v, DebugUnits& x) {
+  v.Num("angle_nick_rad", x.angle_nick_rad, -1, 1);
+  v.Num("angle_roll_rad", x.angle_roll_rad, -1, 1);
+  v.Num("acc_nick_m_s2", x.acc_nick_m_s2, -1, 1);
+  v.Num("acc_roll_m_s2", x.acc_roll_m_s2, -1, 1);
+  v.Num("yaw_gyro_rad_s", x.yaw_gyro_rad_s, -1, 1);
+  v.Num("acc_z_m_s2", x.acc_z_m_s2, -1, 1);
+  v.Num("gas_unit", x.gas_unit, -10, 10);
+  v.Num("voltage_V", x.voltage_V, -10, 10);
+  v.Num("motor_unit", x.motor_unit, -10, 10);
+  v.Num("gyro_nick_rad_s", x.gyro_nick_rad_s, -1, 1);
+  v.Num("gyro_roll_rad_s", x.gyro_roll_rad_s, -1, 1);
+}
+
+template <class V>
+void VisitParams(V& v, ExternControlUnits& x) {
+  v.Num("nick_rad_per_unit", x.nick_rad_per_unit, -1, 1);
+  v.Num("roll_rad_per_unit", x.roll_rad_per_unit, -1, 1);
+  v.Num("yaw_rad_s_per_unit", x.yaw_rad_s_per_unit, -1, 1);
+  v.Int("gas_min_unit", x.gas_min_unit, 0, 255);
+  v.Int("gas_max_unit", x.gas_max_unit, 0, 255);
+  v.Int("nick_max_unit", x.nick_max_unit, 0, 127);
+  v.Int("roll_max_unit", x.roll_max_unit, 0, 127);
+  v.Int("yaw_max_unit", x.yaw_max_unit, 0, 127);
+}
+
+template <class V>
+void VisitParams(V& v, SerialConfig& x) {
+  v.Int("debug_interval_10ms", x.debug_interval_10ms, 1, 255);
+  v.Num("debug_renew_s", x.debug_renew_s, 0.05, 3.5);
+  v.Num("request_retry_s", x.request_retry_s, 0.01, 10);
+  v.Num("startup_timeout_s", x.startup_timeout_s, 0.1, 600);
+  v.Int("confirm_timeout_frames", x.confirm_timeout_frames, 1, 200);
+}
+
+template <class V>
+void VisitParams(V& v, FlightConfig& x) {
+  v.Num("armed_motor_min_unit", x.armed_motor_min_unit, 0, 255);
+  v.Num("armed_hold_s", x.armed_hold_s, 0, 60);
+  v.Num("landed_speed_m_s", x.landed_speed_m_s, 0, 5);
+  v.Num("landed_hold_s", x.landed_hold_s, 0, 60);
+  v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });
+}
+
+template <class V>
+void VisitParams(V& v, CameraConfig& x) {
+  using C = CameraConfig;
+  v.Choice("mode", x.mode, schema::Choices<C::Mode>{{"push", C::Mode::kPush}, {"trigger", C::Mode::kTrigger}});
+  v.Num("rate_hz", x.rate_hz, 0.1, 100);
+  v.Choice("clock_offset", x.clock_offset,
+           schema::Choices<C::ClockOffset>{{"estimate", C::ClockOffset::kEstimate},
+                                           {"fixed", C::ClockOffset::kFixed}});
+  v.Num("fixed_offset_s", x.fixed_offset_s, -1e6, 1e6);
+  v.Num("time_sync_period_s", x.time_sync_period_s, 0.01, 60);
+  v.Int("time_sync_min_exchanges", x.time_sync_min_exchanges, 1, 10000);
+  v.Num("time_sync_step_threshold", x.time_sync_step_threshold, 0, 1000);
+  v.Choice("gs_read", x.gs_read,
+           schema::Choices<C::GsRead>{{"auto", C::GsRead::kAuto},
+                                      {"d_frame", C::GsRead::kAtDFrame},
+                                      {"on_arrival", C::GsRead::kOnArrival}});
+}
+
+template <class V>
+void VisitParams(V& v, FailsafeConfig& x) {
+  v.Num("camera_lost_hold_s", x.camera_lost_hold_s, 0.05, 600);
+  v.Num("camera_lost_land_s", x.camera_lost_land_s, 0.05, 600);
+  v.Num("failsafe_descent_m_s", x.failsafe_descent_m_s, 0.01, 2);
+  v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
+  v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
+  v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
+  v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);
+  v.Num("tilt_failure_s", x.tilt_failure_s, 0.0, 10);
+}
+
+template <class V>
+void VisitParams(V& v, LogConfig& x) {
+  v.Num("flush_period_s", x.flush_period_s, 0.01, 1.0);
+}
+
+/// The whole configuration file: one section per component.
+template <class V>
+void VisitParams(V& v, FswConfig& c) {
+  v.Section("vehicle", [&] { VisitParams(v, c.vehicle); });
+  v.Section("units", [&] {
+    v.Section("debug", [&] { VisitParams(v, c.units.debug); });
+    v.Section("extern_control", [&] { VisitParams(v, c.units.extern_control); });
+  });
+  v.Section("serial", [&] { VisitParams(v, c.serial); });
+  v.Section("estimator", [&] { VisitParams(v, c.estimator); });
+  v.Section("control", [&] { VisitParams(v, c.control); });
+  v.Section("flight", [&] { VisitParams(v, c.flight); });
+  v.Section("camera", [&] { VisitParams(v, c.camera); });
+  v.Section("failsafe", [&] { VisitParams(v, c.failsafe); });
+  v.Section("log", [&] { VisitParams(v, c.log); });
+}
 
 /// Loads `path`, then applies each `overrides` entry ("key.path=value", value in YAML
 /// syntax) and checks every key, type and range. Keys that are absent keep the defaults

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "sim/standard_normal.h"
+#include "bridge/schema/schema.h"
 
 namespace hexsim::sim {
 
@@ -21,6 +22,16 @@ struct EnvironmentOptions {
 /// Checks `options`: finite wind, gust_std_m_s >= 0, gust_tau_s > 0.
 /// Throws std::invalid_argument naming the offending field.
 void ValidateEnvironment(const EnvironmentOptions& options);
+
+/// The schema of the gust and ground-effect options (bridge/schema/schema.h): a
+/// scenario's `environment:` keys. The wind is given there in NED (the scenario's
+/// frame) and converted by the scenario loader; the seed is derived from the run's.
+template <class V>
+void VisitParams(V& v, EnvironmentOptions& o) {
+  v.Num("gust_std_m_s", o.gust_std_m_s, 0, 20);
+  v.Num("gust_tau_s", o.gust_tau_s, 1e-3, 1e3);
+  v.Bool("ground_effect", o.ground_effect);
+}
 
 /// The air around the vehicle: wind velocity now, advanced one physics step at a time.
 /// Gusts are three independent first-order Gauss-Markov processes (one per world axis)

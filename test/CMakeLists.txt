@@ -18,6 +18,7 @@ function(hexsim_gtest name)
 endfunction()
 
 add_subdirectory(bridge/wire)
+add_subdirectory(bridge/schema)
 add_subdirectory(sim)
 add_subdirectory(bridge/flightctrl)
 add_subdirectory(bridge/groundstation)

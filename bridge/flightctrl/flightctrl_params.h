@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bridge/wire/mk_messages.h"
+#include "bridge/schema/schema.h"
 
 namespace hexsim::flightctrl {
 
@@ -80,5 +81,30 @@ struct FlightCtrlParams {
 /// non-finite gain, ExternalControl outside 0-255, a label override outside 0-31 or
 /// longer than 16 characters).
 void ValidateFlightCtrlParams(const FlightCtrlParams& params);
+
+/// The schema of FlightCtrlParams (bridge/schema/schema.h): a scenario's `flightctrl:`
+/// keys, the board settings a user may change. Firmware timings and the version answer
+/// are the firmware's and are not read.
+template <class V>
+void VisitParams(V& v, FlightCtrlParams& p) {
+  constexpr double kBig = 1e300;
+  v.Int("baud", p.baud, 50, 4000000);
+  v.Int("external_control", p.external_control, 0, 255);
+  v.Num("stick_p", p.stick_p, 0, 100);
+  v.Num("angle_rad_per_stick_unit", p.angle_rad_per_stick_unit, 0, 1);
+  v.Num("yaw_rate_rad_s_per_stick_unit", p.yaw_rate_rad_s_per_stick_unit, 0, 1);
+  v.Num("gas_min_unit", p.gas_min_unit, 0, 255);
+  v.Num("gas_max_unit", p.gas_max_unit, 0, 255);
+  v.Num("angle_gain_unit_per_rad", p.angle_gain_unit_per_rad, 0, kBig);
+  v.Num("rate_gain_unit_per_rad_s", p.rate_gain_unit_per_rad_s, 0, kBig);
+  v.Num("angle_integral_gain_unit_per_rad_s", p.angle_integral_gain_unit_per_rad_s, 0, kBig);
+  v.Num("angle_integral_limit_unit", p.angle_integral_limit_unit, 0, 255);
+  v.Num("attitude_limit_unit", p.attitude_limit_unit, 0, 255);
+  v.Num("yaw_rate_gain_unit_per_rad_s", p.yaw_rate_gain_unit_per_rad_s, 0, kBig);
+  v.Num("yaw_rate_integral_gain_unit_per_rad", p.yaw_rate_integral_gain_unit_per_rad, 0, kBig);
+  v.Num("yaw_limit_unit", p.yaw_limit_unit, 0, 255);
+  v.Num("acc_correction_tau_s", p.acc_correction_tau_s, -1, kBig);
+  v.Num("battery_voltage_V", p.battery_voltage_V, 0, 60);
+}
 
 }  // namespace hexsim::flightctrl

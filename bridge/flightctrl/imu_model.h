@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <random>
 
+#include "bridge/schema/schema.h"
+
 #include "sim/standard_normal.h"
 #include "sim/world.h"
 
@@ -37,6 +39,24 @@ struct ImuParams {
 
 /// Throws std::invalid_argument naming the first negative or non-finite field.
 void ValidateImuParams(const ImuParams& params);
+
+/// The schema of ImuParams (bridge/schema/schema.h): a scenario's `imu:` keys. The
+/// sensor ranges are the board's and are not read.
+template <class V>
+void VisitParams(V& v, ImuParams& p) {
+  constexpr double kBig = 1e300;
+  v.Num("gyro_noise_density_rad_s_rt_hz", p.gyro_noise_density_rad_s_rt_hz, 0, kBig);
+  v.Num("gyro_bias_turn_on_std_rad_s", p.gyro_bias_turn_on_std_rad_s, 0, kBig);
+  v.Num("gyro_bias_random_walk_rad_s2_rt_hz", p.gyro_bias_random_walk_rad_s2_rt_hz, 0, kBig);
+  v.Num("acc_noise_density_m_s2_rt_hz", p.acc_noise_density_m_s2_rt_hz, 0, kBig);
+  v.Num("acc_bias_turn_on_std_m_s2", p.acc_bias_turn_on_std_m_s2, 0, kBig);
+  v.Num("acc_bias_random_walk_m_s3_rt_hz", p.acc_bias_random_walk_m_s3_rt_hz, 0, kBig);
+  v.Num("acc_vibration_m_s2_per_unit2", p.acc_vibration_m_s2_per_unit2, 0, kBig);
+  v.Num("gyro_lsb_rad_s", p.gyro_lsb_rad_s, 0, kBig);
+  v.Num("acc_lsb_m_s2", p.acc_lsb_m_s2, 0, kBig);
+  v.Num("gyro_lowpass_hz", p.gyro_lowpass_hz, 0, kBig);
+  v.Num("acc_lowpass_hz", p.acc_lowpass_hz, 0, kBig);
+}
 
 /// Returns `base` with every random or quantising error source off (noise, biases,
 /// random walks, vibration, quantisation); ranges and filters are kept.

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bridge/groundstation/cortex_sample.h"
+#include "bridge/schema/schema.h"
 #include "sim/world.h"
 
 namespace hexsim::groundstation {
@@ -40,6 +41,17 @@ struct CortexParams {
 /// Throws std::invalid_argument naming the field when a value is out of range
 /// (negative std, probability outside [0, 1], negative rate, non-positive mean).
 void Validate(const CortexParams& params);
+
+/// The schema of CortexParams (bridge/schema/schema.h): a scenario's `mocap:` keys.
+/// The seed is derived from the run's seed, not read.
+template <class V>
+void VisitParams(V& v, CortexParams& p) {
+  v.Num("position_jitter_std_m", p.position_jitter_std_m, 0, 1);
+  v.Num("angle_jitter_std_rad", p.angle_jitter_std_rad, 0, 1);
+  v.Num("dropout_probability", p.dropout_probability, 0, 1);
+  v.Num("dropout_rate_hz", p.dropout_rate_hz, 0, 1000);
+  v.Num("dropout_mean_s", p.dropout_mean_s, 1e-6, 1e6);
+}
 
 /// Counters of the Cortex stage.
 struct CortexStats {

@@ -34,6 +34,7 @@
 
 #include "bridge/groundstation/cortex_sample.h"
 #include "bridge/groundstation/dirty_derivative.h"
+#include "bridge/schema/schema.h"
 #include "bridge/wire/gs_packet.h"
 #include "bridge/wire/gs_stream.h"
 
@@ -114,6 +115,52 @@ struct GroundStationParams {
 /// Throws std::invalid_argument naming the field ("GroundStationParams.link.uplink.std_s
 /// must be >= 0") when a value is out of range.
 void Validate(const GroundStationParams& params);
+
+/// The schema of the Ground Station stage (bridge/schema/schema.h), shared by a
+/// scenario's `ground_station:` section and hexgs's configuration. The seed, the
+/// vehicle clock offset and the packet limits are set by the program, not read.
+template <class V>
+void VisitParams(V& v, GroundStationParams& p) {
+  v.Choice("mode", p.mode,
+           schema::Choices<GroundStationMode>{{"push", GroundStationMode::kPush},
+                                              {"trigger", GroundStationMode::kTrigger}});
+  v.Section("sampling", [&] {
+    v.Num("rate_hz", p.sampling.rate_hz, 0.1, 200);
+    v.Num("phase_s", p.sampling.phase_s, 0, 10);
+    v.Num("velocity_cutoff_hz", p.sampling.velocity_cutoff_hz, 0.01, 100);
+    v.Num("trigger_buffer_s", p.sampling.trigger_buffer_s, 0.01, 60);
+    v.Num("trigger_max_mismatch_s", p.sampling.trigger_max_mismatch_s, 1e-6, 10);
+  });
+  v.Section("link", [&] {
+    v.Num("processing_delay_s", p.link.processing_delay_s, 0, 10);
+    v.Num("turnaround_s", p.link.turnaround_s, 0, 1);
+    v.Num("drop_probability", p.link.drop_probability, 0, 1);
+    v.Num("outage_rate_hz", p.link.outage_rate_hz, 0, 100);
+    v.Num("outage_mean_s", p.link.outage_mean_s, 1e-6, 1e6);
+    v.Section("downlink", [&] {
+      v.Num("mean_s", p.link.downlink.mean_s, 0, 10);
+      v.Num("std_s", p.link.downlink.std_s, 0, 10);
+    });
+    v.Section("uplink", [&] {
+      v.Num("mean_s", p.link.uplink.mean_s, 0, 10);
+      v.Num("std_s", p.link.uplink.std_s, 0, 10);
+    });
+    v.Bool("allow_reordering", p.link.allow_reordering);
+  });
+  v.Section("noise", [&] {
+    v.Num("position_std_m", p.noise.position_std_m, 0, 10);
+    v.Num("heading_std_rad", p.noise.heading_std_rad, 0, 10);
+    v.Num("attitude_std_rad", p.noise.attitude_std_rad, 0, 10);
+  });
+  v.Section("clock", [&] {
+    v.Num("offset_s", p.clock.offset_s, -1e6, 1e6);
+    v.Num("drift_ppm", p.clock.drift_ppm, -1e4, 1e4);
+  });
+  v.Section("faults", [&] {
+    v.Int("keep_one_in_n", p.faults.keep_one_in_n, 1, 1000);
+    v.Bool("noise_std_as_variance", p.faults.noise_std_as_variance);
+  });
+}
 
 /// Counters of the Ground Station stage.
 struct GroundStationStats {

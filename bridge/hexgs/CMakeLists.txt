@@ -7,7 +7,7 @@ add_library(hexsim_hexgs STATIC
   relay.cc
 )
 target_include_directories(hexsim_hexgs PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_hexgs PUBLIC hexsim_gs_stage hexsim_wire yaml-cpp Eigen3::Eigen)
+target_link_libraries(hexsim_hexgs PUBLIC hexsim_gs_stage hexsim_schema hexsim_wire yaml-cpp Eigen3::Eigen)
 
 # hexgs: the relay executable (runs on the ground computer beside the MoCap system).
 add_executable(hexgs main.cc)

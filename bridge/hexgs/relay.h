@@ -16,6 +16,7 @@
 
 #include "bridge/groundstation/ground_station.h"
 #include "bridge/hexgs/axis_mapping.h"
+#include "bridge/schema/schema.h"
 #include "bridge/hexgs/mocap_pose.h"
 
 namespace hexsim::hexgs {
@@ -42,6 +43,34 @@ struct RelayParams {
   double latency_s = 0.0;  ///< MoCap latency (exposure to datagram) subtracted from sample times [s]
   groundstation::GroundStationParams ground_station = HardwareGroundStationParams();
 };
+
+/// The schema of hexgs's configuration file (bridge/schema/schema.h): the MoCap axis
+/// mapping and sample-time rule, then the Ground Station stage (the keys of a
+/// scenario's `ground_station:` section) and its seed.
+template <class V>
+void VisitParams(V& v, RelayParams& p) {
+  v.Section("mocap", [&] {
+    v.Section("world_axes", [&] {
+      v.Str("north", p.mapping.world_north_east_down[0]);
+      v.Str("east", p.mapping.world_north_east_down[1]);
+      v.Str("down", p.mapping.world_north_east_down[2]);
+    });
+    v.Section("body_axes", [&] {
+      v.Str("forward", p.mapping.body_forward_right_down[0]);
+      v.Str("right", p.mapping.body_forward_right_down[1]);
+      v.Str("down", p.mapping.body_forward_right_down[2]);
+    });
+    v.Nums("ned_origin_m", p.mapping.ned_origin_m, -1e300, 1e300);
+    v.Choice("sample_time", p.sample_time,
+             schema::Choices<SampleTime>{{"receive", SampleTime::kReceive},
+                                         {"source", SampleTime::kSource}});
+    v.Num("latency_s", p.latency_s, 0, 1);
+  });
+  v.Section("ground_station", [&] {
+    groundstation::VisitParams(v, p.ground_station);
+    v.Int("seed", p.ground_station.seed, 0, 1LL << 62);
+  });
+}
 
 /// Counters of the relay's MoCap input.
 struct RelayStats {

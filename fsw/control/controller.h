@@ -13,6 +13,7 @@
 #include "fsw/control/flatness.h"
 #include "fsw/control/lqr.h"
 #include "fsw/control/trajectory.h"
+#include "bridge/schema/schema.h"
 
 namespace hexsim::fsw {
 
@@ -26,6 +27,34 @@ struct ControllerParams {
 
 /// Throws std::invalid_argument naming the field when any parameter is invalid.
 void Validate(const ControllerParams& params);
+
+/// The schema of ControllerParams (bridge/schema/schema.h): keys and ranges. The
+/// vehicle (mass, gravity) is not in it; it is copied in from the flight software's
+/// `vehicle`.
+template <class V>
+void VisitParams(V& v, ControllerParams& x) {
+  v.Section("lqr", [&] {
+    LqrWeights& w = x.lqr;
+    v.Nums("q_pos_per_m2", w.q_pos_per_m2, 0, 1e9);
+    v.Nums("q_vel_per_m2_s2", w.q_vel_per_m2_s2, 0, 1e9);
+    v.Num("q_psi_per_rad2", w.q_psi_per_rad2, 0, 1e9);
+    v.Nums("q_int_per_m2_s2", w.q_int_per_m2_s2, 0, 1e9);
+    v.Nums("r_acc_per_m2_s4", w.r_acc_per_m2_s4, 1e-9, 1e9);
+    v.Num("r_psi_rate_per_rad2_s2", w.r_psi_rate_per_rad2_s2, 1e-9, 1e9);
+    v.Bool("use_integrator", w.use_integrator);
+  });
+  v.Num("integral_limit_m_s", x.integral_limit_m_s, 0.001, 100);
+  v.Section("limits", [&] {
+    CommandLimits& l = x.limits;
+    v.Num("accel_max_horizontal_m_s2", l.accel_max_horizontal_m_s2, 0.01, 50);
+    v.Num("accel_max_up_m_s2", l.accel_max_up_m_s2, 0.01, 50);
+    v.Num("accel_max_down_m_s2", l.accel_max_down_m_s2, 0.01, 50);
+    v.Num("max_tilt_rad", l.max_tilt_rad, 0.01, 1.5);
+    v.Num("thrust_min_N", l.thrust_min_N, 0, 1000);
+    v.Num("thrust_max_N", l.thrust_max_N, 0.1, 1000);
+    v.Num("yaw_rate_max_rad_s", l.yaw_rate_max_rad_s, 0.01, 10);
+  });
+}
 
 /// The controller's changing state, owned by the caller; zero at the start of a flight.
 struct ControllerState {

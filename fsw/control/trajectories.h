@@ -17,6 +17,8 @@
 
 #include "fsw/control/min_jerk.h"
 #include "fsw/control/trajectory.h"
+#include "bridge/schema/schema.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
 
@@ -268,5 +270,74 @@ std::unique_ptr<Trajectory> MakeTrajectory(const TrajectoryStart& start,
 /// "segment I (TYPE): " when segment I (0-based) is invalid, or when the list is empty.
 std::unique_ptr<SequenceTrajectory> MakeSequence(const TrajectoryStart& start,
                                                  const std::vector<TrajectorySegment>& segments);
+
+/// The segment types by their YAML name, in the order of TrajectorySegment's
+/// alternatives (the names of SegmentTypeName()).
+enum class SegmentType { kHover, kSmoothLine, kTakeoff, kLand, kWaypoints, kCircle, kFigure8 };
+inline const schema::Choices<SegmentType>& SegmentTypes() {
+  static const schema::Choices<SegmentType> kTypes = {
+      {"hover", SegmentType::kHover},         {"smooth_line", SegmentType::kSmoothLine},
+      {"takeoff", SegmentType::kTakeoff},     {"land", SegmentType::kLand},
+      {"waypoints", SegmentType::kWaypoints}, {"circle", SegmentType::kCircle},
+      {"figure8", SegmentType::kFigure8}};
+  return kTypes;
+}
+
+/// The schema of one trajectory segment (bridge/schema/schema.h): the `type` tag, then
+/// only the keys that type has. A reader switches `segment` to the type it reads.
+template <class V>
+void VisitParams(V& v, TrajectorySegment& segment) {
+  SegmentType type = static_cast<SegmentType>(segment.index());
+  type = v.Peek("type", type, SegmentTypes());
+  if (static_cast<size_t>(type) != segment.index()) {
+    switch (type) {
+      case SegmentType::kHover: segment = HoverParams{}; break;
+      case SegmentType::kSmoothLine: segment = SmoothLineParams{}; break;
+      case SegmentType::kTakeoff: segment = TakeoffParams{}; break;
+      case SegmentType::kLand: segment = LandingParams{}; break;
+      case SegmentType::kWaypoints: segment = WaypointsParams{}; break;
+      case SegmentType::kCircle: segment = CircleParams{}; break;
+      case SegmentType::kFigure8: segment = FigureEightParams{}; break;
+    }
+  }
+  v.Choice("type", type, SegmentTypes());
+  if (auto* s = std::get_if<HoverParams>(&segment)) {
+    v.Num("duration_s", s->duration_s, 0, 1e5);
+  } else if (auto* s = std::get_if<SmoothLineParams>(&segment)) {
+    v.Nums("end_ned_m", s->end_ned_m, -1000, 1000);
+    v.Num("max_speed_m_s", s->max_speed_m_s, 0.001, 10);
+    v.Num("max_accel_m_s2", s->max_accel_m_s2, 0.001, 20);
+    v.Num("hover_before_s", s->hover_before_s, 0, 1e5);
+    v.Num("hover_after_s", s->hover_after_s, 0, 1e5);
+  } else if (auto* s = std::get_if<TakeoffParams>(&segment)) {
+    v.Num("height_m", s->height_m, 0.01, 100);
+    v.Num("max_climb_speed_m_s", s->max_climb_speed_m_s, 0.001, 10);
+  } else if (auto* s = std::get_if<LandingParams>(&segment)) {
+    v.Num("descent_speed_m_s", s->descent_speed_m_s, 0.001, 10);
+    v.Num("touchdown_speed_m_s", s->touchdown_speed_m_s, 0.001, 10);
+    v.Num("sink_m", s->sink_m, 0.001, 10);
+  } else if (auto* s = std::get_if<WaypointsParams>(&segment)) {
+    v.List("waypoints", s->waypoints, [&](Waypoint& w) {
+      v.Nums("p_ned_m", w.p_ned_m, -1000, 1000);
+      v.Num("psi_rad", w.psi_rad, -kPi, kPi);
+      v.Num("hold_s", w.hold_s, 0, 1e5);
+    });
+    v.Num("max_speed_m_s", s->max_speed_m_s, 0.001, 10);
+    v.Num("max_yaw_rate_rad_s", s->max_yaw_rate_rad_s, 0.001, 10);
+  } else if (auto* s = std::get_if<CircleParams>(&segment)) {
+    v.Num("radius_m", s->radius_m, 0.01, 1000);
+    v.Num("speed_m_s", s->speed_m_s, 0.001, 10);
+    v.Num("revolutions", s->revolutions, 0.001, 1e4);
+    v.Bool("clockwise", s->clockwise);
+    v.Num("center_bearing_rad", s->center_bearing_rad, -2 * kPi, 2 * kPi);
+    v.Num("max_accel_m_s2", s->max_accel_m_s2, 0.001, 20);
+  } else if (auto* s = std::get_if<FigureEightParams>(&segment)) {
+    v.Num("half_length_m", s->half_length_m, 0.01, 1000);
+    v.Num("speed_m_s", s->speed_m_s, 0.001, 10);
+    v.Num("laps", s->laps, 0.001, 1e4);
+    v.Num("axis_bearing_rad", s->axis_bearing_rad, -2 * kPi, 2 * kPi);
+    v.Num("max_accel_m_s2", s->max_accel_m_s2, 0.001, 20);
+  }
+}
 
 }  // namespace hexsim::fsw

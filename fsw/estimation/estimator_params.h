@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "bridge/schema/schema.h"
+
 namespace hexsim::fsw {
 
 /// Which accelerometer measurement model the IMU update uses.
@@ -111,5 +113,39 @@ struct EstimatorParams {
 /// imu_gap_max_s >= imu_hiccup_threshold_s > 0); throws std::invalid_argument whose
 /// message names the first offending field and its value.
 void ValidateEstimatorParams(const EstimatorParams& params);
+
+/// The schema of EstimatorParams (bridge/schema/schema.h): keys and ranges. The vehicle
+/// constants are not in it; they are copied in from the flight software's `vehicle`.
+template <class V>
+void VisitParams(V& v, EstimatorParams& x) {
+  v.Nums("P0_diag", x.P0_diag, 0, 1e6);
+  v.Nums("Q_diag_psd", x.Q_diag_psd, 0, 1e6);
+  v.Nums("G_diag_psd", x.G_diag_psd, 0, 1e6);
+  v.Nums("R_acc_var_m2_s4", x.R_acc_var_m2_s4, 1e-12, 1e6);
+  v.Nums("R_cam_var", x.R_cam_var, 1e-12, 1e6);
+  v.Num("alpha_x_m_s2", x.alpha_x_m_s2, -5, 5);
+  v.Num("alpha_y_m_s2", x.alpha_y_m_s2, -5, 5);
+  v.Nums("gyro_bias_init_rad_s", x.gyro_bias_init_rad_s, -1, 1);
+  v.Int("substeps", x.substeps, 1, 1000);
+  v.Choice("accel_model", x.accel_model,
+           schema::Choices<AccelModel>{{"rotor_drag", AccelModel::kRotorDrag},
+                                       {"traditional", AccelModel::kTraditional}});
+  v.Choice("motor_model", x.motor_model,
+           schema::Choices<MotorModel>{{"setpoint", MotorModel::kSetpointIsSpeed},
+                                       {"first_order", MotorModel::kFirstOrderLag}});
+  v.Bool("delay_compensation", x.delay_compensation);
+  v.Num("max_delay_s", x.max_delay_s, 0, 5);
+  v.Num("imu_period_min_s", x.imu_period_min_s, 0.001, 1);
+  v.Int("max_cameras_in_horizon", x.max_cameras_in_horizon, 1, 10000);
+  v.Num("camera_future_tolerance_s", x.camera_future_tolerance_s, 0, 5);
+  v.Num("imu_hiccup_threshold_s", x.imu_hiccup_threshold_s, 0.001, 10);
+  v.Num("imu_gap_max_s", x.imu_gap_max_s, 0.001, 100);
+  v.Num("acc_gate_chi2", x.acc_gate_chi2, 0, 1e9);
+  v.Num("cam_gate_chi2", x.cam_gate_chi2, 0, 1e9);
+  v.Int("cam_gate_max_consecutive", x.cam_gate_max_consecutive, 0, 100000);
+  v.Int("init_camera_fixes", x.init_camera_fixes, 1, 1000);
+  v.Int("init_average_samples", x.init_average_samples, 1, 10000);
+  v.Bool("init_gyro_bias_from_mean", x.init_gyro_bias_from_mean);
+}
 
 }  // namespace hexsim::fsw

@@ -1,7 +1,6 @@
 # hexsim_app: scenario loading, the lockstep runner, metrics, child-process management
 # and the subcommands of the hexsim CLI.
 add_library(hexsim_app STATIC
-  yaml_reader.cc
   csv_table.cc
   metrics.cc
   child_process.cc
@@ -19,7 +18,8 @@ add_library(hexsim_app STATIC
 )
 target_include_directories(hexsim_app PUBLIC ${HEXSIM_SOURCE_DIR})
 target_link_libraries(hexsim_app PUBLIC
-  hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire
+  hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_schema
+  hexsim_wire
   yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11 Threads::Threads)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 

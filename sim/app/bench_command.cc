@@ -11,7 +11,7 @@
 #include "bridge/wire/pty.h"
 #include "bridge/wire/pty_answerer.h"
 #include "sim/app/runner.h"
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 #include "sim/render/render_error.h"
 #include "sim/render/video_bench.h"
 

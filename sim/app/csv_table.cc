@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace {

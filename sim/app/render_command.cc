@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 #include "sim/render/recording.h"
 #include "sim/render/render_error.h"
 
@@ -75,7 +75,7 @@ int RenderRunDirectory(const std::string& run_dir, const std::string& out_path,
 }
 
 int RunRender(const RenderOptions& options) {
-  // The run's resolved scenario supplies the render settings and the faults.
+  // The run's effective scenario supplies the render settings and the faults.
   Scenario scenario;
   try {
     scenario = LoadScenario(options.run_dir + "/scenario.yaml");

@@ -9,7 +9,7 @@
 #include "sim/app/metrics.h"
 #include "sim/app/report_command.h"
 #include "sim/app/runner.h"
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 #include "sim/vehicle_params.h"
 
 namespace hexsim::app {

@@ -15,6 +15,7 @@
 #include <regex>
 #include <sstream>
 
+#include "bridge/schema/yaml_schema.h"
 #include "bridge/flightctrl/flightctrl_emulator.h"
 #include "bridge/groundstation/gs_emulator.h"
 #include "bridge/wire/clock.h"
@@ -24,7 +25,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
 #include "sim/app/truth_log.h"
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace fs = std::filesystem;
@@ -140,10 +141,10 @@ void LockstepRun::Start() {
   const std::string& out = config_.out_dir;
   events_ = std::make_unique<EventLog>(out + "/sim_events.log");
 
-  // Resolved scenario and effective flight-software config, before anything can fail.
+  // Effective scenario and flight-software config, before anything can fail.
   {
-    std::ofstream resolved(out + "/scenario.yaml");
-    resolved << scenario_.resolved << "\n";
+    std::ofstream effective(out + "/scenario.yaml");
+    effective << DumpScenario(scenario_);
   }
   WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
 
@@ -592,8 +593,8 @@ std::string DefaultFswPath() {
 
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path) {
-  YAML::Node config = LoadYamlFile(base_config_path);
-  MergeYaml(config, scenario.fsw);
+  YAML::Node config = schema::LoadYamlFile(base_config_path);
+  schema::MergeYaml(config, scenario.fsw);
   std::ofstream out(out_path);
   out << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
       << base_config_path << " with the scenario's fsw overrides.\n"

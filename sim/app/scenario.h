@@ -1,7 +1,9 @@
 // Scenario files: what a closed-loop run flies, the world it flies in, how its
 // sensors and links are corrupted, which faults strike when, and what it must show.
-// The schema is documented in scenarios/README.md; every key is checked, and a bad
-// file gets an InputError naming the file, the line and the key.
+// The schema is declared once, in VisitScenario() (sim/app/scenario.cc) from the
+// components' own schemas (bridge/schema/schema.h), and documented in
+// scenarios/README.md; every key is checked, and a bad file gets an InputError naming
+// the file, the line and the key.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "bridge/flightctrl/flightctrl_params.h"
+#include "bridge/wire/check.h"
 #include "bridge/flightctrl/imu_model.h"
 #include "bridge/flightctrl/rc_transmitter.h"
 #include "bridge/groundstation/gs_emulator.h"
@@ -51,6 +54,14 @@ struct InitialState {
   bool on_floor = true;
 };
 
+/// The transmitter script of a scenario that leaves `rc:` out: arm at 0.5 s, the
+/// rest RcScript's defaults.
+inline flightctrl::RcScript DefaultScenarioRc() {
+  flightctrl::RcScript rc;
+  rc.arm_time_s = 0.5;
+  return rc;
+}
+
 /// Everything a run needs from its scenario file.
 struct Scenario {
   std::string file;         ///< path it was read from
@@ -61,8 +72,9 @@ struct Scenario {
   sim::WorldOptions world;                      ///< timestep and environment
   std::map<std::string, double> vehicle;        ///< overrides of model <custom> parameters
   InitialState initial;
-  flightctrl::RcScript rc;
+  flightctrl::RcScript rc = DefaultScenarioRc();
   flightctrl::FlightCtrlParams flightctrl;
+  bool imu_noise_free = false;                  ///< `imu.noise_free`: every IMU error term off first
   flightctrl::ImuParams imu;
   double mocap_rate_hz = 200.0;                 ///< Cortex stage rate (also truth.csv)
   groundstation::GroundStationEmulatorParams ground_station;
@@ -71,19 +83,16 @@ struct Scenario {
   std::vector<ExpectBound> expect;
   MetricsOptions metrics;
   RenderSettings render;
-  YAML::Node resolved;                          ///< the scenario tree after --set overrides
 };
 
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
 /// applied to the YAML tree before validation (`hexsim run --set`). Throws InputError
-/// naming the file, line and key for any unknown key, wrong type or bad value.
+/// naming the file, line and key (or the override) for any unknown key, wrong type or
+/// bad value.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides = {});
 
-/// Applies one "a.b.c=value" override to `root` (creating maps as needed; the value is
-/// parsed as YAML, so numbers, booleans and lists work). Throws InputError on a bad form.
-void ApplySetOverride(YAML::Node& root, const std::string& assignment);
-
-/// Deep-merges `overrides` into `base` (maps merge key by key, anything else replaces).
-void MergeYaml(YAML::Node& base, const YAML::Node& overrides);
+/// Writes the effective scenario, every value (defaults included, non-finite "never"
+/// times left out), as YAML that LoadScenario reads back to the same scenario.
+std::string DumpScenario(const Scenario& scenario);
 
 }  // namespace hexsim::app

@@ -14,7 +14,7 @@
 
 #include "sim/app/child_process.h"
 #include "sim/app/metrics.h"
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace fs = std::filesystem;

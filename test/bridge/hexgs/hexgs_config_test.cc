@@ -65,13 +65,32 @@ ground_station:
 TEST(HexgsConfigTest, MistakesNameFileLineAndKey) {
   EXPECT_THAT(ErrorOf("mocap:\n  latncy_s: 0.1\n"), HasSubstr("cfg.yaml:2: key 'mocap.latncy_s': unknown key"));
   EXPECT_THAT(ErrorOf("ground_station:\n  link:\n    drop_probability: 2\n"),
-              HasSubstr("cfg.yaml:3: key 'ground_station.link.drop_probability': must be in [0, 1]"));
+              HasSubstr("cfg.yaml:3: key 'ground_station.link.drop_probability': value 2.0 is outside [0.0, 1.0]"));
   EXPECT_THAT(ErrorOf("mocap:\n  sample_time: gps\n"), HasSubstr("key 'mocap.sample_time'"));
-  EXPECT_THAT(ErrorOf("ground_station:\n  mode: pull\n"), HasSubstr("must be push or trigger"));
+  EXPECT_THAT(ErrorOf("ground_station:\n  mode: pull\n"), HasSubstr("expected one of {push, trigger}, got 'pull'"));
   EXPECT_THAT(ErrorOf("mocap:\n  world_axes: {north: +x, east: +y, down: -z}\n"), HasSubstr("left-handed"));
   EXPECT_THAT(ErrorOf("mocap:\n  ned_origin_m: [1, 2]\n"), HasSubstr("list of 3 numbers"));
   EXPECT_THAT(ErrorOf("mocap: [1\n"), HasSubstr("cfg.yaml:"));
   EXPECT_THROW(LoadHexgsConfig("/nonexistent/hexgs.yaml"), ConfigError);
+}
+
+// The Ground Station stage has one schema: hexgs and a scenario accept and reject the
+// same values (trigger_max_mismatch_s used to be allowed down to 0 in scenarios only).
+TEST(HexgsConfigTest, GroundStationRangesAreTheScenarioRanges) {
+  EXPECT_THAT(ErrorOf("ground_station:\n  sampling: {trigger_max_mismatch_s: 0}\n"),
+              HasSubstr("value 0.0 is outside [1e-06, 10.0]"));
+}
+
+TEST(HexgsConfigTest, EffectiveConfigReadsBackToTheSameParameters) {
+  RelayParams p = ParseHexgsConfig("mocap: {latency_s: 0.004, sample_time: source}\nground_station: {seed: 9}\n",
+                                   "cfg.yaml");
+  const std::string dump = DumpHexgsConfig(p);
+  const RelayParams q = ParseHexgsConfig(dump, "dump.yaml");
+  EXPECT_EQ(q.latency_s, 0.004);
+  EXPECT_EQ(q.sample_time, SampleTime::kSource);
+  EXPECT_EQ(q.ground_station.seed, 9u);
+  EXPECT_EQ(q.mapping.world_north_east_down, p.mapping.world_north_east_down);
+  EXPECT_EQ(DumpHexgsConfig(q), dump);
 }
 
 }  // namespace

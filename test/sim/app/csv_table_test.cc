@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace {

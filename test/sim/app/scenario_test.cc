@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace {
@@ -123,13 +123,62 @@ TEST(ScenarioTest, SetOverridesApplyBeforeValidation) {
   EXPECT_THROW(LoadScenario(path, {"typo_key=1"}), InputError);
 }
 
-TEST(MergeYamlTest, MapsMergeListsReplace) {
-  YAML::Node base = YAML::Load("a: {b: 1, c: 2}\nl: [1, 2, 3]\n");
-  MergeYaml(base, YAML::Load("a: {c: 5, d: 6}\nl: [9]\n"));
-  EXPECT_EQ(base["a"]["b"].as<int>(), 1);
-  EXPECT_EQ(base["a"]["c"].as<int>(), 5);
-  EXPECT_EQ(base["a"]["d"].as<int>(), 6);
-  EXPECT_EQ(base["l"].size(), 1u);
+// GIVEN every shipped scenario WHEN its effective dump is loaded again THEN the dump
+// of that is the same text (the writer and the reader walk one schema).
+TEST(ScenarioTest, EffectiveDumpReadsBackToTheSameScenario) {
+  int count = 0;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(HEXSIM_SOURCE_DIR "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario original = LoadScenario(entry.path().string());
+    const std::string dump = DumpScenario(original);
+    const Scenario again = LoadScenario(WriteScenario("dump", dump));
+    EXPECT_EQ(DumpScenario(again), dump);
+    EXPECT_EQ(again.seed, original.seed);
+    EXPECT_EQ(again.ground_station.ground_station.seed, original.ground_station.ground_station.seed);
+    EXPECT_EQ(again.world.environment.wind_world_m_s, original.world.environment.wind_world_m_s);
+    EXPECT_EQ(again.faults.size(), original.faults.size());
+    EXPECT_EQ(again.expect.size(), original.expect.size());
+    EXPECT_EQ(again.rc.disarm_time_s, original.rc.disarm_time_s);
+    ++count;
+  }
+  EXPECT_GE(count, 20);
+}
+
+TEST(ScenarioTest, DumpHoldsEveryDefault) {
+  const Scenario s = LoadScenario(WriteScenario("min", "name: m\nduration_s: 3\n"));
+  const std::string dump = DumpScenario(s);
+  for (const char* key : {"gyro_lowpass_hz:", "trigger_max_mismatch_s:", "arm_s: 0.5", "baud: 57600",
+                          "position_std_m: 0.02", "timestep_s:"}) {
+    EXPECT_NE(dump.find(key), std::string::npos) << key << "\n" << dump;
+  }
+  // A "never" time is left out rather than written as a number no reader takes.
+  EXPECT_EQ(dump.find("disarm_s"), std::string::npos) << dump;
+}
+
+TEST(ScenarioTest, NoiseFreeImuKeepsKeysGivenBesideIt) {
+  const Scenario s = LoadScenario(
+      WriteScenario("nf", "name: m\nduration_s: 3\nimu: {noise_free: true, acc_lsb_m_s2: 0.5}\n"));
+  EXPECT_EQ(s.imu.gyro_noise_density_rad_s_rt_hz, 0.0);
+  EXPECT_EQ(s.imu.acc_lsb_m_s2, 0.5);
+}
+
+TEST(ScenarioTest, BadValueFromAnOverrideNamesTheOverride) {
+  const std::string path = WriteScenario("ov", "name: x\nduration_s: 5\n");
+  try {
+    LoadScenario(path, {"ground_station.noise.position_std_m=-1"});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set ground_station.noise.position_std_m=-1"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ScenarioTest, NonScalarKeyIsAnErrorNotACrash) {
+  const std::string e = LoadError("name: x\nduration_s: 5\n? [a, b]\n: 1\n");
+  EXPECT_NE(e.find("plain name"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "sim/app/child_process.h"
-#include "sim/app/yaml_reader.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::app {
 namespace {

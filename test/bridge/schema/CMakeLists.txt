@@ -1,0 +1,1 @@
+hexsim_gtest(schema_yaml_schema_test SOURCES yaml_schema_test.cc LIBS hexsim_schema)
