@@ -4,3 +4,4 @@ hexsim_gtest(flightctrl_unit_test
           flightctrl_emulator_test.cc
   LIBS hexsim_flightctrl)
 hexsim_gtest(flightctrl_link_test SOURCES flightctrl_link_test.cc LIBS hexsim_flightctrl)
+hexsim_gtest(flightctrl_params_test SOURCES flightctrl_params_test.cc LIBS hexsim_flightctrl)
