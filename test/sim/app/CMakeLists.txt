@@ -49,3 +49,9 @@ add_test(NAME flight_report_real_run
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/flight_report_real_run_test.py
           ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hexsim ${HEXSIM_SOURCE_DIR}/scenarios/demo.yaml)
 set_tests_properties(flight_report_real_run PROPERTIES LABELS flight)
+
+# The subcommands' options, checks and bad-input exit codes, in-process.
+hexsim_gtest(app_command_test
+  SOURCES run_command_test.cc test_command_test.cc render_command_test.cc report_command_test.cc
+          bench_command_test.cc gs_emulator_command_test.cc
+  LIBS hexsim_app)
