@@ -17,6 +17,33 @@ function(hexsim_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 
+# hexsim_cli_test(NAME COMMAND exe args... [EXIT_CODE n] [OUTPUT regex...] [FILES path...]
+#                 [LABELS label...] [FIXTURES_SETUP name] [FIXTURES_REQUIRED name])
+# Registers a CTest that runs one command line through test/cli_test.cmake: it passes
+# when the command exits with EXIT_CODE (default 0), every OUTPUT regex matches its
+# stdout and stderr, and every FILES path exists and is not empty afterwards.
+function(hexsim_cli_test name)
+  cmake_parse_arguments(ARG "" "EXIT_CODE;FIXTURES_SETUP;FIXTURES_REQUIRED"
+                        "COMMAND;OUTPUT;FILES;LABELS" ${ARGN})
+  if(NOT DEFINED ARG_EXIT_CODE)
+    set(ARG_EXIT_CODE 0)
+  endif()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DEXIT_CODE=${ARG_EXIT_CODE} "-DOUTPUT=${ARG_OUTPUT}" "-DFILES=${ARG_FILES}"
+            -P ${HEXSIM_SOURCE_DIR}/test/cli_test.cmake -- ${ARG_COMMAND})
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}")
+  if(ARG_FIXTURES_SETUP)
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${ARG_FIXTURES_SETUP})
+  endif()
+  if(ARG_FIXTURES_REQUIRED)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${ARG_FIXTURES_REQUIRED})
+  endif()
+endfunction()
+
 add_subdirectory(bridge/wire)
 add_subdirectory(sim)
 add_subdirectory(bridge/flightctrl)

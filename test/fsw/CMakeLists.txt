@@ -23,3 +23,13 @@ add_dependencies(fsw_hexfsw_handshake_test hexfsw)
 hexsim_gtest(fsw_hexfsw_flight_test SOURCES hexfsw_flight_test.cc
   LIBS hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire LABELS flight)
 add_dependencies(fsw_hexfsw_flight_test hexfsw)
+
+# The hexfsw command line: --help names every option, an unknown flag is exit code 2.
+hexsim_cli_test(cli_hexfsw_help COMMAND $<TARGET_FILE:hexfsw> --help
+  OUTPUT "Usage: .*hexfsw \\[OPTIONS\\]" "--serial TEXT REQUIRED" "--baud " "--gs TEXT REQUIRED"
+         "--config TEXT:FILE REQUIRED" "--log TEXT REQUIRED" "--clock " "--set ")
+hexsim_cli_test(cli_hexfsw_bad_flag
+  COMMAND $<TARGET_FILE:hexfsw> --serial /dev/null --gs tcp://127.0.0.1:0
+          --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
+          --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")

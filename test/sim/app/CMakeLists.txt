@@ -55,3 +55,100 @@ hexsim_gtest(app_command_test
   SOURCES run_command_test.cc test_command_test.cc render_command_test.cc report_command_test.cc
           bench_command_test.cc gs_emulator_command_test.cc
   LIBS hexsim_app)
+
+# --- the hexsim command line (sim/app/main.cc), as its users run it ---
+# Per subcommand: --help names its options, an unknown flag is exit code 2 naming the
+# flag, and a short real use prints what it prints. The flights use cli/hover_short.yaml
+# (4 s); render and report work on the run directory of cli_run.
+set(hexsim_exe $<TARGET_FILE:hexsim>)
+set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli)
+set(cli_scenario ${CMAKE_CURRENT_SOURCE_DIR}/cli/hover_short.yaml)
+set(cli_run_dir ${cli_out}/run)
+file(MAKE_DIRECTORY ${cli_out})
+
+hexsim_cli_test(cli_help COMMAND ${hexsim_exe} --help
+  OUTPUT "Usage: .*hexsim \\[OPTIONS\\] SUBCOMMAND" "  run  " "  test  " "  report  " "  render  "
+         "  bench  " "  fc-emulator  " "  gs-emulator  ")
+hexsim_cli_test(cli_no_subcommand COMMAND ${hexsim_exe} EXIT_CODE 2
+  OUTPUT "A subcommand is required")
+
+hexsim_cli_test(cli_run_help COMMAND ${hexsim_exe} run --help
+  OUTPUT "Usage: .*hexsim run \\[OPTIONS\\] scenario" "--out TEXT REQUIRED" "--realtime " "--seed "
+         "--set " "--fsw TEXT" "--fsw-config " "--model " "--timeout " "--video " "--fps " "--size "
+         "--view " "--report " "--quiet ")
+hexsim_cli_test(cli_run_bad_flag
+  COMMAND ${hexsim_exe} run ${cli_scenario} --out ${cli_out}/unused --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_run COMMAND ${hexsim_exe} run ${cli_scenario} --out ${cli_run_dir} --quiet
+  OUTPUT "hover_short: PASS  sim 4.0 s in [0-9.]+ s wall" "  d: estimation error mean [-+][0-9.]+ std "
+         "run directory: ${cli_run_dir}"
+  FILES ${cli_run_dir}/truth.csv ${cli_run_dir}/estimate.csv ${cli_run_dir}/metrics.json
+  LABELS flight FIXTURES_SETUP cli_run_dir)
+
+hexsim_cli_test(cli_test_help COMMAND ${hexsim_exe} test --help
+  OUTPUT "Usage: .*hexsim test \\[OPTIONS\\] paths" "--out " "--junit " "--update-golden " "-j,--jobs "
+         "--fsw ")
+hexsim_cli_test(cli_test_bad_flag
+  COMMAND ${hexsim_exe} test ${CMAKE_CURRENT_SOURCE_DIR}/cli --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_test COMMAND ${hexsim_exe} test ${CMAKE_CURRENT_SOURCE_DIR}/cli
+  --out ${cli_out}/suite --junit ${cli_out}/suite_junit.xml
+  OUTPUT "hover_short +PASS " "1 passed, 0 failed" FILES ${cli_out}/suite_junit.xml
+  LABELS flight)
+
+hexsim_cli_test(cli_render_help COMMAND ${hexsim_exe} render --help
+  OUTPUT "Usage: .*hexsim render \\[OPTIONS\\] run_dir" "--out " "--model " "--fps " "--size " "--view ")
+hexsim_cli_test(cli_render_bad_flag
+  COMMAND ${hexsim_exe} render ${CMAKE_CURRENT_BINARY_DIR} --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_render COMMAND ${hexsim_exe} render ${cli_run_dir} --out ${cli_out}/render.mp4
+  --size 160x120 --fps 10 --view top
+  OUTPUT "video: ${cli_out}/render.mp4 \\(40 frames, 4.0 s at 10 fps\\)" FILES ${cli_out}/render.mp4
+  LABELS flight FIXTURES_REQUIRED cli_run_dir)
+
+hexsim_cli_test(cli_report_help COMMAND ${hexsim_exe} report --help
+  OUTPUT "Usage: .*hexsim report \\[OPTIONS\\] \\[run_dir\\]" "--compare TEXT:DIR x 2" "--out "
+         "--python " "--script ")
+hexsim_cli_test(cli_report_bad_flag
+  COMMAND ${hexsim_exe} report ${CMAKE_CURRENT_BINARY_DIR} --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_report COMMAND ${hexsim_exe} report ${cli_run_dir}
+  OUTPUT "${cli_run_dir}/report.html" FILES ${cli_run_dir}/report.html ${cli_run_dir}/path.png
+  LABELS flight FIXTURES_REQUIRED cli_run_dir)
+
+hexsim_cli_test(cli_bench_help COMMAND ${hexsim_exe} bench --help
+  OUTPUT "Usage: .*hexsim bench \\[OPTIONS\\]" "--scenario " "--duration " "--out " "--video ")
+hexsim_cli_test(cli_bench_bad_flag
+  COMMAND ${hexsim_exe} bench --duration 1 --out ${cli_out}/unused --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_bench COMMAND ${hexsim_exe} bench --duration 1 --out ${cli_out}/bench
+  OUTPUT "sim_time_s=1.0 flight_wall_s=" "realtime_factor=[0-9.]+ physics_only_factor=[0-9.]+"
+         "pty_round_trip_us=[0-9.]+ lockstep_answers=[0-9]+" "peak_rss_hexsim_MB=[0-9.]+"
+         "cpu_hexsim_s=[0-9.]+ cpu_hexfsw_s=[0-9.]+"
+  LABELS flight)
+
+set(board_options "--pty " "--device " "--model " "--baud " "--seed " "--duration " "--arm-time "
+    "--throttle " "--external-switch-off " "--noise-free " "--clock " "--status-interval "
+    "--mocap-url " "--mocap-rate " "--mocap-record " "--answer-deadline ")
+hexsim_cli_test(cli_fc_emulator_help COMMAND ${hexsim_exe} fc-emulator --help
+  OUTPUT "Usage: .*hexsim fc-emulator \\[OPTIONS\\]" ${board_options})
+hexsim_cli_test(cli_fc_emulator_bad_flag
+  COMMAND ${hexsim_exe} fc-emulator --pty --duration 0.1 --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_fc_emulator COMMAND ${hexsim_exe} fc-emulator --pty --duration 0.3 --noise-free
+  OUTPUT "pty: /dev/pts/[0-9]+" "t=0.3 s armed=0 external=0 ")
+
+hexsim_cli_test(cli_gs_emulator_help COMMAND ${hexsim_exe} gs-emulator --help
+  OUTPUT "Usage: .*hexsim gs-emulator \\[OPTIONS\\]" ${board_options} "=udp://127.0.0.1:5010")
+hexsim_cli_test(cli_gs_emulator_bad_flag
+  COMMAND ${hexsim_exe} gs-emulator --pty --duration 0.1 --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_gs_emulator_bad_url
+  COMMAND ${hexsim_exe} gs-emulator --pty --duration 0.1 --mocap-url tcp://127.0.0.1:5010
+  EXIT_CODE 2 OUTPUT "--mocap-url: not a udp:// URL: tcp://127.0.0.1:5010")
+# The stream goes to the discard port: nobody listens, and sending never blocks.
+hexsim_cli_test(cli_gs_emulator COMMAND ${hexsim_exe} gs-emulator --pty --duration 0.3 --noise-free
+  --mocap-url udp://127.0.0.1:9 --mocap-record ${cli_out}/gs_emulator_poses.csv
+  OUTPUT "pty: /dev/pts/[0-9]+" "mocap: udp://127.0.0.1:9" "t=0.3 s armed=0 .* mocap=[0-9]+ "
+  FILES ${cli_out}/gs_emulator_poses.csv)
+# --- end hexsim command line ---
