@@ -33,10 +33,10 @@ int RenderRunDirectory(const std::string& run_dir, const std::string& out_path,
   if (flags.fps > 0.0) settings.fps = flags.fps;
   if (!flags.view.empty()) settings.view = flags.view;
   if (!flags.size.empty()) {
-    int w = 0, h = 0;
+    int w = 0, h = 0, used = 0;
     char x = 0;
-    if (std::sscanf(flags.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 16 ||
-        h < 16) {
+    if (std::sscanf(flags.size.c_str(), "%d%c%d%n", &w, &x, &h, &used) != 3 || x != 'x' ||
+        used != static_cast<int>(flags.size.size()) || w < 16 || h < 16) {
       std::cerr << "hexsim: --size '" << flags.size << "' is not WxH (for example 640x480)\n";
       return 2;
     }

@@ -83,7 +83,7 @@ TEST(RenderCommandTest, ChecksNameTheOption) {
 
 TEST(RenderCommandTest, ASizeThatIsNotWxHIsExitCode2NamingIt) {
   const std::string dir = EmptyDir("size");
-  for (const char* size : {"640", "640*480", "640x", "8x480", "640x8", "x480"}) {
+  for (const char* size : {"640", "640*480", "640x", "8x480", "640x8", "x480", "640x480junk"}) {
     VideoFlags flags;
     flags.size = size;
     const auto [code, err] = Render(dir, flags);
