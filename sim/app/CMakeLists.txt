@@ -4,6 +4,7 @@ add_library(hexsim_app STATIC
   yaml_reader.cc
   csv_table.cc
   metrics.cc
+  fault_schedule.cc
   child_process.cc
   suite.cc
   scenario.cc

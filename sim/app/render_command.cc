@@ -55,8 +55,9 @@ int RenderRunDirectory(const std::string& run_dir, const std::string& out_path,
     render::FaultInterval interval;
     interval.start_s = f.t_s;
     interval.end_s = f.duration_s > 0.0 ? f.t_s + f.duration_s : 1e300;
-    interval.text = f.type == "motor_failure" ? "motor " + std::to_string(f.motor) + " failed"
-                                              : f.type;
+    interval.text = f.type == FaultType::kMotorFailure
+                        ? "motor " + std::to_string(f.motor) + " failed"
+                        : FaultTypeName(f.type);
     options.faults.push_back(interval);
   }
   try {

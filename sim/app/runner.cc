@@ -23,6 +23,7 @@
 #include "bridge/wire/socket.h"
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
+#include "sim/app/fault_schedule.h"
 #include "sim/app/truth_log.h"
 #include "sim/app/yaml_reader.h"
 
@@ -91,7 +92,7 @@ std::string WaitForGsUrl(const std::string& stdout_path, ChildProcess* fsw, doub
 class LockstepRun {
  public:
   LockstepRun(const Scenario& scenario, const RunConfig& config)
-      : scenario_(scenario), config_(config) {}
+      : scenario_(scenario), config_(config), faults_(scenario.faults) {}
 
   RunOutcome Run();
 
@@ -99,7 +100,6 @@ class LockstepRun {
   void Start();
   void StepOnce();
   void ApplyFaults(double t_s);
-  bool FaultActive(const std::string& type, double t_s) const;
   void DeliverDue(double t_s);
   void ReadFromFsw(double t_s, bool* got_bytes);
   void DrainGsLink(double t_s);
@@ -113,6 +113,7 @@ class LockstepRun {
 
   const Scenario& scenario_;
   const RunConfig& config_;
+  FaultSchedule faults_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<flightctrl::FlightCtrlEmulator> fc_;
   std::unique_ptr<groundstation::GroundStationEmulator> gs_;
@@ -127,7 +128,6 @@ class LockstepRun {
   double next_flush_s_ = 1.0;
   double last_progress_wall_s_ = 0.0;
   double wall_start_s_ = 0.0;
-  std::vector<bool> fault_started_, fault_ended_;
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
   uint64_t serial_writes_ = 0;
@@ -155,11 +155,9 @@ void LockstepRun::Start() {
   fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
                                                           scenario_.rc, scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
-  for (const FaultSpec& f : scenario_.faults) {
-    if (f.type == "mocap_outage") gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
+  for (const FaultSpec& f : faults_.faults()) {
+    if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
   }
-  fault_started_.assign(scenario_.faults.size(), false);
-  fault_ended_.assign(scenario_.faults.size(), false);
 
   // The serial line, the sim clock and the flight software.
   pty_ = std::make_unique<wire::PtyPair>();
@@ -191,36 +189,22 @@ void LockstepRun::Start() {
   events_->Write(0.0, "INFO", "ground station connected to " + url);
 }
 
-bool LockstepRun::FaultActive(const std::string& type, double t_s) const {
-  for (const FaultSpec& f : scenario_.faults) {
-    if (f.type != type || t_s < f.t_s) continue;
-    if (f.duration_s <= 0.0 || t_s < f.t_s + f.duration_s) return true;
-  }
-  return false;
-}
-
 void LockstepRun::ApplyFaults(double t_s) {
-  for (size_t i = 0; i < scenario_.faults.size(); ++i) {
-    const FaultSpec& f = scenario_.faults[i];
-    if (!fault_started_[i] && t_s >= f.t_s) {
-      fault_started_[i] = true;
-      std::ostringstream text;
-      text << "fault " << f.type << " starts";
-      if (f.type == "motor_failure") {
-        world_->SetMotorFailed(f.motor - 1, true);
-        text << " (motor " << f.motor << ")";
-      } else if (f.type == "gs_clock_step") {
-        gs_->ground_station().StepClock(t_s, f.value_s);
-        text << " (" << f.value_s << " s)";
-      }
-      events_->Write(t_s, "WARN", text.str());
+  for (const FaultTransition& change : faults_.Advance(t_s)) {
+    const FaultSpec& f = *change.fault;
+    switch (f.type) {
+      case FaultType::kMotorFailure:
+        world_->SetMotorFailed(f.motor - 1, change.starts);
+        break;
+      case FaultType::kGsClockStep:
+        if (change.starts) gs_->ground_station().StepClock(t_s, f.value_s);
+        break;
+      case FaultType::kMocapOutage:  // scheduled in the Cortex stage at the start
+      case FaultType::kImuHiccup:    // looked up as frames go out
+      case FaultType::kSerialStall:  // looked up as bytes cross the line
+        break;
     }
-    if (fault_started_[i] && !fault_ended_[i] && f.duration_s > 0.0 &&
-        t_s >= f.t_s + f.duration_s) {
-      fault_ended_[i] = true;
-      if (f.type == "motor_failure") world_->SetMotorFailed(f.motor - 1, false);
-      events_->Write(t_s, "INFO", "fault " + f.type + " ends");
-    }
+    events_->Write(t_s, change.starts ? "WARN" : "INFO", DescribeTransition(change));
   }
 }
 
@@ -242,7 +226,7 @@ void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
     if (r.status == wire::IoStatus::kOk && r.bytes > 0) {
       *got_bytes = true;
       // A stalled line loses what hexfsw sends.
-      if (FaultActive("serial_stall", t_s)) continue;
+      if (faults_.Active(FaultType::kSerialStall, t_s)) continue;
       fc_->OnRxBytes(buffer, r.bytes, t_s);
       // Read once per wake: what is still on its way is read at the next one (the
       // caller waits until the whole answer is in).
@@ -321,8 +305,8 @@ void LockstepRun::DeliverDue(double t_s) {
   // rule 1).
   flightctrl::TxFrame frame;
   while (fc_->PopDueTx(t_s, &frame)) {
-    const bool hiccup = frame.command == 'D' && FaultActive("imu_hiccup", t_s);
-    if (hiccup || FaultActive("serial_stall", t_s)) {
+    const bool hiccup = frame.command == 'D' && faults_.Active(FaultType::kImuHiccup, t_s);
+    if (hiccup || faults_.Active(FaultType::kSerialStall, t_s)) {
       // A lost frame is not awaited; frames already taken for this step still are.
       ++frames_dropped_by_faults_;
       fc_->LoseLastPopped();

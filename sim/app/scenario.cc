@@ -91,18 +91,17 @@ void ReadEnvironment(YamlMap m, sim::EnvironmentOptions* env, uint64_t seed) {
 
 FaultSpec ReadFault(YamlMap m) {
   FaultSpec f;
-  f.type = m.Choice("type", "", {"motor_failure", "mocap_outage", "imu_hiccup", "serial_stall",
-                                 "gs_clock_step"});
+  f.type = FaultTypeFromName(m.Choice("type", "", {"motor_failure", "mocap_outage", "imu_hiccup",
+                                                    "serial_stall", "gs_clock_step"}));
   f.t_s = m.RequiredNumber("t_s", 0, kBig);
   f.duration_s = m.Number("duration_s", 0.0, 0, kBig);
-  if (f.type == "motor_failure") {
+  if (f.type == FaultType::kMotorFailure) {
     f.motor = static_cast<int>(m.Integer("motor", 0, 1, 6));
     if (f.motor == 0) throw m.Error("motor", "is required for motor_failure (1-6)");
   }
-  if (f.type == "gs_clock_step") f.value_s = m.RequiredNumber("value_s", -1e6, 1e6);
-  if ((f.type == "imu_hiccup" || f.type == "serial_stall" || f.type == "mocap_outage") &&
-      f.duration_s <= 0.0) {
-    throw m.Error("duration_s", "must be > 0 for " + f.type);
+  if (f.type == FaultType::kGsClockStep) f.value_s = m.RequiredNumber("value_s", -1e6, 1e6);
+  if (FaultNeedsDuration(f.type) && f.duration_s <= 0.0) {
+    throw m.Error("duration_s", std::string("must be > 0 for ") + FaultTypeName(f.type));
   }
   m.Finish();
   return f;

@@ -16,23 +16,11 @@
 #include "bridge/flightctrl/imu_model.h"
 #include "bridge/flightctrl/rc_transmitter.h"
 #include "bridge/groundstation/gs_emulator.h"
+#include "sim/app/fault_schedule.h"
 #include "sim/app/metrics.h"
 #include "sim/world.h"
 
 namespace hexsim::app {
-
-/// A timed fault. `type` is one of: motor_failure (motor 1-6 stops for duration_s,
-/// forever when 0), mocap_outage (no MoCap samples reach the Ground Station),
-/// imu_hiccup (the board sends no `D` frame for duration_s), serial_stall (no bytes
-/// cross the serial line in either direction for duration_s), gs_clock_step (the
-/// Ground Station clock jumps by value_s).
-struct FaultSpec {
-  std::string type;
-  double t_s = 0.0;
-  double duration_s = 0.0;
-  int motor = 0;        ///< 1-6, motor_failure only
-  double value_s = 0.0; ///< gs_clock_step only
-};
 
 /// Video settings of a run (`render:` block; `hexsim run --video` turns it on).
 struct RenderSettings {
