@@ -14,6 +14,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "bridge/wire/check.h"
+
 namespace hexsim::app {
 namespace {
 
@@ -27,6 +29,12 @@ ChildExit FromStatus(int status) {
     e.signal = WTERMSIG(status);
   }
   return e;
+}
+
+double WallNow_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 void SleepSeconds(double s) {
@@ -43,7 +51,8 @@ std::string ChildExit::Describe() const {
 }
 
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path,
-                           const std::string& stderr_path) {
+                           const std::string& stderr_path)
+    : stdout_path_(stdout_path), stderr_path_(stderr_path) {
   if (argv.empty()) throw std::invalid_argument("ChildProcess: empty argv");
   if (::access(argv[0].c_str(), X_OK) != 0) {
     throw std::runtime_error("cannot run '" + argv[0] + "': " + std::strerror(errno));
@@ -104,6 +113,31 @@ bool ChildProcess::Poll(ChildExit* exit) {
     return true;
   }
   return false;
+}
+
+OutputWait ChildProcess::WaitForOutput(const std::regex& pattern, double timeout_s,
+                                       std::string* capture, ChildExit* exit) {
+  HEXSIM_CHECK(capture != nullptr && exit != nullptr);
+  const double deadline_s = WallNow_s() + timeout_s;
+  while (WallNow_s() < deadline_s) {
+    // The whole file each time: the child may still be writing the line.
+    std::ifstream in(stdout_path_);
+    std::string line;
+    std::smatch match;
+    while (std::getline(in, line)) {
+      if (std::regex_search(line, match, pattern)) {
+        *capture = match.size() > 1 ? match[1].str() : match[0].str();
+        return OutputWait::kMatched;
+      }
+    }
+    if (Poll(exit)) return OutputWait::kExited;
+    SleepSeconds(0.005);
+  }
+  return OutputWait::kTimedOut;
+}
+
+std::string ChildProcess::StderrTail(size_t max_lines) const {
+  return TailOfFile(stderr_path_, max_lines);
 }
 
 double ChildProcess::PeakRssMb() const {

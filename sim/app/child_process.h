@@ -4,6 +4,7 @@
 
 #include <sys/types.h>
 
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,13 @@ struct ChildExit {
   int signal = 0;
   /// "exit code N" or "killed by signal NAME".
   std::string Describe() const;
+};
+
+/// What ChildProcess::WaitForOutput saw.
+enum class OutputWait {
+  kMatched,   ///< a line of the child's stdout matched
+  kExited,    ///< the child ended first
+  kTimedOut,  ///< neither, within the timeout
 };
 
 /// One running child process.
@@ -34,6 +42,14 @@ class ChildProcess {
 
   /// Non-blocking check: returns true (and fills `exit`) once the child has ended.
   bool Poll(ChildExit* exit);
+  /// Waits up to `timeout_s` of wall time, looking every 5 ms, until a line of the
+  /// child's stdout file matches `pattern` (std::regex_search). On kMatched `*capture`
+  /// holds the pattern's first group (the whole match when it has none); on kExited
+  /// `*exit` says how the child ended. Preconditions: `capture` and `exit` not null.
+  OutputWait WaitForOutput(const std::regex& pattern, double timeout_s, std::string* capture,
+                           ChildExit* exit);
+  /// The last `max_lines` lines the child wrote to its stderr file.
+  std::string StderrTail(size_t max_lines) const;
   /// Sends `signal`, then waits up to `grace_s` for the child to end; sends SIGKILL if
   /// it has not. Returns how it ended.
   ChildExit Terminate(int signal, double grace_s);
@@ -45,6 +61,8 @@ class ChildProcess {
   double PeakRssMb() const;
 
  private:
+  std::string stdout_path_;
+  std::string stderr_path_;
   pid_t pid_ = -1;
   bool reaped_ = false;
   ChildExit exit_;

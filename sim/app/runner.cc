@@ -64,30 +64,6 @@ class EventLog {
   std::FILE* out_;
 };
 
-// Reads the port hexfsw prints on stdout ("gs listening on tcp://127.0.0.1:PORT").
-std::string WaitForGsUrl(const std::string& stdout_path, ChildProcess* fsw, double timeout_s,
-                         const std::string& stderr_path) {
-  const std::regex pattern(R"(gs listening on ((tcp|udp)://[0-9.]+:[0-9]+))");
-  const double deadline = WallNow_s() + timeout_s;
-  while (WallNow_s() < deadline) {
-    std::ifstream in(stdout_path);
-    std::string line;
-    std::smatch match;
-    while (std::getline(in, line)) {
-      if (std::regex_search(line, match, pattern)) return match[1];
-    }
-    ChildExit exit;
-    if (fsw->Poll(&exit)) {
-      throw RunAbort{kRunFswFailed, "hexfsw exited during start-up (" + exit.Describe() +
-                                        "); its stderr ends:\n" + TailOfFile(stderr_path, 15)};
-    }
-    usleep(5000);
-  }
-  throw RunAbort{kRunFswFailed, "hexfsw did not report its Ground Station port within " +
-                                    std::to_string(timeout_s) + " s; its stderr ends:\n" +
-                                    TailOfFile(stderr_path, 15)};
-}
-
 // One closed-loop flight.
 class LockstepRun {
  public:
@@ -123,7 +99,6 @@ class LockstepRun {
   std::unique_ptr<ChildProcess> fsw_;
   std::unique_ptr<EventLog> events_;
   std::unique_ptr<TruthLog> truth_;
-  std::string fsw_stdout_, fsw_stderr_;
   double next_cortex_s_ = 0.0;
   double next_flush_s_ = 1.0;
   double last_progress_wall_s_ = 0.0;
@@ -165,10 +140,10 @@ void LockstepRun::Start() {
   clock_->Publish(0);
   clock_->PublishGsBytesSent(0);  // hexsim is the Ground Station: it keeps the count
   truth_ = std::make_unique<TruthLog>(out + "/truth.csv");
-  fsw_stdout_ = out + "/hexfsw.stdout";
-  fsw_stderr_ = out + "/hexfsw.stderr";
-  std::remove(fsw_stdout_.c_str());
-  std::remove(fsw_stderr_.c_str());
+  const std::string fsw_stdout = out + "/hexfsw.stdout";
+  const std::string fsw_stderr = out + "/hexfsw.stderr";
+  std::remove(fsw_stdout.c_str());
+  std::remove(fsw_stderr.c_str());
   const std::string clock_spec =
       config_.realtime ? std::string("monotonic") : "sim:" + clock_->path();
   const std::vector<std::string> argv = {
@@ -177,11 +152,24 @@ void LockstepRun::Start() {
   std::string command;
   for (const auto& a : argv) command += a + " ";
   events_->Write(0.0, "INFO", "starting " + command);
-  fsw_ = std::make_unique<ChildProcess>(argv, fsw_stdout_, fsw_stderr_);
+  fsw_ = std::make_unique<ChildProcess>(argv, fsw_stdout, fsw_stderr);
 
-  // The Ground Station connects to hexfsw's listening socket.
-  const std::string url = WaitForGsUrl(fsw_stdout_, fsw_.get(), config_.answer_timeout_s,
-                                       fsw_stderr_);
+  // The Ground Station connects to the listening socket hexfsw reports on stdout
+  // ("gs listening on tcp://127.0.0.1:PORT").
+  std::string url;
+  ChildExit exit;
+  switch (fsw_->WaitForOutput(std::regex(R"(gs listening on ((tcp|udp)://[0-9.]+:[0-9]+))"),
+                              config_.answer_timeout_s, &url, &exit)) {
+    case OutputWait::kMatched:
+      break;
+    case OutputWait::kExited:
+      throw RunAbort{kRunFswFailed, "hexfsw exited during start-up (" + exit.Describe() +
+                                        "); its stderr ends:\n" + fsw_->StderrTail(15)};
+    case OutputWait::kTimedOut:
+      throw RunAbort{kRunFswFailed, "hexfsw did not report its Ground Station port within " +
+                                        std::to_string(config_.answer_timeout_s) +
+                                        " s; its stderr ends:\n" + fsw_->StderrTail(15)};
+  }
   gs_link_ = wire::ConnectLink(url);
   if (!gs_link_->WaitConnected(static_cast<int>(config_.answer_timeout_s * 1000))) {
     throw RunAbort{kRunFswFailed, "cannot connect the Ground Station to hexfsw at " + url};
@@ -214,7 +202,7 @@ void LockstepRun::CheckFswAlive(double t_s) {
     std::ostringstream text;
     text << "hexfsw " << (exit.signaled ? "crashed" : "exited") << " at t=" << std::fixed
          << std::setprecision(3) << t_s << " s (" << exit.Describe() << "); its stderr ends:\n"
-         << TailOfFile(fsw_stderr_, 15);
+         << fsw_->StderrTail(15);
     throw RunAbort{kRunFswFailed, text.str()};
   }
 }
@@ -282,7 +270,7 @@ void LockstepRun::WaitForAnswer(double t_s, bool first_frame) {
            << " s of wall time (waiting at t=" << std::fixed << std::setprecision(3) << t_s
            << " s for its " << (first_frame ? "first frame" : "answer to the last frame")
            << "); its stderr ends:\n"
-           << TailOfFile(fsw_stderr_, 15);
+           << fsw_->StderrTail(15);
       throw RunAbort{kRunFswFailed, text.str()};
     }
   }

@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <regex>
+#include <string>
 #include <vector>
 
 namespace hexsim::app {
@@ -52,6 +54,52 @@ TEST(ChildProcessTest, PeakRssIsTheChildsOwnAndZeroOnceItEnded) {
   EXPECT_EQ(ballast[12345], 1);
   child.Terminate(SIGTERM, 2.0);
   EXPECT_EQ(child.PeakRssMb(), 0.0);
+}
+
+TEST(ChildProcessTest, WaitForOutputGivesTheFirstGroupOfTheMatchingLine) {
+  // GIVEN a child that prints a few lines, the port line among them, and then waits
+  std::remove(Temp("w_out").c_str());
+  ChildProcess child({"/bin/sh", "-c", "echo starting; sleep 0.05; echo 'gs listening on "
+                                       "tcp://127.0.0.1:5123'; sleep 30"},
+                     Temp("w_out"), Temp("w_err"));
+  // WHEN its stdout is watched for the URL
+  std::string url;
+  ChildExit exit;
+  const OutputWait wait =
+      child.WaitForOutput(std::regex(R"(listening on (tcp://[0-9.]+:[0-9]+))"), 10.0, &url, &exit);
+  // THEN the line is found and the URL is the group
+  EXPECT_EQ(wait, OutputWait::kMatched);
+  EXPECT_EQ(url, "tcp://127.0.0.1:5123");
+  child.Terminate(SIGTERM, 2.0);
+}
+
+TEST(ChildProcessTest, WaitForOutputSeesTheChildEndAndTheStderrTail) {
+  // GIVEN a child that fails before printing what is waited for
+  std::remove(Temp("x_out").c_str());
+  std::remove(Temp("x_err").c_str());
+  ChildProcess child({"/bin/sh", "-c", "echo one >&2; echo two >&2; exit 4"}, Temp("x_out"),
+                     Temp("x_err"));
+  // WHEN its stdout is watched
+  std::string capture = "untouched";
+  ChildExit exit;
+  const OutputWait wait = child.WaitForOutput(std::regex("ready"), 10.0, &capture, &exit);
+  // THEN the wait reports the exit and its code, leaves the capture alone, and the
+  // stderr tail has the child's last line
+  EXPECT_EQ(wait, OutputWait::kExited);
+  EXPECT_EQ(exit.code, 4);
+  EXPECT_EQ(capture, "untouched");
+  EXPECT_EQ(child.StderrTail(1), "two\n");
+  EXPECT_EQ(child.StderrTail(5), "one\ntwo\n");
+}
+
+TEST(ChildProcessTest, WaitForOutputTimesOutOnASilentChild) {
+  std::remove(Temp("s_out").c_str());
+  ChildProcess child({"/bin/sleep", "30"}, Temp("s_out"), Temp("s_err"));
+  std::string capture;
+  ChildExit exit;
+  EXPECT_EQ(child.WaitForOutput(std::regex("ready"), 0.05, &capture, &exit),
+            OutputWait::kTimedOut);
+  child.Terminate(SIGTERM, 2.0);
 }
 
 TEST(ChildProcessTest, MissingProgramIsAClearError) {
