@@ -5,6 +5,7 @@ add_library(hexsim_app STATIC
   csv_table.cc
   metrics.cc
   fault_schedule.cc
+  progress.cc
   child_process.cc
   suite.cc
   scenario.cc

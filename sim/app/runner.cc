@@ -24,6 +24,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
 #include "sim/app/fault_schedule.h"
+#include "sim/app/progress.h"
 #include "sim/app/truth_log.h"
 #include "sim/app/yaml_reader.h"
 
@@ -101,7 +102,7 @@ class LockstepRun {
   std::unique_ptr<TruthLog> truth_;
   double next_cortex_s_ = 0.0;
   double next_flush_s_ = 1.0;
-  double last_progress_wall_s_ = 0.0;
+  ProgressPacer progress_pacer_{0.25};  // a progress line every 0.25 s of wall time
   double wall_start_s_ = 0.0;
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
@@ -351,43 +352,20 @@ void LockstepRun::StepOnce() {
   }
 }
 
-// The reference position of the last complete row hexfsw has flushed to control.csv
-// (columns t_s, ref_n_m, ref_e_m, ref_d_m first); false when there is none yet.
-bool LatestReference(const std::string& control_csv, Eigen::Vector3d* ref_ned_m) {
-  std::ifstream in(control_csv, std::ios::ate);
-  if (!in) return false;
-  const std::streamoff size = in.tellg();
-  const std::streamoff back = std::min<std::streamoff>(size, 2048);
-  std::string tail(static_cast<size_t>(back), '\0');
-  in.seekg(size - back);
-  in.read(&tail[0], back);
-  const size_t end = tail.find_last_of('\n');
-  if (end == std::string::npos || end == 0) return false;
-  const size_t start = tail.find_last_of('\n', end - 1);
-  if (start == std::string::npos) return false;
-  double t = 0, n = 0, e = 0, d = 0;
-  if (std::sscanf(tail.c_str() + start + 1, "%lf,%lf,%lf,%lf", &t, &n, &e, &d) != 4) return false;
-  *ref_ned_m = Eigen::Vector3d(n, e, d);
-  return true;
-}
-
 void LockstepRun::PrintProgress(double t_s, double wall_s, bool final_line) {
-  if (!config_.progress) return;
-  if (!final_line && wall_s - last_progress_wall_s_ < 0.25) return;
-  last_progress_wall_s_ = wall_s;
-  const double elapsed = std::max(1e-9, wall_s - wall_start_s_);
-  // Position error: truth against hexfsw's latest flushed reference.
-  Eigen::Vector3d ref_ned_m;
-  std::string error = "  pos.err    -  ";
-  if (LatestReference(config_.out_dir + "/control.csv", &ref_ned_m)) {
-    const Eigen::Vector3d p_ned_m = groundstation::ToNed(world_->Truth()).p_ned_m;
-    char text[64];
-    std::snprintf(text, sizeof(text), "  pos.err %5.3f m", (p_ned_m - ref_ned_m).norm());
-    error = text;
-  }
-  std::fprintf(stderr, "\r%s  t=%7.2f/%.0f s  rtf=%6.1fx%s  ext=%s%s", scenario_.name.c_str(),
-               t_s, scenario_.duration_s, t_s / elapsed, error.c_str(),
-               fc_->external_control_active() ? "on " : "off", final_line ? "\n" : "");
+  if (!config_.progress || !progress_pacer_.Due(wall_s, final_line)) return;
+  ProgressStatus status;
+  status.scenario = scenario_.name;
+  status.t_s = t_s;
+  status.duration_s = scenario_.duration_s;
+  status.wall_s = wall_s - wall_start_s_;
+  const sim::TruthState truth = world_->Truth();
+  status.p_ned_m = groundstation::ToNed(truth).p_ned_m;
+  status.on_ground = truth.on_ground;
+  status.external_control = fc_->external_control_active();
+  status.faults = faults_.ActiveNames(t_s);
+  // Over the previous line, erasing what is left of it.
+  std::fprintf(stderr, "\r%s\033[K%s", FormatProgress(status).c_str(), final_line ? "\n" : "");
   std::fflush(stderr);
 }
 
