@@ -21,8 +21,8 @@ enum class FaultType {
 /// gs_clock_step.
 const char* FaultTypeName(FaultType type);
 
-/// The FaultType named `name` (as FaultTypeName writes it). Throws InputError naming
-/// `name` when it is none of them.
+/// The FaultType named `name` (as FaultTypeName writes it). Throws hexsim::InputError
+/// naming `name` when it is none of them.
 FaultType FaultTypeFromName(const std::string& name);
 
 /// True for the faults that are an interval and so need duration_s > 0: mocap_outage,
@@ -57,9 +57,9 @@ std::string DescribeTransition(const FaultTransition& transition);
 class FaultSchedule {
  public:
   /// Takes the scenario's faults, in their order (which is the order of transitions
-  /// that fall on the same instant). Throws InputError naming the fault (by its index
-  /// and type) when t_s or duration_s is negative or not finite, when a motor failure's
-  /// motor is outside 1-6, or when an interval fault has no duration.
+  /// that fall on the same instant). Throws hexsim::InputError naming the fault (by its
+  /// index and type) when t_s or duration_s is negative or not finite, when a motor
+  /// failure's motor is outside 1-6, or when an interval fault has no duration.
   explicit FaultSchedule(std::vector<FaultSpec> faults);
 
   /// Moves the schedule to `t_s` and returns the transitions it passed, fault by fault
