@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "bridge/groundstation/cortex_sample.h"
+#include "bridge/wire/check.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
@@ -155,22 +158,75 @@ bool LookupMetric(const nlohmann::json& metrics, const std::string& path, double
   return true;
 }
 
-std::vector<std::string> CheckExpectations(const nlohmann::json& metrics,
-                                           const std::vector<ExpectBound>& bounds) {
-  std::vector<std::string> failed;
+std::vector<ExpectResult> EvaluateExpectations(const nlohmann::json& metrics,
+                                               const std::vector<ExpectBound>& bounds) {
+  std::vector<ExpectResult> results;
   for (const ExpectBound& b : bounds) {
-    double value = 0.0;
-    if (!LookupMetric(metrics, b.metric, &value)) {
-      failed.push_back(b.metric + ": no such metric");
-      continue;
-    }
-    if (std::isnan(value) || value < b.min || value > b.max) {
+    ExpectResult r;
+    r.bound = b;
+    if (!LookupMetric(metrics, b.metric, &r.value)) {
+      r.failure = b.metric + ": no such metric";
+    } else if (std::isnan(r.value) || r.value < b.min || r.value > b.max) {
       std::ostringstream text;
-      text << b.metric << " = " << value << " outside [" << b.min << ", " << b.max << "]";
-      failed.push_back(text.str());
+      text << b.metric << " = " << r.value << " outside [" << b.min << ", " << b.max << "]";
+      r.failure = text.str();
+    } else {
+      r.pass = true;
     }
+    results.push_back(r);
   }
-  return failed;
+  return results;
+}
+
+void AddExpectVerdict(const std::vector<ExpectBound>& bounds, nlohmann::json* metrics) {
+  HEXSIM_CHECK(metrics != nullptr);
+  // Every bound on the metrics as they are, before the verdict is added to them.
+  const std::vector<ExpectResult> results = EvaluateExpectations(*metrics, bounds);
+  nlohmann::json expect = nlohmann::json::array();
+  std::vector<std::string> failed;
+  for (const ExpectResult& r : results) {
+    expect.push_back({{"metric", r.bound.metric}, {"min", r.bound.min}, {"max", r.bound.max},
+                      {"value", r.value}, {"pass", r.pass}});
+    if (!r.pass) failed.push_back(r.failure);
+  }
+  (*metrics)["expect"] = expect;
+  (*metrics)["failed"] = failed;
+  (*metrics)["pass"] = failed.empty();
+}
+
+nlohmann::json CountCameraStatuses(const std::string& camera_csv_path) {
+  const CsvTable camera = CsvTable::Read(camera_csv_path);
+  nlohmann::json counts = nlohmann::json::object();
+  for (const char* status : {"fused", "gated", "stale", "duplicate"}) {
+    counts[std::string("camera_") + status] = 0;
+  }
+  // A table without rows has no text column to count.
+  if (camera.rows() == 0) return counts;
+  for (const std::string& status : camera.TextColumn("status")) {
+    counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
+  }
+  return counts;
+}
+
+nlohmann::json ReadFswCounters(const std::string& events_log_path) {
+  std::ifstream log(events_log_path);
+  std::string line, last;
+  while (std::getline(log, line)) {
+    if (line.find(" stats: ") != std::string::npos) last = line;
+  }
+  nlohmann::json counters = nlohmann::json::object();
+  if (last.empty()) return counters;
+  // key=value fields after the marker; a value that is not a number is skipped.
+  std::istringstream fields(last.substr(last.find(" stats: ") + 8));
+  std::string field;
+  while (fields >> field) {
+    const size_t eq = field.find('=');
+    if (eq == std::string::npos) continue;
+    char* end = nullptr;
+    const double value = std::strtod(field.c_str() + eq + 1, &end);
+    if (end != nullptr && *end == '\0') counters["fsw_" + field.substr(0, eq)] = value;
+  }
+  return counters;
 }
 
 }  // namespace hexsim::app

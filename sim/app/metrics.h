@@ -47,10 +47,34 @@ struct MetricsOptions {
 /// file when a CSV is missing or malformed.
 nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options);
 
-/// Evaluates `bounds` on `metrics`; returns one text per failed bound (a metric that
-/// does not exist also fails, naming it).
-std::vector<std::string> CheckExpectations(const nlohmann::json& metrics,
-                                           const std::vector<ExpectBound>& bounds);
+/// One expect bound evaluated on a run's metrics.
+struct ExpectResult {
+  ExpectBound bound;
+  double value = std::numeric_limits<double>::quiet_NaN();  ///< NaN when the metric is absent
+  bool pass = false;    ///< the metric exists, is not NaN and lies in [min, max]
+  std::string failure;  ///< "" on a pass, else "METRIC: no such metric" or "METRIC = V outside [MIN, MAX]"
+};
+
+/// Evaluates `bounds` on `metrics`, one result per bound in their order (a metric that
+/// does not exist, or is not a number or boolean, fails, naming it).
+std::vector<ExpectResult> EvaluateExpectations(const nlohmann::json& metrics,
+                                               const std::vector<ExpectBound>& bounds);
+
+/// Evaluates `bounds` on `*metrics` and adds the verdict to it: "expect" (per bound its
+/// metric, min, max, value and pass), "failed" (the failure texts) and "pass" (true when
+/// none failed). Precondition: `metrics` not null.
+void AddExpectVerdict(const std::vector<ExpectBound>& bounds, nlohmann::json* metrics);
+
+/// Counts the rows of hexfsw's camera.csv at `camera_csv_path` by status, as
+/// {"camera_STATUS": n}: camera_fused, camera_gated, camera_stale and camera_duplicate
+/// always (0 when none), any other status seen as well. Throws InputError naming the
+/// file when it is missing or malformed, or has rows but no text column `status`.
+nlohmann::json CountCameraStatuses(const std::string& camera_csv_path);
+
+/// hexfsw's own counters: the key=value pairs of the last line of its events.log at
+/// `events_log_path` that holds " stats: ", as {"fsw_KEY": value} for every value that
+/// is a number; an empty object when there is no such line or no file.
+nlohmann::json ReadFswCounters(const std::string& events_log_path);
 
 /// Looks up a dotted path in `metrics`; returns false if absent or not a number.
 bool LookupMetric(const nlohmann::json& metrics, const std::string& path, double* value);

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <iostream>
 #include <memory>
 #include <regex>
 #include <sstream>
@@ -22,7 +21,6 @@
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
 #include "sim/app/child_process.h"
-#include "sim/app/csv_table.h"
 #include "sim/app/fault_schedule.h"
 #include "sim/app/progress.h"
 #include "sim/app/truth_log.h"
@@ -392,16 +390,11 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   const sim::VehicleParams& vp = world_->params();
   m["vehicle"] = {{"mass_kg", vp.mass_kg}, {"k_F", vp.k_F}, {"lambda_1", vp.lambda_1}};
 
-  // Counts: camera updates from hexfsw's camera.csv, frames from the board's decoder.
+  // Counts: camera updates from hexfsw's camera.csv, frames from the board's decoder,
+  // hexfsw's own counters from its events.log.
   nlohmann::json counts;
   try {
-    const CsvTable camera = CsvTable::Read(config_.out_dir + "/camera.csv");
-    for (const char* status : {"fused", "gated", "stale", "duplicate"}) {
-      counts[std::string("camera_") + status] = 0;
-    }
-    for (const std::string& status : camera.TextColumn("status")) {
-      counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
-    }
+    counts = CountCameraStatuses(config_.out_dir + "/camera.csv");
   } catch (const InputError& e) {
     events_->Write(world_->time_s(), "WARN", e.what());
   }
@@ -413,41 +406,14 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   counts["frames_dropped_by_faults"] = frames_dropped_by_faults_;
   counts["lockstep_answers"] = answers_awaited_;
   counts["serial_writes"] = serial_writes_;
-  // hexfsw's own counters: the last "stats:" line of its events.log (key=value pairs).
-  {
-    std::ifstream log(config_.out_dir + "/events.log");
-    std::string line, last;
-    while (std::getline(log, line)) {
-      if (line.find(" stats: ") != std::string::npos) last = line;
-    }
-    std::istringstream fields(last.substr(last.find(" stats: ") + 8));
-    std::string field;
-    while (!last.empty() && fields >> field) {
-      const size_t eq = field.find('=');
-      if (eq == std::string::npos) continue;
-      char* end = nullptr;
-      const double value = std::strtod(field.c_str() + eq + 1, &end);
-      if (end != nullptr && *end == '\0') counts["fsw_" + field.substr(0, eq)] = value;
-    }
-  }
+  counts.update(ReadFswCounters(config_.out_dir + "/events.log"));
   const groundstation::GroundStationStats& gs = gs_->ground_station().stats();
   counts["gs_packets_sent"] = gs.packets_sent;
   counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
   counts["gs_poses_suppressed"] = gs.poses_suppressed;
   m["counts"] = counts;
 
-  // The scenario's expect bounds.
-  const std::vector<std::string> failed = CheckExpectations(m, scenario_.expect);
-  nlohmann::json expect = nlohmann::json::array();
-  for (const ExpectBound& b : scenario_.expect) {
-    double value = NAN;
-    LookupMetric(m, b.metric, &value);
-    expect.push_back({{"metric", b.metric}, {"min", b.min}, {"max", b.max}, {"value", value},
-                      {"pass", !(std::isnan(value) || value < b.min || value > b.max)}});
-  }
-  m["expect"] = expect;
-  m["failed"] = failed;
-  m["pass"] = failed.empty();
+  AddExpectVerdict(scenario_.expect, &m);
   std::ofstream(config_.out_dir + "/metrics.json") << std::setw(2) << m << "\n";
   return m;
 }

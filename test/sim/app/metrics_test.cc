@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <unistd.h>
 
@@ -93,14 +95,112 @@ TEST_F(MetricsTest, EndTimeExcludesWhatFollows) {
   EXPECT_LT(w["tracking"]["n"]["samples"].get<size_t>(), a["tracking"]["n"]["samples"].get<size_t>() / 5);
 }
 
-TEST(MetricsExpectTest, BoundsPassAndFail) {
-  nlohmann::json m = {{"estimation", {{"n", {{"std", 0.03}}}}}, {"counts", {{"fused", 10}}}};
-  EXPECT_TRUE(CheckExpectations(m, {{"estimation.n.std", 0.0, 0.05}}).empty());
-  const auto failed = CheckExpectations(
-      m, {{"estimation.n.std", 0.0, 0.02}, {"counts.fused", 20, 1e9}, {"nope.x", 0, 1}});
-  ASSERT_EQ(failed.size(), 3u);
-  EXPECT_NE(failed[0].find("estimation.n.std"), std::string::npos);
-  EXPECT_NE(failed[2].find("no such metric"), std::string::npos);
+TEST(MetricsExpectTest, EachBoundGetsItsValueAndVerdict) {
+  // GIVEN metrics with a std, a count and a boolean
+  const nlohmann::json m = {{"estimation", {{"n", {{"std", 0.03}}}}},
+                            {"counts", {{"fused", 10}}},
+                            {"final", {{"upright", true}}}};
+  // WHEN four bounds are evaluated: one holds, two are violated, one names no metric
+  const std::vector<ExpectResult> r = EvaluateExpectations(
+      m, {{"estimation.n.std", 0.0, 0.05}, {"estimation.n.std", 0.0, 0.02},
+          {"counts.fused", 20, 1e9}, {"nope.x", 0, 1}, {"final.upright", 1, 1}});
+  // THEN each has its value and verdict, and the failures name metric, value and bounds
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_TRUE(r[0].pass);
+  EXPECT_EQ(r[0].value, 0.03);
+  EXPECT_EQ(r[0].failure, "");
+  EXPECT_FALSE(r[1].pass);
+  EXPECT_EQ(r[1].failure, "estimation.n.std = 0.03 outside [0, 0.02]");
+  EXPECT_EQ(r[2].value, 10.0);
+  EXPECT_EQ(r[2].failure, "counts.fused = 10 outside [20, 1e+09]");
+  EXPECT_FALSE(r[3].pass);
+  EXPECT_TRUE(std::isnan(r[3].value));
+  EXPECT_EQ(r[3].failure, "nope.x: no such metric");
+  EXPECT_TRUE(r[4].pass);  // a boolean counts as 1
+}
+
+TEST(MetricsExpectTest, TheVerdictIsAddedToTheMetricsTheBoundsSaw) {
+  // GIVEN metrics and two bounds, one of which fails
+  nlohmann::json m = {{"tracking", {{"n", {{"std", 0.04}}}}}};
+  // WHEN the verdict is added
+  AddExpectVerdict({{"tracking.n.std", 0.0, 0.05}, {"tracking.e.std", 0.0, 0.05}}, &m);
+  // THEN "expect" lists both bounds with value and pass (an absent value is null),
+  // "failed" the one failure, and "pass" is false
+  ASSERT_EQ(m["expect"].size(), 2u);
+  EXPECT_EQ(m["expect"][0]["metric"], "tracking.n.std");
+  EXPECT_EQ(m["expect"][0]["min"], 0.0);
+  EXPECT_EQ(m["expect"][0]["max"], 0.05);
+  EXPECT_EQ(m["expect"][0]["value"], 0.04);
+  EXPECT_EQ(m["expect"][0]["pass"], true);
+  EXPECT_EQ(m["expect"][1]["pass"], false);
+  EXPECT_EQ(m["expect"][1].dump(),
+            R"({"max":0.05,"metric":"tracking.e.std","min":0.0,"pass":false,"value":null})");
+  EXPECT_EQ(m["failed"], nlohmann::json::array({"tracking.e.std: no such metric"}));
+  EXPECT_EQ(m["pass"], false);
+}
+
+TEST(MetricsExpectTest, NoBoundsPass) {
+  nlohmann::json m = nlohmann::json::object();
+  AddExpectVerdict({}, &m);
+  EXPECT_EQ(m["expect"], nlohmann::json::array());
+  EXPECT_EQ(m["failed"], nlohmann::json::array());
+  EXPECT_EQ(m["pass"], true);
+}
+
+// A file in the test's temporary directory with `text` in it.
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path =
+      std::string(::testing::TempDir()) + name + "_" + std::to_string(::getpid());
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RunCountsTest, CameraRowsAreCountedByStatusWithTheUsualOnesAlwaysThere) {
+  // GIVEN a camera.csv with three fused rows, one gated and one "no_clock"
+  const std::string path = WriteTemp("camera.csv",
+                                     "t_s,seq,status\n1,1,fused\n2,2,fused\n3,3,gated\n"
+                                     "4,4,no_clock\n5,5,fused\n");
+  // WHEN they are counted
+  const nlohmann::json counts = CountCameraStatuses(path);
+  // THEN each status has its count and the usual ones missing here are 0
+  EXPECT_EQ(counts, nlohmann::json({{"camera_fused", 3}, {"camera_gated", 1},
+                                    {"camera_stale", 0}, {"camera_duplicate", 0},
+                                    {"camera_no_clock", 1}}));
+}
+
+TEST(RunCountsTest, ACameraFileWithoutRowsCountsZeroAndAMissingOneIsAnInputError) {
+  const nlohmann::json counts =
+      CountCameraStatuses(WriteTemp("camera_empty.csv", "t_s,seq,status\n"));
+  EXPECT_EQ(counts["camera_fused"], 0);
+  EXPECT_EQ(counts.size(), 4u);
+  try {
+    CountCameraStatuses("/nonexistent/camera.csv");
+    FAIL() << "expected an input error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/camera.csv"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunCountsTest, HexfswCountersComeFromItsLastStatsLine) {
+  // GIVEN an events.log with two stats lines and other lines around them
+  const std::string path = WriteTemp(
+      "events.log",
+      "0.000000 INFO config: loaded x.yaml\n"
+      "10.000000 INFO stats: D=400 cam_fused=90\n"
+      "15.000000 INFO flight: landed, motors to idle\n"
+      "20.000000 INFO stats: D=800 cam_fused=185 gs_offset_s=0.250000 note=abc bare\n"
+      "20.100000 INFO hexfsw: stopped by signal Terminated\n");
+  // WHEN its counters are read
+  const nlohmann::json counters = ReadFswCounters(path);
+  // THEN they are the numbers of the last stats line, prefixed; text values are skipped
+  EXPECT_EQ(counters, nlohmann::json({{"fsw_D", 800.0}, {"fsw_cam_fused", 185.0},
+                                      {"fsw_gs_offset_s", 0.25}}));
+}
+
+TEST(RunCountsTest, NoStatsLineOrNoFileGivesNoCounters) {
+  EXPECT_EQ(ReadFswCounters(WriteTemp("events_nostats.log", "0.000000 INFO a: b\n")),
+            nlohmann::json::object());
+  EXPECT_EQ(ReadFswCounters("/nonexistent/events.log"), nlohmann::json::object());
 }
 
 TEST(ComputeStatsTest, EmptyInputFailsEveryBound) {
@@ -108,7 +208,7 @@ TEST(ComputeStatsTest, EmptyInputFailsEveryBound) {
   EXPECT_EQ(s.samples, 0u);
   EXPECT_TRUE(std::isnan(s.std));
   nlohmann::json m = {{"tracking", {{"n", {{"std", s.std}}}}}};
-  EXPECT_EQ(CheckExpectations(m, {{"tracking.n.std", 0.0, 0.05}}).size(), 1u);
+  EXPECT_FALSE(EvaluateExpectations(m, {{"tracking.n.std", 0.0, 0.05}})[0].pass);
 }
 
 TEST(ComputeStatsTest, KnownValues) {
