@@ -6,12 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "bridge/wire/clock.h"
 #include "bridge/wire/mk_frame.h"
@@ -20,6 +19,7 @@
 #include "bridge/wire/socket.h"
 #include "fsw/board_units.h"
 #include "fsw/config.h"
+#include "fsw/estimation/ground_anchor.h"
 #include "fsw/fc_session.h"
 #include "fsw/flight_manager.h"
 #include "fsw/gs_client.h"
@@ -58,7 +58,8 @@ class App {
         port_(std::move(port)),
         session_(config.serial),
         decoder_(mk::FrameDecoderParams{mk::kFcAddress}),
-        estimator_(std::make_unique<Estimator>(config.estimator)),
+        estimator_(config.estimator),
+        anchor_(GroundAnchorParams{config.estimator.init_average_samples}),
         flight_(config) {}
 
   /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
@@ -100,10 +101,9 @@ class App {
   std::unique_ptr<wire::SerialPort> port_;
   FcSession session_;
   mk::FrameDecoder decoder_;
-  std::unique_ptr<Estimator> estimator_;
-  std::deque<ImuSample> recent_imu_;  // the latest IMU samples, for re-anchoring on the ground
-  uint64_t ground_anchors_ = 0;
-  double floor_d_m_ = std::numeric_limits<double>::infinity();  // d of the vehicle at rest
+  Estimator estimator_;
+  const GroundAnchor anchor_;         // the estimator's policy while resting on the floor
+  GroundAnchorState anchor_state_;
   double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
   FlightManager flight_;
   std::vector<uint8_t> tx_;
@@ -111,7 +111,6 @@ class App {
   std::vector<CameraMeasurement> cameras_;  // read since the last D frame, fused after its answer
   ControlRow pending_control_;              // its control.csv row, written after the answer
   ImuSample frame_imu_;                     // its IMU sample, fed to the estimator after the answer
-  bool resting_at_frame_ = false;           // on the floor at that frame, before its flight step
   uint64_t undecodable_ = 0;
   double next_stats_t_s_ = 0.0;
   bool stats_started_ = false;
@@ -152,7 +151,7 @@ void App::LogStats(double t_s) {
   const FcCounters& fc = session_.counters();
   const mk::FrameDecoderStats& rx = decoder_.stats();
   const GsCounters& gs = gs_->counters();
-  const EstimatorCounters& est = estimator_->counters();
+  const EstimatorCounters& est = estimator_.counters();
   std::ostringstream out;
   out << "D=" << fc.debug_frames << " b=" << fc.extern_sent << " B=" << fc.confirms
       << " B_missing=" << fc.confirms_missing << " B_unexpected=" << fc.confirms_unexpected
@@ -164,7 +163,7 @@ void App::LogStats(double t_s) {
       << " triggers=" << gs.triggers
       << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
       << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
-      << " acc_gated=" << est.acc_gated << " ground_anchors=" << ground_anchors_;
+      << " acc_gated=" << est.acc_gated << " ground_anchors=" << anchor_state_.anchors;
   if (gs_->has_clock_offset()) out << " gs_offset_s=" << Fixed(gs_->offset_s(t_s), 6);
   Event(t_s, EventLevel::kInfo, "stats", out.str());
 }
@@ -179,17 +178,13 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   //    (AfterAnswer), in time for the next one.
   gs_->Drain(t_s, &cameras_);
   // 2. The IMU frame, then the flight state machine and the controller. The command
-  //    uses the estimator's prediction to this frame (PredictOutput); the full update
-  //    with this sample (covariance, accelerometer update) follows the answer.
+  //    uses the estimator's prediction to this frame (PredictOutput), held where the
+  //    vehicle rests while it rests on the floor (ground anchor); the full update with
+  //    this sample (covariance, accelerometer update) follows the answer.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
-  resting_at_frame_ = flight_.resting();
   frame_imu_ = board.imu;
-  EstimatorOutput estimate = estimator_->PredictOutput(board.imu);
-  if (resting_at_frame_ && estimate.initialized) {
-    // Held by the floor (AfterAnswer): the anchored position, no velocity.
-    estimate.x.segment<3>(kN) = estimator_->state().segment<3>(kN);
-    estimate.x.segment<3>(kU).setZero();
-  }
+  const EstimatorOutput estimate = anchor_.BeginFrame(
+      flight_.resting(), estimator_.PredictOutput(board.imu), estimator_.state(), &anchor_state_);
   bool armed = true;
   for (int i = 0; i < 6; ++i) armed = armed && board.imu.motors[i] >= config_.flight.armed_motor_min_unit;
   // The newest camera fix in use: fused or initialised earlier, or fused later by the
@@ -233,26 +228,19 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
 // Uses no clock: everything is stamped `t_s`, so the logs do not depend on how long this
 // takes while the board runs on.
 void App::AfterAnswer(double t_s) {
-  const bool was_initialized = estimator_->initialized();
-  const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
-  estimator_->AddImu(frame_imu_);
-  // On the floor the gear carries the weight the process model does not know about, so
-  // between two re-anchoring camera fixes the prediction would fall at nearly g. The
-  // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
-  // sample, with the attitude and covariance the filter propagated.
-  if (resting_at_frame_ && was_initialized && estimator_->initialized()) {
-    StateVec x_rest = estimator_->state();
-    x_rest.segment<3>(kN) = p_rest_ned_m;
-    x_rest.segment<3>(kU).setZero();
-    const StateCov P_rest = estimator_->covariance();
-    estimator_->InitializeAt(frame_imu_, x_rest, P_rest);
-    // Where it rests is the floor it cannot sink through once the motors spin up.
-    floor_d_m_ = p_rest_ned_m[2];
-    estimator_->SetFloor(floor_d_m_);
-  }
-  recent_imu_.push_back(frame_imu_);
-  while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
-    recent_imu_.pop_front();
+  // The frame's IMU sample; while resting on the floor the filter then restarts where
+  // the vehicle rests, on that floor (ground anchor).
+  ImuStepFilter filter;
+  filter.initialized_before = estimator_.initialized();
+  filter.p_before_ned_m = estimator_.state().segment<3>(kN);
+  estimator_.AddImu(frame_imu_);
+  filter.initialized_after = estimator_.initialized();
+  filter.x_after = estimator_.state();
+  if (const std::optional<RestRestart> restart =
+          anchor_.AfterImu(frame_imu_, filter, &anchor_state_)) {
+    const StateCov P_rest = estimator_.covariance();
+    estimator_.InitializeAt(frame_imu_, restart->x, P_rest);
+    estimator_.SetFloor(restart->floor_d_m);
   }
   for (const CameraMeasurement& m : cameras_) {
     CameraRow row;
@@ -270,17 +258,13 @@ void App::AfterAnswer(double t_s) {
     } else if (!m.has_time) {
       row.status = "no_clock";
     } else {
-      // On the ground before takeoff (and after landing) the vehicle rests on the floor,
-      // which the process model does not know: with thrust below the weight it would
-      // predict a fall. Each camera fix there re-anchors the filter: a fresh start from
-      // the fix, the latest IMU samples giving attitude and gyro bias at rest.
-      if (resting_at_frame_ && estimator_->initialized()) {
-        estimator_ = std::make_unique<Estimator>(config_.estimator);
-        estimator_->SetFloor(floor_d_m_);
-        for (const ImuSample& sample : recent_imu_) estimator_->AddImu(sample);
-        ++ground_anchors_;
+      // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
+      // (ground anchor).
+      if (std::optional<Estimator> fresh = anchor_.ReanchorForFix(
+              config_.estimator, estimator_.initialized(), &anchor_state_)) {
+        estimator_ = std::move(*fresh);
       }
-      const CameraStatus status = estimator_->AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
+      const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
       if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
         last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
       }
@@ -290,7 +274,7 @@ void App::AfterAnswer(double t_s) {
   }
   cameras_.clear();
   // The estimate at t_s with every measurement received up to t_s.
-  const EstimatorOutput estimate = estimator_->Output();
+  const EstimatorOutput estimate = estimator_.Output();
   if (estimate.initialized) {
     EstimateRow row;
     row.t_s = t_s;

@@ -6,6 +6,7 @@ add_library(hexfsw_estimation STATIC
   measurement_models.cc
   history_buffer.cc
   estimator.cc
+  ground_anchor.cc
 )
 target_include_directories(hexfsw_estimation PUBLIC ${HEXSIM_SOURCE_DIR})
 target_link_libraries(hexfsw_estimation PUBLIC Eigen3::Eigen)

@@ -7,4 +7,5 @@ hexsim_gtest(fsw_estimation_test
     measurement_models_test.cc
     history_buffer_test.cc
     estimator_test.cc
+    ground_anchor_test.cc
   LIBS hexfsw_estimation)
