@@ -11,6 +11,7 @@ add_library(hexfsw_app STATIC
   flight_manager.cc
   flight_software.cc
   gs_client.cc
+  log_rows.cc
   logging.cc
 )
 target_include_directories(hexfsw_app PUBLIC ${HEXSIM_SOURCE_DIR})

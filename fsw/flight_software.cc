@@ -23,6 +23,7 @@
 #include "fsw/fc_session.h"
 #include "fsw/flight_manager.h"
 #include "fsw/gs_client.h"
+#include "fsw/log_rows.h"
 #include "fsw/logging.h"
 
 namespace hexsim::fsw {
@@ -83,6 +84,7 @@ class App {
   std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
   void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
   void AfterAnswer(double t_s);
+  std::string UseCamera(const CameraMeasurement& m);
   int LinkLost(double t_s, const std::string& why);
   void SendRelease();
   void LogStats(double t_s);
@@ -148,24 +150,17 @@ int App::LinkLost(double t_s, const std::string& why) {
 }
 
 void App::LogStats(double t_s) {
-  const FcCounters& fc = session_.counters();
-  const mk::FrameDecoderStats& rx = decoder_.stats();
-  const GsCounters& gs = gs_->counters();
-  const EstimatorCounters& est = estimator_.counters();
-  std::ostringstream out;
-  out << "D=" << fc.debug_frames << " b=" << fc.extern_sent << " B=" << fc.confirms
-      << " B_missing=" << fc.confirms_missing << " B_unexpected=" << fc.confirms_unexpected
-      << " d_renewals=" << fc.renewals << " rx_rejected=" << rx.rejected()
-      << " rx_undecodable=" << undecodable_ << " poses=" << gs.poses
-      << " pose_duplicates=" << gs.duplicates << " pose_no_clock=" << gs.no_time
-      << " gs_rejected=" << gs_->decoder_stats().total_rejected()
-      << " sync_replies=" << gs.sync_replies << " gs_clock_steps=" << gs_->time_sync().clock_steps()
-      << " triggers=" << gs.triggers
-      << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
-      << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
-      << " acc_gated=" << est.acc_gated << " ground_anchors=" << anchor_state_.anchors;
-  if (gs_->has_clock_offset()) out << " gs_offset_s=" << Fixed(gs_->offset_s(t_s), 6);
-  Event(t_s, EventLevel::kInfo, "stats", out.str());
+  StatsLine stats;
+  stats.serial = session_.counters();
+  stats.serial_rx_rejected = decoder_.stats().rejected();
+  stats.serial_rx_undecodable = undecodable_;
+  stats.gs = gs_->counters();
+  stats.gs_rejected = gs_->decoder_stats().total_rejected();
+  stats.gs_clock_steps = gs_->time_sync().clock_steps();
+  stats.estimator = estimator_.counters();
+  stats.ground_anchors = anchor_state_.anchors;
+  if (gs_->has_clock_offset()) stats.gs_offset_s = gs_->offset_s(t_s);
+  Event(t_s, EventLevel::kInfo, "stats", FormatStatsLine(stats));
 }
 
 // The answer to one D frame, in the order of docs/lockstep.md: everything the
@@ -202,23 +197,26 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   gs_->SendDue(t_s);
   // 4. The serial burst: housekeeping, then the ExternControl frame last.
   session_.AnswerDebug(t_s, MakeExternControl(fields, 0, true), burst);
-  ControlRow& row = pending_control_;
-  row.t_s = t_s;
-  for (int i = 0; i < 3; ++i) {
-    row.ref_p_ned_m[i] = step.reference.p_ned_m[i];
-    row.ref_v_ned_m_s[i] = step.reference.v_ned_m_s[i];
+  pending_control_ = MakeControlRow(t_s, step.reference, step.command, fields,
+                                    session_.last_frame(), step.mode);
+}
+
+// Fuses one camera packet when it has a vehicle time and is new; returns what became
+// of it, as camera.csv names it.
+std::string App::UseCamera(const CameraMeasurement& m) {
+  if (m.duplicate) return "duplicate";
+  if (!m.has_time) return "no_clock";
+  // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
+  // (ground anchor).
+  if (std::optional<Estimator> fresh =
+          anchor_.ReanchorForFix(config_.estimator, estimator_.initialized(), &anchor_state_)) {
+    estimator_ = std::move(*fresh);
   }
-  row.ref_psi_rad = step.reference.psi_rad;
-  row.thrust_N = step.command.thrust_N;
-  row.phi_cmd_rad = step.command.phi_rad;
-  row.theta_cmd_rad = step.command.theta_rad;
-  row.r_cmd_rad_s = step.command.r_rad_s;
-  row.nick = fields.nick;
-  row.roll = fields.roll;
-  row.yaw = fields.yaw;
-  row.gas = fields.gas;
-  row.frame = session_.last_frame();
-  row.mode = ToString(step.mode);
+  const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
+  if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
+    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
+  }
+  return ToString(status);
 }
 
 // After the answer to the D frame at `t_s` has been written: feeds the frame's IMU
@@ -242,51 +240,12 @@ void App::AfterAnswer(double t_s) {
     estimator_.InitializeAt(frame_imu_, restart->x, P_rest);
     estimator_.SetFloor(restart->floor_d_m);
   }
-  for (const CameraMeasurement& m : cameras_) {
-    CameraRow row;
-    row.t_s = t_s;
-    row.seq = m.seq;
-    row.stamp_gs_s = m.stamp_gs_us * 1e-6;
-    row.t_img_s = m.t_img_s;
-    row.delay_s = m.has_time ? t_s - m.t_img_s : 0.0;
-    row.n_m = m.p_ned_m[0];
-    row.e_m = m.p_ned_m[1];
-    row.d_m = m.p_ned_m[2];
-    row.psi_rad = m.psi_rad;
-    if (m.duplicate) {
-      row.status = "duplicate";
-    } else if (!m.has_time) {
-      row.status = "no_clock";
-    } else {
-      // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
-      // (ground anchor).
-      if (std::optional<Estimator> fresh = anchor_.ReanchorForFix(
-              config_.estimator, estimator_.initialized(), &anchor_state_)) {
-        estimator_ = std::move(*fresh);
-      }
-      const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
-      if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
-        last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
-      }
-      row.status = ToString(status);
-    }
-    log_->Camera(row);
-  }
+  // The camera packets read at the frame, each with its camera.csv row.
+  for (const CameraMeasurement& m : cameras_) log_->Camera(MakeCameraRow(t_s, m, UseCamera(m)));
   cameras_.clear();
   // The estimate at t_s with every measurement received up to t_s.
   const EstimatorOutput estimate = estimator_.Output();
-  if (estimate.initialized) {
-    EstimateRow row;
-    row.t_s = t_s;
-    for (int i = 0; i < 12; ++i) {
-      row.x[i] = estimate.x[i];
-      row.P_diag[i] = estimate.P_diag[i];
-    }
-    row.innov_acc_x = estimate.innov_acc_m_s2[0];
-    row.innov_acc_y = estimate.innov_acc_m_s2[1];
-    row.cam_age_s = estimate.cam_age_s;
-    log_->Estimate(row);
-  }
+  if (estimate.initialized) log_->Estimate(MakeEstimateRow(t_s, estimate));
   log_->Control(pending_control_);
   // The counters line every kStatsPeriodS, at a D frame's time, so that events.log
   // comes out the same in every lockstep run.

@@ -4,6 +4,7 @@ add_subdirectory(control)
 # hexfsw application: unit tests of fsw/*.cc.
 hexsim_gtest(fsw_config_test SOURCES config_test.cc LIBS hexfsw_app)
 hexsim_gtest(fsw_logging_test SOURCES logging_test.cc LIBS hexfsw_app)
+hexsim_gtest(fsw_log_rows_test SOURCES log_rows_test.cc LIBS hexfsw_app)
 hexsim_gtest(fsw_board_units_test SOURCES board_units_test.cc LIBS hexfsw_app)
 hexsim_gtest(fsw_fc_session_test SOURCES fc_session_test.cc LIBS hexfsw_app)
 hexsim_gtest(fsw_flight_manager_test SOURCES flight_manager_test.cc LIBS hexfsw_app)
