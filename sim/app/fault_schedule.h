@@ -44,7 +44,7 @@ bool FaultActiveAt(const FaultSpec& fault, double t_s);
 
 /// One fault starting or ending.
 struct FaultTransition {
-  const FaultSpec* fault = nullptr;  ///< the fault, owned by the schedule
+  const FaultSpec* fault = nullptr;  ///< the fault, owned by the schedule (valid while it lives)
   bool starts = true;                ///< true: it starts; false: it ends
 };
 
