@@ -6,12 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "bridge/wire/clock.h"
 #include "bridge/wire/mk_frame.h"
@@ -20,9 +19,11 @@
 #include "bridge/wire/socket.h"
 #include "fsw/board_units.h"
 #include "fsw/config.h"
+#include "fsw/estimation/ground_anchor.h"
 #include "fsw/fc_session.h"
 #include "fsw/flight_manager.h"
 #include "fsw/gs_client.h"
+#include "fsw/log_rows.h"
 #include "fsw/logging.h"
 
 namespace hexsim::fsw {
@@ -58,7 +59,8 @@ class App {
         port_(std::move(port)),
         session_(config.serial),
         decoder_(mk::FrameDecoderParams{mk::kFcAddress}),
-        estimator_(std::make_unique<Estimator>(config.estimator)),
+        estimator_(config.estimator),
+        anchor_(GroundAnchorParams{config.estimator.init_average_samples}),
         flight_(config) {}
 
   /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
@@ -82,6 +84,7 @@ class App {
   std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
   void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
   void AfterAnswer(double t_s);
+  std::string UseCamera(const CameraMeasurement& m);
   int LinkLost(double t_s, const std::string& why);
   void SendRelease();
   void LogStats(double t_s);
@@ -100,10 +103,9 @@ class App {
   std::unique_ptr<wire::SerialPort> port_;
   FcSession session_;
   mk::FrameDecoder decoder_;
-  std::unique_ptr<Estimator> estimator_;
-  std::deque<ImuSample> recent_imu_;  // the latest IMU samples, for re-anchoring on the ground
-  uint64_t ground_anchors_ = 0;
-  double floor_d_m_ = std::numeric_limits<double>::infinity();  // d of the vehicle at rest
+  Estimator estimator_;
+  const GroundAnchor anchor_;         // the estimator's policy while resting on the floor
+  GroundAnchorState anchor_state_;
   double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
   FlightManager flight_;
   std::vector<uint8_t> tx_;
@@ -111,7 +113,6 @@ class App {
   std::vector<CameraMeasurement> cameras_;  // read since the last D frame, fused after its answer
   ControlRow pending_control_;              // its control.csv row, written after the answer
   ImuSample frame_imu_;                     // its IMU sample, fed to the estimator after the answer
-  bool resting_at_frame_ = false;           // on the floor at that frame, before its flight step
   uint64_t undecodable_ = 0;
   double next_stats_t_s_ = 0.0;
   bool stats_started_ = false;
@@ -149,24 +150,17 @@ int App::LinkLost(double t_s, const std::string& why) {
 }
 
 void App::LogStats(double t_s) {
-  const FcCounters& fc = session_.counters();
-  const mk::FrameDecoderStats& rx = decoder_.stats();
-  const GsCounters& gs = gs_->counters();
-  const EstimatorCounters& est = estimator_->counters();
-  std::ostringstream out;
-  out << "D=" << fc.debug_frames << " b=" << fc.extern_sent << " B=" << fc.confirms
-      << " B_missing=" << fc.confirms_missing << " B_unexpected=" << fc.confirms_unexpected
-      << " d_renewals=" << fc.renewals << " rx_rejected=" << rx.rejected()
-      << " rx_undecodable=" << undecodable_ << " poses=" << gs.poses
-      << " pose_duplicates=" << gs.duplicates << " pose_no_clock=" << gs.no_time
-      << " gs_rejected=" << gs_->decoder_stats().total_rejected()
-      << " sync_replies=" << gs.sync_replies << " gs_clock_steps=" << gs_->time_sync().clock_steps()
-      << " triggers=" << gs.triggers
-      << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
-      << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
-      << " acc_gated=" << est.acc_gated << " ground_anchors=" << ground_anchors_;
-  if (gs_->has_clock_offset()) out << " gs_offset_s=" << Fixed(gs_->offset_s(t_s), 6);
-  Event(t_s, EventLevel::kInfo, "stats", out.str());
+  StatsLine stats;
+  stats.serial = session_.counters();
+  stats.serial_rx_rejected = decoder_.stats().rejected();
+  stats.serial_rx_undecodable = undecodable_;
+  stats.gs = gs_->counters();
+  stats.gs_rejected = gs_->decoder_stats().total_rejected();
+  stats.gs_clock_steps = gs_->time_sync().clock_steps();
+  stats.estimator = estimator_.counters();
+  stats.ground_anchors = anchor_state_.anchors;
+  if (gs_->has_clock_offset()) stats.gs_offset_s = gs_->offset_s(t_s);
+  Event(t_s, EventLevel::kInfo, "stats", FormatStatsLine(stats));
 }
 
 // The answer to one D frame, in the order of docs/lockstep.md: everything the
@@ -179,17 +173,13 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   //    (AfterAnswer), in time for the next one.
   gs_->Drain(t_s, &cameras_);
   // 2. The IMU frame, then the flight state machine and the controller. The command
-  //    uses the estimator's prediction to this frame (PredictOutput); the full update
-  //    with this sample (covariance, accelerometer update) follows the answer.
+  //    uses the estimator's prediction to this frame (PredictOutput), held where the
+  //    vehicle rests while it rests on the floor (ground anchor); the full update with
+  //    this sample (covariance, accelerometer update) follows the answer.
   const BoardSample board = FromDebugOut(debug, t_s, config_.units.debug);
-  resting_at_frame_ = flight_.resting();
   frame_imu_ = board.imu;
-  EstimatorOutput estimate = estimator_->PredictOutput(board.imu);
-  if (resting_at_frame_ && estimate.initialized) {
-    // Held by the floor (AfterAnswer): the anchored position, no velocity.
-    estimate.x.segment<3>(kN) = estimator_->state().segment<3>(kN);
-    estimate.x.segment<3>(kU).setZero();
-  }
+  const EstimatorOutput estimate = anchor_.BeginFrame(
+      flight_.resting(), estimator_.PredictOutput(board.imu), estimator_.state(), &anchor_state_);
   bool armed = true;
   for (int i = 0; i < 6; ++i) armed = armed && board.imu.motors[i] >= config_.flight.armed_motor_min_unit;
   // The newest camera fix in use: fused or initialised earlier, or fused later by the
@@ -207,23 +197,26 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   gs_->SendDue(t_s);
   // 4. The serial burst: housekeeping, then the ExternControl frame last.
   session_.AnswerDebug(t_s, MakeExternControl(fields, 0, true), burst);
-  ControlRow& row = pending_control_;
-  row.t_s = t_s;
-  for (int i = 0; i < 3; ++i) {
-    row.ref_p_ned_m[i] = step.reference.p_ned_m[i];
-    row.ref_v_ned_m_s[i] = step.reference.v_ned_m_s[i];
+  pending_control_ = MakeControlRow(t_s, step.reference, step.command, fields,
+                                    session_.last_frame(), step.mode);
+}
+
+// Fuses one camera packet when it has a vehicle time and is new; returns what became
+// of it, as camera.csv names it.
+std::string App::UseCamera(const CameraMeasurement& m) {
+  if (m.duplicate) return "duplicate";
+  if (!m.has_time) return "no_clock";
+  // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
+  // (ground anchor).
+  if (std::optional<Estimator> fresh =
+          anchor_.ReanchorForFix(config_.estimator, estimator_.initialized(), &anchor_state_)) {
+    estimator_ = std::move(*fresh);
   }
-  row.ref_psi_rad = step.reference.psi_rad;
-  row.thrust_N = step.command.thrust_N;
-  row.phi_cmd_rad = step.command.phi_rad;
-  row.theta_cmd_rad = step.command.theta_rad;
-  row.r_cmd_rad_s = step.command.r_rad_s;
-  row.nick = fields.nick;
-  row.roll = fields.roll;
-  row.yaw = fields.yaw;
-  row.gas = fields.gas;
-  row.frame = session_.last_frame();
-  row.mode = ToString(step.mode);
+  const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
+  if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
+    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
+  }
+  return ToString(status);
 }
 
 // After the answer to the D frame at `t_s` has been written: feeds the frame's IMU
@@ -233,76 +226,26 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
 // Uses no clock: everything is stamped `t_s`, so the logs do not depend on how long this
 // takes while the board runs on.
 void App::AfterAnswer(double t_s) {
-  const bool was_initialized = estimator_->initialized();
-  const Eigen::Vector3d p_rest_ned_m = estimator_->state().segment<3>(kN);
-  estimator_->AddImu(frame_imu_);
-  // On the floor the gear carries the weight the process model does not know about, so
-  // between two re-anchoring camera fixes the prediction would fall at nearly g. The
-  // floor holds the vehicle: keep the anchored position and zero velocity after each IMU
-  // sample, with the attitude and covariance the filter propagated.
-  if (resting_at_frame_ && was_initialized && estimator_->initialized()) {
-    StateVec x_rest = estimator_->state();
-    x_rest.segment<3>(kN) = p_rest_ned_m;
-    x_rest.segment<3>(kU).setZero();
-    const StateCov P_rest = estimator_->covariance();
-    estimator_->InitializeAt(frame_imu_, x_rest, P_rest);
-    // Where it rests is the floor it cannot sink through once the motors spin up.
-    floor_d_m_ = p_rest_ned_m[2];
-    estimator_->SetFloor(floor_d_m_);
+  // The frame's IMU sample; while resting on the floor the filter then restarts where
+  // the vehicle rests, on that floor (ground anchor).
+  ImuStepFilter filter;
+  filter.initialized_before = estimator_.initialized();
+  filter.p_before_ned_m = estimator_.state().segment<3>(kN);
+  estimator_.AddImu(frame_imu_);
+  filter.initialized_after = estimator_.initialized();
+  filter.x_after = estimator_.state();
+  if (const std::optional<RestRestart> restart =
+          anchor_.AfterImu(frame_imu_, filter, &anchor_state_)) {
+    const StateCov P_rest = estimator_.covariance();
+    estimator_.InitializeAt(frame_imu_, restart->x, P_rest);
+    estimator_.SetFloor(restart->floor_d_m);
   }
-  recent_imu_.push_back(frame_imu_);
-  while (recent_imu_.size() > static_cast<size_t>(config_.estimator.init_average_samples)) {
-    recent_imu_.pop_front();
-  }
-  for (const CameraMeasurement& m : cameras_) {
-    CameraRow row;
-    row.t_s = t_s;
-    row.seq = m.seq;
-    row.stamp_gs_s = m.stamp_gs_us * 1e-6;
-    row.t_img_s = m.t_img_s;
-    row.delay_s = m.has_time ? t_s - m.t_img_s : 0.0;
-    row.n_m = m.p_ned_m[0];
-    row.e_m = m.p_ned_m[1];
-    row.d_m = m.p_ned_m[2];
-    row.psi_rad = m.psi_rad;
-    if (m.duplicate) {
-      row.status = "duplicate";
-    } else if (!m.has_time) {
-      row.status = "no_clock";
-    } else {
-      // On the ground before takeoff (and after landing) the vehicle rests on the floor,
-      // which the process model does not know: with thrust below the weight it would
-      // predict a fall. Each camera fix there re-anchors the filter: a fresh start from
-      // the fix, the latest IMU samples giving attitude and gyro bias at rest.
-      if (resting_at_frame_ && estimator_->initialized()) {
-        estimator_ = std::make_unique<Estimator>(config_.estimator);
-        estimator_->SetFloor(floor_d_m_);
-        for (const ImuSample& sample : recent_imu_) estimator_->AddImu(sample);
-        ++ground_anchors_;
-      }
-      const CameraStatus status = estimator_->AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
-      if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
-        last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
-      }
-      row.status = ToString(status);
-    }
-    log_->Camera(row);
-  }
+  // The camera packets read at the frame, each with its camera.csv row.
+  for (const CameraMeasurement& m : cameras_) log_->Camera(MakeCameraRow(t_s, m, UseCamera(m)));
   cameras_.clear();
   // The estimate at t_s with every measurement received up to t_s.
-  const EstimatorOutput estimate = estimator_->Output();
-  if (estimate.initialized) {
-    EstimateRow row;
-    row.t_s = t_s;
-    for (int i = 0; i < 12; ++i) {
-      row.x[i] = estimate.x[i];
-      row.P_diag[i] = estimate.P_diag[i];
-    }
-    row.innov_acc_x = estimate.innov_acc_m_s2[0];
-    row.innov_acc_y = estimate.innov_acc_m_s2[1];
-    row.cam_age_s = estimate.cam_age_s;
-    log_->Estimate(row);
-  }
+  const EstimatorOutput estimate = estimator_.Output();
+  if (estimate.initialized) log_->Estimate(MakeEstimateRow(t_s, estimate));
   log_->Control(pending_control_);
   // The counters line every kStatsPeriodS, at a D frame's time, so that events.log
   // comes out the same in every lockstep run.

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <iostream>
 #include <memory>
 #include <regex>
 #include <sstream>
@@ -23,7 +22,8 @@
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
 #include "sim/app/child_process.h"
-#include "sim/app/csv_table.h"
+#include "sim/app/fault_schedule.h"
+#include "sim/app/progress.h"
 #include "sim/app/truth_log.h"
 #include "bridge/wire/check.h"
 
@@ -64,35 +64,11 @@ class EventLog {
   std::FILE* out_;
 };
 
-// Reads the port hexfsw prints on stdout ("gs listening on tcp://127.0.0.1:PORT").
-std::string WaitForGsUrl(const std::string& stdout_path, ChildProcess* fsw, double timeout_s,
-                         const std::string& stderr_path) {
-  const std::regex pattern(R"(gs listening on ((tcp|udp)://[0-9.]+:[0-9]+))");
-  const double deadline = WallNow_s() + timeout_s;
-  while (WallNow_s() < deadline) {
-    std::ifstream in(stdout_path);
-    std::string line;
-    std::smatch match;
-    while (std::getline(in, line)) {
-      if (std::regex_search(line, match, pattern)) return match[1];
-    }
-    ChildExit exit;
-    if (fsw->Poll(&exit)) {
-      throw RunAbort{kRunFswFailed, "hexfsw exited during start-up (" + exit.Describe() +
-                                        "); its stderr ends:\n" + TailOfFile(stderr_path, 15)};
-    }
-    usleep(5000);
-  }
-  throw RunAbort{kRunFswFailed, "hexfsw did not report its Ground Station port within " +
-                                    std::to_string(timeout_s) + " s; its stderr ends:\n" +
-                                    TailOfFile(stderr_path, 15)};
-}
-
 // One closed-loop flight.
 class LockstepRun {
  public:
   LockstepRun(const Scenario& scenario, const RunConfig& config)
-      : scenario_(scenario), config_(config) {}
+      : scenario_(scenario), config_(config), faults_(scenario.faults) {}
 
   RunOutcome Run();
 
@@ -100,7 +76,6 @@ class LockstepRun {
   void Start();
   void StepOnce();
   void ApplyFaults(double t_s);
-  bool FaultActive(const std::string& type, double t_s) const;
   void DeliverDue(double t_s);
   void ReadFromFsw(double t_s, bool* got_bytes);
   void DrainGsLink(double t_s);
@@ -114,6 +89,7 @@ class LockstepRun {
 
   const Scenario& scenario_;
   const RunConfig& config_;
+  FaultSchedule faults_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<flightctrl::FlightCtrlEmulator> fc_;
   std::unique_ptr<groundstation::GroundStationEmulator> gs_;
@@ -123,12 +99,10 @@ class LockstepRun {
   std::unique_ptr<ChildProcess> fsw_;
   std::unique_ptr<EventLog> events_;
   std::unique_ptr<TruthLog> truth_;
-  std::string fsw_stdout_, fsw_stderr_;
   double next_cortex_s_ = 0.0;
   double next_flush_s_ = 1.0;
-  double last_progress_wall_s_ = 0.0;
+  ProgressPacer progress_pacer_{0.25};  // a progress line every 0.25 s of wall time
   double wall_start_s_ = 0.0;
-  std::vector<bool> fault_started_, fault_ended_;
   uint64_t frames_dropped_by_faults_ = 0;
   uint64_t answers_awaited_ = 0;
   uint64_t serial_writes_ = 0;
@@ -156,11 +130,9 @@ void LockstepRun::Start() {
   fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
                                                           scenario_.rc, scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
-  for (const FaultSpec& f : scenario_.faults) {
-    if (f.type == "mocap_outage") gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
+  for (const FaultSpec& f : faults_.faults()) {
+    if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
   }
-  fault_started_.assign(scenario_.faults.size(), false);
-  fault_ended_.assign(scenario_.faults.size(), false);
 
   // The serial line, the sim clock and the flight software.
   pty_ = std::make_unique<wire::PtyPair>();
@@ -168,10 +140,10 @@ void LockstepRun::Start() {
   clock_->Publish(0);
   clock_->PublishGsBytesSent(0);  // hexsim is the Ground Station: it keeps the count
   truth_ = std::make_unique<TruthLog>(out + "/truth.csv");
-  fsw_stdout_ = out + "/hexfsw.stdout";
-  fsw_stderr_ = out + "/hexfsw.stderr";
-  std::remove(fsw_stdout_.c_str());
-  std::remove(fsw_stderr_.c_str());
+  const std::string fsw_stdout = out + "/hexfsw.stdout";
+  const std::string fsw_stderr = out + "/hexfsw.stderr";
+  std::remove(fsw_stdout.c_str());
+  std::remove(fsw_stderr.c_str());
   const std::string clock_spec =
       config_.realtime ? std::string("monotonic") : "sim:" + clock_->path();
   const std::vector<std::string> argv = {
@@ -180,11 +152,24 @@ void LockstepRun::Start() {
   std::string command;
   for (const auto& a : argv) command += a + " ";
   events_->Write(0.0, "INFO", "starting " + command);
-  fsw_ = std::make_unique<ChildProcess>(argv, fsw_stdout_, fsw_stderr_);
+  fsw_ = std::make_unique<ChildProcess>(argv, fsw_stdout, fsw_stderr);
 
-  // The Ground Station connects to hexfsw's listening socket.
-  const std::string url = WaitForGsUrl(fsw_stdout_, fsw_.get(), config_.answer_timeout_s,
-                                       fsw_stderr_);
+  // The Ground Station connects to the listening socket hexfsw reports on stdout
+  // ("gs listening on tcp://127.0.0.1:PORT").
+  std::string url;
+  ChildExit exit;
+  switch (fsw_->WaitForOutput(std::regex(R"(gs listening on ((tcp|udp)://[0-9.]+:[0-9]+))"),
+                              config_.answer_timeout_s, &url, &exit)) {
+    case OutputWait::kMatched:
+      break;
+    case OutputWait::kExited:
+      throw RunAbort{kRunFswFailed, "hexfsw exited during start-up (" + exit.Describe() +
+                                        "); its stderr ends:\n" + fsw_->StderrTail(15)};
+    case OutputWait::kTimedOut:
+      throw RunAbort{kRunFswFailed, "hexfsw did not report its Ground Station port within " +
+                                        std::to_string(config_.answer_timeout_s) +
+                                        " s; its stderr ends:\n" + fsw_->StderrTail(15)};
+  }
   gs_link_ = wire::ConnectLink(url);
   if (!gs_link_->WaitConnected(static_cast<int>(config_.answer_timeout_s * 1000))) {
     throw RunAbort{kRunFswFailed, "cannot connect the Ground Station to hexfsw at " + url};
@@ -192,36 +177,22 @@ void LockstepRun::Start() {
   events_->Write(0.0, "INFO", "ground station connected to " + url);
 }
 
-bool LockstepRun::FaultActive(const std::string& type, double t_s) const {
-  for (const FaultSpec& f : scenario_.faults) {
-    if (f.type != type || t_s < f.t_s) continue;
-    if (f.duration_s <= 0.0 || t_s < f.t_s + f.duration_s) return true;
-  }
-  return false;
-}
-
 void LockstepRun::ApplyFaults(double t_s) {
-  for (size_t i = 0; i < scenario_.faults.size(); ++i) {
-    const FaultSpec& f = scenario_.faults[i];
-    if (!fault_started_[i] && t_s >= f.t_s) {
-      fault_started_[i] = true;
-      std::ostringstream text;
-      text << "fault " << f.type << " starts";
-      if (f.type == "motor_failure") {
-        world_->SetMotorFailed(f.motor - 1, true);
-        text << " (motor " << f.motor << ")";
-      } else if (f.type == "gs_clock_step") {
-        gs_->ground_station().StepClock(t_s, f.value_s);
-        text << " (" << f.value_s << " s)";
-      }
-      events_->Write(t_s, "WARN", text.str());
+  for (const FaultTransition& change : faults_.Advance(t_s)) {
+    const FaultSpec& f = *change.fault;
+    switch (f.type) {
+      case FaultType::kMotorFailure:
+        world_->SetMotorFailed(f.motor - 1, change.starts);
+        break;
+      case FaultType::kGsClockStep:
+        if (change.starts) gs_->ground_station().StepClock(t_s, f.value_s);
+        break;
+      case FaultType::kMocapOutage:  // scheduled in the Cortex stage at the start
+      case FaultType::kImuHiccup:    // looked up as frames go out
+      case FaultType::kSerialStall:  // looked up as bytes cross the line
+        break;
     }
-    if (fault_started_[i] && !fault_ended_[i] && f.duration_s > 0.0 &&
-        t_s >= f.t_s + f.duration_s) {
-      fault_ended_[i] = true;
-      if (f.type == "motor_failure") world_->SetMotorFailed(f.motor - 1, false);
-      events_->Write(t_s, "INFO", "fault " + f.type + " ends");
-    }
+    events_->Write(t_s, change.starts ? "WARN" : "INFO", DescribeTransition(change));
   }
 }
 
@@ -231,7 +202,7 @@ void LockstepRun::CheckFswAlive(double t_s) {
     std::ostringstream text;
     text << "hexfsw " << (exit.signaled ? "crashed" : "exited") << " at t=" << std::fixed
          << std::setprecision(3) << t_s << " s (" << exit.Describe() << "); its stderr ends:\n"
-         << TailOfFile(fsw_stderr_, 15);
+         << fsw_->StderrTail(15);
     throw RunAbort{kRunFswFailed, text.str()};
   }
 }
@@ -243,7 +214,7 @@ void LockstepRun::ReadFromFsw(double t_s, bool* got_bytes) {
     if (r.status == wire::IoStatus::kOk && r.bytes > 0) {
       *got_bytes = true;
       // A stalled line loses what hexfsw sends.
-      if (FaultActive("serial_stall", t_s)) continue;
+      if (faults_.Active(FaultType::kSerialStall, t_s)) continue;
       fc_->OnRxBytes(buffer, r.bytes, t_s);
       // Read once per wake: what is still on its way is read at the next one (the
       // caller waits until the whole answer is in).
@@ -299,7 +270,7 @@ void LockstepRun::WaitForAnswer(double t_s, bool first_frame) {
            << " s of wall time (waiting at t=" << std::fixed << std::setprecision(3) << t_s
            << " s for its " << (first_frame ? "first frame" : "answer to the last frame")
            << "); its stderr ends:\n"
-           << TailOfFile(fsw_stderr_, 15);
+           << fsw_->StderrTail(15);
       throw RunAbort{kRunFswFailed, text.str()};
     }
   }
@@ -322,8 +293,8 @@ void LockstepRun::DeliverDue(double t_s) {
   // rule 1).
   flightctrl::TxFrame frame;
   while (fc_->PopDueTx(t_s, &frame)) {
-    const bool hiccup = frame.command == 'D' && FaultActive("imu_hiccup", t_s);
-    if (hiccup || FaultActive("serial_stall", t_s)) {
+    const bool hiccup = frame.command == 'D' && faults_.Active(FaultType::kImuHiccup, t_s);
+    if (hiccup || faults_.Active(FaultType::kSerialStall, t_s)) {
       // A lost frame is not awaited; frames already taken for this step still are.
       ++frames_dropped_by_faults_;
       fc_->LoseLastPopped();
@@ -380,43 +351,20 @@ void LockstepRun::StepOnce() {
   }
 }
 
-// The reference position of the last complete row hexfsw has flushed to control.csv
-// (columns t_s, ref_n_m, ref_e_m, ref_d_m first); false when there is none yet.
-bool LatestReference(const std::string& control_csv, Eigen::Vector3d* ref_ned_m) {
-  std::ifstream in(control_csv, std::ios::ate);
-  if (!in) return false;
-  const std::streamoff size = in.tellg();
-  const std::streamoff back = std::min<std::streamoff>(size, 2048);
-  std::string tail(static_cast<size_t>(back), '\0');
-  in.seekg(size - back);
-  in.read(&tail[0], back);
-  const size_t end = tail.find_last_of('\n');
-  if (end == std::string::npos || end == 0) return false;
-  const size_t start = tail.find_last_of('\n', end - 1);
-  if (start == std::string::npos) return false;
-  double t = 0, n = 0, e = 0, d = 0;
-  if (std::sscanf(tail.c_str() + start + 1, "%lf,%lf,%lf,%lf", &t, &n, &e, &d) != 4) return false;
-  *ref_ned_m = Eigen::Vector3d(n, e, d);
-  return true;
-}
-
 void LockstepRun::PrintProgress(double t_s, double wall_s, bool final_line) {
-  if (!config_.progress) return;
-  if (!final_line && wall_s - last_progress_wall_s_ < 0.25) return;
-  last_progress_wall_s_ = wall_s;
-  const double elapsed = std::max(1e-9, wall_s - wall_start_s_);
-  // Position error: truth against hexfsw's latest flushed reference.
-  Eigen::Vector3d ref_ned_m;
-  std::string error = "  pos.err    -  ";
-  if (LatestReference(config_.out_dir + "/control.csv", &ref_ned_m)) {
-    const Eigen::Vector3d p_ned_m = groundstation::ToNed(world_->Truth()).p_ned_m;
-    char text[64];
-    std::snprintf(text, sizeof(text), "  pos.err %5.3f m", (p_ned_m - ref_ned_m).norm());
-    error = text;
-  }
-  std::fprintf(stderr, "\r%s  t=%7.2f/%.0f s  rtf=%6.1fx%s  ext=%s%s", scenario_.name.c_str(),
-               t_s, scenario_.duration_s, t_s / elapsed, error.c_str(),
-               fc_->external_control_active() ? "on " : "off", final_line ? "\n" : "");
+  if (!config_.progress || !progress_pacer_.Due(wall_s, final_line)) return;
+  ProgressStatus status;
+  status.scenario = scenario_.name;
+  status.t_s = t_s;
+  status.duration_s = scenario_.duration_s;
+  status.wall_s = wall_s - wall_start_s_;
+  const sim::TruthState truth = world_->Truth();
+  status.p_ned_m = groundstation::ToNed(truth).p_ned_m;
+  status.on_ground = truth.on_ground;
+  status.external_control = fc_->external_control_active();
+  status.faults = faults_.ActiveNames(t_s);
+  // Over the previous line, erasing what is left of it.
+  std::fprintf(stderr, "\r%s\033[K%s", FormatProgress(status).c_str(), final_line ? "\n" : "");
   std::fflush(stderr);
 }
 
@@ -443,16 +391,11 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   const sim::VehicleParams& vp = world_->params();
   m["vehicle"] = {{"mass_kg", vp.mass_kg}, {"k_F", vp.k_F}, {"lambda_1", vp.lambda_1}};
 
-  // Counts: camera updates from hexfsw's camera.csv, frames from the board's decoder.
+  // Counts: camera updates from hexfsw's camera.csv, frames from the board's decoder,
+  // hexfsw's own counters from its events.log.
   nlohmann::json counts;
   try {
-    const CsvTable camera = CsvTable::Read(config_.out_dir + "/camera.csv");
-    for (const char* status : {"fused", "gated", "stale", "duplicate"}) {
-      counts[std::string("camera_") + status] = 0;
-    }
-    for (const std::string& status : camera.TextColumn("status")) {
-      counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
-    }
+    counts = CountCameraStatuses(config_.out_dir + "/camera.csv");
   } catch (const InputError& e) {
     events_->Write(world_->time_s(), "WARN", e.what());
   }
@@ -464,41 +407,14 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   counts["frames_dropped_by_faults"] = frames_dropped_by_faults_;
   counts["lockstep_answers"] = answers_awaited_;
   counts["serial_writes"] = serial_writes_;
-  // hexfsw's own counters: the last "stats:" line of its events.log (key=value pairs).
-  {
-    std::ifstream log(config_.out_dir + "/events.log");
-    std::string line, last;
-    while (std::getline(log, line)) {
-      if (line.find(" stats: ") != std::string::npos) last = line;
-    }
-    std::istringstream fields(last.substr(last.find(" stats: ") + 8));
-    std::string field;
-    while (!last.empty() && fields >> field) {
-      const size_t eq = field.find('=');
-      if (eq == std::string::npos) continue;
-      char* end = nullptr;
-      const double value = std::strtod(field.c_str() + eq + 1, &end);
-      if (end != nullptr && *end == '\0') counts["fsw_" + field.substr(0, eq)] = value;
-    }
-  }
+  counts.update(ReadFswCounters(config_.out_dir + "/events.log"));
   const groundstation::GroundStationStats& gs = gs_->ground_station().stats();
   counts["gs_packets_sent"] = gs.packets_sent;
   counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
   counts["gs_poses_suppressed"] = gs.poses_suppressed;
   m["counts"] = counts;
 
-  // The scenario's expect bounds.
-  const std::vector<std::string> failed = CheckExpectations(m, scenario_.expect);
-  nlohmann::json expect = nlohmann::json::array();
-  for (const ExpectBound& b : scenario_.expect) {
-    double value = NAN;
-    LookupMetric(m, b.metric, &value);
-    expect.push_back({{"metric", b.metric}, {"min", b.min}, {"max", b.max}, {"value", value},
-                      {"pass", !(std::isnan(value) || value < b.min || value > b.max)}});
-  }
-  m["expect"] = expect;
-  m["failed"] = failed;
-  m["pass"] = failed.empty();
+  AddExpectVerdict(scenario_.expect, &m);
   std::ofstream(config_.out_dir + "/metrics.json") << std::setw(2) << m << "\n";
   return m;
 }

@@ -16,36 +16,26 @@ constexpr double kBig = 1e300;
 // MuJoCo's world is x north, y west, z up; the scenario gives the wind in NED.
 Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
-const Choices<std::string>& FaultTypes() {
-  static const Choices<std::string> kTypes = {{"motor_failure", "motor_failure"},
-                                              {"mocap_outage", "mocap_outage"},
-                                              {"imu_hiccup", "imu_hiccup"},
-                                              {"serial_stall", "serial_stall"},
-                                              {"gs_clock_step", "gs_clock_step"}};
-  return kTypes;
-}
-
 // One `faults:` entry: the type, then the keys that type has.
 template <class V>
 void VisitFault(V& v, FaultSpec& f) {
   v.Required("type");
-  f.type = v.Peek("type", f.type, FaultTypes());
-  v.Choice("type", f.type, FaultTypes());
+  f.type = v.Peek("type", f.type, FaultTypeChoices());
+  v.Choice("type", f.type, FaultTypeChoices());
   v.Required("t_s");
   v.Num("t_s", f.t_s, 0, kBig);
   v.Num("duration_s", f.duration_s, 0, kBig);
-  if (f.type == "motor_failure") {
+  if (f.type == FaultType::kMotorFailure) {
     v.Required("motor");
     v.Int("motor", f.motor, 1, 6);
   }
-  if (f.type == "gs_clock_step") {
+  if (f.type == FaultType::kGsClockStep) {
     v.Required("value_s");
     v.Num("value_s", f.value_s, -1e6, 1e6);
   }
   if constexpr (V::kReads) {
-    if ((f.type == "imu_hiccup" || f.type == "serial_stall" || f.type == "mocap_outage") &&
-        f.duration_s <= 0.0) {
-      throw v.Error("duration_s", "must be > 0 for " + f.type);
+    if (FaultNeedsDuration(f.type) && f.duration_s <= 0.0) {
+      throw v.Error("duration_s", std::string("must be > 0 for ") + FaultTypeName(f.type));
     }
   }
 }
