@@ -228,12 +228,7 @@ std::string App::UseCamera(const CameraMeasurement& m) {
 void App::AfterAnswer(double t_s) {
   // The frame's IMU sample; while resting on the floor the filter then restarts where
   // the vehicle rests, on that floor (ground anchor).
-  ImuStepFilter filter;
-  filter.initialized_before = estimator_.initialized();
-  filter.p_before_ned_m = estimator_.state().segment<3>(kN);
-  estimator_.AddImu(frame_imu_);
-  filter.initialized_after = estimator_.initialized();
-  filter.x_after = estimator_.state();
+  const ImuStepFilter filter = AddImuObserved(&estimator_, frame_imu_);
   if (const std::optional<RestRestart> restart =
           anchor_.AfterImu(frame_imu_, filter, &anchor_state_)) {
     const StateCov P_rest = estimator_.covariance();

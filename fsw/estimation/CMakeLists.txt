@@ -9,4 +9,4 @@ add_library(hexfsw_estimation STATIC
   ground_anchor.cc
 )
 target_include_directories(hexfsw_estimation PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexfsw_estimation PUBLIC Eigen3::Eigen)
+target_link_libraries(hexfsw_estimation PUBLIC hexsim_wire Eigen3::Eigen)

@@ -1,8 +1,9 @@
 #include "fsw/estimation/ground_anchor.h"
 
-#include <cassert>
 #include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 
@@ -13,6 +14,17 @@ void Validate(const GroundAnchorParams& params) {
   }
 }
 
+ImuStepFilter AddImuObserved(Estimator* estimator, const ImuSample& sample) {
+  HEXSIM_CHECK(estimator != nullptr);
+  ImuStepFilter filter;
+  filter.initialized_before = estimator->initialized();
+  filter.p_before_ned_m = estimator->state().segment<3>(kN);
+  estimator->AddImu(sample);
+  filter.initialized_after = estimator->initialized();
+  filter.x_after = estimator->state();
+  return filter;
+}
+
 GroundAnchor::GroundAnchor(const GroundAnchorParams& params) : params_(params) {
   Validate(params_);
 }
@@ -20,7 +32,7 @@ GroundAnchor::GroundAnchor(const GroundAnchorParams& params) : params_(params) {
 EstimatorOutput GroundAnchor::BeginFrame(bool resting, const EstimatorOutput& predicted,
                                          const StateVec& x_posterior,
                                          GroundAnchorState* state) const {
-  assert(state != nullptr);
+  HEXSIM_CHECK(state != nullptr);
   state->resting = resting;
   EstimatorOutput held = predicted;
   // Held by the floor: the anchored position, no velocity.
@@ -34,7 +46,7 @@ EstimatorOutput GroundAnchor::BeginFrame(bool resting, const EstimatorOutput& pr
 std::optional<RestRestart> GroundAnchor::AfterImu(const ImuSample& sample,
                                                   const ImuStepFilter& filter,
                                                   GroundAnchorState* state) const {
-  assert(state != nullptr);
+  HEXSIM_CHECK(state != nullptr);
   // The window a re-anchored filter starts from.
   state->recent_imu.push_back(sample);
   while (state->recent_imu.size() > static_cast<size_t>(params_.imu_window_samples)) {
@@ -57,7 +69,7 @@ std::optional<RestRestart> GroundAnchor::AfterImu(const ImuSample& sample,
 std::optional<Estimator> GroundAnchor::ReanchorForFix(const EstimatorParams& params,
                                                       bool initialized,
                                                       GroundAnchorState* state) const {
-  assert(state != nullptr);
+  HEXSIM_CHECK(state != nullptr);
   if (!state->resting || !initialized) return std::nullopt;
   // A fresh start that the fix will initialise, attitude and gyro bias from the
   // samples at rest.

@@ -60,6 +60,10 @@ struct ImuStepFilter {
   StateVec x_after = StateVec::Zero();                       ///< state after it (meaningful when initialised)
 };
 
+/// Runs `estimator`'s IMU step with `sample` and returns the filter around it, for
+/// GroundAnchor::AfterImu. Precondition: `estimator` not null.
+ImuStepFilter AddImuObserved(Estimator* estimator, const ImuSample& sample);
+
 /// A restart of the filter where the vehicle rests (rule 2 of the file comment).
 struct RestRestart {
   StateVec x = StateVec::Zero();  ///< the state to restart from, at the sample's time

@@ -186,12 +186,7 @@ TEST(GroundAnchorTest, TwoSecondsAtRestKeepTheFilterOnTheFloorWhereAPlainOneFall
     const EstimatorOutput held =
         anchor.BeginFrame(true, anchored.PredictOutput(sample), anchored.state(), &state);
     EXPECT_EQ(held.x.segment<3>(kN), p_rest_ned_m);
-    ImuStepFilter filter;
-    filter.initialized_before = anchored.initialized();
-    filter.p_before_ned_m = anchored.state().segment<3>(kN);
-    anchored.AddImu(sample);
-    filter.initialized_after = anchored.initialized();
-    filter.x_after = anchored.state();
+    const ImuStepFilter filter = AddImuObserved(&anchored, sample);
     if (const std::optional<RestRestart> restart = anchor.AfterImu(sample, filter, &state)) {
       const StateCov P = anchored.covariance();
       anchored.InitializeAt(sample, restart->x, P);
