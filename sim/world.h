@@ -1,9 +1,9 @@
 // The simulated world: the MoCap room with the HexaKopter in it, stepped by MuJoCo.
 //
 // This is the physics core's public API. Everything here speaks MuJoCo's native
-// frame: world z up (x, y horizontal), body frame x forward, y left, z up (FLU).
-// The conversion to NED/FRD happens once, in the Ground Station emulator's Cortex
-// stage, and (for the IMU) inside the FlightCtrl emulator's board-axis model.
+// frame: world x north, y west, z up, body frame x forward, y left, z up (FLU).
+// sim/frames.h converts to NED/FRD; the truth is converted in the Ground Station
+// emulator's Cortex stage and (for the IMU) in the FlightCtrl emulator's board axes.
 //
 // The rotor-force "plugin": MuJoCo 2.2 has no plugin API, and its mjcb_passive hook is a
 // process-wide function pointer. The World therefore splits every step: after MuJoCo's

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "bridge/wire/mk_debug_layout.h"
+#include "sim/frames.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -47,8 +48,8 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 ImuTruth ImuTruthFromWorld(const sim::TruthState& truth) {
   ImuTruth t;
-  t.w_frd_rad_s = Eigen::Vector3d(truth.w_body_rad_s.x(), -truth.w_body_rad_s.y(), -truth.w_body_rad_s.z());
-  t.f_frd_m_s2 = Eigen::Vector3d(truth.f_imu_body_m_s2.x(), -truth.f_imu_body_m_s2.y(), -truth.f_imu_body_m_s2.z());
+  t.w_frd_rad_s = sim::FrdFromFlu(truth.w_body_rad_s);
+  t.f_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_body_m_s2);
   t.omega_unit = truth.omega;
   return t;
 }

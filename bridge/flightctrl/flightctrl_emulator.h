@@ -49,7 +49,7 @@ struct ImuTruth {
   sim::RotorArray omega_unit{};                           ///< motor speeds (vibration)
 };
 
-/// Converts the world's truth (body FLU) to the board axes: FRD = (x, -y, -z) of FLU.
+/// Converts the world's truth (body FLU) to the board axes, body FRD (sim/frames.h).
 ImuTruth ImuTruthFromWorld(const sim::TruthState& truth);
 
 /// What the board did with the bytes the PC sent.

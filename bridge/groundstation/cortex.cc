@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bridge/groundstation/random.h"
+#include "sim/frames.h"
 
 namespace hexsim::groundstation {
 namespace {
@@ -21,19 +22,15 @@ void Require(bool ok, const char* field, const char* rule) {
 
 }  // namespace
 
-Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
-
 // The Cortex Server's reformatting: world z-up / body FLU to NED / body FRD.
 CortexSample ToNed(const sim::TruthState& truth) {
-  const Eigen::Matrix3d flip = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
   const Eigen::Matrix3d R_world_flu = truth.q_world_body.normalized().toRotationMatrix();
-  const Eigen::Matrix3d R_ned_frd = flip * R_world_flu * flip;
   CortexSample s;
   s.t_s = truth.t_s;
-  s.p_ned_m = FlipYZ(truth.p_world_m);
-  s.euler_rad = EulerZyxFromRotation(R_ned_frd);
-  s.v_body_m_s = FlipYZ(truth.v_body_m_s);
-  s.w_body_rad_s = FlipYZ(truth.w_body_rad_s);
+  s.p_ned_m = sim::NedFromWorld(truth.p_world_m);
+  s.euler_rad = EulerZyxFromRotation(sim::NedFrdFromWorldFlu(R_world_flu));
+  s.v_body_m_s = sim::FrdFromFlu(truth.v_body_m_s);
+  s.w_body_rad_s = sim::FrdFromFlu(truth.w_body_rad_s);
   return s;
 }
 

@@ -1,10 +1,7 @@
 // The Cortex Server stage of the Ground Station emulator (report Section III-B1):
 // MoCap truth in MuJoCo's frame becomes NED positions and ZYX Euler angles in
-// radians. This is the one place in hexsim where MuJoCo frames become the report's
-// frames; truth.csv is written from ToNed as well.
-//
-// Frames (see sim/world.h): MuJoCo world x north, y west, z up; body FLU. NED is
-// (x, -y, -z) of world; body FRD is (x, -y, -z) of FLU.
+// radians. This is where the simulator's truth enters the report's frames (by the
+// conversions of sim/frames.h); truth.csv is written from ToNed as well.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,10 +14,6 @@
 #include "sim/world.h"
 
 namespace hexsim::groundstation {
-
-/// Maps a vector from MuJoCo world (x north, y west, z up) to NED, or from body FLU
-/// to body FRD: both are (x, -y, -z).
-Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v);
 
 /// Converts truth in MuJoCo frames to a noise-free CortexSample: position NED, ZYX
 /// Euler angles of body FRD w.r.t. NED (psi wrapped to [-pi, pi)), body velocity and

@@ -25,6 +25,7 @@
 #include "sim/app/csv_table.h"
 #include "sim/app/truth_log.h"
 #include "sim/app/yaml_reader.h"
+#include "sim/frames.h"
 
 namespace hexsim::app {
 namespace fs = std::filesystem;
@@ -562,10 +563,9 @@ RunOutcome LockstepRun::Run() {
 }  // namespace
 
 void PlaceVehicle(const Scenario& scenario, sim::World* world) {
-  // NED and MuJoCo's world differ by the flip of y and z (cortex.h), its own inverse;
-  // a heading about "down" is minus the yaw about MuJoCo's "up".
-  const Eigen::Vector3d p_world = groundstation::FlipYZ(scenario.initial.p_ned_m);
-  const double yaw_world = -scenario.initial.psi_rad;
+  // The initial state is given in NED (sim/frames.h).
+  const Eigen::Vector3d p_world = sim::WorldFromNed(scenario.initial.p_ned_m);
+  const double yaw_world = sim::WorldYawFromNedYaw(scenario.initial.psi_rad);
   if (scenario.initial.on_floor) {
     world->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
   } else {

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "bridge/wire/csv_line.h"
+#include "sim/frames.h"
 
 namespace hexsim::app {
 namespace {
@@ -41,10 +42,9 @@ void TruthLog::Write(const sim::TruthState& truth, const groundstation::CortexSa
   }
   for (double w : truth.omega) row[c++] = w;
   for (double w : truth.omega_des) row[c++] = w;
-  // Specific force in body FRD = (x, -y, -z) of the simulator's body FLU.
-  row[c++] = truth.f_imu_body_m_s2.x();
-  row[c++] = -truth.f_imu_body_m_s2.y();
-  row[c++] = -truth.f_imu_body_m_s2.z();
+  // Specific force in body FRD.
+  const Eigen::Vector3d f_imu_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_body_m_s2);
+  for (int i = 0; i < 3; ++i) row[c++] = f_imu_frd_m_s2[i];
   taken_.push_back(row);
 }
 

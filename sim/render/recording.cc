@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "sim/frames.h"
 #include "sim/model_params.h"
 #include "sim/render/run_log.h"
 
@@ -100,7 +101,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
   std::vector<Eigen::Vector3d> reference;
   if (control) {
     for (size_t r = 0; r < control->rows(); ++r) {
-      const Eigen::Vector3d p = WorldFromNed(control->values[1][r], control->values[2][r], control->values[3][r]);
+      const Eigen::Vector3d p = sim::WorldFromNed({control->values[1][r], control->values[2][r], control->values[3][r]});
       if (reference.empty() || (reference.back() - p).norm() >= options.recording.trail_spacing_m ||
           r + 1 == control->rows()) {
         reference.push_back(p);
@@ -176,7 +177,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
       control_row = LatestRow(control->values[0], t, control_row);
       if (control_row >= 0) {
         const size_t r = static_cast<size_t>(control_row);
-        in.reference_now_world_m = WorldFromNed(control->values[1][r], control->values[2][r], control->values[3][r]);
+        in.reference_now_world_m = sim::WorldFromNed({control->values[1][r], control->values[2][r], control->values[3][r]});
         in.overlay.track_error_m = (in.vehicle.p_world_m - *in.reference_now_world_m).norm();
       }
     }

@@ -53,11 +53,11 @@ struct RenderRunOptions {
 
 /// Re-renders a finished run without re-simulating: frames at t0 + k / fps for every
 /// instant from the first to the last row of truth.csv; the true pose and motor speeds
-/// interpolated from truth.csv (NED, converted back to MuJoCo's world: x = n, y = -e,
-/// z = -d; body FLU from the FRD Euler angles); the estimate (ghost, estimate error,
-/// camera age) from estimate.csv and the reference path, point and tracking error from
-/// control.csv, each holding its latest row at or before the frame time. A missing
-/// estimate.csv or control.csv leaves that part out and says so in the notices.
+/// interpolated from truth.csv (NED, converted back to MuJoCo's world and body FLU by
+/// sim/frames.h); the estimate (ghost, estimate error, camera age) from estimate.csv
+/// and the reference path, point and tracking error from control.csv, each holding
+/// its latest row at or before the frame time. A missing estimate.csv or control.csv
+/// leaves that part out and says so in the notices.
 /// Throws RenderError naming the file (and line and column) for a missing truth.csv,
 /// a missing column or a malformed value, RenderError for an unloadable model or a bad
 /// render set-up, and VideoError for an unwritable output (never leaving a partial file).

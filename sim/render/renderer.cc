@@ -8,6 +8,8 @@
 #include <cstring>
 #include <string>
 
+#include "sim/frames.h"
+
 namespace hexsim::render {
 
 namespace {
@@ -57,23 +59,17 @@ std::string Format(double value, const char* format) {
 
 }  // namespace
 
-Eigen::Vector3d WorldFromNed(double n_m, double e_m, double d_m) {
-  return Eigen::Vector3d(n_m, -e_m, -d_m);
-}
-
 VehiclePose PoseFromNed(double n_m, double e_m, double d_m, double phi_rad, double theta_rad,
                         double psi_rad) {
-  // ZYX Euler angles: R_ned_frd = Rz(psi) Ry(theta) Rx(phi). The same axis flip
-  // T = diag(1, -1, -1) maps NED to world and FRD to FLU: R_world_flu = T R_ned_frd T.
+  // ZYX Euler angles: R_ned_frd = Rz(psi) Ry(theta) Rx(phi).
   const Eigen::Matrix3d R_ned_frd =
       (Eigen::AngleAxisd(psi_rad, Eigen::Vector3d::UnitZ()) *
        Eigen::AngleAxisd(theta_rad, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(phi_rad, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  const Eigen::Matrix3d T = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
   VehiclePose pose;
-  pose.p_world_m = WorldFromNed(n_m, e_m, d_m);
-  pose.q_world_body = Eigen::Quaterniond(T * R_ned_frd * T).normalized();
+  pose.p_world_m = sim::WorldFromNed(Eigen::Vector3d(n_m, e_m, d_m));
+  pose.q_world_body = Eigen::Quaterniond(sim::WorldFluFromNedFrd(R_ned_frd)).normalized();
   return pose;
 }
 

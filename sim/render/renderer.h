@@ -26,12 +26,9 @@ struct VehiclePose {
   Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();  ///< body FLU -> world
 };
 
-/// Converts a NED position to MuJoCo's world frame (x = n, y = -e, z = -d).
-Eigen::Vector3d WorldFromNed(double n_m, double e_m, double d_m);
-
 /// Converts the logs' pose (NED position; ZYX Euler angles phi, theta, psi of the body
 /// FRD frame with respect to NED, as in truth.csv and estimate.csv) to a VehiclePose
-/// (world z up, body FLU).
+/// (world z up, body FLU), by the conversions of sim/frames.h.
 VehiclePose PoseFromNed(double n_m, double e_m, double d_m, double phi_rad, double theta_rad,
                         double psi_rad);
 

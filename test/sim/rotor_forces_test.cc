@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "sim/frames.h"
+
 namespace hexsim::sim {
 namespace {
 
@@ -40,9 +42,6 @@ Layout MakeLayout() {
   return l;
 }
 
-// Body FRD from FLU and back: (x, -y, -z).
-Eigen::Vector3d Frd(const Eigen::Vector3d& flu) { return Eigen::Vector3d(flu.x(), -flu.y(), -flu.z()); }
-
 TEST(RotorWrench, HoverThrustBalancesWeightWithNoMoment) {
   const Layout l = MakeLayout();
   const double m = 2.0, g = 9.81;
@@ -69,21 +68,21 @@ TEST(RotorWrench, ForceSumIsEq8ForRandomStates) {
     const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
 
     const Eigen::Vector3d k_b(0, 0, 1);
-    const Eigen::Vector3d v = Frd(in.v_air_body_m_s);
-    const Eigen::Vector3d omega = Frd(in.w_body_rad_s);
+    const Eigen::Vector3d v = FrdFromFlu(in.v_air_body_m_s);
+    const Eigen::Vector3d omega = FrdFromFlu(in.w_body_rad_s);
     const Eigen::Vector3d v_perp(v.x(), v.y(), 0.0);
     double sum_w = 0.0, sum_w2 = 0.0;
     Eigen::Vector3d sum_w_ag = Eigen::Vector3d::Zero();
     for (int i = 0; i < kNumRotors; ++i) {
       sum_w += in.omega[i];
       sum_w2 += in.omega[i] * in.omega[i];
-      const Eigen::Vector3d ag = Frd(l.r[i]) + l.p.h_m * k_b;  // AG_i = GG_i - GA, GA = -h k_b
+      const Eigen::Vector3d ag = FrdFromFlu(l.r[i]) + l.p.h_m * k_b;  // AG_i = GG_i - GA, GA = -h k_b
       sum_w_ag += in.omega[i] * ag;
     }
     const Eigen::Vector3d eq8 = -l.p.k_F * sum_w2 * k_b -
                                 sum_w * (l.p.lambda_1 * v_perp - l.p.lambda_2_prime * omega.cross(k_b)) +
                                 omega.z() * l.p.lambda_1 * sum_w_ag.cross(k_b);
-    EXPECT_LT((Frd(w.force_body_N) - eq8).norm(), 1e-12 * eq8.norm()) << trial;
+    EXPECT_LT((FrdFromFlu(w.force_body_N) - eq8).norm(), 1e-12 * eq8.norm()) << trial;
   }
 }
 
@@ -94,7 +93,7 @@ TEST(RotorWrench, YawMomentFollowsEq12ThirdRow) {
   in.omega = {150, 130, 150, 130, 150, 130};
   const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
   const double expected = -l.p.k_M * 3.0 * (150.0 * 150.0 - 130.0 * 130.0);
-  EXPECT_NEAR(Frd(w.torque_body_N_m).z(), expected, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).z(), expected, 1e-12);
   EXPECT_LT(expected, 0.0);
 }
 
@@ -109,8 +108,8 @@ TEST(RotorWrench, RollAndPitchMomentsFollowEq12) {
   const double l1 = l.p.arm_length_m, l2 = l1 * std::sin(kPi / 3), l3 = l1 * std::cos(kPi / 3);
   const double L = -l.p.k_F * l2 * (sq(2) + sq(3) - sq(5) - sq(6));
   const double M = -l.p.k_F * l1 * (sq(4) - sq(1)) - l.p.k_F * l3 * (sq(3) + sq(5) - sq(2) - sq(6));
-  EXPECT_NEAR(Frd(w.torque_body_N_m).x(), L, 1e-12);
-  EXPECT_NEAR(Frd(w.torque_body_N_m).y(), M, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).x(), L, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).y(), M, 1e-12);
 }
 
 TEST(RotorWrench, FailedRotorAndGroundEffect) {

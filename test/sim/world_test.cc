@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/frames.h"
 #include "test/sim/mujoco_warning_guard.h"
 
 namespace hexsim::sim {
@@ -22,16 +23,13 @@ using Mat3 = Eigen::Matrix3d;
 
 constexpr double kG = 9.81;
 
-// FLU <-> FRD and world (z up) <-> NED: both flip y and z.
-const Mat3 kFlip = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-
 // ZYX Euler angles (phi, theta, psi) of R_ned_frd.
 Vec3 Euler(const Mat3& R) {
   return Vec3(std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
 }
 
 Mat3 RNedFrd(const Eigen::Quaterniond& q_world_body) {
-  return kFlip * q_world_body.toRotationMatrix() * kFlip;
+  return NedFrdFromWorldFlu(q_world_body.toRotationMatrix());
 }
 
 // eq. (13): Euler-angle rates from body rates (FRD).
@@ -164,8 +162,8 @@ TEST_F(WorldTest, YawFollowsEq12ThirdRow) {
     double n_frd = 0.0;
     for (int i = 0; i < kNumRotors; ++i) n_frd -= world_->params().k_M * world_->params().epsilon[i] * unbalanced[i] * unbalanced[i];
     EXPECT_EQ(n_frd < 0.0, sign > 0.0);
-    const Vec3 alpha_frd = kFlip * InertiaBody(*world_).inverse() * kFlip * Vec3(0, 0, n_frd);
-    EXPECT_NEAR((kFlip * AngularAccelBody(*world_)).z(), alpha_frd.z(), 1e-6 * std::abs(alpha_frd.z()));
+    const Vec3 alpha_frd = FrdFromFlu(InertiaBody(*world_).inverse() * FluFromFrd(Vec3(0, 0, n_frd)));
+    EXPECT_NEAR(FrdFromFlu(AngularAccelBody(*world_)).z(), alpha_frd.z(), 1e-6 * std::abs(alpha_frd.z()));
     world_->StepTo(1.0);
     const TruthState t = world_->Truth();
     const double r_frd = -t.w_body_rad_s.z();
@@ -222,14 +220,14 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
     // eq. (11) in FRD on MuJoCo's state.
     const Mat3 R = RNedFrd(s.q_world_body);
     const Vec3 e = Euler(R);
-    const Vec3 v = kFlip * s.v_body_m_s;         // u v w
-    const Vec3 pqr = kFlip * s.w_body_rad_s;     // p q r
+    const Vec3 v = FrdFromFlu(s.v_body_m_s);      // u v w
+    const Vec3 pqr = FrdFromFlu(s.w_body_rad_s);  // p q r
     double sum_w = 0.0, sum_w2 = 0.0;
     Vec3 sum_w_ag = Vec3::Zero();
     for (int i = 0; i < kNumRotors; ++i) {
       sum_w += s.omega[i];
       sum_w2 += s.omega[i] * s.omega[i];
-      sum_w_ag += s.omega[i] * (kFlip * (g.r_rotor_com_body_m[i] - a_centre));
+      sum_w_ag += s.omega[i] * FrdFromFlu(g.r_rotor_com_body_m[i] - a_centre);
     }
     const Vec3 gravity(-kG * std::sin(e.y()), kG * std::sin(e.x()) * std::cos(e.y()), kG * std::cos(e.x()) * std::cos(e.y()));
     const Vec3 drag(-p.lambda_1 * sum_w * v.x(), -p.lambda_1 * sum_w * v.y(), 0.0);
@@ -237,7 +235,7 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
     const Vec3 k_b = Vec3::UnitZ();
     const Vec3 extra = sum_w * p.lambda_2_prime * pqr.cross(k_b) + pqr.z() * p.lambda_1 * sum_w_ag.cross(k_b);
     const Vec3 rhs = gravity + (drag + thrust + extra) / m;
-    const Vec3 lhs = R.transpose() * (kFlip * ComAccelWorld(*world_));  // = (u'+qw-rv, v'+ru-pw, w'+pv-qu)
+    const Vec3 lhs = R.transpose() * NedFromWorld(ComAccelWorld(*world_));  // = (u'+qw-rv, v'+ru-pw, w'+pv-qu)
     // Relative to the size of the terms (their sum nearly cancels in hover).
     const double scale = gravity.norm() + (drag + thrust + extra).norm() / m;
     worst_eq11 = std::max(worst_eq11, (lhs - rhs).norm() / scale);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bridge/wire/mk_debug_layout.h"
+#include "sim/frames.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
 
@@ -517,8 +518,7 @@ TEST(FlightCtrlEmulatorTest, WorldTruthConvertsFromFluToFrd) {
 
 // Roll phi and nick theta of body FRD w.r.t. NED from the world's FLU -> z-up attitude.
 void TruthEuler(const sim::TruthState& t, double* phi, double* theta) {
-  const Eigen::Matrix3d T = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  const Eigen::Matrix3d R_ned_frd = T * t.q_world_body.toRotationMatrix() * T;
+  const Eigen::Matrix3d R_ned_frd = sim::NedFrdFromWorldFlu(t.q_world_body.toRotationMatrix());
   *theta = -std::asin(std::clamp(R_ned_frd(2, 0), -1.0, 1.0));
   *phi = std::atan2(R_ned_frd(2, 1), R_ned_frd(2, 2));
 }
