@@ -16,9 +16,9 @@ BodyWrench RotorWrench(const VehicleParams& p, const RotorVectors& r_rotor_com_b
     const Eigen::Vector3d k_b = -axis_rotor_body[i];
     const Eigen::Vector3d& r = r_rotor_com_body_m[i];
     // eq. (7): hub velocity through the air; eq. (3): its part perpendicular to k_b.
-    const Eigen::Vector3d v_hub = in.v_air_body_m_s + in.w_body_rad_s.cross(r);
+    const Eigen::Vector3d v_hub = in.v_air_flu_m_s + in.w_flu_rad_s.cross(r);
     const Eigen::Vector3d v_perp = v_hub - v_hub.dot(k_b) * k_b;
-    const Eigen::Vector3d w_cross_k = in.w_body_rad_s.cross(k_b);
+    const Eigen::Vector3d w_cross_k = in.w_flu_rad_s.cross(k_b);
     // eq. (1): thrust (with ground effect) and rotor drag.
     const Eigen::Vector3d f = -in.thrust_gain[i] * p.k_F * omega * omega * k_b -
                               omega * (p.lambda_1 * v_perp - lambda_2 * w_cross_k);

@@ -20,8 +20,8 @@ struct RotorInputs {
   RotorArray omega{};                        ///< motor speeds [unit]
   RotorArray thrust_gain{1, 1, 1, 1, 1, 1};  ///< ground-effect thrust factor per rotor [-]
   std::array<bool, kNumRotors> failed{};     ///< a failed rotor contributes nothing
-  Eigen::Vector3d v_air_body_m_s = Eigen::Vector3d::Zero();  ///< CoM velocity relative to the air, body
-  Eigen::Vector3d w_body_rad_s = Eigen::Vector3d::Zero();    ///< body angular velocity Omega, body
+  Eigen::Vector3d v_air_flu_m_s = Eigen::Vector3d::Zero();  ///< CoM velocity relative to the air, body FLU
+  Eigen::Vector3d w_flu_rad_s = Eigen::Vector3d::Zero();    ///< body angular velocity Omega, body FLU
 };
 
 /// Total force and moment about the centre of mass, body frame.

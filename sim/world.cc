@@ -149,8 +149,8 @@ struct World::Impl {
     RotorInputs in;
     in.omega = motors.omega;
     in.failed = motors.failed;
-    in.w_body_rad_s = w_body();
-    in.v_air_body_m_s = R.transpose() * (v_com_world() - environment.wind_world_m_s());
+    in.w_flu_rad_s = w_body();
+    in.v_air_flu_m_s = R.transpose() * (v_com_world() - environment.wind_world_m_s());
     if (environment.options().ground_effect) {
       const double com_z = d->xipos[3 * geometry.body_id + 2];
       for (int i = 0; i < kNumRotors; ++i) {
@@ -180,17 +180,17 @@ struct World::Impl {
 
   // Places the CoM at p with attitude q and the given velocities.
   void Place(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_in, const Eigen::Vector3d& v_world_m_s,
-             const Eigen::Vector3d& w_body_rad_s) {
+             const Eigen::Vector3d& w_flu_rad_s) {
     const Eigen::Quaterniond q = q_in.normalized();
     const Eigen::Vector3d r_com_world = q * geometry.com_body_m;
     mjtNum* qpos = d->qpos + geometry.qpos_adr;
     mjtNum* qvel = d->qvel + geometry.dof_adr;
     const Eigen::Vector3d origin = p_world_m - r_com_world;
-    const Eigen::Vector3d v_origin = v_world_m_s - (q * w_body_rad_s).cross(r_com_world);
+    const Eigen::Vector3d v_origin = v_world_m_s - (q * w_flu_rad_s).cross(r_com_world);
     for (int k = 0; k < 3; ++k) {
       qpos[k] = origin[k];
       qvel[k] = v_origin[k];
-      qvel[3 + k] = w_body_rad_s[k];
+      qvel[3 + k] = w_flu_rad_s[k];
     }
     qpos[3] = q.w();
     qpos[4] = q.x();
@@ -311,15 +311,15 @@ void World::ResetOnFloor(double x_m, double y_m, double yaw_rad) {
   const TruthState settled = Truth();
   s.steps = 0;
   s.d->time = 0.0;
-  s.Place(settled.p_world_m, settled.q_world_body, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  s.Place(settled.p_world_m, settled.q_world_flu, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   mju_zero(s.d->qacc_warmstart, s.m->nv);
   s.environment.Reset();
   s.Forward();
 }
 
-void World::SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_body,
-                     const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_body_rad_s) {
-  impl_->Place(p_world_m, q_world_body, v_world_m_s, w_body_rad_s);
+void World::SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_flu,
+                     const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_flu_rad_s) {
+  impl_->Place(p_world_m, q_world_flu, v_world_m_s, w_flu_rad_s);
   impl_->Forward();
 }
 
@@ -343,19 +343,19 @@ TruthState World::Truth() const {
   t.t_s = time_s();
   t.p_world_m = Vec(s.d->xipos + 3 * body);
   const mjtNum* q = s.d->xquat + 4 * body;
-  t.q_world_body = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-  t.w_body_rad_s = s.w_body();
+  t.q_world_flu = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  t.w_flu_rad_s = s.w_body();
   t.v_world_m_s = s.v_com_world();
-  t.v_body_m_s = R.transpose() * t.v_world_m_s;
+  t.v_flu_m_s = R.transpose() * t.v_world_m_s;
 
   // Specific force at the IMU: its acceleration minus gravity, from MuJoCo's qacc (which
   // includes the contact forces), moved from the body origin to the IMU site.
-  const Eigen::Vector3d w_world = R * t.w_body_rad_s;
+  const Eigen::Vector3d w_world = R * t.w_flu_rad_s;
   const Eigen::Vector3d alpha_world = R * Vec(s.d->qacc + s.geometry.dof_adr + 3);
   const Eigen::Vector3d r_imu_world = s.r_com_world() + R * s.geometry.r_imu_com_body_m;
   const Eigen::Vector3d a_imu_world = Vec(s.d->qacc + s.geometry.dof_adr) + alpha_world.cross(r_imu_world) +
                                       w_world.cross(w_world.cross(r_imu_world));
-  t.f_imu_body_m_s2 = R.transpose() * (a_imu_world - Vec(s.m->opt.gravity));
+  t.f_imu_flu_m_s2 = R.transpose() * (a_imu_world - Vec(s.m->opt.gravity));
 
   t.omega = s.motors.omega;
   t.omega_des = s.motors.omega_des;

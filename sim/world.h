@@ -47,11 +47,11 @@ struct WorldOptions {
 struct TruthState {
   double t_s = 0.0;                                               ///< sim time
   Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();            ///< CoM position, world (z up)
-  Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();  ///< body FLU -> world
-  Eigen::Vector3d v_body_m_s = Eigen::Vector3d::Zero();           ///< CoM velocity in body FLU
+  Eigen::Quaterniond q_world_flu = Eigen::Quaterniond::Identity();  ///< body FLU -> world
+  Eigen::Vector3d v_flu_m_s = Eigen::Vector3d::Zero();           ///< CoM velocity in body FLU
   Eigen::Vector3d v_world_m_s = Eigen::Vector3d::Zero();          ///< CoM velocity in world
-  Eigen::Vector3d w_body_rad_s = Eigen::Vector3d::Zero();         ///< angular velocity, body FLU
-  Eigen::Vector3d f_imu_body_m_s2 = Eigen::Vector3d::Zero();      ///< specific force at the IMU site, body FLU
+  Eigen::Vector3d w_flu_rad_s = Eigen::Vector3d::Zero();         ///< angular velocity, body FLU
+  Eigen::Vector3d f_imu_flu_m_s2 = Eigen::Vector3d::Zero();      ///< specific force at the IMU site, body FLU
   RotorArray omega{};        ///< motor speeds, MikroKopter motor units (0-255)
   RotorArray omega_des{};    ///< clamped motor setpoints in force
   bool on_ground = false;    ///< landing gear touching the floor
@@ -103,9 +103,9 @@ class World {
   /// model the feet are placed at z = 0 and not settled.
   void ResetOnFloor(double x_m, double y_m, double yaw_rad);
   /// Sets the vehicle's CoM position, attitude and velocities, keeping time, motors and
-  /// environment; for tests and scenario initial states. `q_world_body` is normalised.
-  void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_body,
-                const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_body_rad_s);
+  /// environment; for tests and scenario initial states. `q_world_flu` is normalised.
+  void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_flu,
+                const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_flu_rad_s);
 
   /// Advances one physics step: integrates MuJoCo's accelerations, advances the motors
   /// (eq. (15), exact) and the gusts, then computes kinematics, contacts, rotor forces and

@@ -48,8 +48,8 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 ImuTruth ImuTruthFromWorld(const sim::TruthState& truth) {
   ImuTruth t;
-  t.w_frd_rad_s = sim::FrdFromFlu(truth.w_body_rad_s);
-  t.f_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_body_m_s2);
+  t.w_frd_rad_s = sim::FrdFromFlu(truth.w_flu_rad_s);
+  t.f_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_flu_m_s2);
   t.omega_unit = truth.omega;
   return t;
 }

@@ -24,13 +24,13 @@ void Require(bool ok, const char* field, const char* rule) {
 
 // The Cortex Server's reformatting: world z-up / body FLU to NED / body FRD.
 CortexSample ToNed(const sim::TruthState& truth) {
-  const Eigen::Matrix3d R_world_flu = truth.q_world_body.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_world_flu = truth.q_world_flu.normalized().toRotationMatrix();
   CortexSample s;
   s.t_s = truth.t_s;
   s.p_ned_m = sim::NedFromWorld(truth.p_world_m);
   s.euler_rad = EulerZyxFromRotation(sim::NedFrdFromWorldFlu(R_world_flu));
-  s.v_body_m_s = sim::FrdFromFlu(truth.v_body_m_s);
-  s.w_body_rad_s = sim::FrdFromFlu(truth.w_body_rad_s);
+  s.v_frd_m_s = sim::FrdFromFlu(truth.v_flu_m_s);
+  s.w_frd_rad_s = sim::FrdFromFlu(truth.w_flu_rad_s);
   return s;
 }
 

@@ -17,7 +17,7 @@ namespace hexsim::groundstation {
 
 /// Converts truth in MuJoCo frames to a noise-free CortexSample: position NED, ZYX
 /// Euler angles of body FRD w.r.t. NED (psi wrapped to [-pi, pi)), body velocity and
-/// rates in FRD. Precondition: `truth.q_world_body` is a unit quaternion.
+/// rates in FRD. Precondition: `truth.q_world_flu` is a unit quaternion.
 CortexSample ToNed(const sim::TruthState& truth);
 
 /// MoCap imperfections; every one is off by default.

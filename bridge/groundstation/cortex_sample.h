@@ -12,8 +12,8 @@ struct CortexSample {
   double t_s = 0.0;                                          ///< time of the sample (sim time in hexsim) [s]
   Eigen::Vector3d p_ned_m = Eigen::Vector3d::Zero();         ///< n, e, d of the CoM
   Eigen::Vector3d euler_rad = Eigen::Vector3d::Zero();       ///< phi, theta, psi; psi in [-pi, pi)
-  Eigen::Vector3d v_body_m_s = Eigen::Vector3d::Zero();      ///< u, v, w in body FRD (truth)
-  Eigen::Vector3d w_body_rad_s = Eigen::Vector3d::Zero();    ///< p, q, r in body FRD (truth)
+  Eigen::Vector3d v_frd_m_s = Eigen::Vector3d::Zero();       ///< u, v, w in body FRD (truth)
+  Eigen::Vector3d w_frd_rad_s = Eigen::Vector3d::Zero();     ///< p, q, r in body FRD (truth)
 };
 
 /// Wraps an angle to [-pi, pi).

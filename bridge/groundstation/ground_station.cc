@@ -138,10 +138,10 @@ GroundStation::Buffered GroundStation::Derive(const CortexSample& sample) {
   last_euler_rad_ = sample.euler_rad;
   const Eigen::Vector3d euler_dot = euler_rate_.Update(sample.t_s, sample.euler_rad, &d_euler);
 
-  b.v_body_m_s = RotationNedFromBody(sample.euler_rad).transpose() * v_ned;
+  b.v_frd_m_s = RotationNedFromBody(sample.euler_rad).transpose() * v_ned;
   const double sf = std::sin(sample.euler_rad[0]), cf = std::cos(sample.euler_rad[0]);
   const double st = std::sin(sample.euler_rad[1]), ct = std::cos(sample.euler_rad[1]);
-  b.w_body_rad_s = {euler_dot[0] - st * euler_dot[2],
+  b.w_frd_rad_s = {euler_dot[0] - st * euler_dot[2],
                     cf * euler_dot[1] + sf * ct * euler_dot[2],
                     -sf * euler_dot[1] + cf * ct * euler_dot[2]};
   return b;
@@ -181,8 +181,8 @@ void GroundStation::MakePose(const Buffered& b, uint32_t trigger_seq, double cre
   m.euler_rad = {WrapPi(b.sample.euler_rad[0] + sa * z[3]),
                  std::max(-kPi / 2, std::min(kPi / 2, b.sample.euler_rad[1] + sa * z[4])),
                  WrapPi(b.sample.euler_rad[2] + sh * z[5])};
-  m.v_body_m_s = ToArray(b.v_body_m_s);
-  m.w_body_rad_s = ToArray(b.w_body_rad_s);
+  m.v_frd_m_s = ToArray(b.v_frd_m_s);
+  m.w_frd_rad_s = ToArray(b.w_frd_rad_s);
   wire::gs::Packet packet;
   packet.sequence = ++pose_sequence_;
   packet.body = m;

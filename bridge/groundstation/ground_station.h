@@ -190,8 +190,8 @@ class GroundStation {
  private:
   struct Buffered {
     CortexSample sample;
-    Eigen::Vector3d v_body_m_s;
-    Eigen::Vector3d w_body_rad_s;
+    Eigen::Vector3d v_frd_m_s;
+    Eigen::Vector3d w_frd_rad_s;
   };
   struct PendingTrigger {
     uint32_t sequence;

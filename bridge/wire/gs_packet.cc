@@ -78,8 +78,8 @@ void EncodePayload(const PoseMsg& m, uint8_t* p) {
   PutU32(p + 12, 0);
   PutTriple(p + 16, m.p_ned_m);
   PutTriple(p + 40, m.euler_rad);
-  PutTriple(p + 64, m.v_body_m_s);
-  PutTriple(p + 88, m.w_body_rad_s);
+  PutTriple(p + 64, m.v_frd_m_s);
+  PutTriple(p + 88, m.w_frd_rad_s);
 }
 void EncodePayload(const CameraTriggerMsg& m, uint8_t* p) {
   PutI64(p, m.t_vehicle_us);
@@ -106,10 +106,10 @@ DecodeStatus DecodePose(const uint8_t* p, const PacketLimits& limits, PoseMsg* m
   m->trigger_seq = GetU32(p + 8);
   m->p_ned_m = GetTriple(p + 16);
   m->euler_rad = GetTriple(p + 40);
-  m->v_body_m_s = GetTriple(p + 64);
-  m->w_body_rad_s = GetTriple(p + 88);
-  if (!AllFinite(m->p_ned_m) || !AllFinite(m->euler_rad) || !AllFinite(m->v_body_m_s) ||
-      !AllFinite(m->w_body_rad_s)) {
+  m->v_frd_m_s = GetTriple(p + 64);
+  m->w_frd_rad_s = GetTriple(p + 88);
+  if (!AllFinite(m->p_ned_m) || !AllFinite(m->euler_rad) || !AllFinite(m->v_frd_m_s) ||
+      !AllFinite(m->w_frd_rad_s)) {
     return DecodeStatus::kNonFinite;
   }
   // ZYX Euler ranges: phi, psi in [-pi, pi] (psi = pi tolerated as the wrap point),
@@ -117,8 +117,8 @@ DecodeStatus DecodePose(const uint8_t* p, const PacketLimits& limits, PoseMsg* m
   const double phi = m->euler_rad[0], theta = m->euler_rad[1], psi = m->euler_rad[2];
   if (std::fabs(phi) > kPi || std::fabs(theta) > kPi / 2 || std::fabs(psi) > kPi ||
       !AllWithin(m->p_ned_m, limits.max_abs_position_m) ||
-      !AllWithin(m->v_body_m_s, limits.max_abs_velocity_m_s) ||
-      !AllWithin(m->w_body_rad_s, limits.max_abs_rate_rad_s)) {
+      !AllWithin(m->v_frd_m_s, limits.max_abs_velocity_m_s) ||
+      !AllWithin(m->w_frd_rad_s, limits.max_abs_rate_rad_s)) {
     return DecodeStatus::kOutOfRange;
   }
   return DecodeStatus::kOk;

@@ -85,8 +85,8 @@ struct PoseMsg {
   uint32_t trigger_seq = 0;   ///< sequence of the trigger answered, 0 when pushed
   std::array<double, 3> p_ned_m{};       ///< n, e, d [m]
   std::array<double, 3> euler_rad{};     ///< phi, theta, psi [rad], psi in [-pi, pi)
-  std::array<double, 3> v_body_m_s{};    ///< u, v, w, body FRD [m/s]
-  std::array<double, 3> w_body_rad_s{};  ///< p, q, r, body FRD [rad/s]
+  std::array<double, 3> v_frd_m_s{};     ///< u, v, w, body FRD [m/s]
+  std::array<double, 3> w_frd_rad_s{};   ///< p, q, r, body FRD [rad/s]
 };
 
 /// The vehicle says a picture is taken now (camera-trigger mode, report Section V).

@@ -99,7 +99,7 @@ class MocapStream {
     pose.sequence = ++sequence_;
     pose.t_source_s = truth.t_s;
     pose.p_mocap_m = truth.p_world_m;
-    pose.q_mocap_body = truth.q_world_body;
+    pose.q_mocap_body = truth.q_world_flu;
     const std::string datagram = hexgs::FormatPoseDatagram(pose);
     if (link_->Send(reinterpret_cast<const uint8_t*>(datagram.data()), datagram.size())) ++sent_;
     if (record_) record_->Write(pose);

@@ -37,13 +37,13 @@ void TruthLog::Write(const sim::TruthState& truth, const groundstation::CortexSa
   Row row;
   int c = 0;
   row[c++] = truth.t_s;
-  for (const Eigen::Vector3d* v : {&ned.p_ned_m, &ned.euler_rad, &ned.v_body_m_s, &ned.w_body_rad_s}) {
+  for (const Eigen::Vector3d* v : {&ned.p_ned_m, &ned.euler_rad, &ned.v_frd_m_s, &ned.w_frd_rad_s}) {
     for (int i = 0; i < 3; ++i) row[c++] = (*v)[i];
   }
   for (double w : truth.omega) row[c++] = w;
   for (double w : truth.omega_des) row[c++] = w;
   // Specific force in body FRD.
-  const Eigen::Vector3d f_imu_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_body_m_s2);
+  const Eigen::Vector3d f_imu_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_flu_m_s2);
   for (int i = 0; i < 3; ++i) row[c++] = f_imu_frd_m_s2[i];
   taken_.push_back(row);
 }

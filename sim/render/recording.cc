@@ -144,7 +144,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
     const double span = t_truth[b] - t_truth[a];
     const double w = span > 0.0 ? std::clamp((t - t_truth[a]) / span, 0.0, 1.0) : 0.0;
     in.vehicle.p_world_m = (1.0 - w) * truth_pose[a].p_world_m + w * truth_pose[b].p_world_m;
-    in.vehicle.q_world_body = truth_pose[a].q_world_body.slerp(w, truth_pose[b].q_world_body);
+    in.vehicle.q_world_flu = truth_pose[a].q_world_flu.slerp(w, truth_pose[b].q_world_flu);
     sim::RotorArray omega{};
     for (int i = 0; i < sim::kNumRotors; ++i) {
       omega[i] = (1.0 - w) * truth.values[7 + i][a] + w * truth.values[7 + i][b];
@@ -233,7 +233,7 @@ void LiveRecorder::OnStep(const sim::World& world, const LiveExtras& extras) {
   FrameInput in;
   in.t_s = t;
   in.vehicle.p_world_m = truth.p_world_m;
-  in.vehicle.q_world_body = truth.q_world_body;
+  in.vehicle.q_world_flu = truth.q_world_flu;
   in.prop_angle_rad = spinner_.angles_rad();
   in.trail = &trail_.points();
   in.estimate = extras.estimate;

@@ -69,7 +69,7 @@ VehiclePose PoseFromNed(double n_m, double e_m, double d_m, double phi_rad, doub
           .toRotationMatrix();
   VehiclePose pose;
   pose.p_world_m = sim::WorldFromNed(Eigen::Vector3d(n_m, e_m, d_m));
-  pose.q_world_body = Eigen::Quaterniond(sim::WorldFluFromNedFrd(R_ned_frd)).normalized();
+  pose.q_world_flu = Eigen::Quaterniond(sim::WorldFluFromNedFrd(R_ned_frd)).normalized();
   return pose;
 }
 
@@ -167,7 +167,7 @@ struct Renderer::Impl {
 
   void SetVehiclePose(const VehiclePose& pose) {
     // The poses given are of the centre of mass; the free joint holds the body origin.
-    const Eigen::Quaterniond q = pose.q_world_body.normalized();
+    const Eigen::Quaterniond q = pose.q_world_flu.normalized();
     const Eigen::Vector3d origin = pose.p_world_m - q * com_body_m;
     mjtNum* qpos = data->qpos + free_qpos_adr;
     for (int k = 0; k < 3; ++k) qpos[k] = origin[k];
@@ -463,7 +463,7 @@ void Renderer::Render(const FrameInput& input, std::vector<uint8_t>* rgb) {
   mj_camlight(s.model, s.data);
 
   // Camera.
-  const Eigen::Matrix3d R = input.vehicle.q_world_body.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = input.vehicle.q_world_flu.normalized().toRotationMatrix();
   switch (params_.view.kind) {
     case View::Kind::kChase: {
       s.camera.type = mjCAMERA_FREE;

@@ -22,8 +22,8 @@ namespace hexsim::render {
 
 /// Pose of the vehicle in MuJoCo's frames.
 struct VehiclePose {
-  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();               ///< centre of mass, world (z up)
-  Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();  ///< body FLU -> world
+  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();              ///< centre of mass, world (z up)
+  Eigen::Quaterniond q_world_flu = Eigen::Quaterniond::Identity();  ///< body FLU -> world
 };
 
 /// Converts the logs' pose (NED position; ZYX Euler angles phi, theta, psi of the body

@@ -33,7 +33,7 @@ FrameInput ScriptedFrame(int k, double fps, const std::vector<Eigen::Vector3d>* 
   in.t_s = t;
   in.vehicle.p_world_m = FigureEight(t);
   const Eigen::Vector3d v = (FigureEight(t + 0.01) - FigureEight(t - 0.01)) / 0.02;
-  in.vehicle.q_world_body = Eigen::AngleAxisd(std::atan2(v.y(), v.x()), Eigen::Vector3d::UnitZ()) *
+  in.vehicle.q_world_flu = Eigen::AngleAxisd(std::atan2(v.y(), v.x()), Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY());
   VehiclePose estimate = in.vehicle;
   estimate.p_world_m += Eigen::Vector3d(0.05 * std::sin(3.0 * t), 0.04 * std::cos(2.0 * t), 0.02);

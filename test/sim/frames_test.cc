@@ -108,7 +108,7 @@ TEST_F(FramesModelTest, YawedLeftInMujocoIsNegativeHeadingInNed) {
   world_->SetState(Vec3(1.0, 2.0, 1.5), Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ())), Vec3::Zero(),
                    Vec3::Zero());
   const TruthState truth = world_->Truth();
-  const Mat3 R_ned_frd = NedFrdFromWorldFlu(truth.q_world_body.toRotationMatrix());
+  const Mat3 R_ned_frd = NedFrdFromWorldFlu(truth.q_world_flu.toRotationMatrix());
   // THEN its heading is psi = -90 deg, its nose points along -east, level
   const Vec3 euler = EulerZyx(R_ned_frd);
   EXPECT_NEAR(euler[2], -kPi / 2, 1e-9);
@@ -125,13 +125,13 @@ TEST_F(FramesModelTest, RollRightAndNoseUpArePositiveEulerAngles) {
   // GIVEN the vehicle rolled +0.3 rad about FLU x (left side up, so right side down)
   world_->SetState(Vec3(0.0, 0.0, 1.5), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3::UnitX())), Vec3::Zero(),
                    Vec3::Zero());
-  Vec3 euler = EulerZyx(NedFrdFromWorldFlu(world_->Truth().q_world_body.toRotationMatrix()));
+  Vec3 euler = EulerZyx(NedFrdFromWorldFlu(world_->Truth().q_world_flu.toRotationMatrix()));
   // THEN phi = +0.3
   EXPECT_TRUE(euler.isApprox(Vec3(0.3, 0.0, 0.0), 1e-9)) << euler.transpose();
   // GIVEN the vehicle pitched -0.2 rad about FLU y (left): nose up
   world_->SetState(Vec3(0.0, 0.0, 1.5), Eigen::Quaterniond(Eigen::AngleAxisd(-0.2, Vec3::UnitY())), Vec3::Zero(),
                    Vec3::Zero());
-  euler = EulerZyx(NedFrdFromWorldFlu(world_->Truth().q_world_body.toRotationMatrix()));
+  euler = EulerZyx(NedFrdFromWorldFlu(world_->Truth().q_world_flu.toRotationMatrix()));
   // THEN theta = +0.2
   EXPECT_TRUE(euler.isApprox(Vec3(0.0, 0.2, 0.0), 1e-9)) << euler.transpose();
 }
@@ -146,9 +146,9 @@ TEST_F(FramesModelTest, VelocitiesAndRatesConvertAsMujocoMovesTheBody) {
   // THEN the NED velocity has v_e = -1 (westward) and v_d = -0.5 (upward)
   EXPECT_TRUE(NedFromWorld(before.v_world_m_s).isApprox(Vec3(0.0, -1.0, -0.5), 1e-9));
   // AND in body FRD the vehicle moves forward (u = +1) and up (w = -0.5)
-  EXPECT_TRUE(FrdFromFlu(before.v_body_m_s).isApprox(Vec3(1.0, 0.0, -0.5), 1e-9));
+  EXPECT_TRUE(FrdFromFlu(before.v_flu_m_s).isApprox(Vec3(1.0, 0.0, -0.5), 1e-9));
   // AND its yaw rate is r = -0.8 (a left turn seen from above)
-  const Vec3 w_frd = FrdFromFlu(before.w_body_rad_s);
+  const Vec3 w_frd = FrdFromFlu(before.w_flu_rad_s);
   EXPECT_NEAR(w_frd.z(), -yaw_rate_flu, 1e-12);
 
   // WHEN MuJoCo integrates 50 ms
@@ -156,8 +156,8 @@ TEST_F(FramesModelTest, VelocitiesAndRatesConvertAsMujocoMovesTheBody) {
   const TruthState after = world_->Truth();
   // THEN the NED heading changed by r dt, and the position by the NED velocity (the
   // vehicle falls freely; gravity pulls down, +d)
-  const double psi_before = EulerZyx(NedFrdFromWorldFlu(before.q_world_body.toRotationMatrix()))[2];
-  const double psi_after = EulerZyx(NedFrdFromWorldFlu(after.q_world_body.toRotationMatrix()))[2];
+  const double psi_before = EulerZyx(NedFrdFromWorldFlu(before.q_world_flu.toRotationMatrix()))[2];
+  const double psi_after = EulerZyx(NedFrdFromWorldFlu(after.q_world_flu.toRotationMatrix()))[2];
   const double dt = after.t_s - before.t_s;
   EXPECT_NEAR(psi_after - psi_before, w_frd.z() * dt, 1e-6);
   const Vec3 dp_ned = NedFromWorld(after.p_world_m) - NedFromWorld(before.p_world_m);
@@ -172,7 +172,7 @@ TEST_F(FramesModelTest, SpecificForceAtRestPointsUpInFluAndDownNegativeInFrd) {
   ASSERT_TRUE(truth.on_ground);
   // THEN the accelerometer's specific force is +g along FLU z, i.e. -g along FRD z
   // (the report's accelerometer at rest)
-  const Vec3 f_frd = FrdFromFlu(truth.f_imu_body_m_s2);
+  const Vec3 f_frd = FrdFromFlu(truth.f_imu_flu_m_s2);
   EXPECT_NEAR(f_frd.z(), -kG, 0.05);
   EXPECT_NEAR(f_frd.head<2>().norm(), 0.0, 0.05);
 }

@@ -63,13 +63,13 @@ TEST(RotorWrench, ForceSumIsEq8ForRandomStates) {
   for (int trial = 0; trial < 100; ++trial) {
     RotorInputs in;
     for (double& w : in.omega) w = speed(rng);
-    in.v_air_body_m_s = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));
-    in.w_body_rad_s = Eigen::Vector3d(rate(rng), rate(rng), rate(rng));
+    in.v_air_flu_m_s = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));
+    in.w_flu_rad_s = Eigen::Vector3d(rate(rng), rate(rng), rate(rng));
     const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
 
     const Eigen::Vector3d k_b(0, 0, 1);
-    const Eigen::Vector3d v = FrdFromFlu(in.v_air_body_m_s);
-    const Eigen::Vector3d omega = FrdFromFlu(in.w_body_rad_s);
+    const Eigen::Vector3d v = FrdFromFlu(in.v_air_flu_m_s);
+    const Eigen::Vector3d omega = FrdFromFlu(in.w_flu_rad_s);
     const Eigen::Vector3d v_perp(v.x(), v.y(), 0.0);
     double sum_w = 0.0, sum_w2 = 0.0;
     Eigen::Vector3d sum_w_ag = Eigen::Vector3d::Zero();
@@ -116,7 +116,7 @@ TEST(RotorWrench, FailedRotorAndGroundEffect) {
   const Layout l = MakeLayout();
   RotorInputs in;
   in.omega.fill(140.0);
-  in.v_air_body_m_s = Eigen::Vector3d(1.0, 0.5, 0.0);
+  in.v_air_flu_m_s = Eigen::Vector3d(1.0, 0.5, 0.0);
   in.failed[0] = true;
   const BodyWrench failed = RotorWrench(l.p, l.r, l.axis, in);
   EXPECT_NEAR(failed.force_body_N.z(), 5.0 * l.p.k_F * 140.0 * 140.0, 1e-12);

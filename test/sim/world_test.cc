@@ -28,8 +28,8 @@ Vec3 Euler(const Mat3& R) {
   return Vec3(std::atan2(R(2, 1), R(2, 2)), -std::asin(std::clamp(R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
 }
 
-Mat3 RNedFrd(const Eigen::Quaterniond& q_world_body) {
-  return NedFrdFromWorldFlu(q_world_body.toRotationMatrix());
+Mat3 RNedFrd(const Eigen::Quaterniond& q_world_flu) {
+  return NedFrdFromWorldFlu(q_world_flu.toRotationMatrix());
 }
 
 // eq. (13): Euler-angle rates from body rates (FRD).
@@ -57,7 +57,7 @@ Vec3 ComAccelWorld(const World& w) {
   const mjModel* m = w.model();
   const mjData* d = w.data();
   const VehicleGeometry g = ReadVehicleGeometry(m, "room");
-  const Mat3 R = w.Truth().q_world_body.toRotationMatrix();
+  const Mat3 R = w.Truth().q_world_flu.toRotationMatrix();
   const Vec3 r = R * g.com_body_m;
   const Vec3 om = R * Vec3(d->qvel + g.dof_adr + 3);
   const Vec3 al = R * Vec3(d->qacc + g.dof_adr + 3);
@@ -137,15 +137,15 @@ TEST_F(WorldTest, RotorDragSpecificForceInSteadyForwardFlight) {
   ASSERT_GT(x[0], 0.0);  // nose down into the drag
 
   const double m = world_->params().mass_kg;
-  const double u0 = world_->Truth().v_body_m_s.x();
+  const double u0 = world_->Truth().v_flu_m_s.x();
   for (int k = 0; k < 1000; ++k) {
     const TruthState t = world_->Truth();
-    const double expected = -world_->params().lambda_1 * Sum(t.omega) * t.v_body_m_s.x() / m;
-    ASSERT_NEAR(t.f_imu_body_m_s2.x(), expected, 0.01 * std::abs(expected)) << "t=" << t.t_s;
+    const double expected = -world_->params().lambda_1 * Sum(t.omega) * t.v_flu_m_s.x() / m;
+    ASSERT_NEAR(t.f_imu_flu_m_s2.x(), expected, 0.01 * std::abs(expected)) << "t=" << t.t_s;
     world_->Step();
   }
   // Steady: the body speed stayed put.
-  EXPECT_NEAR(world_->Truth().v_body_m_s.x(), u0, 0.01 * u0);
+  EXPECT_NEAR(world_->Truth().v_flu_m_s.x(), u0, 0.01 * u0);
 }
 
 TEST_F(WorldTest, YawFollowsEq12ThirdRow) {
@@ -166,9 +166,9 @@ TEST_F(WorldTest, YawFollowsEq12ThirdRow) {
     EXPECT_NEAR(FrdFromFlu(AngularAccelBody(*world_)).z(), alpha_frd.z(), 1e-6 * std::abs(alpha_frd.z()));
     world_->StepTo(1.0);
     const TruthState t = world_->Truth();
-    const double r_frd = -t.w_body_rad_s.z();
+    const double r_frd = -t.w_flu_rad_s.z();
     EXPECT_LT(sign * r_frd, -0.05) << sign;
-    const double psi = Euler(RNedFrd(t.q_world_body)).z();
+    const double psi = Euler(RNedFrd(t.q_world_flu)).z();
     EXPECT_LT(sign * psi, -0.02) << sign;
   }
 }
@@ -218,10 +218,10 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
     ASSERT_FALSE(s.on_ground) << "t=" << s.t_s << " z=" << s.p_world_m.z();
 
     // eq. (11) in FRD on MuJoCo's state.
-    const Mat3 R = RNedFrd(s.q_world_body);
+    const Mat3 R = RNedFrd(s.q_world_flu);
     const Vec3 e = Euler(R);
-    const Vec3 v = FrdFromFlu(s.v_body_m_s);      // u v w
-    const Vec3 pqr = FrdFromFlu(s.w_body_rad_s);  // p q r
+    const Vec3 v = FrdFromFlu(s.v_flu_m_s);      // u v w
+    const Vec3 pqr = FrdFromFlu(s.w_flu_rad_s);  // p q r
     double sum_w = 0.0, sum_w2 = 0.0;
     Vec3 sum_w_ag = Vec3::Zero();
     for (int i = 0; i < kNumRotors; ++i) {
@@ -245,11 +245,11 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
 
     // eq. (13): the step's Euler-angle change over dt against the rates at mid-step
     // (MuJoCo turns the attitude at the new body rate over the whole step).
-    const Vec3 w_flu = s.w_body_rad_s;
+    const Vec3 w_flu = s.w_flu_rad_s;
     const Eigen::Quaterniond q_mid =
-        prev.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * dt * w_flu.norm(), w_flu.normalized()));
+        prev.q_world_flu * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * dt * w_flu.norm(), w_flu.normalized()));
     const Vec3 rates = EulerRates(Euler(RNedFrd(q_mid)), pqr);
-    Vec3 de = Euler(R) - Euler(RNedFrd(prev.q_world_body));
+    Vec3 de = Euler(R) - Euler(RNedFrd(prev.q_world_flu));
     de.z() = std::remainder(de.z(), 2 * M_PI);
     worst_eq13 = std::max(worst_eq13, (de / dt - rates).norm() / std::max(rates.norm(), 1e-3));
     prev = s;
@@ -279,8 +279,8 @@ TEST_F(WorldTest, LandedVehicleRestsAndItsImuReadsPlusG) {
   EXPECT_NEAR(t.p_world_m.z(), t0.p_world_m.z(), 1e-6);
   EXPECT_NEAR(t.p_world_m.x(), 1.0, 1e-6);
   EXPECT_LT(t.v_world_m_s.norm(), 1e-6);
-  EXPECT_NEAR(t.f_imu_body_m_s2.z(), kG, 1e-4);
-  EXPECT_NEAR(t.f_imu_body_m_s2.head<2>().norm(), 0.0, 1e-4);
+  EXPECT_NEAR(t.f_imu_flu_m_s2.z(), kG, 1e-4);
+  EXPECT_NEAR(t.f_imu_flu_m_s2.head<2>().norm(), 0.0, 1e-4);
   EXPECT_EQ(t.omega, RotorArray{});
 }
 
@@ -319,7 +319,7 @@ TEST_F(WorldTest, TakesOffFromTheFloor) {
   const TruthState t = world_->Truth();
   EXPECT_FALSE(t.on_ground);
   EXPECT_GT(t.p_world_m.z(), 0.5);
-  EXPECT_LT(t.q_world_body.angularDistance(Eigen::Quaterniond::Identity()), 0.01);
+  EXPECT_LT(t.q_world_flu.angularDistance(Eigen::Quaterniond::Identity()), 0.01);
 }
 
 TEST_F(WorldTest, FailedMotorGivesNoThrust) {
@@ -346,7 +346,7 @@ TEST_F(WorldTest, WindActsThroughRotorDrag) {
   const double wh = OmegaHover(*world_);
   world_->Reset(Vec3(0, 0, 2.0), 0.0, wh);
   const double expected = world_->params().lambda_1 * 6.0 * wh * 1.5 / world_->params().mass_kg;
-  const Vec3 f_com_body = world_->Truth().q_world_body.inverse() * (ComAccelWorld(*world_) + Vec3(0, 0, kG));
+  const Vec3 f_com_body = world_->Truth().q_world_flu.inverse() * (ComAccelWorld(*world_) + Vec3(0, 0, kG));
   EXPECT_NEAR(f_com_body.x(), expected, 1e-9);
   world_->StepTo(2.0);
   EXPECT_GT(world_->Truth().v_world_m_s.x(), 0.05);
@@ -366,7 +366,7 @@ TEST_F(WorldTest, GustsAreSeededAndDeterministic) {
   };
   const TruthState a = run(11), b = run(11), c = run(12);
   EXPECT_EQ(a.p_world_m, b.p_world_m);
-  EXPECT_EQ(a.q_world_body.coeffs(), b.q_world_body.coeffs());
+  EXPECT_EQ(a.q_world_flu.coeffs(), b.q_world_flu.coeffs());
   EXPECT_NE(a.p_world_m, c.p_world_m);
   EXPECT_GT(a.p_world_m.head<2>().norm(), 1e-4);
 }

@@ -506,8 +506,8 @@ TEST(FlightCtrlEmulatorTest, FramesFromTheBoardNeverOverlapOnTheLine) {
 
 TEST(FlightCtrlEmulatorTest, WorldTruthConvertsFromFluToFrd) {
   sim::TruthState t;
-  t.w_body_rad_s = Eigen::Vector3d(0.1, 0.2, 0.3);
-  t.f_imu_body_m_s2 = Eigen::Vector3d(1.0, 2.0, 9.81);  // FLU: up-pointing at rest
+  t.w_flu_rad_s = Eigen::Vector3d(0.1, 0.2, 0.3);
+  t.f_imu_flu_m_s2 = Eigen::Vector3d(1.0, 2.0, 9.81);  // FLU: up-pointing at rest
   t.omega.fill(100.0);
   const ImuTruth f = ImuTruthFromWorld(t);
   EXPECT_EQ(f.w_frd_rad_s, Eigen::Vector3d(0.1, -0.2, -0.3));
@@ -518,7 +518,7 @@ TEST(FlightCtrlEmulatorTest, WorldTruthConvertsFromFluToFrd) {
 
 // Roll phi and nick theta of body FRD w.r.t. NED from the world's FLU -> z-up attitude.
 void TruthEuler(const sim::TruthState& t, double* phi, double* theta) {
-  const Eigen::Matrix3d R_ned_frd = sim::NedFrdFromWorldFlu(t.q_world_body.toRotationMatrix());
+  const Eigen::Matrix3d R_ned_frd = sim::NedFrdFromWorldFlu(t.q_world_flu.toRotationMatrix());
   *theta = -std::asin(std::clamp(R_ned_frd(2, 0), -1.0, 1.0));
   *phi = std::atan2(R_ned_frd(2, 1), R_ned_frd(2, 2));
 }

@@ -15,7 +15,7 @@ constexpr double kTol = 1e-12;
 sim::TruthState MujocoTruth(const Eigen::Vector3d& p_world, const Eigen::Quaterniond& q) {
   sim::TruthState t;
   t.p_world_m = p_world;
-  t.q_world_body = q;
+  t.q_world_flu = q;
   return t;
 }
 
@@ -26,8 +26,8 @@ Eigen::Quaterniond AboutAxis(double angle, const Eigen::Vector3d& axis) {
 TEST(CortexTest, LevelPoseAtAKnownPlace) {
   sim::TruthState t = MujocoTruth({1.0, 2.0, 3.0}, Eigen::Quaterniond::Identity());
   t.t_s = 4.5;
-  t.v_body_m_s = {0.5, 0.25, -0.125};
-  t.w_body_rad_s = {0.1, 0.2, 0.3};
+  t.v_flu_m_s = {0.5, 0.25, -0.125};
+  t.w_flu_rad_s = {0.1, 0.2, 0.3};
   const CortexSample s = ToNed(t);
   EXPECT_EQ(s.t_s, 4.5);
   // World x north, y west, z up -> n = x, e = -y, d = -z.
@@ -36,11 +36,11 @@ TEST(CortexTest, LevelPoseAtAKnownPlace) {
   EXPECT_NEAR(s.p_ned_m[2], -3.0, kTol);
   EXPECT_NEAR(s.euler_rad.norm(), 0.0, kTol);
   // FLU -> FRD.
-  EXPECT_NEAR(s.v_body_m_s[1], -0.25, kTol);
-  EXPECT_NEAR(s.v_body_m_s[2], 0.125, kTol);
-  EXPECT_NEAR(s.w_body_rad_s[0], 0.1, kTol);
-  EXPECT_NEAR(s.w_body_rad_s[1], -0.2, kTol);
-  EXPECT_NEAR(s.w_body_rad_s[2], -0.3, kTol);
+  EXPECT_NEAR(s.v_frd_m_s[1], -0.25, kTol);
+  EXPECT_NEAR(s.v_frd_m_s[2], 0.125, kTol);
+  EXPECT_NEAR(s.w_frd_rad_s[0], 0.1, kTol);
+  EXPECT_NEAR(s.w_frd_rad_s[1], -0.2, kTol);
+  EXPECT_NEAR(s.w_frd_rad_s[2], -0.3, kTol);
 }
 
 // Turning left (counter-clockwise seen from above, about world +z) is a negative
@@ -91,7 +91,7 @@ TEST(CortexTest, CombinedEulerAnglesRoundTrip) {
         EXPECT_NEAR(s.euler_rad[1], theta, 1e-9);
         EXPECT_NEAR(s.euler_rad[2], psi, 1e-9);
         EXPECT_NEAR((s.p_ned_m - Eigen::Vector3d(1, 2, -3)).norm(), 0.0, 1e-12);
-        EXPECT_NEAR((s.v_body_m_s - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 0.0, 1e-12);
+        EXPECT_NEAR((s.v_frd_m_s - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 0.0, 1e-12);
       }
     }
   }

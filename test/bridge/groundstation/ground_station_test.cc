@@ -277,12 +277,12 @@ TEST(GroundStationTest, DerivedVelocitiesInBodyFrame) {
     const double psi = m.euler_rad[2];
     // v_body = Rz(psi)^T v_ned, with a lag of the filter on the rotating frame: compare
     // to the NED velocity rotated back.
-    const Eigen::Vector3d v_back(std::cos(psi) * m.v_body_m_s[0] - std::sin(psi) * m.v_body_m_s[1],
-                                 std::sin(psi) * m.v_body_m_s[0] + std::cos(psi) * m.v_body_m_s[1],
-                                 m.v_body_m_s[2]);
+    const Eigen::Vector3d v_back(std::cos(psi) * m.v_frd_m_s[0] - std::sin(psi) * m.v_frd_m_s[1],
+                                 std::sin(psi) * m.v_frd_m_s[0] + std::cos(psi) * m.v_frd_m_s[1],
+                                 m.v_frd_m_s[2]);
     EXPECT_NEAR((v_back - v_ned).norm(), 0.0, 1e-6);
-    EXPECT_NEAR(m.w_body_rad_s[2], r, 1e-6);
-    EXPECT_NEAR(m.w_body_rad_s[0], 0.0, 1e-9);
+    EXPECT_NEAR(m.w_frd_rad_s[2], r, 1e-6);
+    EXPECT_NEAR(m.w_frd_rad_s[0], 0.0, 1e-9);
   }
 }
 

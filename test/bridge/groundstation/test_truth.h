@@ -27,10 +27,10 @@ inline sim::TruthState TruthFromNed(double t_s, const Eigen::Vector3d& p_ned, do
   sim::TruthState truth;
   truth.t_s = t_s;
   truth.p_world_m = S * p_ned;
-  truth.q_world_body = Eigen::Quaterniond(S * NedFromBody(phi, theta, psi) * S);
-  truth.v_body_m_s = S * v_frd;
-  truth.w_body_rad_s = S * w_frd;
-  truth.v_world_m_s = truth.q_world_body * truth.v_body_m_s;
+  truth.q_world_flu = Eigen::Quaterniond(S * NedFromBody(phi, theta, psi) * S);
+  truth.v_flu_m_s = S * v_frd;
+  truth.w_flu_rad_s = S * w_frd;
+  truth.v_world_m_s = truth.q_world_flu * truth.v_flu_m_s;
   return truth;
 }
 

@@ -27,7 +27,7 @@ TEST(AxisMappingTest, SimulatedRoomMappingEqualsTheCortexStageBitForBit) {
     MocapPose pose;
     pose.t_source_s = truth.t_s;
     pose.p_mocap_m = truth.p_world_m;
-    pose.q_mocap_body = truth.q_world_body;
+    pose.q_mocap_body = truth.q_world_flu;
     const groundstation::CortexSample want = groundstation::ToNed(truth);
     const groundstation::CortexSample got = mapping.ToCortex(pose, truth.t_s);
     ASSERT_EQ(got.p_ned_m, want.p_ned_m);

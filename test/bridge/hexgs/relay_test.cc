@@ -75,7 +75,7 @@ std::vector<Delivered> RecordAndEmulate(const groundstation::GroundStationParams
       pose.sequence = ++sequence;
       pose.t_source_s = truth.t_s;
       pose.p_mocap_m = truth.p_world_m;
-      pose.q_mocap_body = truth.q_world_body;
+      pose.q_mocap_body = truth.q_world_flu;
       csv.Write(pose);
       emulator.OnCortexTruth(truth);
     }
@@ -151,7 +151,7 @@ TEST(RelayTest, ReplayedRecordingGivesTheEmulatorsPacketsByteForByteWithoutCorru
   const auto& last = poses.back();
   EXPECT_GT(std::fabs(last.p_ned_m[2] - first.p_ned_m[2]), 0.05);
   EXPECT_NE(last.euler_rad[2], first.euler_rad[2]);
-  EXPECT_NE(last.v_body_m_s[2], 0.0);
+  EXPECT_NE(last.v_frd_m_s[2], 0.0);
 }
 
 TEST(RelayTest, ReplayMatchesTheEmulatorInTriggerModeWithCorruptionOn) {

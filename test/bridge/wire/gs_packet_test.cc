@@ -20,8 +20,8 @@ PoseMsg RandomPose(std::mt19937_64& rng) {
   m.trigger_seq = static_cast<uint32_t>(rng());
   m.p_ned_m = {pos(rng), pos(rng), pos(rng)};
   m.euler_rad = {ang(rng), half(rng), ang(rng)};
-  m.v_body_m_s = {vel(rng), vel(rng), vel(rng)};
-  m.w_body_rad_s = {vel(rng), vel(rng), vel(rng)};
+  m.v_frd_m_s = {vel(rng), vel(rng), vel(rng)};
+  m.w_frd_rad_s = {vel(rng), vel(rng), vel(rng)};
   return m;
 }
 
@@ -66,8 +66,8 @@ TEST(GsPacketTest, PoseBytesAreAtTheDocumentedOffsets) {
   m.trigger_seq = 0xA1B2C3D4;
   m.p_ned_m = {1.0, -2.0, 0.5};
   m.euler_rad = {0.1, -0.2, 3.0};
-  m.v_body_m_s = {0.25, 0.0, -1.0};
-  m.w_body_rad_s = {0.01, 0.02, -0.03};
+  m.v_frd_m_s = {0.25, 0.0, -1.0};
+  m.w_frd_rad_s = {0.01, 0.02, -0.03};
   p.body = m;
   const std::vector<uint8_t> b = Encode(p);
   ASSERT_EQ(b.size(), 128U);
@@ -162,7 +162,7 @@ TEST(GsPacketTest, NonFiniteAndOutOfRangePosesAreRejected) {
   for (int field = 0; field < 12; ++field) {
     for (double bad : {nan, inf, -inf}) {
       PoseMsg m = ok;
-      std::array<double, 3>* groups[4] = {&m.p_ned_m, &m.euler_rad, &m.v_body_m_s, &m.w_body_rad_s};
+      std::array<double, 3>* groups[4] = {&m.p_ned_m, &m.euler_rad, &m.v_frd_m_s, &m.w_frd_rad_s};
       (*groups[field / 3])[field % 3] = bad;
       EXPECT_EQ(status_of(m), DecodeStatus::kNonFinite) << "field " << field;
     }
@@ -177,10 +177,10 @@ TEST(GsPacketTest, NonFiniteAndOutOfRangePosesAreRejected) {
   m.euler_rad[2] = 3.2;
   EXPECT_EQ(status_of(m), DecodeStatus::kOutOfRange);
   m = ok;
-  m.v_body_m_s[0] = 150;
+  m.v_frd_m_s[0] = 150;
   EXPECT_EQ(status_of(m), DecodeStatus::kOutOfRange);
   m = ok;
-  m.w_body_rad_s[2] = -101;
+  m.w_frd_rad_s[2] = -101;
   EXPECT_EQ(status_of(m), DecodeStatus::kOutOfRange);
 
   Packet reply;

@@ -32,8 +32,8 @@ Packet RandomValidPacket(std::mt19937_64& rng, uint32_t seq) {
       m.trigger_seq = static_cast<uint32_t>(rng() % 3);
       m.p_ned_m = {10 * u(rng), 10 * u(rng), 10 * u(rng)};
       m.euler_rad = {3 * u(rng), 1.5 * u(rng), 3 * u(rng)};
-      m.v_body_m_s = {u(rng), u(rng), u(rng)};
-      m.w_body_rad_s = {u(rng), u(rng), u(rng)};
+      m.v_frd_m_s = {u(rng), u(rng), u(rng)};
+      m.w_frd_rad_s = {u(rng), u(rng), u(rng)};
       p.body = m;
       break;
     }

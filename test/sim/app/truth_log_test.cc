@@ -39,23 +39,23 @@ Sample RandomSample(std::mt19937_64& rng, double t_s) {
   s.truth.t_s = t_s;
   for (double& w : s.truth.omega) w = u(rng) + 100.0;
   for (double& w : s.truth.omega_des) w = u(rng) + 100.0;
-  s.truth.f_imu_body_m_s2 = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3;
+  s.truth.f_imu_flu_m_s2 = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-3;
   s.ned.p_ned_m = Eigen::Vector3d(u(rng), u(rng), u(rng));
   s.ned.euler_rad = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-2;
-  s.ned.v_body_m_s = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-5;
-  s.ned.w_body_rad_s = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  s.ned.v_frd_m_s = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-5;
+  s.ned.w_frd_rad_s = Eigen::Vector3d(u(rng), u(rng), u(rng));
   return s;
 }
 
 std::string PrintfLine(const Sample& s) {
   char text[1024];
   int n = std::snprintf(text, sizeof text, "%.6f", s.truth.t_s);
-  for (const Eigen::Vector3d* v : {&s.ned.p_ned_m, &s.ned.euler_rad, &s.ned.v_body_m_s, &s.ned.w_body_rad_s}) {
+  for (const Eigen::Vector3d* v : {&s.ned.p_ned_m, &s.ned.euler_rad, &s.ned.v_frd_m_s, &s.ned.w_frd_rad_s}) {
     for (int i = 0; i < 3; ++i) n += std::snprintf(text + n, sizeof text - n, ",%.9g", (*v)[i]);
   }
   for (double w : s.truth.omega) n += std::snprintf(text + n, sizeof text - n, ",%.6g", w);
   for (double w : s.truth.omega_des) n += std::snprintf(text + n, sizeof text - n, ",%.6g", w);
-  const Eigen::Vector3d& f = s.truth.f_imu_body_m_s2;
+  const Eigen::Vector3d& f = s.truth.f_imu_flu_m_s2;
   std::snprintf(text + n, sizeof text - n, ",%.9g,%.9g,%.9g\n", f.x(), -f.y(), -f.z());
   return text;
 }

@@ -178,7 +178,7 @@ std::vector<sim::TruthState> Fly(int steps, LiveRecorder* recorder, sim::World* 
     world->Step();
     if (recorder != nullptr) {
       LiveExtras extras;
-      VehiclePose estimate{world->Truth().p_world_m + Eigen::Vector3d(0.0, 0.2, 0.0), world->Truth().q_world_body};
+      VehiclePose estimate{world->Truth().p_world_m + Eigen::Vector3d(0.0, 0.2, 0.0), world->Truth().q_world_flu};
       extras.estimate = estimate;
       extras.reference_world_m = Eigen::Vector3d(0.0, 0.0, 1.0);
       extras.camera_age_s = 0.05;
@@ -216,7 +216,7 @@ TEST_F(RecordingTest, LiveRecorderRendersInSimTimeAndDoesNotChangeThePhysics) {
   ASSERT_EQ(recorded.size(), plain.size());
   for (size_t k = 0; k < plain.size(); ++k) {
     ASSERT_EQ(recorded[k].p_world_m, plain[k].p_world_m) << "step " << k;
-    ASSERT_EQ(recorded[k].q_world_body.coeffs(), plain[k].q_world_body.coeffs()) << "step " << k;
+    ASSERT_EQ(recorded[k].q_world_flu.coeffs(), plain[k].q_world_flu.coeffs()) << "step " << k;
     ASSERT_EQ(recorded[k].v_world_m_s, plain[k].v_world_m_s) << "step " << k;
     ASSERT_EQ(recorded[k].omega, plain[k].omega) << "step " << k;
   }

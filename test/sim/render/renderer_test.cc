@@ -333,18 +333,18 @@ TEST(PoseFromNedTest, ConvertsPositionAndEulerAnglesToWorldAndFlu) {
   // Position: x = n, y = -e, z = -d.
   const VehiclePose p = PoseFromNed(1.0, 2.0, -3.0, 0.0, 0.0, 0.0);
   EXPECT_TRUE(p.p_world_m.isApprox(Eigen::Vector3d(1.0, -2.0, 3.0)));
-  EXPECT_TRUE(p.q_world_body.toRotationMatrix().isIdentity(1e-12));
+  EXPECT_TRUE(p.q_world_flu.toRotationMatrix().isIdentity(1e-12));
 
   // Heading east (psi = +90 deg): body forward points to world -y.
-  const Eigen::Matrix3d yawed = PoseFromNed(0, 0, 0, 0, 0, kPi / 2).q_world_body.toRotationMatrix();
+  const Eigen::Matrix3d yawed = PoseFromNed(0, 0, 0, 0, 0, kPi / 2).q_world_flu.toRotationMatrix();
   EXPECT_TRUE((yawed * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(0, -1, 0), 1e-12));
 
   // Roll right (phi > 0): the left side (body FLU y) rises.
-  const Eigen::Matrix3d rolled = PoseFromNed(0, 0, 0, 0.3, 0, 0).q_world_body.toRotationMatrix();
+  const Eigen::Matrix3d rolled = PoseFromNed(0, 0, 0, 0.3, 0, 0).q_world_flu.toRotationMatrix();
   EXPECT_NEAR((rolled * Eigen::Vector3d::UnitY()).z(), std::sin(0.3), 1e-12);
 
   // Pitch up (theta > 0): the nose rises.
-  const Eigen::Matrix3d pitched = PoseFromNed(0, 0, 0, 0, 0.2, 0).q_world_body.toRotationMatrix();
+  const Eigen::Matrix3d pitched = PoseFromNed(0, 0, 0, 0, 0.2, 0).q_world_flu.toRotationMatrix();
   EXPECT_NEAR((pitched * Eigen::Vector3d::UnitX()).z(), std::sin(0.2), 1e-12);
 }
 
@@ -355,7 +355,7 @@ TEST(PoseFromNedTest, InvertsTheCortexConversionOfTheLogs) {
   for (int k = 0; k < 200; ++k) {
     sim::TruthState truth;
     truth.p_world_m = Eigen::Vector3d(2 * u(rng), 2 * u(rng), 1 + u(rng));
-    truth.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(3.1 * u(rng), Eigen::Vector3d::UnitZ()) *
+    truth.q_world_flu = Eigen::Quaterniond(Eigen::AngleAxisd(3.1 * u(rng), Eigen::Vector3d::UnitZ()) *
                                             Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d::UnitY()) *
                                             Eigen::AngleAxisd(0.6 * u(rng), Eigen::Vector3d::UnitX()));
     const groundstation::CortexSample s = groundstation::ToNed(truth);
@@ -363,7 +363,7 @@ TEST(PoseFromNedTest, InvertsTheCortexConversionOfTheLogs) {
     const VehiclePose back = PoseFromNed(s.p_ned_m.x(), s.p_ned_m.y(), s.p_ned_m.z(), s.euler_rad.x(),
                                          s.euler_rad.y(), s.euler_rad.z());
     EXPECT_TRUE(back.p_world_m.isApprox(truth.p_world_m, 1e-12)) << k;
-    EXPECT_NEAR(back.q_world_body.angularDistance(truth.q_world_body), 0.0, 1e-9) << k;
+    EXPECT_NEAR(back.q_world_flu.angularDistance(truth.q_world_flu), 0.0, 1e-9) << k;
   }
 }
 
