@@ -1,12 +1,23 @@
+# hexsim_frames: the frame conversions (frames.h) and the simulator's truth as plain
+# data (truth_state.h, vehicle_params.h). Eigen only, no MuJoCo: the FlightCtrl and
+# Ground Station emulators consume truth through it without linking the physics.
+add_library(hexsim_frames INTERFACE)
+target_include_directories(hexsim_frames INTERFACE ${HEXSIM_SOURCE_DIR})
+target_link_libraries(hexsim_frames INTERFACE Eigen3::Eigen)
+
+# hexsim_standard_normal: the ziggurat normal draws of the noise models (IMU, gusts).
+# C++ standard library only.
+add_library(hexsim_standard_normal STATIC standard_normal.cc)
+target_include_directories(hexsim_standard_normal PUBLIC ${HEXSIM_SOURCE_DIR})
+
 # Physics core: the MuJoCo world, the rotor-force model, motors and environment.
 add_library(hexsim_core STATIC
   environment.cc
   model_params.cc
   motor_model.cc
   rotor_forces.cc
-  standard_normal.cc
   world.cc)
 target_include_directories(hexsim_core PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_core PUBLIC mujoco::mujoco Eigen3::Eigen)
+target_link_libraries(hexsim_core PUBLIC hexsim_frames hexsim_standard_normal mujoco::mujoco Eigen3::Eigen)
 # DefaultRoomModelPath() points into the source tree's models/ folder.
 target_compile_definitions(hexsim_core PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")

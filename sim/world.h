@@ -29,6 +29,7 @@
 
 #include "sim/environment.h"
 #include "sim/model_params.h"
+#include "sim/truth_state.h"
 #include "sim/vehicle_params.h"
 
 namespace hexsim::sim {
@@ -41,20 +42,6 @@ struct WorldOptions {
   /// vehicle mass instead (mass and inertia scaled together). Geometric items (arm_length,
   /// alpha, h) must still agree with the model's geometry.
   std::map<std::string, double> param_overrides;
-};
-
-/// Ground truth of the vehicle at one instant, in MuJoCo's frames.
-struct TruthState {
-  double t_s = 0.0;                                               ///< sim time
-  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();            ///< CoM position, world (z up)
-  Eigen::Quaterniond q_world_flu = Eigen::Quaterniond::Identity();  ///< body FLU -> world
-  Eigen::Vector3d v_flu_m_s = Eigen::Vector3d::Zero();           ///< CoM velocity in body FLU
-  Eigen::Vector3d v_world_m_s = Eigen::Vector3d::Zero();          ///< CoM velocity in world
-  Eigen::Vector3d w_flu_rad_s = Eigen::Vector3d::Zero();         ///< angular velocity, body FLU
-  Eigen::Vector3d f_imu_flu_m_s2 = Eigen::Vector3d::Zero();      ///< specific force at the IMU site, body FLU
-  RotorArray omega{};        ///< motor speeds, MikroKopter motor units (0-255)
-  RotorArray omega_des{};    ///< clamped motor setpoints in force
-  bool on_ground = false;    ///< landing gear touching the floor
 };
 
 /// The room and vehicle as a MuJoCo model and data, the rotor-force "plugin" and the

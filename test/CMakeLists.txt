@@ -22,6 +22,9 @@ add_subdirectory(sim)
 add_subdirectory(bridge/flightctrl)
 add_subdirectory(bridge/groundstation)
 add_subdirectory(bridge/hexgs)
+# The emulators' link rule (bridge/CMakeLists.txt): truth as plain data, no MuJoCo.
+hexsim_gtest(bridge_emulators_link_test SOURCES bridge/emulators_link_test.cc
+             LIBS hexsim_flightctrl hexsim_groundstation)
 add_subdirectory(fsw)
 add_subdirectory(sim/render)
 add_subdirectory(sim/app)

@@ -1,5 +1,6 @@
 # hexsim_flightctrl: the emulated MikroKopter FlightCtrl board (protocol, IMU, inner
-# loop, RC transmitter, serial line timing) and its pty/serial link.
+# loop, RC transmitter, serial line timing) and its pty/serial link. It takes the
+# simulator's truth as plain data (hexsim_frames) and does not link MuJoCo.
 add_library(hexsim_flightctrl STATIC
   flightctrl_params.cc
   imu_model.cc
@@ -10,4 +11,4 @@ add_library(hexsim_flightctrl STATIC
   flightctrl_link.cc
 )
 target_include_directories(hexsim_flightctrl PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_flightctrl PUBLIC hexsim_wire hexsim_core)
+target_link_libraries(hexsim_flightctrl PUBLIC hexsim_wire hexsim_frames hexsim_standard_normal)

@@ -29,7 +29,8 @@
 #include "bridge/flightctrl/serial_line.h"
 #include "bridge/wire/mk_frame.h"
 #include "bridge/wire/mk_messages.h"
-#include "sim/world.h"
+#include "sim/truth_state.h"
+#include "sim/vehicle_params.h"
 
 namespace hexsim::flightctrl {
 
@@ -114,14 +115,17 @@ class FlightCtrlEmulator {
 
   /// At world.time_s(): acts on PC frames whose last byte has arrived, updates arming
   /// from the RC script, runs the inner loop if its period is due and sends the motor
-  /// setpoints (0 = off) to `world`. Call before every physics step.
-  void BeforePhysicsStep(sim::World& world) { world.SetMotorSetpoints(Control(world.time_s())); }
+  /// setpoints (0 = off) to `world`. Call before every physics step. `PhysicsWorld` is
+  /// sim::World; a template parameter so that the board does not link the physics.
+  template <typename PhysicsWorld>
+  void BeforePhysicsStep(PhysicsWorld& world) { world.SetMotorSetpoints(Control(world.time_s())); }
 
   /// At world.time_s() after a step: samples the IMU when the inner loop is due (see
   /// Sense; the world's truth is read only then), acts on PC frames that have arrived,
   /// and queues `D` and `C` frames that are due (a due frame waits until the TX line
-  /// is idle, as the firmware waits for txd_complete).
-  void AfterPhysicsStep(const sim::World& world) {
+  /// is idle, as the firmware waits for txd_complete). `PhysicsWorld` is sim::World.
+  template <typename PhysicsWorld>
+  void AfterPhysicsStep(const PhysicsWorld& world) {
     const double t_s = world.time_s();
     Sense(t_s, ImuSampleDue(t_s) ? ImuTruthFromWorld(world.Truth()) : ImuTruth{});
   }

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "sim/standard_normal.h"
-#include "sim/world.h"
+#include "sim/vehicle_params.h"
 
 namespace hexsim::flightctrl {
 

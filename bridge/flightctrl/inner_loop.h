@@ -7,7 +7,7 @@
 
 #include "bridge/flightctrl/flightctrl_params.h"
 #include "bridge/flightctrl/imu_model.h"
-#include "sim/world.h"
+#include "sim/vehicle_params.h"
 
 namespace hexsim::flightctrl {
 

@@ -11,10 +11,11 @@ target_include_directories(hexsim_gs_stage PUBLIC ${HEXSIM_SOURCE_DIR})
 target_link_libraries(hexsim_gs_stage PUBLIC hexsim_wire Eigen3::Eigen)
 
 # hexsim_groundstation: the Ground Station emulator (Cortex stage on simulator truth +
-# the Ground Station stage), transport-agnostic; the runner moves the bytes.
+# the Ground Station stage), transport-agnostic; the runner moves the bytes. It takes
+# the simulator's truth as plain data (hexsim_frames) and does not link MuJoCo.
 add_library(hexsim_groundstation STATIC
   cortex.cc
   gs_emulator.cc
 )
 target_include_directories(hexsim_groundstation PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_groundstation PUBLIC hexsim_gs_stage hexsim_core)
+target_link_libraries(hexsim_groundstation PUBLIC hexsim_gs_stage hexsim_frames)

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bridge/groundstation/cortex_sample.h"
-#include "sim/world.h"
+#include "sim/truth_state.h"
 
 namespace hexsim::groundstation {
 

@@ -15,7 +15,7 @@
 
 #include "bridge/groundstation/cortex.h"
 #include "bridge/groundstation/ground_station.h"
-#include "sim/world.h"
+#include "sim/truth_state.h"
 
 namespace hexsim::groundstation {
 

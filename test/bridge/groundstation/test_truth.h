@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "sim/world.h"
+#include "sim/truth_state.h"
 
 namespace hexsim::groundstation::testing {
 
