@@ -1,9 +1,9 @@
 // The simulated world: the MoCap room with the HexaKopter in it, stepped by MuJoCo.
 //
 // This is the physics core's public API. Everything here speaks MuJoCo's native
-// frame: world z up (x, y horizontal), body frame x forward, y left, z up (FLU).
-// The conversion to NED/FRD happens once, in the Ground Station emulator's Cortex
-// stage, and (for the IMU) inside the FlightCtrl emulator's board-axis model.
+// frame: world x north, y west, z up, body frame x forward, y left, z up (FLU).
+// sim/frames.h converts to NED/FRD; the truth is converted in the Ground Station
+// emulator's Cortex stage and (for the IMU) in the FlightCtrl emulator's board axes.
 //
 // The rotor-force "plugin": MuJoCo 2.2 has no plugin API, and its mjcb_passive hook is a
 // process-wide function pointer. The World therefore splits every step: after MuJoCo's
@@ -29,6 +29,7 @@
 
 #include "sim/environment.h"
 #include "sim/model_params.h"
+#include "sim/truth_state.h"
 #include "sim/vehicle_params.h"
 
 namespace hexsim::sim {
@@ -41,20 +42,6 @@ struct WorldOptions {
   /// vehicle mass instead (mass and inertia scaled together). Geometric items (arm_length,
   /// alpha, h) must still agree with the model's geometry.
   std::map<std::string, double> param_overrides;
-};
-
-/// Ground truth of the vehicle at one instant, in MuJoCo's frames.
-struct TruthState {
-  double t_s = 0.0;                                               ///< sim time
-  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();            ///< CoM position, world (z up)
-  Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();  ///< body FLU -> world
-  Eigen::Vector3d v_body_m_s = Eigen::Vector3d::Zero();           ///< CoM velocity in body FLU
-  Eigen::Vector3d v_world_m_s = Eigen::Vector3d::Zero();          ///< CoM velocity in world
-  Eigen::Vector3d w_body_rad_s = Eigen::Vector3d::Zero();         ///< angular velocity, body FLU
-  Eigen::Vector3d f_imu_body_m_s2 = Eigen::Vector3d::Zero();      ///< specific force at the IMU site, body FLU
-  RotorArray omega{};        ///< motor speeds, MikroKopter motor units (0-255)
-  RotorArray omega_des{};    ///< clamped motor setpoints in force
-  bool on_ground = false;    ///< landing gear touching the floor
 };
 
 /// The room and vehicle as a MuJoCo model and data, the rotor-force "plugin" and the
@@ -103,9 +90,9 @@ class World {
   /// model the feet are placed at z = 0 and not settled.
   void ResetOnFloor(double x_m, double y_m, double yaw_rad);
   /// Sets the vehicle's CoM position, attitude and velocities, keeping time, motors and
-  /// environment; for tests and scenario initial states. `q_world_body` is normalised.
-  void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_body,
-                const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_body_rad_s);
+  /// environment; for tests and scenario initial states. `q_world_flu` is normalised.
+  void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_flu,
+                const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_flu_rad_s);
 
   /// Advances one physics step: integrates MuJoCo's accelerations, advances the motors
   /// (eq. (15), exact) and the gusts, then computes kinematics, contacts, rotor forces and

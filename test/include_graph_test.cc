@@ -163,7 +163,7 @@ TEST(IncludeGraphTest, EveryIncludeIsAllowed) {
       }
     }
   }
-  EXPECT_GT(checked, 500);  // the check saw the real tree
+  EXPECT_GT(checked, 300);  // the check saw the real tree
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include "bridge/schema/schema.h"
 
 #include "sim/standard_normal.h"
-#include "sim/world.h"
+#include "sim/vehicle_params.h"
 
 namespace hexsim::flightctrl {
 

@@ -14,9 +14,10 @@
 #include <regex>
 #include <sstream>
 
-#include "bridge/schema/yaml_schema.h"
 #include "bridge/flightctrl/flightctrl_emulator.h"
 #include "bridge/groundstation/gs_emulator.h"
+#include "bridge/schema/yaml_schema.h"
+#include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/wire/pty.h"
@@ -25,7 +26,7 @@
 #include "sim/app/fault_schedule.h"
 #include "sim/app/progress.h"
 #include "sim/app/truth_log.h"
-#include "bridge/wire/check.h"
+#include "sim/frames.h"
 
 namespace hexsim::app {
 namespace fs = std::filesystem;
@@ -479,10 +480,9 @@ RunOutcome LockstepRun::Run() {
 }  // namespace
 
 void PlaceVehicle(const Scenario& scenario, sim::World* world) {
-  // NED and MuJoCo's world differ by the flip of y and z (cortex.h), its own inverse;
-  // a heading about "down" is minus the yaw about MuJoCo's "up".
-  const Eigen::Vector3d p_world = groundstation::FlipYZ(scenario.initial.p_ned_m);
-  const double yaw_world = -scenario.initial.psi_rad;
+  // The initial state is given in NED (sim/frames.h).
+  const Eigen::Vector3d p_world = sim::WorldFromNed(scenario.initial.p_ned_m);
+  const double yaw_world = sim::WorldYawFromNedYaw(scenario.initial.psi_rad);
   if (scenario.initial.on_floor) {
     world->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
   } else {

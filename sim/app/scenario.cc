@@ -4,6 +4,7 @@
 
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/constants.h"
+#include "sim/frames.h"
 
 namespace hexsim::app {
 namespace {
@@ -12,9 +13,6 @@ using schema::Choices;
 using schema::YamlReader;
 
 constexpr double kBig = 1e300;
-
-// MuJoCo's world is x north, y west, z up; the scenario gives the wind in NED.
-Eigen::Vector3d FlipYZ(const Eigen::Vector3d& v) { return {v.x(), -v.y(), -v.z()}; }
 
 // One `faults:` entry: the type, then the keys that type has.
 template <class V>
@@ -109,9 +107,10 @@ void VisitScenario(V& v, Scenario& s) {
     v.Bool("on_floor", s.initial.on_floor);
   });
   v.Section("environment", [&] {
-    Eigen::Vector3d wind_ned_m_s = FlipYZ(s.world.environment.wind_world_m_s);
+    // The scenario gives the wind in NED, the world takes it in MuJoCo's frame.
+    Eigen::Vector3d wind_ned_m_s = sim::NedFromWorld(s.world.environment.wind_world_m_s);
     v.Nums("wind_ned_m_s", wind_ned_m_s, -kBig, kBig);
-    s.world.environment.wind_world_m_s = FlipYZ(wind_ned_m_s);
+    s.world.environment.wind_world_m_s = sim::WorldFromNed(wind_ned_m_s);
     VisitParams(v, s.world.environment);
   });
   v.Section("rc", [&] { VisitRc(v, s.rc); });

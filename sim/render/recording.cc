@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "sim/frames.h"
 #include "sim/model_params.h"
 #include "sim/render/run_log.h"
 
@@ -100,7 +101,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
   std::vector<Eigen::Vector3d> reference;
   if (control) {
     for (size_t r = 0; r < control->rows(); ++r) {
-      const Eigen::Vector3d p = WorldFromNed(control->values[1][r], control->values[2][r], control->values[3][r]);
+      const Eigen::Vector3d p = sim::WorldFromNed({control->values[1][r], control->values[2][r], control->values[3][r]});
       if (reference.empty() || (reference.back() - p).norm() >= options.recording.trail_spacing_m ||
           r + 1 == control->rows()) {
         reference.push_back(p);
@@ -143,7 +144,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
     const double span = t_truth[b] - t_truth[a];
     const double w = span > 0.0 ? std::clamp((t - t_truth[a]) / span, 0.0, 1.0) : 0.0;
     in.vehicle.p_world_m = (1.0 - w) * truth_pose[a].p_world_m + w * truth_pose[b].p_world_m;
-    in.vehicle.q_world_body = truth_pose[a].q_world_body.slerp(w, truth_pose[b].q_world_body);
+    in.vehicle.q_world_flu = truth_pose[a].q_world_flu.slerp(w, truth_pose[b].q_world_flu);
     sim::RotorArray omega{};
     for (int i = 0; i < sim::kNumRotors; ++i) {
       omega[i] = (1.0 - w) * truth.values[7 + i][a] + w * truth.values[7 + i][b];
@@ -176,7 +177,7 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
       control_row = LatestRow(control->values[0], t, control_row);
       if (control_row >= 0) {
         const size_t r = static_cast<size_t>(control_row);
-        in.reference_now_world_m = WorldFromNed(control->values[1][r], control->values[2][r], control->values[3][r]);
+        in.reference_now_world_m = sim::WorldFromNed({control->values[1][r], control->values[2][r], control->values[3][r]});
         in.overlay.track_error_m = (in.vehicle.p_world_m - *in.reference_now_world_m).norm();
       }
     }
@@ -232,7 +233,7 @@ void LiveRecorder::OnStep(const sim::World& world, const LiveExtras& extras) {
   FrameInput in;
   in.t_s = t;
   in.vehicle.p_world_m = truth.p_world_m;
-  in.vehicle.q_world_body = truth.q_world_body;
+  in.vehicle.q_world_flu = truth.q_world_flu;
   in.prop_angle_rad = spinner_.angles_rad();
   in.trail = &trail_.points();
   in.estimate = extras.estimate;

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "sim/frames.h"
+
 namespace hexsim::sim {
 namespace {
 
@@ -40,9 +42,6 @@ Layout MakeLayout() {
   return l;
 }
 
-// Body FRD from FLU and back: (x, -y, -z).
-Eigen::Vector3d Frd(const Eigen::Vector3d& flu) { return Eigen::Vector3d(flu.x(), -flu.y(), -flu.z()); }
-
 TEST(RotorWrench, HoverThrustBalancesWeightWithNoMoment) {
   const Layout l = MakeLayout();
   const double m = 2.0, g = 9.81;
@@ -64,26 +63,26 @@ TEST(RotorWrench, ForceSumIsEq8ForRandomStates) {
   for (int trial = 0; trial < 100; ++trial) {
     RotorInputs in;
     for (double& w : in.omega) w = speed(rng);
-    in.v_air_body_m_s = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));
-    in.w_body_rad_s = Eigen::Vector3d(rate(rng), rate(rng), rate(rng));
+    in.v_air_flu_m_s = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));
+    in.w_flu_rad_s = Eigen::Vector3d(rate(rng), rate(rng), rate(rng));
     const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
 
     const Eigen::Vector3d k_b(0, 0, 1);
-    const Eigen::Vector3d v = Frd(in.v_air_body_m_s);
-    const Eigen::Vector3d omega = Frd(in.w_body_rad_s);
+    const Eigen::Vector3d v = FrdFromFlu(in.v_air_flu_m_s);
+    const Eigen::Vector3d omega = FrdFromFlu(in.w_flu_rad_s);
     const Eigen::Vector3d v_perp(v.x(), v.y(), 0.0);
     double sum_w = 0.0, sum_w2 = 0.0;
     Eigen::Vector3d sum_w_ag = Eigen::Vector3d::Zero();
     for (int i = 0; i < kNumRotors; ++i) {
       sum_w += in.omega[i];
       sum_w2 += in.omega[i] * in.omega[i];
-      const Eigen::Vector3d ag = Frd(l.r[i]) + l.p.h_m * k_b;  // AG_i = GG_i - GA, GA = -h k_b
+      const Eigen::Vector3d ag = FrdFromFlu(l.r[i]) + l.p.h_m * k_b;  // AG_i = GG_i - GA, GA = -h k_b
       sum_w_ag += in.omega[i] * ag;
     }
     const Eigen::Vector3d eq8 = -l.p.k_F * sum_w2 * k_b -
                                 sum_w * (l.p.lambda_1 * v_perp - l.p.lambda_2_prime * omega.cross(k_b)) +
                                 omega.z() * l.p.lambda_1 * sum_w_ag.cross(k_b);
-    EXPECT_LT((Frd(w.force_body_N) - eq8).norm(), 1e-12 * eq8.norm()) << trial;
+    EXPECT_LT((FrdFromFlu(w.force_body_N) - eq8).norm(), 1e-12 * eq8.norm()) << trial;
   }
 }
 
@@ -94,7 +93,7 @@ TEST(RotorWrench, YawMomentFollowsEq12ThirdRow) {
   in.omega = {150, 130, 150, 130, 150, 130};
   const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
   const double expected = -l.p.k_M * 3.0 * (150.0 * 150.0 - 130.0 * 130.0);
-  EXPECT_NEAR(Frd(w.torque_body_N_m).z(), expected, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).z(), expected, 1e-12);
   EXPECT_LT(expected, 0.0);
 }
 
@@ -109,15 +108,15 @@ TEST(RotorWrench, RollAndPitchMomentsFollowEq12) {
   const double l1 = l.p.arm_length_m, l2 = l1 * std::sin(kPi / 3), l3 = l1 * std::cos(kPi / 3);
   const double L = -l.p.k_F * l2 * (sq(2) + sq(3) - sq(5) - sq(6));
   const double M = -l.p.k_F * l1 * (sq(4) - sq(1)) - l.p.k_F * l3 * (sq(3) + sq(5) - sq(2) - sq(6));
-  EXPECT_NEAR(Frd(w.torque_body_N_m).x(), L, 1e-12);
-  EXPECT_NEAR(Frd(w.torque_body_N_m).y(), M, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).x(), L, 1e-12);
+  EXPECT_NEAR(FrdFromFlu(w.torque_body_N_m).y(), M, 1e-12);
 }
 
 TEST(RotorWrench, FailedRotorAndGroundEffect) {
   const Layout l = MakeLayout();
   RotorInputs in;
   in.omega.fill(140.0);
-  in.v_air_body_m_s = Eigen::Vector3d(1.0, 0.5, 0.0);
+  in.v_air_flu_m_s = Eigen::Vector3d(1.0, 0.5, 0.0);
   in.failed[0] = true;
   const BodyWrench failed = RotorWrench(l.p, l.r, l.axis, in);
   EXPECT_NEAR(failed.force_body_N.z(), 5.0 * l.p.k_F * 140.0 * 140.0, 1e-12);
