@@ -38,6 +38,33 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # from the build tree; every such path can be overridden on the command line.
 set(HEXSIM_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# hexsim_headers(TARGET HEADERS...): the library's include interface. Each header (a
+# path relative to the current folder) is linked into <build>/include/TARGET/ under its
+# path in the tree, and that folder is the target's public include root: a library
+# compiles against its own headers and those of the libraries it links, and no others
+# (docs/architecture.md; test/include_graph_test.cc checks the same rule on the sources).
+function(hexsim_headers target)
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(RELATIVE_PATH folder ${HEXSIM_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(header ${ARGN})
+    set(link ${root}/${folder}/${header})
+    get_filename_component(dir ${link} DIRECTORY)
+    file(MAKE_DIRECTORY ${dir})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${header} ${link} SYMBOLIC)
+  endforeach()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
+# Every header of the current folder (for a folder that holds one library).
+macro(hexsim_folder_headers var)
+  file(GLOB ${var} RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.h)
+endmacro()
+
 include(CTest)
 enable_testing()
 include(GoogleTest)

@@ -14,7 +14,8 @@ add_library(hexfsw_app STATIC
   log_rows.cc
   logging.cc
 )
-target_include_directories(hexfsw_app PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_folder_headers(fsw_headers)
+hexsim_headers(hexfsw_app ${fsw_headers})
 target_link_libraries(hexfsw_app PUBLIC hexsim_wire hexfsw_estimation hexfsw_control
   hexsim_schema Eigen3::Eigen yaml-cpp)
 

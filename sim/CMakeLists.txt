@@ -2,13 +2,13 @@
 # data (truth_state.h, vehicle_params.h). Eigen only, no MuJoCo: the FlightCtrl and
 # Ground Station emulators consume truth through it without linking the physics.
 add_library(hexsim_frames INTERFACE)
-target_include_directories(hexsim_frames INTERFACE ${HEXSIM_SOURCE_DIR})
+hexsim_headers(hexsim_frames frames.h truth_state.h vehicle_params.h)
 target_link_libraries(hexsim_frames INTERFACE Eigen3::Eigen)
 
 # hexsim_standard_normal: the ziggurat normal draws of the noise models (IMU, gusts).
 # C++ standard library only.
 add_library(hexsim_standard_normal STATIC standard_normal.cc)
-target_include_directories(hexsim_standard_normal PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_headers(hexsim_standard_normal standard_normal.h)
 
 # Physics core: the MuJoCo world, the rotor-force model, motors and environment.
 add_library(hexsim_core STATIC
@@ -17,7 +17,8 @@ add_library(hexsim_core STATIC
   motor_model.cc
   rotor_forces.cc
   world.cc)
-target_include_directories(hexsim_core PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_core PUBLIC hexsim_frames hexsim_standard_normal mujoco::mujoco Eigen3::Eigen)
+hexsim_headers(hexsim_core environment.h model_params.h motor_model.h rotor_forces.h world.h)
+target_link_libraries(hexsim_core PUBLIC hexsim_frames hexsim_standard_normal hexsim_param_schema
+  mujoco::mujoco Eigen3::Eigen)
 # DefaultRoomModelPath() points into the source tree's models/ folder.
 target_compile_definitions(hexsim_core PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")

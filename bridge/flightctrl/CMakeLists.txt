@@ -10,5 +10,6 @@ add_library(hexsim_flightctrl STATIC
   flightctrl_emulator.cc
   flightctrl_link.cc
 )
-target_include_directories(hexsim_flightctrl PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_flightctrl PUBLIC hexsim_wire hexsim_frames hexsim_standard_normal)
+hexsim_folder_headers(flightctrl_headers)
+hexsim_headers(hexsim_flightctrl ${flightctrl_headers})
+target_link_libraries(hexsim_flightctrl PUBLIC hexsim_param_schema hexsim_wire hexsim_frames hexsim_standard_normal)

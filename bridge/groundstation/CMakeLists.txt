@@ -7,8 +7,8 @@ add_library(hexsim_gs_stage STATIC
   ground_station.cc
   random.cc
 )
-target_include_directories(hexsim_gs_stage PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_gs_stage PUBLIC hexsim_wire Eigen3::Eigen)
+hexsim_headers(hexsim_gs_stage cortex_sample.h dirty_derivative.h ground_station.h random.h)
+target_link_libraries(hexsim_gs_stage PUBLIC hexsim_param_schema hexsim_wire Eigen3::Eigen)
 
 # hexsim_groundstation: the Ground Station emulator (Cortex stage on simulator truth +
 # the Ground Station stage), transport-agnostic; the runner moves the bytes. It takes
@@ -17,5 +17,5 @@ add_library(hexsim_groundstation STATIC
   cortex.cc
   gs_emulator.cc
 )
-target_include_directories(hexsim_groundstation PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_headers(hexsim_groundstation cortex.h gs_emulator.h)
 target_link_libraries(hexsim_groundstation PUBLIC hexsim_gs_stage hexsim_frames)

@@ -6,7 +6,8 @@ add_library(hexsim_hexgs STATIC
   mocap_pose.cc
   relay.cc
 )
-target_include_directories(hexsim_hexgs PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_folder_headers(hexgs_headers)
+hexsim_headers(hexsim_hexgs ${hexgs_headers})
 target_link_libraries(hexsim_hexgs PUBLIC hexsim_gs_stage hexsim_schema hexsim_wire yaml-cpp Eigen3::Eigen)
 
 # hexgs: the relay executable (runs on the ground computer beside the MoCap system).

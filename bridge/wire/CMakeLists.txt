@@ -1,7 +1,8 @@
 # hexsim_wire: everything that crosses a process boundary. Linked by both hexsim
 # and hexfsw, so it may use the C++ standard library and POSIX only.
 add_library(hexsim_wire STATIC check.cc clock.cc)
-target_include_directories(hexsim_wire PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_folder_headers(wire_headers)
+hexsim_headers(hexsim_wire ${wire_headers})
 target_link_libraries(hexsim_wire PUBLIC Threads::Threads)
 
 # MikroKopter serial protocol and the serial/pty transports.

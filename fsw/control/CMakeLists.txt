@@ -9,5 +9,6 @@ add_library(hexfsw_control STATIC
   trajectories.cc
   trajectory.cc
 )
-target_include_directories(hexfsw_control PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexfsw_control PUBLIC Eigen3::Eigen)
+hexsim_folder_headers(control_headers)
+hexsim_headers(hexfsw_control ${control_headers})
+target_link_libraries(hexfsw_control PUBLIC hexsim_param_schema hexsim_wire Eigen3::Eigen)

@@ -8,5 +8,6 @@ add_library(hexfsw_estimation STATIC
   estimator.cc
   ground_anchor.cc
 )
-target_include_directories(hexfsw_estimation PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexfsw_estimation PUBLIC hexsim_wire Eigen3::Eigen)
+hexsim_folder_headers(estimation_headers)
+hexsim_headers(hexfsw_estimation ${estimation_headers})
+target_link_libraries(hexfsw_estimation PUBLIC hexsim_param_schema hexsim_wire Eigen3::Eigen)

@@ -18,7 +18,8 @@ add_library(hexsim_app STATIC
   fc_emulator_command.cc
   gs_emulator_command.cc
 )
-target_include_directories(hexsim_app PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_folder_headers(app_headers)
+hexsim_headers(hexsim_app ${app_headers})
 target_link_libraries(hexsim_app PUBLIC
   hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_schema
   hexsim_wire

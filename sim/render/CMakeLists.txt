@@ -7,6 +7,7 @@ add_library(hexsim_render STATIC
   run_log.cc
   video_bench.cc
   video_writer.cc)
-target_include_directories(hexsim_render PUBLIC ${HEXSIM_SOURCE_DIR})
+hexsim_folder_headers(render_headers)
+hexsim_headers(hexsim_render ${render_headers})
 target_link_libraries(hexsim_render PUBLIC
   hexsim_core mujoco::mujoco Eigen3::Eigen PkgConfig::OSMESA Threads::Threads)

@@ -4,7 +4,6 @@ function(hexsim_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
-  target_include_directories(${name} PRIVATE ${HEXSIM_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 endfunction()
 
