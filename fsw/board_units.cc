@@ -1,9 +1,9 @@
 #include "fsw/board_units.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/mk_debug_layout.h"
 
 namespace hexsim::fsw {
@@ -41,7 +41,7 @@ BoardSample FromDebugOut(const wire::mk::DebugOut& debug, double t_s, const Debu
 
 ExternControlFields ToExternControl(const AttitudeCommand& command, const VehicleConfig& vehicle,
                                     const ExternControlUnits& units) {
-  assert(vehicle.k_F_N_per_unit2 > 0.0);
+  HEXSIM_CHECK(vehicle.k_F_N_per_unit2 > 0.0);
   ExternControlFields out;
   // Thrust shared by six equal rotors, T = 6 k_F omega^2 (eq. (1)).
   const double omega = std::sqrt(std::max(command.thrust_N, 0.0) / (6.0 * vehicle.k_F_N_per_unit2));

@@ -35,8 +35,8 @@ struct ExternControlFields {
 /// Maps an SI command to ExternControl units: gas = omega = sqrt(T / (6 k_F)) (eq. (1)
 /// with equal rotors), nick = theta / nick_rad_per_unit, roll = phi / roll_rad_per_unit,
 /// yaw = r / yaw_rad_s_per_unit, each rounded to the nearest unit and clamped to the
-/// table's limits. Preconditions: finite command, k_F > 0, non-zero scales (the config
-/// loader guarantees both).
+/// table's limits. Preconditions: finite command, k_F > 0 (checked, aborts), non-zero
+/// scales (the config loader guarantees the last two).
 ExternControlFields ToExternControl(const AttitudeCommand& command, const VehicleConfig& vehicle,
                                     const ExternControlUnits& units);
 

@@ -1,8 +1,8 @@
 #include "fsw/fc_session.h"
 
 #include <algorithm>
-#include <cassert>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/mk_debug_layout.h"
 
 namespace hexsim::fsw {
@@ -15,7 +15,7 @@ FcSession::FcSession(const SerialConfig& serial) : serial_(serial) {}
 uint8_t FcSession::next_frame() const { return last_frame_ == 255 ? 1 : last_frame_ + 1; }
 
 std::vector<mk::Message> FcSession::Start(double t_s) {
-  assert(phase_ == FcPhase::kIdle);
+  HEXSIM_CHECK(phase_ == FcPhase::kIdle);
   phase_ = FcPhase::kVersion;
   start_t_s_ = t_s;
   std::vector<mk::Message> burst;
@@ -121,7 +121,7 @@ bool FcSession::StartupTimedOut(double t_s) const {
 
 void FcSession::AnswerDebug(double t_s, mk::ExternControl extern_control,
                             std::vector<mk::Message>* burst) {
-  assert(phase_ == FcPhase::kRunning);
+  HEXSIM_CHECK(phase_ == FcPhase::kRunning);
   // Housekeeping first: renew the subscription before it lapses.
   if (t_s - last_renew_t_s_ >= serial_.debug_renew_s) {
     burst->push_back(mk::DebugRequest{static_cast<uint8_t>(serial_.debug_interval_10ms)});

@@ -52,7 +52,7 @@ class FcSession {
   explicit FcSession(const SerialConfig& serial);
 
   /// Begins the handshake at `t_s`; returns the first request (`v`).
-  /// Precondition (asserted): called once, in phase kIdle.
+  /// Precondition (checked, aborts): called once, in phase kIdle.
   std::vector<wire::mk::Message> Start(double t_s);
 
   /// Handles one message received at `t_s`; appends the answer frames for the
@@ -71,7 +71,7 @@ class FcSession {
   /// Completes the answer to a `D` frame received at `t_s`: appends the `d` renewal
   /// when debug_renew_s has passed since the last `d`, then `extern_control` with the
   /// next frame counter (1..255, never 0) as the last frame. Missing confirms older than
-  /// confirm_timeout_frames are counted here. Precondition: phase kRunning.
+  /// confirm_timeout_frames are counted here. Precondition (checked, aborts): phase kRunning.
   void AnswerDebug(double t_s, wire::mk::ExternControl extern_control,
                    std::vector<wire::mk::Message>* burst);
 

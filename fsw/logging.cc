@@ -1,10 +1,11 @@
 #include "fsw/logging.h"
 
-#include <cassert>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
 #include <sys/stat.h>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -55,7 +56,7 @@ const char* RunLog::CameraHeader() {
 
 RunLog::RunLog(const std::string& dir, double flush_period_s)
     : dir_(dir), flush_period_s_(flush_period_s) {
-  assert(flush_period_s > 0.0);
+  HEXSIM_CHECK(flush_period_s > 0.0);
   MakeDirectories(dir_);
   estimate_ = Open("estimate.csv");
   control_ = Open("control.csv");

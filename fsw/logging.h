@@ -64,7 +64,8 @@ class RunLog {
  public:
   /// Creates `dir` (and its parents) when missing, creates the four files (truncating
   /// old ones) and writes the CSV headers. Throws std::runtime_error naming the
-  /// directory or file and the system error on failure. Precondition: flush_period_s > 0.
+  /// directory or file and the system error on failure. Precondition (checked, aborts):
+  /// flush_period_s > 0.
   RunLog(const std::string& dir, double flush_period_s);
   /// Flushes and closes every file.
   ~RunLog();

@@ -7,6 +7,6 @@ add_library(hexsim_core STATIC
   standard_normal.cc
   world.cc)
 target_include_directories(hexsim_core PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexsim_core PUBLIC mujoco::mujoco Eigen3::Eigen)
+target_link_libraries(hexsim_core PUBLIC hexsim_check mujoco::mujoco Eigen3::Eigen)
 # DefaultRoomModelPath() points into the source tree's models/ folder.
 target_compile_definitions(hexsim_core PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")

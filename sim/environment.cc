@@ -1,9 +1,10 @@
 #include "sim/environment.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::sim {
 
@@ -18,7 +19,7 @@ void ValidateEnvironment(const EnvironmentOptions& o) {
 }
 
 Environment::Environment(const EnvironmentOptions& options, double dt_s) : options_(options) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   ValidateEnvironment(options_);
   // Exact discretisation: x' = phi x + sigma sqrt(1 - phi^2) n keeps the variance sigma^2.
   phi_ = std::exp(-dt_s / options_.gust_tau_s);
@@ -41,7 +42,6 @@ void Environment::Advance() {
 }
 
 double GroundEffectGain(double height_m, double prop_radius_m) {
-  assert(prop_radius_m > 0.0);
   // Cheeseman and Bennett (1955), limited to z >= R/2.
   const double z = std::max(height_m, 0.5 * prop_radius_m);
   const double ratio = prop_radius_m / (4.0 * z);

@@ -28,7 +28,8 @@ void ValidateEnvironment(const EnvironmentOptions& options);
 /// started from their stationary distribution, drawn from a std::mt19937_64 seeded by seed.
 class Environment {
  public:
-  /// Throws std::invalid_argument as ValidateEnvironment. Precondition: dt_s > 0.
+  /// Throws std::invalid_argument as ValidateEnvironment. Precondition (checked, aborts):
+  /// dt_s > 0.
   Environment(const EnvironmentOptions& options, double dt_s);
 
   /// Restarts the gust process from the seed.
@@ -52,7 +53,8 @@ class Environment {
 /// Cheeseman-Bennett ground effect, T_in_ground / T_free = 1 / (1 - (R / 4z)^2), for a rotor
 /// of radius `prop_radius_m` at height `height_m` above the floor. The height is limited
 /// below to R / 2 (gain 4/3), where the formula leaves its range of validity; far above the
-/// floor the gain tends to 1. Precondition: prop_radius_m > 0.
+/// floor the gain tends to 1. Precondition: prop_radius_m > 0, not checked here (it runs
+/// for every rotor at every physics step; the model loader checks the vehicle's radius).
 double GroundEffectGain(double height_m, double prop_radius_m);
 
 }  // namespace hexsim::sim

@@ -1,9 +1,10 @@
 #include "sim/model_params.h"
 
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <vector>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::sim {
 
@@ -256,7 +257,7 @@ void ScaleVehicleMass(mjModel* m, int body_id, double mass_kg, const std::string
 }
 
 void CopyBodyInertia(const mjModel& from, mjModel* to) {
-  assert(from.nbody == to->nbody);
+  HEXSIM_CHECK(from.nbody == to->nbody);
   for (int b = 0; b < from.nbody; ++b) {
     to->body_mass[b] = from.body_mass[b];
     for (int k = 0; k < 3; ++k) {

@@ -1,8 +1,9 @@
 #include "sim/motor_model.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::sim {
 
@@ -13,7 +14,7 @@ double ClampSetpoint(double omega_des, const VehicleParams& params) {
 }
 
 double MotorDecay(const VehicleParams& params, double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   return std::exp(-params.k_m_per_s * dt_s);
 }
 

@@ -18,7 +18,8 @@ struct MotorState {
 /// (disarmed, 0); anything else is clamped to [motor_min, motor_max]. NaN counts as off.
 double ClampSetpoint(double omega_des, const VehicleParams& params);
 
-/// The exact one-step decay factor exp(-k_m dt) of eq. (15). Precondition: dt_s > 0.
+/// The exact one-step decay factor exp(-k_m dt) of eq. (15). Precondition (checked,
+/// aborts): dt_s > 0.
 double MotorDecay(const VehicleParams& params, double dt_s);
 
 /// Advances every motor by one step of eq. (15) solved exactly for a setpoint held over the

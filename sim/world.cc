@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 
+#include "bridge/wire/check.h"
 #include "sim/motor_model.h"
 #include "sim/rotor_forces.h"
 
@@ -283,10 +282,7 @@ void World::SetMotorSpeeds(const RotorArray& omega) {
 }
 
 void World::SetMotorFailed(int index, bool failed) {
-  if (index < 0 || index >= kNumRotors) {
-    std::fprintf(stderr, "hexsim::sim::World::SetMotorFailed: motor index %d outside 0-5\n", index);
-    std::abort();
-  }
+  HEXSIM_CHECK_MSG(index >= 0 && index < kNumRotors, "motor index outside 0-5");
   impl_->motors.failed[index] = failed;
 }
 

@@ -1,12 +1,12 @@
 #include "bridge/flightctrl/flightctrl_emulator.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <limits>
 #include <type_traits>
 #include <variant>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/mk_debug_layout.h"
 
 namespace hexsim::flightctrl {
@@ -78,7 +78,7 @@ bool FlightCtrlEmulator::ExternalActive(double t_s) const {
 }
 
 const sim::RotorArray& FlightCtrlEmulator::Control(double t_s) {
-  assert(t_s + kTimeEps_s >= now_s_);
+  HEXSIM_CHECK(t_s + kTimeEps_s >= now_s_);
   now_s_ = std::max(now_s_, t_s);
   ProcessRx(t_s);
   rc_ = rc_tx_.At(t_s);
@@ -121,7 +121,7 @@ bool FlightCtrlEmulator::ImuSampleDue(double t_s) const {
 }
 
 void FlightCtrlEmulator::Sense(double t_s, const ImuTruth& truth) {
-  assert(t_s + kTimeEps_s >= now_s_);
+  HEXSIM_CHECK(t_s + kTimeEps_s >= now_s_);
   now_s_ = std::max(now_s_, t_s);
   // IMU sample over the time since the previous one, for the loop pass due now.
   const double dt_s = imu_started_ ? t_s - last_imu_s_ : params_.loop_period_s;

@@ -127,7 +127,8 @@ class FlightCtrlEmulator {
   }
 
   /// The physics-free half of BeforePhysicsStep: does the same at `t_s` and returns the
-  /// motor setpoints [motor units, 0 = off]. Precondition: t_s never decreases.
+  /// motor setpoints [motor units, 0 = off]. Precondition (checked, aborts): t_s never
+  /// decreases.
   const sim::RotorArray& Control(double t_s);
 
   /// The physics-free half of AfterPhysicsStep: the same at `t_s` with the IMU truth
@@ -135,7 +136,7 @@ class FlightCtrlEmulator {
   /// that uses it (ImuSampleDue), as the firmware's main loop takes its ADC values once
   /// per pass; a sample covers the time since the previous one (the first one period;
   /// a call at the same time samples nothing) and `truth` is ignored between samples.
-  /// Precondition: t_s never decreases.
+  /// Precondition (checked, aborts): t_s never decreases.
   void Sense(double t_s, const ImuTruth& truth);
 
   /// True when Sense(t_s, ...) samples the IMU: the first call, and whenever the inner

@@ -1,9 +1,10 @@
 #include "bridge/flightctrl/imu_model.h"
 
-#include <cassert>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -73,7 +74,7 @@ double ImuModel::Digitise(double value, double range, double lsb) {
 const ImuReading& ImuModel::Update(const Eigen::Vector3d& w_frd_rad_s,
                                    const Eigen::Vector3d& f_frd_m_s2,
                                    const sim::RotorArray& omega_unit, double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   const ImuParams& p = params_;
   const double sqrt_dt = std::sqrt(dt_s);
 

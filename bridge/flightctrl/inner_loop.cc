@@ -1,8 +1,9 @@
 #include "bridge/flightctrl/inner_loop.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -33,7 +34,7 @@ AttitudeFilter::AttitudeFilter(const FlightCtrlParams& params)
     : tau_s_(params.acc_correction_tau_s), window_(params.acc_correction_window) {}
 
 void AttitudeFilter::Update(const ImuReading& imu, double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   const Eigen::Vector3d& f = imu.f_frd_m_s2;
   const double f_rel = f.norm() / kGravity_m_s2;
   const bool acc_usable = std::abs(f_rel - 1.0) <= window_;
@@ -64,7 +65,7 @@ InnerLoop::InnerLoop(const FlightCtrlParams& params) : params_(params), attitude
 
 const sim::RotorArray& InnerLoop::Step(const ImuReading& imu, const StickSetpoint& sp, bool motors_on,
                                        double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   const FlightCtrlParams& P = params_;
   attitude_.Update(imu, dt_s);
 

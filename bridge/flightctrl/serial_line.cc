@@ -1,12 +1,15 @@
 #include "bridge/flightctrl/serial_line.h"
 
 #include <algorithm>
-#include <cassert>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::flightctrl {
 
 // 8N1: start bit, 8 data bits, stop bit.
-SerialLine::SerialLine(int baud) : byte_time_s_(10.0 / static_cast<double>(baud)) { assert(baud > 0); }
+SerialLine::SerialLine(int baud) : byte_time_s_(10.0 / static_cast<double>(baud)) {
+  HEXSIM_CHECK(baud > 0);
+}
 
 double SerialLine::Transmit(double t_s, size_t bytes) {
   const double start = std::max(t_s, busy_until_s_);

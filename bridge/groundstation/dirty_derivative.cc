@@ -1,6 +1,6 @@
 #include "bridge/groundstation/dirty_derivative.h"
 
-#include <cassert>
+#include "bridge/wire/check.h"
 
 namespace hexsim::groundstation {
 namespace {
@@ -8,7 +8,7 @@ constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 DirtyDerivative::DirtyDerivative(double cutoff_hz) : tau_s_(1.0 / (2.0 * kPi * cutoff_hz)) {
-  assert(cutoff_hz > 0.0);
+  HEXSIM_CHECK(cutoff_hz > 0.0);
 }
 
 const Eigen::Vector3d& DirtyDerivative::Update(double t_s, const Eigen::Vector3d& y,

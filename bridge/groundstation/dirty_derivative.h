@@ -13,7 +13,7 @@ namespace hexsim::groundstation {
 /// tau = 1 / (2 pi cutoff_hz), Ts the interval since the previous sample.
 class DirtyDerivative {
  public:
-  /// Precondition (asserted): cutoff_hz > 0.
+  /// Precondition (checked, aborts): cutoff_hz > 0.
   explicit DirtyDerivative(double cutoff_hz);
 
   /// Feeds the sample `y` at time `t_s` and returns the derivative estimate; the

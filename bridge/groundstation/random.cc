@@ -1,7 +1,8 @@
 #include "bridge/groundstation/random.h"
 
 #include <algorithm>
-#include <cassert>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::groundstation {
 
@@ -14,8 +15,9 @@ uint64_t StreamSeed(uint64_t seed, uint64_t stream) {
 }
 
 double TruncatedNormal(std::mt19937_64& rng, double mean, double std) {
-  assert(std >= 0.0 && mean > -3.0 * std);
+  HEXSIM_CHECK(std >= 0.0);
   if (std == 0.0) return std::max(mean, 0.0);
+  HEXSIM_CHECK(mean > -3.0 * std);
   std::normal_distribution<double> normal(mean, std);
   for (;;) {
     const double x = normal(rng);
@@ -24,7 +26,7 @@ double TruncatedNormal(std::mt19937_64& rng, double mean, double std) {
 }
 
 double Exponential(std::mt19937_64& rng, double mean_s) {
-  assert(mean_s > 0.0);
+  HEXSIM_CHECK(mean_s > 0.0);
   return std::exponential_distribution<double>(1.0 / mean_s)(rng);
 }
 

@@ -12,11 +12,12 @@ namespace hexsim::groundstation {
 uint64_t StreamSeed(uint64_t seed, uint64_t stream);
 
 /// Draws from a normal distribution with `mean` and `std` truncated at 0 (negative
-/// draws are redrawn). Precondition: std >= 0, and mean > -3 std (so the redraw
-/// loop ends quickly); std == 0 returns max(mean, 0).
+/// draws are redrawn). Preconditions (checked, abort): std >= 0, and mean > -3 std when
+/// std > 0 (so the redraw loop ends quickly); std == 0 returns max(mean, 0).
 double TruncatedNormal(std::mt19937_64& rng, double mean, double std);
 
-/// Draws an exponential interval with mean `mean_s` (precondition: mean_s > 0).
+/// Draws an exponential interval with mean `mean_s` (precondition, checked, aborts:
+/// mean_s > 0).
 double Exponential(std::mt19937_64& rng, double mean_s);
 
 }  // namespace hexsim::groundstation

@@ -1,9 +1,10 @@
 #include "bridge/wire/gs_packet.h"
 
-#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::gs {
 namespace {
@@ -166,7 +167,7 @@ size_t PayloadSize(PacketType type) {
     case PacketType::kTimeSyncRequest: return kTimeSyncRequestPayloadSize;
     case PacketType::kTimeSyncReply: return kTimeSyncReplyPayloadSize;
   }
-  assert(false && "unknown packet type");
+  HEXSIM_CHECK_MSG(false, "unknown packet type");
   return 0;
 }
 
@@ -177,8 +178,7 @@ size_t Encode(const Packet& packet, uint8_t* out, size_t capacity) {
   const PacketType type = packet.type();
   const size_t payload = PayloadSize(type);
   const size_t total = kHeaderSize + payload + kCrcSize;
-  assert(capacity >= total && "Encode: output buffer too small");
-  (void)capacity;
+  HEXSIM_CHECK_MSG(capacity >= total, "Encode: output buffer too small");
   out[0] = kMagic0;
   out[1] = kMagic1;
   out[2] = kVersion;

@@ -151,7 +151,7 @@ size_t PayloadSize(PacketType type);
 size_t PacketSize(PacketType type);
 
 /// Encodes `packet` into `out`, which must hold at least PacketSize(packet.type())
-/// bytes (precondition, asserted); returns the number of bytes written. Does not
+/// bytes (precondition, checked, aborts); returns the number of bytes written. Does not
 /// allocate. Values are written as given (no range check on the sending side).
 size_t Encode(const Packet& packet, uint8_t* out, size_t capacity);
 

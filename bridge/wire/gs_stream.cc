@@ -1,8 +1,9 @@
 #include "bridge/wire/gs_stream.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cstring>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::gs {
 namespace {
@@ -35,7 +36,7 @@ size_t PacketDecoder::Feed(const uint8_t* data, size_t size, std::vector<Packet>
 }
 
 void PacketDecoder::Discard(size_t count) {
-  assert(count <= size_);
+  HEXSIM_CHECK(count <= size_);
   std::memmove(buffer_.data(), buffer_.data() + count, size_ - count);
   size_ -= count;
 }
@@ -121,7 +122,7 @@ void PacketDecoder::EndOfStream() {
 
 PacketChannel::PacketChannel(std::unique_ptr<PacketLink> link, const PacketLimits& limits)
     : link_(std::move(link)), decoder_(limits), scratch_(kScratchSize) {
-  assert(link_ != nullptr);
+  HEXSIM_CHECK(link_ != nullptr);
   disconnects_seen_ = link_->stats().disconnects;
 }
 

@@ -75,7 +75,7 @@ class PacketDecoder {
 /// the flight software and the Ground Station use to exchange typed packets.
 class PacketChannel {
  public:
-  /// Takes ownership of `link` (precondition: not null).
+  /// Takes ownership of `link` (precondition, checked, aborts: not null).
   explicit PacketChannel(std::unique_ptr<PacketLink> link, const PacketLimits& limits = {});
 
   /// Encodes and sends `packet`; false when the link refused it (see PacketLink::Send).

@@ -1,7 +1,8 @@
 #include "bridge/wire/mk_debug_layout.h"
 
 #include <cstdio>
-#include <cstdlib>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::mk::layout {
 namespace {
@@ -13,14 +14,6 @@ constexpr std::array<std::string_view, kAnalogCount> kNames = {
     "Motor3",    "Motor4",    "GyroNick", "GyroRoll", "Motor5",   "Analog19", "Analog20",
     "Analog21",  "Analog22",  "Analog23", "Analog24", "Motor6",   "ImuSample", "Analog27",
     "Analog28",  "Analog29",  "Analog30", "Analog31"};
-
-void RequireIndex(uint8_t index) {
-  if (index >= kAnalogCount) {
-    std::fprintf(stderr, "hexsim::wire::mk::layout: analog index %u out of range\n",
-                 static_cast<unsigned>(index));
-    std::abort();
-  }
-}
 
 // Printable rendering of a received label for error messages (control bytes escaped).
 std::string Printable(const Label& label) {
@@ -41,7 +34,7 @@ std::string Printable(const Label& label) {
 }  // namespace
 
 std::string_view LabelName(uint8_t index) {
-  RequireIndex(index);
+  HEXSIM_CHECK_MSG(index < kAnalogCount, "analog index out of range");
   return kNames[index];
 }
 

@@ -1,19 +1,11 @@
 #include "bridge/wire/mk_frame.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::mk {
 namespace {
-
-// Programmer-error check that stays active in release builds.
-void Require(bool condition, const char* what) {
-  if (!condition) {
-    std::fprintf(stderr, "hexsim::wire::mk: precondition violated: %s\n", what);
-    std::abort();
-  }
-}
 
 inline bool IsLetter(uint8_t c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
 inline bool IsAddressChar(uint8_t c) { return c >= kAddressBase && c <= kAddressBase + kMaxAddress; }
@@ -29,11 +21,11 @@ uint16_t FrameChecksum(const uint8_t* data, size_t size) {
 
 size_t EncodeFrame(uint8_t address, char command, const uint8_t* payload, size_t payload_size,
                    uint8_t* out, size_t capacity) {
-  Require(address <= kMaxAddress, "frame address <= 25");
-  Require(IsLetter(static_cast<uint8_t>(command)), "frame command is a letter");
-  Require(payload_size <= kMaxPayloadBytes, "payload fits in a 170-byte frame");
-  Require(payload_size == 0 || payload != nullptr, "payload pointer set");
-  Require(out != nullptr && capacity >= EncodedFrameSize(payload_size), "output buffer large enough");
+  HEXSIM_CHECK_MSG(address <= kMaxAddress, "frame address <= 25");
+  HEXSIM_CHECK_MSG(IsLetter(static_cast<uint8_t>(command)), "frame command is a letter");
+  HEXSIM_CHECK_MSG(payload_size <= kMaxPayloadBytes, "payload fits in a 170-byte frame");
+  HEXSIM_CHECK(payload_size == 0 || payload != nullptr);
+  HEXSIM_CHECK_MSG(out != nullptr && capacity >= EncodedFrameSize(payload_size), "output buffer too small");
 
   // Header.
   uint8_t* p = out;

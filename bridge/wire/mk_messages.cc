@@ -1,19 +1,11 @@
 #include "bridge/wire/mk_messages.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::mk {
 namespace {
-
-// Programmer-error check that stays active in release builds.
-void Require(bool condition, const char* what) {
-  if (!condition) {
-    std::fprintf(stderr, "hexsim::wire::mk: precondition violated: %s\n", what);
-    std::abort();
-  }
-}
 
 // Little-endian s16 helpers (the AVR firmware's byte order).
 inline void PutS16(uint8_t* p, int16_t v) {
@@ -133,7 +125,7 @@ std::string_view Label::Trimmed() const {
 }
 
 Label MakeLabel(uint8_t index, std::string_view text) {
-  Require(text.size() <= kLabelChars, "label text <= 16 characters");
+  HEXSIM_CHECK_MSG(text.size() <= kLabelChars, "label text longer than 16 characters");
   Label label;
   label.index = index;
   label.text.fill(' ');

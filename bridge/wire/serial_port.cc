@@ -6,11 +6,11 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire {
 namespace {
@@ -134,10 +134,7 @@ bool IsStandardBaud(int baud) {
 }
 
 double LineTime_s(size_t bytes, int baud) {
-  if (baud <= 0) {
-    std::fprintf(stderr, "hexsim::wire::LineTime_s: baud must be > 0, got %d\n", baud);
-    std::abort();
-  }
+  HEXSIM_CHECK_MSG(baud > 0, "LineTime_s: baud must be > 0");
   return static_cast<double>(bytes) * 10.0 / static_cast<double>(baud);
 }
 

@@ -1,5 +1,6 @@
 # hexfsw_control: the position controller (flatness feedforward + LQR, report
-# Section II-D) and the reference trajectories. Pure math: Eigen and std only.
+# Section II-D) and the reference trajectories. Pure math: Eigen, std and the checks
+# of bridge/wire/check.h only.
 add_library(hexfsw_control STATIC
   care.cc
   controller.cc
@@ -10,4 +11,4 @@ add_library(hexfsw_control STATIC
   trajectory.cc
 )
 target_include_directories(hexfsw_control PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexfsw_control PUBLIC Eigen3::Eigen)
+target_link_libraries(hexfsw_control PUBLIC hexsim_check Eigen3::Eigen)

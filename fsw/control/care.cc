@@ -1,7 +1,6 @@
 #include "fsw/control/care.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -10,6 +9,8 @@
 #include <string>
 
 #include <Eigen/Eigenvalues>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -59,7 +60,7 @@ Eigen::MatrixXd CareResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S,
 }  // namespace
 
 double SpectralAbscissa(const Eigen::MatrixXd& M) {
-  assert(M.rows() == M.cols());
+  HEXSIM_CHECK(M.rows() == M.cols());
   if (M.size() == 0) return -std::numeric_limits<double>::infinity();
   Eigen::EigenSolver<Eigen::MatrixXd> eig(M, /*computeEigenvectors=*/false);
   return eig.eigenvalues().real().maxCoeff();
@@ -68,9 +69,9 @@ double SpectralAbscissa(const Eigen::MatrixXd& M) {
 double CareResidualRelative(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                             const Eigen::MatrixXd& P) {
-  assert(A.rows() == A.cols() && B.rows() == A.rows() && Q.rows() == A.rows() &&
-         Q.cols() == A.cols() && R.rows() == B.cols() && R.cols() == B.cols() &&
-         P.rows() == A.rows() && P.cols() == A.cols());
+  HEXSIM_CHECK(A.rows() == A.cols() && B.rows() == A.rows() && Q.rows() == A.rows() &&
+               Q.cols() == A.cols() && R.rows() == B.cols() && R.cols() == B.cols() &&
+               P.rows() == A.rows() && P.cols() == A.cols());
   const Eigen::MatrixXd S = B * R.ldlt().solve(B.transpose());
   const Eigen::MatrixXd AtP = A.transpose() * P;
   const Eigen::MatrixXd PA = P * A;

@@ -34,7 +34,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 
 /// Returns ||A^T P + P A - P B R^-1 B^T P + Q||_F divided by the sum of the Frobenius
 /// norms of its four terms (0 for an exact solution); dimensions must match as for
-/// SolveCare (asserted) and R must be invertible.
+/// SolveCare (checked, aborts) and R must be invertible.
 double CareResidualRelative(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                             const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                             const Eigen::MatrixXd& P);
@@ -46,7 +46,8 @@ double CareResidualRelative(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 /// singular (two eigenvalues of A sum to zero within round-off).
 Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M);
 
-/// Returns the largest real part of the eigenvalues of the square matrix M; M is
+/// Returns the largest real part of the eigenvalues of the square matrix M (checked,
+/// aborts); M is
 /// Hurwitz (asymptotically stable as x' = M x) exactly when the value is negative.
 double SpectralAbscissa(const Eigen::MatrixXd& M);
 

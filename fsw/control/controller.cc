@@ -1,9 +1,10 @@
 #include "fsw/control/controller.h"
 
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 
@@ -32,8 +33,8 @@ FlatnessLqrController::FlatnessLqrController(const ControllerParams& params)
 ControlOutput FlatnessLqrController::Compute(const ControlInput& in,
                                              const TrajectorySample& reference,
                                              ControllerState* state) const {
-  assert(state != nullptr);
-  assert(std::isfinite(in.dt_s) && in.dt_s >= 0.0);
+  HEXSIM_CHECK(state != nullptr);
+  HEXSIM_CHECK(std::isfinite(in.dt_s) && in.dt_s >= 0.0);
   ControlOutput out;
   out.reference = reference;
 

@@ -66,8 +66,11 @@ class FlatnessLqrController {
   /// within the limits. With the integrator on, the integral of p - p_ref advances by
   /// dt_s (explicit Euler) only when the translational command is not saturated (so it
   /// cannot wind up) and is then clamped to +-integral_limit_m_s per axis; without it
-  /// `state` is left untouched. Preconditions: `state` not null, finite inputs,
-  /// in.dt_s >= 0, |phi| and |theta| < pi/2.
+  /// `state` is left untouched. Preconditions: `state` not null and in.dt_s finite and
+  /// >= 0 (both checked, aborts); finite inputs and |phi|, |theta| < pi/2 (not checked:
+  /// on a tumbling vehicle the estimate passes 90 degrees before the attitude-failure
+  /// failsafe stops the motors; the yaw-rate command is then meaningless, but within its
+  /// limit).
   ControlOutput Compute(const ControlInput& in, const TrajectorySample& reference,
                         ControllerState* state) const;
 

@@ -1,7 +1,6 @@
 #include "fsw/control/flatness.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -70,7 +69,6 @@ Eigen::Vector3d AccelerationFromThrust(double thrust_N, double phi_rad, double t
 
 double HeadingRateFromBodyRates(double phi_rad, double theta_rad, double q_rad_s,
                                 double r_rad_s) {
-  assert(std::abs(theta_rad) < kHalfPi);
   // eq. (28)
   return (q_rad_s * std::sin(phi_rad) + r_rad_s * std::cos(phi_rad)) / std::cos(theta_rad);
 }
@@ -95,7 +93,6 @@ ThrustAttitude InvertTranslational(const Eigen::Vector3d& a_ned_m_s2, double psi
 
 double YawRateFromHeadingRate(double psi_rate_rad_s, double phi_rad, double theta_rad,
                               double q_rad_s) {
-  assert(std::abs(phi_rad) < kHalfPi && std::abs(theta_rad) < kHalfPi);
   // eq. (28) solved for r.
   return (psi_rate_rad_s * std::cos(theta_rad) - q_rad_s * std::sin(phi_rad)) /
          std::cos(phi_rad);

@@ -75,8 +75,9 @@ Eigen::Matrix3d RotationBodyToNed(double phi_rad, double theta_rad, double psi_r
 Eigen::Vector3d AccelerationFromThrust(double thrust_N, double phi_rad, double theta_rad,
                                        double psi_rad, const FlatnessParams& params);
 
-/// Returns the heading rate psi' of eq. (28), q sin(phi)/cos(theta) + r cos(phi)/cos(theta);
-/// precondition |theta| < pi/2.
+/// Returns the heading rate psi' of eq. (28), q sin(phi)/cos(theta) + r cos(phi)/cos(theta),
+/// meaningful for |theta| < pi/2. Not checked: the attitude is the estimate, which may pass
+/// 90 degrees on a tumbling vehicle; the formula's value is returned there as well.
 double HeadingRateFromBodyRates(double phi_rad, double theta_rad, double q_rad_s,
                                 double r_rad_s);
 
@@ -93,8 +94,9 @@ struct ThrustAttitude {
 ThrustAttitude InvertTranslational(const Eigen::Vector3d& a_ned_m_s2, double psi_rad,
                                    const FlatnessParams& params);
 
-/// Inverts eq. (28) for the body yaw rate: r = (psi' cos(theta) - q sin(phi)) / cos(phi);
-/// preconditions |phi| < pi/2 and |theta| < pi/2.
+/// Inverts eq. (28) for the body yaw rate: r = (psi' cos(theta) - q sin(phi)) / cos(phi),
+/// meaningful for |phi| < pi/2 and |theta| < pi/2. Not checked, as for
+/// HeadingRateFromBodyRates; the caller bounds the result by the yaw-rate limit.
 double YawRateFromHeadingRate(double psi_rate_rad_s, double phi_rad, double theta_rad,
                               double q_rad_s);
 

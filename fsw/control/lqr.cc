@@ -1,10 +1,11 @@
 #include "fsw/control/lqr.h"
 
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -37,7 +38,7 @@ void Validate(const LqrWeights& weights) {
 }
 
 void Eq29Model(bool use_integrator, Eigen::MatrixXd* A, Eigen::MatrixXd* B) {
-  assert(A != nullptr && B != nullptr);
+  HEXSIM_CHECK(A != nullptr && B != nullptr);
   const int n = use_integrator ? kLqrStatesWithIntegrator : kLqrStates;
   // eq. (29): positions integrate velocities; u_c drives accelerations and psi'.
   A->setZero(n, n);

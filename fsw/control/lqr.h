@@ -49,6 +49,7 @@ struct LqrDesign {
 
 /// Returns the state matrix A and input matrix B of eq. (29), 7 states, or 10 states
 /// with the position-error integrator appended when `use_integrator` is true.
+/// Precondition (checked, aborts): A and B are not null.
 void Eq29Model(bool use_integrator, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
 
 /// Validates the weights, builds the model and solves the CARE for the LQR gain;

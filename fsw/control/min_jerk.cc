@@ -1,10 +1,11 @@
 #include "fsw/control/min_jerk.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -55,7 +56,7 @@ ScalarSample Quintic::At(double t_s) const {
 }
 
 double RestToRestDuration(double distance, double max_rate) {
-  assert(max_rate > 0.0);
+  HEXSIM_CHECK(max_rate > 0.0);
   return 1.875 * std::abs(distance) / max_rate;
 }
 

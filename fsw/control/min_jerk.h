@@ -35,7 +35,7 @@ class Quintic {
 
 /// Returns the duration of a rest-to-rest quintic that moves `distance` with peak rate
 /// `max_rate`: 1.875 |distance| / max_rate (the quintic's peak rate is 15/8 of its mean).
-/// Preconditions: max_rate > 0.
+/// Precondition (checked, aborts): max_rate > 0.
 double RestToRestDuration(double distance, double max_rate);
 
 /// Arc length s(t) along a path of length L: rises from rest with a smooth ramp (the

@@ -1,5 +1,5 @@
-# hexfsw_estimation: the EKF of report Section II-C. Eigen and std only, so that hexfsw
-# links no simulator code.
+# hexfsw_estimation: the EKF of report Section II-C. Eigen, std and the checks of
+# bridge/wire/check.h only, so that hexfsw links no simulator code.
 add_library(hexfsw_estimation STATIC
   estimator_params.cc
   state_model.cc
@@ -8,4 +8,4 @@ add_library(hexfsw_estimation STATIC
   estimator.cc
 )
 target_include_directories(hexfsw_estimation PUBLIC ${HEXSIM_SOURCE_DIR})
-target_link_libraries(hexfsw_estimation PUBLIC Eigen3::Eigen)
+target_link_libraries(hexfsw_estimation PUBLIC hexsim_check Eigen3::Eigen)

@@ -1,9 +1,10 @@
 #include "fsw/estimation/estimator.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -203,7 +204,7 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
 }
 
 void Estimator::SetFloor(double floor_d_m) {
-  assert(!std::isnan(floor_d_m));
+  HEXSIM_CHECK(!std::isnan(floor_d_m));
   floor_d_m_ = floor_d_m;
 }
 

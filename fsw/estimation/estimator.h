@@ -167,7 +167,7 @@ class Estimator {
   /// with no downward NED velocity while at it. The process model knows no ground
   /// contact, so without it a vehicle still on the floor while its thrust builds up (or
   /// after a touchdown) is predicted to fall through. +infinity (the default) turns the
-  /// constraint off; it survives resets. Aborts (assert) on NaN.
+  /// constraint off; it survives resets. Aborts on NaN (checked in every build).
   void SetFloor(double floor_d_m);
 
   /// True once initialised (and not reset since).

@@ -1,15 +1,15 @@
 #include "fsw/estimation/history_buffer.h"
 
 #include <algorithm>
-#include <cassert>
-#include <cstdlib>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 
 HistoryBuffer::HistoryBuffer(std::size_t imu_capacity, std::size_t camera_capacity)
     : imu_(imu_capacity), camera_capacity_(camera_capacity) {
   // Sizes come from validated parameters; anything smaller is a programmer error.
-  if (imu_capacity < 2 || camera_capacity < 1) std::abort();
+  HEXSIM_CHECK(imu_capacity >= 2 && camera_capacity >= 1);
   cameras_.reserve(camera_capacity_);
 }
 
@@ -20,17 +20,17 @@ void HistoryBuffer::Clear() {
 }
 
 ImuRecord& HistoryBuffer::at(std::size_t i) {
-  assert(i < count_);
+  HEXSIM_CHECK(i < count_);
   return imu_[(head_ + i) % imu_.size()];
 }
 
 const ImuRecord& HistoryBuffer::at(std::size_t i) const {
-  assert(i < count_);
+  HEXSIM_CHECK(i < count_);
   return imu_[(head_ + i) % imu_.size()];
 }
 
 bool HistoryBuffer::PushBack(const ImuRecord& record) {
-  assert(count_ == 0 || record.t_s > back().t_s);
+  HEXSIM_CHECK(count_ == 0 || record.t_s > back().t_s);
   // A full ring overwrites its oldest record.
   bool overwrote = false;
   if (count_ == imu_.size()) {
@@ -80,7 +80,7 @@ bool HistoryBuffer::HasCameraStamped(double stamp_s) const {
 }
 
 std::size_t HistoryBuffer::InsertCamera(const CameraRecord& record) {
-  assert(!cameras_full());
+  HEXSIM_CHECK(!cameras_full());
   if (cameras_.capacity() < camera_capacity_) cameras_.reserve(camera_capacity_);
   // After every camera with an earlier time, or the same time and earlier arrival.
   const auto pos = std::upper_bound(

@@ -53,16 +53,17 @@ class HistoryBuffer {
   std::size_t size() const { return count_; }
   /// Maximum number of IMU records.
   std::size_t capacity() const { return imu_.size(); }
-  /// IMU record `i`, 0 = oldest; precondition: i < size().
+  /// IMU record `i`, 0 = oldest; precondition (checked, aborts): i < size().
   ImuRecord& at(std::size_t i);
-  /// Const IMU record `i`, 0 = oldest; precondition: i < size().
+  /// Const IMU record `i`, 0 = oldest; precondition (checked, aborts): i < size().
   const ImuRecord& at(std::size_t i) const;
   /// Newest IMU record; precondition: size() > 0.
   ImuRecord& back() { return at(count_ - 1); }
   /// Const newest IMU record; precondition: size() > 0.
   const ImuRecord& back() const { return at(count_ - 1); }
 
-  /// Appends a record after the newest (its t_s must be larger); when full the oldest is
+  /// Appends a record after the newest (its t_s must be larger: checked, aborts); when
+  /// full the oldest is
   /// overwritten and true is returned, else false.
   bool PushBack(const ImuRecord& record);
 
@@ -83,7 +84,7 @@ class HistoryBuffer {
   /// True when a camera with exactly this received image time (stamp_s) is held.
   bool HasCameraStamped(double stamp_s) const;
   /// Inserts `record` in (t_img_s, arrival) order and returns its index;
-  /// precondition: !cameras_full().
+  /// precondition (checked, aborts): !cameras_full().
   std::size_t InsertCamera(const CameraRecord& record);
   /// Index of the first camera with t_img_s >= `t_s` (cameras().size() when none).
   std::size_t FirstCameraAtOrAfter(double t_s) const;

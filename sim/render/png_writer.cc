@@ -1,10 +1,11 @@
 #include "sim/render/png_writer.h"
 
 #include <array>
-#include <cassert>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::render {
 
@@ -68,9 +69,9 @@ uint32_t Adler32(const uint8_t* data, size_t size, uint32_t adler) {
 }
 
 std::vector<uint8_t> EncodePng(const std::vector<uint8_t>& rgb, int width_px, int height_px) {
-  assert(width_px > 0 && height_px > 0);
+  HEXSIM_CHECK(width_px > 0 && height_px > 0);
   const size_t row_bytes = static_cast<size_t>(width_px) * 3;
-  assert(rgb.size() == row_bytes * static_cast<size_t>(height_px));
+  HEXSIM_CHECK(rgb.size() == row_bytes * static_cast<size_t>(height_px));
 
   // Raw scanlines: a filter-type byte (0, none) before each row.
   std::vector<uint8_t> raw;

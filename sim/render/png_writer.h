@@ -16,7 +16,7 @@ uint32_t Crc32(const uint8_t* data, size_t size, uint32_t crc = 0);
 uint32_t Adler32(const uint8_t* data, size_t size, uint32_t adler = 1);
 
 /// Encodes a top-row-first RGB image (`rgb.size() == 3 * width * height`, both
-/// positive; asserted) as a complete PNG file: IHDR (8-bit truecolour), one IDAT with
+/// positive; checked, aborts) as a complete PNG file: IHDR (8-bit truecolour), one IDAT with
 /// a zlib stream of stored deflate blocks (filter type 0 on every row) and IEND.
 std::vector<uint8_t> EncodePng(const std::vector<uint8_t>& rgb, int width_px, int height_px);
 

@@ -3,10 +3,10 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <filesystem>
 
+#include "bridge/wire/check.h"
 #include "sim/model_params.h"
 #include "sim/render/run_log.h"
 
@@ -211,7 +211,7 @@ LiveRecorder::LiveRecorder(const sim::World& world, const RecordingOptions& opti
 LiveRecorder::~LiveRecorder() = default;
 
 void LiveRecorder::OnStep(const sim::World& world, const LiveExtras& extras) {
-  assert(!finished_);
+  HEXSIM_CHECK(!finished_);
   const double t = world.time_s();
   const sim::TruthState truth = world.Truth();
 
@@ -259,7 +259,7 @@ void LiveRecorder::OnStep(const sim::World& world, const LiveExtras& extras) {
 }
 
 RecordingResult LiveRecorder::Finish() {
-  assert(!finished_);
+  HEXSIM_CHECK(!finished_);
   finished_ = true;
   writer_->Close();
   RecordingResult result;

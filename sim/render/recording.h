@@ -89,11 +89,13 @@ class LiveRecorder {
   LiveRecorder& operator=(const LiveRecorder&) = delete;
 
   /// Advances the recorder to the World's current time, rendering the frames that are
-  /// due. Throws VideoError if the encoder has failed.
+  /// due. Throws VideoError if the encoder has failed. Precondition (checked, aborts):
+  /// Finish() has not been called.
   void OnStep(const sim::World& world, const LiveExtras& extras = {});
 
   /// Finishes the video and returns what was written; throws VideoError if it could not
-  /// be completed (the partial output is removed). Further OnStep() calls are not allowed.
+  /// be completed (the partial output is removed). Called once (checked, aborts); no
+  /// OnStep() may follow.
   RecordingResult Finish();
 
   /// Frames written so far.

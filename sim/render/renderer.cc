@@ -2,11 +2,12 @@
 
 #include <GL/gl.h>
 
-#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::render {
 
@@ -106,7 +107,7 @@ std::string ViewName(const View& view) {
 
 Trail::Trail(double length_s, double min_spacing_m)
     : length_s_(length_s), min_spacing_m_(min_spacing_m) {
-  assert(length_s > 0.0 && min_spacing_m >= 0.0);
+  HEXSIM_CHECK(length_s > 0.0 && min_spacing_m >= 0.0);
 }
 
 void Trail::Add(double t_s, const Eigen::Vector3d& p_world_m) {
@@ -124,11 +125,11 @@ void Trail::Add(double t_s, const Eigen::Vector3d& p_world_m) {
 // ---------------------------------------------------------------------- PropSpinner
 
 PropSpinner::PropSpinner(double rad_s_per_unit) : rad_s_per_unit_(rad_s_per_unit) {
-  assert(rad_s_per_unit >= 0.0);
+  HEXSIM_CHECK(rad_s_per_unit >= 0.0);
 }
 
 void PropSpinner::Advance(const sim::RotorArray& omega, double dt_s) {
-  assert(dt_s >= 0.0);
+  HEXSIM_CHECK(dt_s >= 0.0);
   for (int i = 0; i < sim::kNumRotors; ++i) {
     const double rate = std::max(0.0, omega[i]) * rad_s_per_unit_;
     angles_rad_[i] = std::fmod(angles_rad_[i] + rate * dt_s, 2.0 * kPi);
@@ -326,7 +327,7 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const mjModel* model, const RenderParams& params)
     : impl_(std::make_unique<Impl>()), params_(params) {
-  assert(model != nullptr);
+  HEXSIM_CHECK(model != nullptr);
   Impl& s = *impl_;
 
   // Frame size within the model's offscreen buffer.

@@ -102,7 +102,7 @@ struct TrailPoint {
 /// `min_spacing_m` apart (the newest point is always kept).
 class Trail {
  public:
-  /// Precondition (asserted): length_s > 0, min_spacing_m >= 0.
+  /// Precondition (checked, aborts): length_s > 0, min_spacing_m >= 0.
   explicit Trail(double length_s = 10.0, double min_spacing_m = 0.01);
   /// Appends the position at `t_s` (non-decreasing) and drops points older than the length.
   void Add(double t_s, const Eigen::Vector3d& p_world_m);
@@ -121,9 +121,9 @@ class Trail {
 /// Gas_Max (230), 60 degrees per frame at 30 fps, so the spin direction stays readable.
 class PropSpinner {
  public:
-  /// `rad_s_per_unit`: drawn angular rate per motor unit [rad/s per unit]; >= 0 (asserted).
+  /// `rad_s_per_unit`: drawn angular rate per motor unit [rad/s per unit]; >= 0 (checked, aborts).
   explicit PropSpinner(double rad_s_per_unit = 5.0 * 2.0 * 3.14159265358979 / 230.0);
-  /// Advances every angle by omega_i * rad_s_per_unit * dt_s (dt_s >= 0, asserted).
+  /// Advances every angle by omega_i * rad_s_per_unit * dt_s (dt_s >= 0; checked, aborts).
   void Advance(const sim::RotorArray& omega, double dt_s);
   /// Angle of each propeller along its own direction of rotation [rad], in [0, 2 pi).
   const sim::RotorArray& angles_rad() const { return angles_rad_; }
@@ -160,7 +160,8 @@ class Renderer {
   /// Copies `model` and sets up the scene and the OSMesa/MuJoCo contexts. Throws
   /// RenderError when the frame is larger than the model's offscreen buffer, the view
   /// names a camera the model lacks, the model has no free-flying vehicle, or OpenGL
-  /// set-up fails (the message says which).
+  /// set-up fails (the message says which). Precondition (checked, aborts): `model`
+  /// is not null.
   Renderer(const mjModel* model, const RenderParams& params);
   ~Renderer();
   Renderer(const Renderer&) = delete;

@@ -7,7 +7,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +15,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "bridge/wire/check.h"
 #include "sim/render/png_writer.h"
 
 extern char** environ;
@@ -217,8 +217,8 @@ std::vector<uint8_t> VideoWriter::AcquireFrameBuffer() {
 }
 
 void VideoWriter::Write(std::vector<uint8_t> rgb) {
-  assert(rgb.size() == frame_bytes_);
-  assert(!closed_);
+  HEXSIM_CHECK(rgb.size() == frame_bytes_);
+  HEXSIM_CHECK(!closed_);
   std::unique_lock<std::mutex> lock(mutex_);
   queue_changed_.wait(lock, [&] { return failed_ || queue_.size() < static_cast<size_t>(params_.queue_frames); });
   if (failed_) throw VideoError(error_ + EncoderLogTail());

@@ -63,7 +63,7 @@ class VideoWriter {
   /// already written when possible.
   std::vector<uint8_t> AcquireFrameBuffer();
 
-  /// Queues one frame; blocks while the queue is full. Precondition (asserted):
+  /// Queues one frame; blocks while the queue is full. Precondition (checked, aborts):
   /// `rgb.size() == 3 * width_px * height_px` and Close() has not been called.
   /// Throws VideoError if the writer has already failed (ffmpeg exited, disk full).
   void Write(std::vector<uint8_t> rgb);

@@ -15,6 +15,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   # The decoder sources are compiled in (not linked from hexsim_wire) so that they
   # carry the fuzzer's coverage instrumentation.
   add_executable(mk_decoder_fuzz mk_decoder_fuzz.cc
+    ${HEXSIM_SOURCE_DIR}/bridge/wire/check.cc
     ${HEXSIM_SOURCE_DIR}/bridge/wire/mk_frame.cc
     ${HEXSIM_SOURCE_DIR}/bridge/wire/mk_messages.cc)
   target_include_directories(mk_decoder_fuzz PRIVATE ${HEXSIM_SOURCE_DIR})

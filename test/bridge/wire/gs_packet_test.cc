@@ -56,6 +56,18 @@ TEST(GsPacketTest, SizesMatchTheDocumentedLayout) {
   EXPECT_EQ(kMaxPacketSize, 128U);
 }
 
+TEST(GsPacketDeathTest, EncodeIntoTooSmallABufferAbortsInEveryBuild) {
+  // GIVEN a pose packet and a buffer one byte short of its size
+  Packet p;
+  p.body = PoseMsg{};
+  std::vector<uint8_t> out(PacketSize(PacketType::kPose) - 1);
+  // THEN encoding aborts instead of writing past the buffer
+  EXPECT_DEATH(Encode(p, out.data(), out.size()), "check failed: .*output buffer too small");
+  // AND the exact size is enough
+  out.resize(PacketSize(PacketType::kPose));
+  EXPECT_EQ(Encode(p, out.data(), out.size()), out.size());
+}
+
 // GIVEN a pose with distinctive values WHEN encoded THEN each field sits at its
 // documented offset in little-endian order.
 TEST(GsPacketTest, PoseBytesAreAtTheDocumentedOffsets) {

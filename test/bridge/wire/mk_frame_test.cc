@@ -98,10 +98,12 @@ TEST(MkFrameTest, LargestFrameIs170BytesAndDecodes) {
 
 TEST(MkFrameTest, EncodeWithTooLargePayloadAborts) {
   std::vector<uint8_t> payload(kMaxPayloadBytes + 1, 0);
-  EXPECT_DEATH(EncodeFrame(kFcAddress, 'D', payload.data(), payload.size()), "precondition");
-  EXPECT_DEATH(EncodeFrame(kFcAddress, '#', nullptr, 0), "precondition");
+  EXPECT_DEATH(EncodeFrame(kFcAddress, 'D', payload.data(), payload.size()),
+               "check failed: .*payload fits in a 170-byte frame");
+  EXPECT_DEATH(EncodeFrame(kFcAddress, '#', nullptr, 0), "check failed: .*frame command is a letter");
   uint8_t small[5];
-  EXPECT_DEATH(EncodeFrame(kFcAddress, 'v', nullptr, 0, small, sizeof small), "precondition");
+  EXPECT_DEATH(EncodeFrame(kFcAddress, 'v', nullptr, 0, small, sizeof small),
+               "check failed: .*output buffer too small");
 }
 
 TEST(MkFrameTest, EveryByteSplitStillDecodes) {

@@ -96,7 +96,7 @@ TEST(MkMessagesTest, LabelsArePaddedAndTrimmed) {
   EXPECT_EQ(l.Trimmed(), "GyroNick");
   const Label full = MakeLabel(1, "0123456789abcdef");
   EXPECT_EQ(full.Trimmed(), "0123456789abcdef");
-  EXPECT_DEATH(MakeLabel(0, "seventeen chars!!"), "precondition");
+  EXPECT_DEATH(MakeLabel(0, "seventeen chars!!"), "check failed: .*label text longer than 16 characters");
   const Message back = RoundTrip(l);
   EXPECT_EQ(std::get<Label>(back), l);
 }

@@ -97,5 +97,18 @@ TEST(HistoryBuffer, CopyKeepsCameraCapacity) {
   EXPECT_TRUE(b.cameras_full());
 }
 
+TEST(HistoryBufferDeathTest, ReadsPastTheNewestRecordAndMisorderedPushesAbortInEveryBuild) {
+  // GIVEN a ring of 4 holding 2 records
+  HistoryBuffer b(4, 1);
+  b.PushBack(At(0.0));
+  b.PushBack(At(0.1));
+  // THEN an index past the newest aborts rather than reading a stale slot
+  EXPECT_DEATH(b.at(2), "check failed: i < count_");
+  // AND a record not after the newest aborts, as does a camera beyond the capacity
+  EXPECT_DEATH(b.PushBack(At(0.1)), "check failed");
+  b.InsertCamera(Cam(0.05, 0));
+  EXPECT_DEATH(b.InsertCamera(Cam(0.06, 1)), "check failed: !cameras_full\\(\\)");
+}
+
 }  // namespace
 }  // namespace hexsim::fsw
