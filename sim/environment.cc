@@ -2,20 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "bridge/wire/check.h"
 
 namespace hexsim::sim {
 
 void ValidateEnvironment(const EnvironmentOptions& o) {
-  if (!o.wind_world_m_s.allFinite()) throw std::invalid_argument("environment: wind_world_m_s must be finite");
-  if (!std::isfinite(o.gust_std_m_s) || o.gust_std_m_s < 0.0) {
-    throw std::invalid_argument("environment: gust_std_m_s must be >= 0, got " + std::to_string(o.gust_std_m_s));
-  }
-  if (!std::isfinite(o.gust_tau_s) || o.gust_tau_s <= 0.0) {
-    throw std::invalid_argument("environment: gust_tau_s must be > 0, got " + std::to_string(o.gust_tau_s));
-  }
+  RequireEach(o.wind_world_m_s, "EnvironmentOptions.wind_world_m_s", RequireFinite);
+  RequireFiniteNonNegative(o.gust_std_m_s, "EnvironmentOptions.gust_std_m_s");
+  RequireFinitePositive(o.gust_tau_s, "EnvironmentOptions.gust_tau_s");
 }
 
 Environment::Environment(const EnvironmentOptions& options, double dt_s) : options_(options) {

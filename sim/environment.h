@@ -19,7 +19,7 @@ struct EnvironmentOptions {
 };
 
 /// Checks `options`: finite wind, gust_std_m_s >= 0, gust_tau_s > 0.
-/// Throws std::invalid_argument naming the offending field.
+/// Throws hexsim::InputError naming the offending field.
 void ValidateEnvironment(const EnvironmentOptions& options);
 
 /// The air around the vehicle: wind velocity now, advanced one physics step at a time.
@@ -28,7 +28,7 @@ void ValidateEnvironment(const EnvironmentOptions& options);
 /// started from their stationary distribution, drawn from a std::mt19937_64 seeded by seed.
 class Environment {
  public:
-  /// Throws std::invalid_argument as ValidateEnvironment. Precondition (checked, aborts):
+  /// Throws hexsim::InputError as ValidateEnvironment. Precondition (checked, aborts):
   /// dt_s > 0.
   Environment(const EnvironmentOptions& options, double dt_s);
 

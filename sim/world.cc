@@ -229,8 +229,7 @@ World::~World() = default;
 
 std::unique_ptr<World> World::Load(const std::string& room_xml_path, const WorldOptions& options) {
   if (!std::isfinite(options.timestep_s) || options.timestep_s <= 0.0 || options.timestep_s > 0.01) {
-    throw std::invalid_argument("WorldOptions.timestep_s must be in (0, 0.01] s, got " +
-                                std::to_string(options.timestep_s));
+    ThrowFieldError("WorldOptions.timestep_s", "in (0, 0.01] s", options.timestep_s);
   }
   ValidateEnvironment(options.environment);
 

@@ -66,7 +66,7 @@ class World {
   /// puts it (on the floor at the origin for mocap_room.xml), at rest, motors off, t = 0.
   /// Throws ModelError naming the file and the missing or malformed item (also for a
   /// MuJoCo compiler warning, an integrator other than Euler, or a bad override), and
-  /// std::invalid_argument for a timestep outside (0, 0.01] s or bad environment options.
+  /// hexsim::InputError for a timestep outside (0, 0.01] s or bad environment options.
   static std::unique_ptr<World> Load(const std::string& room_xml_path,
                                      const WorldOptions& options = {});
   ~World();
@@ -92,7 +92,7 @@ class World {
   void SetMotorFailed(int index, bool failed);
   /// Replaces the environment options (wind, gusts, ground effect), effective immediately
   /// (the rotor forces are recomputed), and restarts the gust process from options.seed.
-  /// Throws std::invalid_argument on bad options.
+  /// Throws hexsim::InputError on bad options.
   void SetEnvironment(const EnvironmentOptions& environment);
   /// Places the vehicle at rest with its CoM at `p_world_m` and heading `yaw_rad` (about
   /// world z), all six motors running at ClampSetpoint(omega) with that setpoint, no motor

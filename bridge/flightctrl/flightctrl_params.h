@@ -75,7 +75,7 @@ struct FlightCtrlParams {
   double battery_voltage_V = 14.8;
 };
 
-/// Throws std::invalid_argument naming the first field that is out of range (baud not
+/// Throws hexsim::InputError naming the first field that is out of range (baud not
 /// a standard rate, a non-positive period or timeout, Gas_Min >= Gas_Max, a negative or
 /// non-finite gain, ExternalControl outside 0-255, a label override outside 0-31 or
 /// longer than 16 characters).

@@ -1,21 +1,11 @@
 #include "bridge/flightctrl/imu_model.h"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "bridge/wire/check.h"
 
 namespace hexsim::flightctrl {
 namespace {
-
-// Throws naming `name` unless `value` is finite and >= 0.
-void CheckNonNegative(double value, const char* name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw std::invalid_argument(std::string("ImuParams.") + name + " must be finite and >= 0, got " +
-                                std::to_string(value));
-  }
-}
 
 // Smoothing factor of a first-order low-pass with cut-off `hz` sampled every dt_s
 // (exact discretisation of tau dy/dt = x - y); 1 means no filtering.
@@ -27,21 +17,19 @@ double LowpassAlpha(double hz, double dt_s) {
 }  // namespace
 
 void ValidateImuParams(const ImuParams& p) {
-  CheckNonNegative(p.gyro_noise_density_rad_s_rt_hz, "gyro_noise_density_rad_s_rt_hz");
-  CheckNonNegative(p.gyro_bias_turn_on_std_rad_s, "gyro_bias_turn_on_std_rad_s");
-  CheckNonNegative(p.gyro_bias_random_walk_rad_s2_rt_hz, "gyro_bias_random_walk_rad_s2_rt_hz");
-  CheckNonNegative(p.acc_noise_density_m_s2_rt_hz, "acc_noise_density_m_s2_rt_hz");
-  CheckNonNegative(p.acc_bias_turn_on_std_m_s2, "acc_bias_turn_on_std_m_s2");
-  CheckNonNegative(p.acc_bias_random_walk_m_s3_rt_hz, "acc_bias_random_walk_m_s3_rt_hz");
-  CheckNonNegative(p.acc_vibration_m_s2_per_unit2, "acc_vibration_m_s2_per_unit2");
-  CheckNonNegative(p.gyro_range_rad_s, "gyro_range_rad_s");
-  CheckNonNegative(p.acc_range_m_s2, "acc_range_m_s2");
-  CheckNonNegative(p.gyro_lsb_rad_s, "gyro_lsb_rad_s");
-  CheckNonNegative(p.acc_lsb_m_s2, "acc_lsb_m_s2");
-  CheckNonNegative(p.gyro_lowpass_hz, "gyro_lowpass_hz");
-  CheckNonNegative(p.acc_lowpass_hz, "acc_lowpass_hz");
-  if (p.gyro_range_rad_s == 0.0) throw std::invalid_argument("ImuParams.gyro_range_rad_s must be > 0");
-  if (p.acc_range_m_s2 == 0.0) throw std::invalid_argument("ImuParams.acc_range_m_s2 must be > 0");
+  RequireFiniteNonNegative(p.gyro_noise_density_rad_s_rt_hz, "ImuParams.gyro_noise_density_rad_s_rt_hz");
+  RequireFiniteNonNegative(p.gyro_bias_turn_on_std_rad_s, "ImuParams.gyro_bias_turn_on_std_rad_s");
+  RequireFiniteNonNegative(p.gyro_bias_random_walk_rad_s2_rt_hz, "ImuParams.gyro_bias_random_walk_rad_s2_rt_hz");
+  RequireFiniteNonNegative(p.acc_noise_density_m_s2_rt_hz, "ImuParams.acc_noise_density_m_s2_rt_hz");
+  RequireFiniteNonNegative(p.acc_bias_turn_on_std_m_s2, "ImuParams.acc_bias_turn_on_std_m_s2");
+  RequireFiniteNonNegative(p.acc_bias_random_walk_m_s3_rt_hz, "ImuParams.acc_bias_random_walk_m_s3_rt_hz");
+  RequireFiniteNonNegative(p.acc_vibration_m_s2_per_unit2, "ImuParams.acc_vibration_m_s2_per_unit2");
+  RequireFinitePositive(p.gyro_range_rad_s, "ImuParams.gyro_range_rad_s");
+  RequireFinitePositive(p.acc_range_m_s2, "ImuParams.acc_range_m_s2");
+  RequireFiniteNonNegative(p.gyro_lsb_rad_s, "ImuParams.gyro_lsb_rad_s");
+  RequireFiniteNonNegative(p.acc_lsb_m_s2, "ImuParams.acc_lsb_m_s2");
+  RequireFiniteNonNegative(p.gyro_lowpass_hz, "ImuParams.gyro_lowpass_hz");
+  RequireFiniteNonNegative(p.acc_lowpass_hz, "ImuParams.acc_lowpass_hz");
 }
 
 ImuParams NoiseFreeImuParams(const ImuParams& base) {

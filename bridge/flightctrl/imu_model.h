@@ -35,7 +35,8 @@ struct ImuParams {
   double acc_lowpass_hz = 30.0;      ///< board low-pass cut-off on the accelerometers; 0 = no filter
 };
 
-/// Throws std::invalid_argument naming the first negative or non-finite field.
+/// Throws hexsim::InputError naming the first negative or non-finite field (or a zero
+/// range) and its value.
 void ValidateImuParams(const ImuParams& params);
 
 /// Returns `base` with every random or quantising error source off (noise, biases,
@@ -51,7 +52,7 @@ struct ImuReading {
 /// The sensor model's state: biases, filter memory and its own seeded generator.
 class ImuModel {
  public:
-  /// Draws the turn-on biases from `seed`. Throws std::invalid_argument on bad params.
+  /// Draws the turn-on biases from `seed`. Throws hexsim::InputError on bad params.
   ImuModel(const ImuParams& params, uint64_t seed);
 
   /// Samples the sensors once over an ADC interval `dt_s` > 0 (checked, aborts):

@@ -2,19 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::flightctrl {
 namespace {
-
-// Throws with `what` unless lo <= v <= hi and v is finite.
-void CheckRange(double v, double lo, double hi, const std::string& what) {
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    throw std::invalid_argument("RcScript " + what + " must be within [" + std::to_string(lo) + ", " +
-                                std::to_string(hi) + "], got " + std::to_string(v));
-  }
-}
 
 // The valid range of a channel's value.
 void ChannelRange(RcChannel c, double* lo, double* hi) {
@@ -30,22 +23,20 @@ void ChannelRange(RcChannel c, double* lo, double* hi) {
 RcTransmitter::RcTransmitter(const RcScript& script) : script_(script) {
   // Arm/disarm times: >= 0, +inf allowed.
   if (std::isnan(script_.arm_time_s) || script_.arm_time_s < 0.0) {
-    throw std::invalid_argument("RcScript arm_time_s must be >= 0 (or +inf), got " +
-                                std::to_string(script_.arm_time_s));
+    ThrowFieldError("RcScript.arm_time_s", ">= 0 (or +inf)", script_.arm_time_s);
   }
   if (std::isnan(script_.disarm_time_s) || script_.disarm_time_s < 0.0) {
-    throw std::invalid_argument("RcScript disarm_time_s must be >= 0 (or +inf), got " +
-                                std::to_string(script_.disarm_time_s));
+    ThrowFieldError("RcScript.disarm_time_s", ">= 0 (or +inf)", script_.disarm_time_s);
   }
-  CheckRange(script_.throttle_unit, 0.0, 255.0, "throttle_unit");
+  RequireWithin(script_.throttle_unit, 0.0, 255.0, "RcScript.throttle_unit");
   for (size_t i = 0; i < script_.events.size(); ++i) {
     const RcEvent& e = script_.events[i];
-    const std::string where = "events[" + std::to_string(i) + "].";
-    CheckRange(e.t_s, 0.0, std::numeric_limits<double>::max(), where + "t_s");
-    CheckRange(e.ramp_s, 0.0, std::numeric_limits<double>::max(), where + "ramp_s");
+    const std::string where = "RcScript.events[" + std::to_string(i) + "].";
+    RequireFiniteNonNegative(e.t_s, where + "t_s");
+    RequireFiniteNonNegative(e.ramp_s, where + "ramp_s");
     double lo, hi;
     ChannelRange(e.channel, &lo, &hi);
-    CheckRange(e.value, lo, hi, where + "value");
+    RequireWithin(e.value, lo, hi, where + "value");
   }
   std::stable_sort(script_.events.begin(), script_.events.end(),
                    [](const RcEvent& a, const RcEvent& b) { return a.t_s < b.t_s; });

@@ -52,7 +52,7 @@ struct RcState {
 /// Evaluates an RcScript at any time; stateless after construction.
 class RcTransmitter {
  public:
-  /// Throws std::invalid_argument naming the event index and field when a time is
+  /// Throws hexsim::InputError naming the event index and field when a time is
   /// negative or not finite (the arm and disarm times may be +inf), a ramp is negative,
   /// the throttle is outside 0-255 or a stick outside -127..127.
   explicit RcTransmitter(const RcScript& script);

@@ -1,10 +1,9 @@
 #include "bridge/groundstation/cortex.h"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "bridge/groundstation/random.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::groundstation {
 namespace {
@@ -14,10 +13,6 @@ constexpr double kPi = 3.14159265358979323846;
 // Independent random streams of this stage.
 constexpr uint64_t kJitterStream = 1;
 constexpr uint64_t kDropoutStream = 2;
-
-void Require(bool ok, const char* field, const char* rule) {
-  if (!ok) throw std::invalid_argument(std::string("CortexParams.") + field + " " + rule);
-}
 
 }  // namespace
 
@@ -38,12 +33,11 @@ CortexSample ToNed(const sim::TruthState& truth) {
 }
 
 void Validate(const CortexParams& p) {
-  Require(p.position_jitter_std_m >= 0.0, "position_jitter_std_m", "must be >= 0");
-  Require(p.angle_jitter_std_rad >= 0.0, "angle_jitter_std_rad", "must be >= 0");
-  Require(p.dropout_probability >= 0.0 && p.dropout_probability <= 1.0, "dropout_probability",
-          "must be in [0, 1]");
-  Require(p.dropout_rate_hz >= 0.0, "dropout_rate_hz", "must be >= 0");
-  Require(p.dropout_mean_s > 0.0, "dropout_mean_s", "must be > 0");
+  RequireFiniteNonNegative(p.position_jitter_std_m, "CortexParams.position_jitter_std_m");
+  RequireFiniteNonNegative(p.angle_jitter_std_rad, "CortexParams.angle_jitter_std_rad");
+  RequireWithin(p.dropout_probability, 0.0, 1.0, "CortexParams.dropout_probability");
+  RequireFiniteNonNegative(p.dropout_rate_hz, "CortexParams.dropout_rate_hz");
+  RequireFinitePositive(p.dropout_mean_s, "CortexParams.dropout_mean_s");
 }
 
 // Validates before any member is built from the parameters.

@@ -37,8 +37,9 @@ struct CortexParams {
   uint64_t seed = 1;                   ///< seeds every draw of this stage
 };
 
-/// Throws std::invalid_argument naming the field when a value is out of range
-/// (negative std, probability outside [0, 1], negative rate, non-positive mean).
+/// Throws hexsim::InputError naming the field and its value when a value is not finite
+/// or out of range (negative std, probability outside [0, 1], negative rate,
+/// non-positive mean).
 void Validate(const CortexParams& params);
 
 /// Counters of the Cortex stage.
@@ -52,7 +53,7 @@ struct CortexStats {
 /// for a given seed and call sequence.
 class CortexStage {
  public:
-  /// Throws std::invalid_argument (see Validate) for bad parameters.
+  /// Throws hexsim::InputError (see Validate) for bad parameters.
   explicit CortexStage(const CortexParams& params = {});
 
   /// Converts `truth` (ToNed), adds jitter, and returns the sample, or nullopt when

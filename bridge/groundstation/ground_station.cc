@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "bridge/groundstation/random.h"
+#include "bridge/wire/check.h"
 
 namespace hexsim::groundstation {
 namespace {
@@ -23,13 +23,9 @@ constexpr uint64_t kOutageStream = 15;
 // A trigger instant this far after its arrival is nonsense (a wrong vehicle clock).
 constexpr double kMaxTriggerLead = 1.0;
 
-void Require(bool ok, const std::string& field, const char* rule) {
-  if (!ok) throw std::invalid_argument("GroundStationParams." + field + " " + rule);
-}
-
 void ValidateDelay(const LinkDelayParams& d, const std::string& name) {
-  Require(std::isfinite(d.mean_s) && d.mean_s >= 0.0, name + ".mean_s", "must be >= 0");
-  Require(std::isfinite(d.std_s) && d.std_s >= 0.0, name + ".std_s", "must be >= 0");
+  RequireFiniteNonNegative(d.mean_s, name + ".mean_s");
+  RequireFiniteNonNegative(d.std_s, name + ".std_s");
 }
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -50,30 +46,31 @@ Eigen::Matrix3d RotationNedFromBody(const Eigen::Vector3d& euler) {
 
 void Validate(const GroundStationParams& p) {
   const GsSamplingParams& s = p.sampling;
-  Require(std::isfinite(s.rate_hz) && s.rate_hz > 0.0, "sampling.rate_hz", "must be > 0");
-  Require(std::isfinite(s.phase_s) && s.phase_s >= 0.0, "sampling.phase_s", "must be >= 0");
-  Require(std::isfinite(s.velocity_cutoff_hz) && s.velocity_cutoff_hz > 0.0,
-          "sampling.velocity_cutoff_hz", "must be > 0");
-  Require(s.trigger_buffer_s > 0.0, "sampling.trigger_buffer_s", "must be > 0");
-  Require(s.trigger_max_mismatch_s > 0.0, "sampling.trigger_max_mismatch_s", "must be > 0");
+  const std::string name = "GroundStationParams.";
+  RequireFinitePositive(s.rate_hz, name + "sampling.rate_hz");
+  RequireFiniteNonNegative(s.phase_s, name + "sampling.phase_s");
+  RequireFinitePositive(s.velocity_cutoff_hz, name + "sampling.velocity_cutoff_hz");
+  RequireFinitePositive(s.trigger_buffer_s, name + "sampling.trigger_buffer_s");
+  RequireFinitePositive(s.trigger_max_mismatch_s, name + "sampling.trigger_max_mismatch_s");
   const GsLinkParams& l = p.link;
-  Require(std::isfinite(l.processing_delay_s) && l.processing_delay_s >= 0.0,
-          "link.processing_delay_s", "must be >= 0");
-  ValidateDelay(l.downlink, "link.downlink");
-  ValidateDelay(l.uplink, "link.uplink");
-  Require(l.turnaround_s >= 0.0, "link.turnaround_s", "must be >= 0");
-  Require(l.drop_probability >= 0.0 && l.drop_probability <= 1.0, "link.drop_probability",
-          "must be in [0, 1]");
-  Require(l.outage_rate_hz >= 0.0, "link.outage_rate_hz", "must be >= 0");
-  Require(l.outage_mean_s > 0.0, "link.outage_mean_s", "must be > 0");
-  Require(p.noise.position_std_m >= 0.0, "noise.position_std_m", "must be >= 0");
-  Require(p.noise.heading_std_rad >= 0.0, "noise.heading_std_rad", "must be >= 0");
-  Require(p.noise.attitude_std_rad >= 0.0, "noise.attitude_std_rad", "must be >= 0");
-  Require(std::isfinite(p.clock.offset_s), "clock.offset_s", "must be finite");
-  Require(std::isfinite(p.clock.drift_ppm) && std::fabs(p.clock.drift_ppm) < 1e5,
-          "clock.drift_ppm", "must be finite and below 1e5 in magnitude");
-  Require(p.faults.keep_one_in_n >= 1, "faults.keep_one_in_n", "must be >= 1 (1 = off)");
-  Require(std::isfinite(p.vehicle_clock_offset_s), "vehicle_clock_offset_s", "must be finite");
+  RequireFiniteNonNegative(l.processing_delay_s, name + "link.processing_delay_s");
+  ValidateDelay(l.downlink, name + "link.downlink");
+  ValidateDelay(l.uplink, name + "link.uplink");
+  RequireFiniteNonNegative(l.turnaround_s, name + "link.turnaround_s");
+  RequireWithin(l.drop_probability, 0.0, 1.0, name + "link.drop_probability");
+  RequireFiniteNonNegative(l.outage_rate_hz, name + "link.outage_rate_hz");
+  RequireFinitePositive(l.outage_mean_s, name + "link.outage_mean_s");
+  RequireFiniteNonNegative(p.noise.position_std_m, name + "noise.position_std_m");
+  RequireFiniteNonNegative(p.noise.heading_std_rad, name + "noise.heading_std_rad");
+  RequireFiniteNonNegative(p.noise.attitude_std_rad, name + "noise.attitude_std_rad");
+  RequireFinite(p.clock.offset_s, name + "clock.offset_s");
+  if (!std::isfinite(p.clock.drift_ppm) || std::fabs(p.clock.drift_ppm) >= 1e5) {
+    ThrowFieldError(name + "clock.drift_ppm", "finite and below 1e5 in magnitude", p.clock.drift_ppm);
+  }
+  if (p.faults.keep_one_in_n < 1) {
+    ThrowFieldError(name + "faults.keep_one_in_n", ">= 1 (1 = off)", p.faults.keep_one_in_n);
+  }
+  RequireFinite(p.vehicle_clock_offset_s, name + "vehicle_clock_offset_s");
 }
 
 bool GroundStation::LaterSend::operator()(const PacketInFlight& a, const PacketInFlight& b) const {

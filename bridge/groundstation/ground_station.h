@@ -111,8 +111,8 @@ struct GroundStationParams {
   uint64_t seed = 1;  ///< seeds every draw of this stage
 };
 
-/// Throws std::invalid_argument naming the field ("GroundStationParams.link.uplink.std_s
-/// must be >= 0") when a value is out of range.
+/// Throws hexsim::InputError naming the field and its value ("GroundStationParams.link.
+/// uplink.std_s must be finite and >= 0, got -1") when a value is out of range.
 void Validate(const GroundStationParams& params);
 
 /// Counters of the Ground Station stage.
@@ -144,7 +144,7 @@ struct PacketInFlight {
 /// The Ground Station stage. Not thread-safe; calls must come in non-decreasing time.
 class GroundStation {
  public:
-  /// Throws std::invalid_argument (see Validate) for bad parameters.
+  /// Throws hexsim::InputError (see Validate) for bad parameters.
   explicit GroundStation(const GroundStationParams& params = {});
 
   /// Takes a MoCap sample the Cortex stage kept (at its sample time). In push mode a

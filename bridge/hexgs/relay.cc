@@ -1,8 +1,8 @@
 #include "bridge/hexgs/relay.h"
 
 #include <algorithm>
-#include <cmath>
-#include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::hexgs {
 
@@ -24,9 +24,7 @@ groundstation::GroundStationParams HardwareGroundStationParams() {
 
 // Validates before any member is built from the parameters.
 static const RelayParams& Checked(const RelayParams& params) {
-  if (!std::isfinite(params.latency_s) || params.latency_s < 0.0) {
-    throw std::invalid_argument("RelayParams.latency_s must be finite and >= 0");
-  }
+  RequireFiniteNonNegative(params.latency_s, "RelayParams.latency_s");
   return params;
 }
 

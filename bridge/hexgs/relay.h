@@ -54,7 +54,7 @@ struct RelayStats {
 /// The relay. Not thread-safe; times must not decrease (except as described for OnPose).
 class Relay {
  public:
-  /// Throws std::invalid_argument naming the field for a bad mapping, a negative
+  /// Throws hexsim::InputError naming the field for a bad mapping, a negative
   /// latency or bad Ground Station parameters.
   explicit Relay(const RelayParams& params = {});
 

@@ -6,13 +6,16 @@
 // - Bad input (a file, a frame, a packet, a flag, a parameter value) is not a bug.
 //   It throws hexsim::InputError, whose message names the file, line, key, field or
 //   byte that is wrong; HEXSIM_REQUIRE(condition, message) throws it when the
-//   condition does not hold (the message is built only then).
+//   condition does not hold (the message is built only then). A parameter struct's
+//   validation uses the field helpers (RequireFinitePositive and its siblings), so that
+//   every such message reads "FIELD must be RULE, got VALUE".
 //
 // Standard library only: hexfsw and every other program may include it.
 #pragma once
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace hexsim {
 
@@ -23,6 +26,36 @@ class InputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// Throws InputError("FIELD must be RULE, got VALUE"), the one shape of the message of a
+/// parameter that fails validation; `field` names the struct and member (for example
+/// "CortexParams.dropout_mean_s"), VALUE is printed as an ostream prints a double.
+[[noreturn]] void ThrowFieldError(std::string_view field, std::string_view rule, double value);
+
+/// Throws InputError (as ThrowFieldError, rule "finite and > 0") unless `value` is
+/// finite and > 0.
+void RequireFinitePositive(double value, std::string_view field);
+
+/// Throws InputError (as ThrowFieldError, rule "finite and >= 0") unless `value` is
+/// finite and >= 0.
+void RequireFiniteNonNegative(double value, std::string_view field);
+
+/// Throws InputError (as ThrowFieldError, rule "finite") unless `value` is finite.
+void RequireFinite(double value, std::string_view field);
+
+/// Throws InputError (as ThrowFieldError, rule "within [LO, HI]") unless `value` is
+/// finite and lo <= value <= hi.
+void RequireWithin(double value, double lo, double hi, std::string_view field);
+
+/// Applies `require(entry, "FIELD[i]")` to every entry of `values` (anything with size()
+/// and operator[], such as an Eigen vector or a std::array), so that a failure names the
+/// entry; `require` is one of the Require functions above.
+template <typename Values, typename RequireEntry>
+void RequireEach(const Values& values, std::string_view field, RequireEntry require) {
+  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
+    require(static_cast<double>(values[i]), std::string(field) + "[" + std::to_string(i) + "]");
+  }
+}
 
 namespace internal {
 

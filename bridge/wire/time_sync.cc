@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <vector>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::gs {
 namespace {
@@ -15,26 +16,18 @@ constexpr double kUsPerS = 1e6;
 
 TimeSyncEstimator::TimeSyncEstimator(const TimeSyncParams& params) : params_(params) {
   if (params.min_exchanges < 2) {
-    throw std::invalid_argument("TimeSyncParams.min_exchanges must be at least 2");
+    ThrowFieldError("TimeSyncParams.min_exchanges", "at least 2", params.min_exchanges);
   }
   if (params.window_size < params.min_exchanges) {
-    throw std::invalid_argument("TimeSyncParams.window_size must be >= min_exchanges");
+    ThrowFieldError("TimeSyncParams.window_size", ">= min_exchanges", params.window_size);
   }
   if (!(params.keep_fraction > 0.0 && params.keep_fraction <= 1.0)) {
-    throw std::invalid_argument("TimeSyncParams.keep_fraction must be in (0, 1]");
+    ThrowFieldError("TimeSyncParams.keep_fraction", "in (0, 1]", params.keep_fraction);
   }
-  if (!(params.round_trip_outlier_sigmas > 0.0)) {
-    throw std::invalid_argument("TimeSyncParams.round_trip_outlier_sigmas must be positive");
-  }
-  if (!(params.max_round_trip_s > 0.0)) {
-    throw std::invalid_argument("TimeSyncParams.max_round_trip_s must be positive");
-  }
-  if (!(params.drift_prior_std_ppm >= 0.0)) {
-    throw std::invalid_argument("TimeSyncParams.drift_prior_std_ppm must be >= 0");
-  }
-  if (!(params.step_cusum_threshold >= 0.0)) {
-    throw std::invalid_argument("TimeSyncParams.step_cusum_threshold must be >= 0");
-  }
+  RequireFinitePositive(params.round_trip_outlier_sigmas, "TimeSyncParams.round_trip_outlier_sigmas");
+  RequireFinitePositive(params.max_round_trip_s, "TimeSyncParams.max_round_trip_s");
+  RequireFiniteNonNegative(params.drift_prior_std_ppm, "TimeSyncParams.drift_prior_std_ppm");
+  RequireFiniteNonNegative(params.step_cusum_threshold, "TimeSyncParams.step_cusum_threshold");
 }
 
 // One exchange: consistency checks, then the NTP offset and round trip.

@@ -74,7 +74,7 @@ struct ClockOffsetEstimate {
 /// Offset/drift estimator. Deterministic; no clock of its own.
 class TimeSyncEstimator {
  public:
-  /// Throws std::invalid_argument naming the field when `params` is out of range
+  /// Throws hexsim::InputError naming the field when `params` is out of range
   /// (window_size < min_exchanges, min_exchanges < 2, keep_fraction not in (0, 1],
   /// round_trip_outlier_sigmas <= 0, max_round_trip_s <= 0, drift_prior_std_ppm < 0).
   explicit TimeSyncEstimator(const TimeSyncParams& params = {});

@@ -24,10 +24,8 @@ std::string Dims(const Eigen::MatrixXd& M) {
   return s.str();
 }
 
-void RequireFinite(const Eigen::MatrixXd& M, const char* name) {
-  if (!M.allFinite()) {
-    throw std::invalid_argument(std::string("SolveCare: ") + name + " has a non-finite entry");
-  }
+void RequireAllFinite(const Eigen::MatrixXd& M, const char* name) {
+  HEXSIM_REQUIRE(M.allFinite(), std::string("SolveCare: ") + name + " has a non-finite entry");
 }
 
 // Swaps the adjacent diagonal entries k, k+1 of the upper-triangular T by a unitary
@@ -83,7 +81,7 @@ double CareResidualRelative(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 
 Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M) {
   if (A.rows() != A.cols() || M.rows() != A.rows() || M.cols() != A.cols()) {
-    throw std::invalid_argument("SolveLyapunov: A is " + Dims(A) + " and M is " + Dims(M) +
+    throw InputError("SolveLyapunov: A is " + Dims(A) + " and M is " + Dims(M) +
                                 "; both must be the same square size");
   }
   const Eigen::Index n = A.rows();
@@ -106,7 +104,7 @@ Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M
     MatrixXc L = SH;
     L.diagonal().array() += S(j, j);
     if (L.diagonal().cwiseAbs().minCoeff() <= 1e-14 * scale) {
-      throw std::invalid_argument(
+      throw InputError(
           "SolveLyapunov: singular equation (two eigenvalues of A sum to zero)");
     }
     Y.col(j) = L.triangularView<Eigen::Lower>().solve(rhs);
@@ -121,34 +119,34 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   const Eigen::Index n = A.rows();
   const Eigen::Index m = B.cols();
   if (A.cols() != n || n == 0) {
-    throw std::invalid_argument("SolveCare: A must be square and non-empty, got " + Dims(A));
+    throw InputError("SolveCare: A must be square and non-empty, got " + Dims(A));
   }
   if (B.rows() != n || m == 0) {
-    throw std::invalid_argument("SolveCare: B must have " + std::to_string(n) +
+    throw InputError("SolveCare: B must have " + std::to_string(n) +
                                 " rows and at least one column, got " + Dims(B));
   }
   if (Q.rows() != n || Q.cols() != n) {
-    throw std::invalid_argument("SolveCare: Q must be " + Dims(A) + ", got " + Dims(Q));
+    throw InputError("SolveCare: Q must be " + Dims(A) + ", got " + Dims(Q));
   }
   if (R.rows() != m || R.cols() != m) {
-    throw std::invalid_argument("SolveCare: R must be " + std::to_string(m) + " x " +
+    throw InputError("SolveCare: R must be " + std::to_string(m) + " x " +
                                 std::to_string(m) + ", got " + Dims(R));
   }
-  RequireFinite(A, "A");
-  RequireFinite(B, "B");
-  RequireFinite(Q, "Q");
-  RequireFinite(R, "R");
+  RequireAllFinite(A, "A");
+  RequireAllFinite(B, "B");
+  RequireAllFinite(Q, "Q");
+  RequireAllFinite(R, "R");
   const double q_scale = std::max(Q.cwiseAbs().maxCoeff(), 1.0);
   if ((Q - Q.transpose()).cwiseAbs().maxCoeff() > 1e-12 * q_scale) {
-    throw std::invalid_argument("SolveCare: Q is not symmetric");
+    throw InputError("SolveCare: Q is not symmetric");
   }
   const double r_scale = std::max(R.cwiseAbs().maxCoeff(), 1.0);
   if ((R - R.transpose()).cwiseAbs().maxCoeff() > 1e-12 * r_scale) {
-    throw std::invalid_argument("SolveCare: R is not symmetric");
+    throw InputError("SolveCare: R is not symmetric");
   }
   const Eigen::LLT<Eigen::MatrixXd> r_llt(R);
   if (r_llt.info() != Eigen::Success) {
-    throw std::invalid_argument("SolveCare: R is not positive definite");
+    throw InputError("SolveCare: R is not positive definite");
   }
   const Eigen::MatrixXd Rinv_Bt = r_llt.solve(B.transpose());
   const Eigen::MatrixXd S = B * Rinv_Bt;
@@ -158,7 +156,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   H << A, -S, -Q, -A.transpose();
   Eigen::ComplexSchur<MatrixXc> schur(H.cast<Complex>());
   if (schur.info() != Eigen::Success) {
-    throw std::invalid_argument("SolveCare: Schur decomposition of the Hamiltonian failed");
+    throw InputError("SolveCare: Schur decomposition of the Hamiltonian failed");
   }
   MatrixXc T = schur.matrixT();
   MatrixXc U = schur.matrixU();
@@ -168,7 +166,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   const double axis_tol = 1e-9 * h_scale;
   for (Eigen::Index i = 0; i < 2 * n; ++i) {
     if (std::abs(T(i, i).real()) <= axis_tol) {
-      throw std::invalid_argument(
+      throw InputError(
           "SolveCare: the Hamiltonian has an eigenvalue on the imaginary axis; (A, B) is "
           "not stabilisable or (Q, A) has an undetectable mode there");
     }
@@ -188,7 +186,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   for (Eigen::Index i = 0; i < 2 * n; ++i) {
     const bool stable = T(i, i).real() < 0.0;
     if (stable != (i < n)) {
-      throw std::invalid_argument(
+      throw InputError(
           "SolveCare: the Hamiltonian does not split into n stable and n unstable "
           "eigenvalues");
     }
@@ -201,7 +199,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   // subspace is not the graph of any P: an uncontrollable unstable mode.
   const Eigen::JacobiSVD<MatrixXc> svd(U11);
   if (svd.singularValues().minCoeff() < 1e-12) {
-    throw std::invalid_argument(
+    throw InputError(
         "SolveCare: no stabilising solution; (A, B) is not stabilisable (U11 singular)");
   }
   const MatrixXc Pc = Eigen::PartialPivLU<MatrixXc>(U11.transpose())
@@ -233,7 +231,7 @@ CareSolution SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   out.P = P;
   out.K = Rinv_Bt * P;
   if (!(SpectralAbscissa(A - B * out.K) < 0.0)) {
-    throw std::invalid_argument("SolveCare: the solution found does not stabilise A - B K");
+    throw InputError("SolveCare: the solution found does not stabilise A - B K");
   }
   out.residual_relative = CareResidualRelative(A, B, Q, R, P);
   return out;

@@ -24,7 +24,7 @@ struct CareSolution {
 /// Solves A^T P + P A - P B R^-1 B^T P + Q = 0 for its stabilising solution P (so that
 /// A - B K is Hurwitz) and returns P with K = R^-1 B^T P. A is n x n, B is n x m, Q is
 /// a symmetric positive semi-definite n x n matrix and R a symmetric positive definite
-/// m x m matrix. Throws std::invalid_argument naming the argument when a dimension is
+/// m x m matrix. Throws hexsim::InputError naming the argument when a dimension is
 /// wrong, an entry is not finite, Q is not symmetric or R is not symmetric positive
 /// definite, and when no stabilising solution exists (the Hamiltonian has eigenvalues
 /// on the imaginary axis: (A, B) not stabilisable or (Q, A) with an undetectable mode
@@ -42,7 +42,7 @@ double CareResidualRelative(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 /// Solves the Lyapunov equation A^T X + X A + M = 0 for X by the Bartels-Stewart method
 /// on the complex Schur form of A; A and M are n x n, M symmetric, and the solution is
 /// unique when no two eigenvalues of A sum to zero (true whenever A is Hurwitz).
-/// Throws std::invalid_argument when the dimensions differ or the equation is
+/// Throws hexsim::InputError when the dimensions differ or the equation is
 /// singular (two eigenvalues of A sum to zero within round-off).
 Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M);
 

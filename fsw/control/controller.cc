@@ -1,8 +1,6 @@
 #include "fsw/control/controller.h"
 
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 #include "bridge/wire/check.h"
 
@@ -12,12 +10,7 @@ void Validate(const ControllerParams& params) {
   Validate(params.vehicle);
   Validate(params.lqr);
   Validate(params.limits, params.vehicle);
-  if (!std::isfinite(params.integral_limit_m_s) || params.integral_limit_m_s <= 0.0) {
-    std::ostringstream s;
-    s << "ControllerParams.integral_limit_m_s must be finite and > 0, got "
-      << params.integral_limit_m_s;
-    throw std::invalid_argument(s.str());
-  }
+  RequireFinitePositive(params.integral_limit_m_s, "ControllerParams.integral_limit_m_s");
 }
 
 namespace {

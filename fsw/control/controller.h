@@ -24,7 +24,7 @@ struct ControllerParams {
   double integral_limit_m_s = 1.0;   ///< anti-windup clamp on each position-error integral (> 0) [m s]
 };
 
-/// Throws std::invalid_argument naming the field when any parameter is invalid.
+/// Throws hexsim::InputError naming the field when any parameter is invalid.
 void Validate(const ControllerParams& params);
 
 /// The controller's changing state, owned by the caller; zero at the start of a flight.
@@ -59,7 +59,7 @@ struct ControlOutput {
 class FlatnessLqrController {
  public:
   /// Validates `params` and computes the LQR gain by solving the CARE; throws
-  /// std::invalid_argument naming the field on bad parameters.
+  /// hexsim::InputError naming the field on bad parameters.
   explicit FlatnessLqrController(const ControllerParams& params);
 
   /// Evaluates the law: u_c = [a_ref; psi'_ref] - K [x - x_ref; integral], mapped to nu

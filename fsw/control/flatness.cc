@@ -2,49 +2,40 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
-#include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
 
 constexpr double kHalfPi = 1.5707963267948966;
 
-[[noreturn]] void Fail(const char* field, const char* rule, double value) {
-  std::ostringstream s;
-  s << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(s.str());
-}
-
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0.0) Fail(field, "finite and > 0", value);
-}
-
 }  // namespace
 
 void Validate(const FlatnessParams& params) {
-  RequirePositive(params.mass_kg, "FlatnessParams.mass_kg");
-  RequirePositive(params.gravity_m_s2, "FlatnessParams.gravity_m_s2");
+  RequireFinitePositive(params.mass_kg, "FlatnessParams.mass_kg");
+  RequireFinitePositive(params.gravity_m_s2, "FlatnessParams.gravity_m_s2");
 }
 
 void Validate(const CommandLimits& limits, const FlatnessParams& vehicle) {
   Validate(vehicle);
-  RequirePositive(limits.accel_max_horizontal_m_s2, "CommandLimits.accel_max_horizontal_m_s2");
-  RequirePositive(limits.accel_max_up_m_s2, "CommandLimits.accel_max_up_m_s2");
-  RequirePositive(limits.accel_max_down_m_s2, "CommandLimits.accel_max_down_m_s2");
-  RequirePositive(limits.yaw_rate_max_rad_s, "CommandLimits.yaw_rate_max_rad_s");
+  RequireFinitePositive(limits.accel_max_horizontal_m_s2, "CommandLimits.accel_max_horizontal_m_s2");
+  RequireFinitePositive(limits.accel_max_up_m_s2, "CommandLimits.accel_max_up_m_s2");
+  RequireFinitePositive(limits.accel_max_down_m_s2, "CommandLimits.accel_max_down_m_s2");
+  RequireFinitePositive(limits.yaw_rate_max_rad_s, "CommandLimits.yaw_rate_max_rad_s");
   if (!std::isfinite(limits.max_tilt_rad) || limits.max_tilt_rad <= 0.0 ||
       limits.max_tilt_rad >= kHalfPi) {
-    Fail("CommandLimits.max_tilt_rad", "in (0, pi/2)", limits.max_tilt_rad);
+    ThrowFieldError("CommandLimits.max_tilt_rad", "in (0, pi/2)", limits.max_tilt_rad);
   }
   const double weight_N = vehicle.mass_kg * vehicle.gravity_m_s2;
   if (!std::isfinite(limits.thrust_min_N) || limits.thrust_min_N < 0.0 ||
       limits.thrust_min_N >= weight_N) {
-    Fail("CommandLimits.thrust_min_N", "finite, >= 0 and below the weight m g", limits.thrust_min_N);
+    ThrowFieldError("CommandLimits.thrust_min_N", "finite, >= 0 and below the weight m g",
+                    limits.thrust_min_N);
   }
   if (!std::isfinite(limits.thrust_max_N) || limits.thrust_max_N <= weight_N) {
-    Fail("CommandLimits.thrust_max_N", "finite and above the weight m g", limits.thrust_max_N);
+    ThrowFieldError("CommandLimits.thrust_max_N", "finite and above the weight m g",
+                    limits.thrust_max_N);
   }
 }
 

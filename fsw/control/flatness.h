@@ -30,7 +30,7 @@ struct FlatnessParams {
   double gravity_m_s2 = 9.81;   ///< g (> 0)
 };
 
-/// Throws std::invalid_argument naming the field when a value is not finite or not > 0.
+/// Throws hexsim::InputError naming the field when a value is not finite or not > 0.
 void Validate(const FlatnessParams& params);
 
 /// Saturation limits applied when u_c is mapped to nu; every one is configurable.
@@ -46,7 +46,7 @@ struct CommandLimits {
   double yaw_rate_max_rad_s = 1.0;         ///< bound on |r|
 };
 
-/// Throws std::invalid_argument naming the field when a limit is not finite or
+/// Throws hexsim::InputError naming the field when a limit is not finite or
 /// violates the ranges stated on CommandLimits (which need `vehicle` for m g).
 void Validate(const CommandLimits& limits, const FlatnessParams& vehicle);
 

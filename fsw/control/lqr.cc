@@ -1,9 +1,7 @@
 #include "fsw/control/lqr.h"
 
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "bridge/wire/check.h"
 
@@ -11,30 +9,30 @@ namespace hexsim::fsw {
 namespace {
 
 // Throws unless `value` is finite and > 0 (strict) or >= 0 (not strict).
-void CheckWeight(double value, const std::string& field, bool strict) {
-  if (!std::isfinite(value) || value < 0.0 || (strict && value == 0.0)) {
-    std::ostringstream s;
-    s << "LqrWeights." << field << " must be finite and " << (strict ? "> 0" : ">= 0")
-      << ", got " << value;
-    throw std::invalid_argument(s.str());
+void CheckWeight(double value, std::string_view field, bool strict) {
+  if (strict) {
+    RequireFinitePositive(value, field);
+  } else {
+    RequireFiniteNonNegative(value, field);
   }
 }
 
-void CheckAxes(const Eigen::Vector3d& values, const char* field, bool strict) {
-  for (int i = 0; i < 3; ++i) {
-    CheckWeight(values[i], std::string(field) + "[" + std::to_string(i) + "]", strict);
-  }
+// Checks each axis of a weight, naming it as field[i].
+void CheckAxes(const Eigen::Vector3d& values, std::string_view field, bool strict) {
+  RequireEach(values, field, [strict](double value, const std::string& name) {
+    CheckWeight(value, name, strict);
+  });
 }
 
 }  // namespace
 
 void Validate(const LqrWeights& weights) {
-  CheckAxes(weights.q_pos_per_m2, "q_pos_per_m2", true);
-  CheckAxes(weights.q_vel_per_m2_s2, "q_vel_per_m2_s2", false);
-  CheckWeight(weights.q_psi_per_rad2, "q_psi_per_rad2", true);
-  CheckAxes(weights.q_int_per_m2_s2, "q_int_per_m2_s2", weights.use_integrator);
-  CheckAxes(weights.r_acc_per_m2_s4, "r_acc_per_m2_s4", true);
-  CheckWeight(weights.r_psi_rate_per_rad2_s2, "r_psi_rate_per_rad2_s2", true);
+  CheckAxes(weights.q_pos_per_m2, "LqrWeights.q_pos_per_m2", true);
+  CheckAxes(weights.q_vel_per_m2_s2, "LqrWeights.q_vel_per_m2_s2", false);
+  CheckWeight(weights.q_psi_per_rad2, "LqrWeights.q_psi_per_rad2", true);
+  CheckAxes(weights.q_int_per_m2_s2, "LqrWeights.q_int_per_m2_s2", weights.use_integrator);
+  CheckAxes(weights.r_acc_per_m2_s4, "LqrWeights.r_acc_per_m2_s4", true);
+  CheckWeight(weights.r_psi_rate_per_rad2_s2, "LqrWeights.r_psi_rate_per_rad2_s2", true);
 }
 
 void Eq29Model(bool use_integrator, Eigen::MatrixXd* A, Eigen::MatrixXd* B) {

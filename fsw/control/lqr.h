@@ -34,7 +34,7 @@ struct LqrWeights {
   bool use_integrator = false;  ///< append the three position-error integral states
 };
 
-/// Throws std::invalid_argument naming the field (e.g. "LqrWeights.q_pos_per_m2[2]")
+/// Throws hexsim::InputError naming the field (e.g. "LqrWeights.q_pos_per_m2[2]")
 /// when a weight is not finite or outside the range stated on LqrWeights.
 void Validate(const LqrWeights& weights);
 
@@ -53,7 +53,7 @@ struct LqrDesign {
 void Eq29Model(bool use_integrator, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
 
 /// Validates the weights, builds the model and solves the CARE for the LQR gain;
-/// throws std::invalid_argument naming the field on bad weights (as Validate).
+/// throws hexsim::InputError naming the field on bad weights (as Validate).
 LqrDesign DesignLqr(const LqrWeights& weights);
 
 }  // namespace hexsim::fsw

@@ -2,31 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
 
 #include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
-namespace {
-
-[[noreturn]] void Fail(const char* what, double value) {
-  std::ostringstream s;
-  s << what << ", got " << value;
-  throw std::invalid_argument(s.str());
-}
-
-}  // namespace
 
 Quintic::Quintic(double x0, double v0, double a0, double x1, double v1, double a1,
                  double duration_s)
     : duration_s_(duration_s) {
-  for (double value : {x0, v0, a0, x1, v1, a1}) {
-    if (!std::isfinite(value)) Fail("Quintic: boundary values must be finite", value);
-  }
-  if (!std::isfinite(duration_s) || duration_s <= 0.0) {
-    Fail("Quintic: duration_s must be finite and > 0", duration_s);
-  }
+  for (double value : {x0, v0, a0, x1, v1, a1}) RequireFinite(value, "Quintic: boundary values");
+  RequireFinitePositive(duration_s, "Quintic: duration_s");
   // Coefficients in normalised time tau = t / T: the start state fixes the first three,
   // the end state (position, rate, acceleration residuals) the last three.
   const double T = duration_s;
@@ -62,15 +47,9 @@ double RestToRestDuration(double distance, double max_rate) {
 
 SpeedProfile::SpeedProfile(double length_m, double max_speed_m_s, double max_accel_m_s2)
     : length_m_(length_m) {
-  if (!std::isfinite(length_m) || length_m < 0.0) {
-    Fail("SpeedProfile: length_m must be finite and >= 0", length_m);
-  }
-  if (!std::isfinite(max_speed_m_s) || max_speed_m_s <= 0.0) {
-    Fail("SpeedProfile: max_speed_m_s must be finite and > 0", max_speed_m_s);
-  }
-  if (!std::isfinite(max_accel_m_s2) || max_accel_m_s2 <= 0.0) {
-    Fail("SpeedProfile: max_accel_m_s2 must be finite and > 0", max_accel_m_s2);
-  }
+  RequireFiniteNonNegative(length_m, "SpeedProfile: length_m");
+  RequireFinitePositive(max_speed_m_s, "SpeedProfile: max_speed_m_s");
+  RequireFinitePositive(max_accel_m_s2, "SpeedProfile: max_accel_m_s2");
   // A ramp to speed v with speed v (3x^2 - 2x^3) peaks in acceleration at 1.5 v / T_ramp
   // and covers v T_ramp / 2; lower v when the two ramps would overlap.
   double v = max_speed_m_s;

@@ -17,7 +17,7 @@ struct ScalarSample {
 class Quintic {
  public:
   /// Builds the quintic from the start state (x0, v0, a0) to the end state (x1, v1, a1)
-  /// over `duration_s`; throws std::invalid_argument when a value is not finite or
+  /// over `duration_s`; throws hexsim::InputError when a value is not finite or
   /// duration_s is not > 0.
   Quintic(double x0, double v0, double a0, double x1, double v1, double a1,
           double duration_s);
@@ -44,7 +44,7 @@ double RestToRestDuration(double distance, double max_rate);
 /// L is too short to reach max_speed, the peak speed is lowered so the two ramps meet.
 class SpeedProfile {
  public:
-  /// Builds the profile; throws std::invalid_argument when a value is not finite,
+  /// Builds the profile; throws hexsim::InputError when a value is not finite,
   /// length_m < 0, or max_speed_m_s or max_accel_m_s2 is not > 0.
   SpeedProfile(double length_m, double max_speed_m_s, double max_accel_m_s2);
 

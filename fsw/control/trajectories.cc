@@ -8,35 +8,12 @@
 #include <string>
 #include <type_traits>
 
+#include "bridge/wire/check.h"
+
 namespace hexsim::fsw {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// ---------------------------------------------------------------------------------
-// Parameter checks: each names the struct and field.
-
-[[noreturn]] void Fail(const std::string& field, const char* rule, double value) {
-  std::ostringstream s;
-  s << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(s.str());
-}
-
-void RequirePositive(double value, const std::string& field) {
-  if (!std::isfinite(value) || value <= 0.0) Fail(field, "finite and > 0", value);
-}
-
-void RequireNonNegative(double value, const std::string& field) {
-  if (!std::isfinite(value) || value < 0.0) Fail(field, "finite and >= 0", value);
-}
-
-void RequireFinite(double value, const std::string& field) {
-  if (!std::isfinite(value)) Fail(field, "finite", value);
-}
-
-void RequireFinite(const Eigen::Vector3d& value, const std::string& field) {
-  for (int i = 0; i < 3; ++i) RequireFinite(value[i], field + "[" + std::to_string(i) + "]");
-}
 
 // ---------------------------------------------------------------------------------
 // A rest sample at a point.
@@ -171,68 +148,66 @@ ScalarSample UnitMinJerk(double t_s, double T) {
 // Validation.
 
 void Validate(const HoverParams& params) {
-  RequireNonNegative(params.duration_s, "HoverParams.duration_s");
+  RequireFiniteNonNegative(params.duration_s, "HoverParams.duration_s");
 }
 
 void Validate(const SmoothLineParams& params) {
-  RequireFinite(params.end_ned_m, "SmoothLineParams.end_ned_m");
-  RequirePositive(params.max_speed_m_s, "SmoothLineParams.max_speed_m_s");
-  RequirePositive(params.max_accel_m_s2, "SmoothLineParams.max_accel_m_s2");
-  RequireNonNegative(params.hover_before_s, "SmoothLineParams.hover_before_s");
-  RequireNonNegative(params.hover_after_s, "SmoothLineParams.hover_after_s");
+  RequireEach(params.end_ned_m, "SmoothLineParams.end_ned_m", RequireFinite);
+  RequireFinitePositive(params.max_speed_m_s, "SmoothLineParams.max_speed_m_s");
+  RequireFinitePositive(params.max_accel_m_s2, "SmoothLineParams.max_accel_m_s2");
+  RequireFiniteNonNegative(params.hover_before_s, "SmoothLineParams.hover_before_s");
+  RequireFiniteNonNegative(params.hover_after_s, "SmoothLineParams.hover_after_s");
 }
 
 void Validate(const TakeoffParams& params) {
-  RequirePositive(params.height_m, "TakeoffParams.height_m");
-  RequirePositive(params.max_climb_speed_m_s, "TakeoffParams.max_climb_speed_m_s");
+  RequireFinitePositive(params.height_m, "TakeoffParams.height_m");
+  RequireFinitePositive(params.max_climb_speed_m_s, "TakeoffParams.max_climb_speed_m_s");
 }
 
 void Validate(const LandingParams& params) {
   RequireFinite(params.touchdown_d_m, "LandingParams.touchdown_d_m");
-  RequirePositive(params.descent_speed_m_s, "LandingParams.descent_speed_m_s");
-  RequirePositive(params.touchdown_speed_m_s, "LandingParams.touchdown_speed_m_s");
-  RequirePositive(params.sink_m, "LandingParams.sink_m");
+  RequireFinitePositive(params.descent_speed_m_s, "LandingParams.descent_speed_m_s");
+  RequireFinitePositive(params.touchdown_speed_m_s, "LandingParams.touchdown_speed_m_s");
+  RequireFinitePositive(params.sink_m, "LandingParams.sink_m");
   // Below half the touchdown rate the minimum-jerk descent would overshoot and climb.
   if (params.descent_speed_m_s < 0.5 * params.touchdown_speed_m_s) {
-    Fail("LandingParams.descent_speed_m_s", "at least half of touchdown_speed_m_s",
-         params.descent_speed_m_s);
+    ThrowFieldError("LandingParams.descent_speed_m_s", "at least half of touchdown_speed_m_s",
+                    params.descent_speed_m_s);
   }
 }
 
 void Validate(const WaypointsParams& params) {
-  if (params.waypoints.empty()) {
-    throw std::invalid_argument("WaypointsParams.waypoints must hold at least one waypoint");
-  }
+  HEXSIM_REQUIRE(!params.waypoints.empty(), "WaypointsParams.waypoints must hold at least one waypoint");
   for (std::size_t i = 0; i < params.waypoints.size(); ++i) {
     const std::string name = "WaypointsParams.waypoints[" + std::to_string(i) + "]";
-    RequireFinite(params.waypoints[i].p_ned_m, name + ".p_ned_m");
+    RequireEach(params.waypoints[i].p_ned_m, name + ".p_ned_m", RequireFinite);
     RequireFinite(params.waypoints[i].psi_rad, name + ".psi_rad");
-    RequireNonNegative(params.waypoints[i].hold_s, name + ".hold_s");
+    RequireFiniteNonNegative(params.waypoints[i].hold_s, name + ".hold_s");
   }
-  RequirePositive(params.max_speed_m_s, "WaypointsParams.max_speed_m_s");
-  RequirePositive(params.max_yaw_rate_rad_s, "WaypointsParams.max_yaw_rate_rad_s");
+  RequireFinitePositive(params.max_speed_m_s, "WaypointsParams.max_speed_m_s");
+  RequireFinitePositive(params.max_yaw_rate_rad_s, "WaypointsParams.max_yaw_rate_rad_s");
 }
 
 void Validate(const CircleParams& params) {
-  RequirePositive(params.radius_m, "CircleParams.radius_m");
-  RequirePositive(params.speed_m_s, "CircleParams.speed_m_s");
-  RequirePositive(params.revolutions, "CircleParams.revolutions");
+  RequireFinitePositive(params.radius_m, "CircleParams.radius_m");
+  RequireFinitePositive(params.speed_m_s, "CircleParams.speed_m_s");
+  RequireFinitePositive(params.revolutions, "CircleParams.revolutions");
   RequireFinite(params.center_bearing_rad, "CircleParams.center_bearing_rad");
-  RequirePositive(params.max_accel_m_s2, "CircleParams.max_accel_m_s2");
+  RequireFinitePositive(params.max_accel_m_s2, "CircleParams.max_accel_m_s2");
 }
 
 void Validate(const FigureEightParams& params) {
-  RequirePositive(params.half_length_m, "FigureEightParams.half_length_m");
-  RequirePositive(params.speed_m_s, "FigureEightParams.speed_m_s");
-  RequirePositive(params.laps, "FigureEightParams.laps");
+  RequireFinitePositive(params.half_length_m, "FigureEightParams.half_length_m");
+  RequireFinitePositive(params.speed_m_s, "FigureEightParams.speed_m_s");
+  RequireFinitePositive(params.laps, "FigureEightParams.laps");
   RequireFinite(params.axis_bearing_rad, "FigureEightParams.axis_bearing_rad");
-  RequirePositive(params.max_accel_m_s2, "FigureEightParams.max_accel_m_s2");
+  RequireFinitePositive(params.max_accel_m_s2, "FigureEightParams.max_accel_m_s2");
 }
 
 namespace {
 // Validates the start state every shape is built from.
 void ValidateStart(const TrajectoryStart& start) {
-  RequireFinite(start.p_ned_m, "TrajectoryStart.p_ned_m");
+  RequireEach(start.p_ned_m, "TrajectoryStart.p_ned_m", RequireFinite);
   RequireFinite(start.psi_rad, "TrajectoryStart.psi_rad");
 }
 
@@ -319,7 +294,7 @@ double LandingHeight(const TrajectoryStart& start, const LandingParams& params) 
     std::ostringstream s;
     s << "LandingParams.touchdown_d_m (" << params.touchdown_d_m
       << ") must be below the start (d = " << start.p_ned_m.z() << ")";
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
   return height_m;
 }
@@ -542,15 +517,15 @@ std::unique_ptr<Trajectory> MakeTrajectory(const TrajectoryStart& start,
 
 std::unique_ptr<SequenceTrajectory> MakeSequence(
     const TrajectoryStart& start, const std::vector<TrajectorySegment>& segments) {
-  if (segments.empty()) throw std::invalid_argument("trajectory: the segment list is empty");
+  HEXSIM_REQUIRE(!segments.empty(), "trajectory: the segment list is empty");
   std::vector<std::unique_ptr<Trajectory>> parts;
   TrajectoryStart next = start;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     try {
       parts.push_back(MakeTrajectory(next, segments[i]));
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("segment " + std::to_string(i) + " (" +
-                                  SegmentTypeName(segments[i]) + "): " + e.what());
+      throw InputError("segment " + std::to_string(i) + " (" + SegmentTypeName(segments[i]) +
+                       "): " + e.what());
     }
     next = EndOf(*parts.back());
   }

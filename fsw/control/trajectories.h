@@ -5,7 +5,7 @@
 // Every shape begins and ends at rest and is C2 (position, velocity and acceleration
 // continuous; jerk is provided and piecewise continuous), so any two can be chained.
 // Headings are held constant except by waypoints, which turn with minimum-jerk
-// profiles. Constructors validate their parameters and throw std::invalid_argument
+// profiles. Constructors validate their parameters and throw hexsim::InputError
 // with a message naming the struct and field ("CircleParams.radius_m must be > 0 ...").
 #pragma once
 
@@ -94,19 +94,19 @@ struct FigureEightParams {
   double max_accel_m_s2 = 0.5;      ///< peak tangential acceleration of the speed ramps (> 0)
 };
 
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const HoverParams& params);
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const SmoothLineParams& params);
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const TakeoffParams& params);
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const LandingParams& params);
-/// Throws std::invalid_argument naming the field (with the waypoint index) when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field (with the waypoint index) when a value is not finite or out of range.
 void Validate(const WaypointsParams& params);
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const CircleParams& params);
-/// Throws std::invalid_argument naming the field when a value is not finite or out of range.
+/// Throws hexsim::InputError naming the field when a value is not finite or out of range.
 void Validate(const FigureEightParams& params);
 
 // ----------------------------------------------------------------------------------
@@ -115,7 +115,7 @@ void Validate(const FigureEightParams& params);
 /// Holds the start point and heading for HoverParams::duration_s.
 class HoverTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   HoverTrajectory(const TrajectoryStart& start, const HoverParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -130,7 +130,7 @@ class HoverTrajectory final : public Trajectory {
 /// The report's smooth line; see SmoothLineParams.
 class SmoothLineTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   SmoothLineTrajectory(const TrajectoryStart& start, const SmoothLineParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -147,7 +147,7 @@ class SmoothLineTrajectory final : public Trajectory {
 /// Vertical minimum-jerk climb; see TakeoffParams.
 class TakeoffTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   TakeoffTrajectory(const TrajectoryStart& start, const TakeoffParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -163,7 +163,7 @@ class TakeoffTrajectory final : public Trajectory {
 class LandingTrajectory final : public Trajectory {
  public:
   /// Validates `params` and that the start is above the touchdown point (throws
-  /// std::invalid_argument naming the field).
+  /// hexsim::InputError naming the field).
   LandingTrajectory(const TrajectoryStart& start, const LandingParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -181,7 +181,7 @@ class LandingTrajectory final : public Trajectory {
 /// Minimum-jerk legs through a waypoint list; see WaypointsParams.
 class WaypointsTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   WaypointsTrajectory(const TrajectoryStart& start, const WaypointsParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -205,7 +205,7 @@ class WaypointsTrajectory final : public Trajectory {
 /// A horizontal circle through the start; see CircleParams.
 class CircleTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   CircleTrajectory(const TrajectoryStart& start, const CircleParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -226,7 +226,7 @@ class CircleTrajectory final : public Trajectory {
 /// FigureEightParams.
 class FigureEightTrajectory final : public Trajectory {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field).
+  /// Validates `params` (throws hexsim::InputError naming the field).
   FigureEightTrajectory(const TrajectoryStart& start, const FigureEightParams& params);
   /// Returns the reference at `t_s` since the start (see Trajectory::At).
   TrajectorySample At(double t_s) const override;
@@ -259,12 +259,12 @@ using TrajectorySegment =
 const char* SegmentTypeName(const TrajectorySegment& segment);
 
 /// Builds the shape `segment` describes, starting at rest at `start`; throws
-/// std::invalid_argument naming the field on bad parameters.
+/// hexsim::InputError naming the field on bad parameters.
 std::unique_ptr<Trajectory> MakeTrajectory(const TrajectoryStart& start,
                                            const TrajectorySegment& segment);
 
 /// Builds the segments one after the other, each starting where the previous one
-/// ends, the first at `start`; throws std::invalid_argument whose message begins
+/// ends, the first at `start`; throws hexsim::InputError whose message begins
 /// "segment I (TYPE): " when segment I (0-based) is invalid, or when the list is empty.
 std::unique_ptr<SequenceTrajectory> MakeSequence(const TrajectoryStart& start,
                                                  const std::vector<TrajectorySegment>& segments);

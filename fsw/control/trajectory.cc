@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -17,7 +18,7 @@ void CheckJoin(double difference, double tolerance, std::size_t index, const cha
     std::ostringstream s;
     s << "SequenceTrajectory: join " << index - 1 << " -> " << index << ": " << what
       << " differs by " << difference << " (tolerance " << tolerance << ")";
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
 }
 
@@ -37,10 +38,10 @@ TrajectoryStart EndOf(const Trajectory& trajectory) {
 SequenceTrajectory::SequenceTrajectory(std::vector<std::unique_ptr<Trajectory>> parts,
                                        double join_tolerance)
     : parts_(std::move(parts)) {
-  if (parts_.empty()) throw std::invalid_argument("SequenceTrajectory: no parts");
+  if (parts_.empty()) throw InputError("SequenceTrajectory: no parts");
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     if (!parts_[i]) {
-      throw std::invalid_argument("SequenceTrajectory: part " + std::to_string(i) + " is null");
+      throw InputError("SequenceTrajectory: part " + std::to_string(i) + " is null");
     }
   }
   // Start times are the running sum of the durations.

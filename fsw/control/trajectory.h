@@ -52,7 +52,7 @@ class SequenceTrajectory final : public Trajectory {
   /// Takes ownership of `parts` (at least one, none null) and checks that at every
   /// join the end sample of one part equals the start sample of the next in p, v, a
   /// (within `join_tolerance` in SI units) and psi (wrapped, same tolerance) and psi';
-  /// throws std::invalid_argument naming the join ("join 2 -> 3: velocity ...") when not.
+  /// throws hexsim::InputError naming the join ("join 2 -> 3: velocity ...") when not.
   explicit SequenceTrajectory(std::vector<std::unique_ptr<Trajectory>> parts,
                               double join_tolerance = 1e-6);
 

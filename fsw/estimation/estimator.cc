@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "bridge/wire/check.h"
 
@@ -180,9 +179,8 @@ CameraStatus Estimator::AddCamera(const CameraFix& fix) {
 }
 
 void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const StateCov& P) {
-  if (!Finite(sample) || !x.allFinite() || !P.allFinite()) {
-    throw std::invalid_argument("Estimator::InitializeAt: non-finite sample, state or covariance");
-  }
+  HEXSIM_REQUIRE(Finite(sample) && x.allFinite() && P.allFinite(),
+                 "Estimator::InitializeAt: non-finite sample, state or covariance");
   ResetToUninitialized();
   // The first record carries the initial state; no update is applied at its time.
   ImuRecord record;

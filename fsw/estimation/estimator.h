@@ -133,7 +133,7 @@ struct EstimatorOutput {
 /// constructor (a copy may allocate once more while it refills its buffers).
 class Estimator {
  public:
-  /// Validates `params` (throws std::invalid_argument naming the field, see
+  /// Validates `params` (throws hexsim::InputError naming the field, see
   /// ValidateEstimatorParams) and sizes the buffer: ceil(max_delay_s / imu_period_min_s)
   /// + 2 IMU records and max_cameras_in_horizon camera records.
   explicit Estimator(const EstimatorParams& params);
@@ -159,7 +159,7 @@ class Estimator {
 
   /// Starts the filter at `x`, `P` at the time of `sample` (taken as the first IMU
   /// sample, with no update applied), discarding all history. Throws
-  /// std::invalid_argument when a value is non-finite.
+  /// hexsim::InputError when a value is non-finite.
   void InitializeAt(const ImuSample& sample, const StateVec& x, const StateCov& P);
 
   /// Sets the floor the vehicle cannot sink through (the NED d of its reference point

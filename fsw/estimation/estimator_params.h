@@ -108,7 +108,7 @@ struct EstimatorParams {
 
 /// Checks every field of `params` for a finite, in-range value (positive masses, rates,
 /// periods and variances; non-negative PSDs and gates; max_delay_s >= 0; substeps >= 1;
-/// imu_gap_max_s >= imu_hiccup_threshold_s > 0); throws std::invalid_argument whose
+/// imu_gap_max_s >= imu_hiccup_threshold_s > 0); throws hexsim::InputError whose
 /// message names the first offending field and its value.
 void ValidateEstimatorParams(const EstimatorParams& params);
 

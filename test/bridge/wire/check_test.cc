@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <string>
+
 namespace hexsim {
 namespace {
 
@@ -39,6 +43,52 @@ TEST(RequireTest, ThrowsInputErrorWithTheMessageOnlyWhenFalse) {
 
 TEST(RequireTest, InputErrorIsAnInvalidArgument) {
   EXPECT_THROW(throw InputError("x"), std::invalid_argument);
+}
+
+// The field helpers: one message shape, "FIELD must be RULE, got VALUE", for every
+// parameter struct's validation.
+std::string MessageOf(void (*check)()) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RequireFieldTest, PositiveRejectsZeroNegativeNanAndInfinityNamingFieldAndValue) {
+  EXPECT_NO_THROW(RequireFinitePositive(1e-300, "P.x"));
+  EXPECT_EQ(MessageOf([] { RequireFinitePositive(0.0, "CortexParams.dropout_mean_s"); }),
+            "CortexParams.dropout_mean_s must be finite and > 0, got 0");
+  EXPECT_EQ(MessageOf([] { RequireFinitePositive(-2.5, "P.x"); }), "P.x must be finite and > 0, got -2.5");
+  EXPECT_EQ(MessageOf([] { RequireFinitePositive(std::nan(""), "P.x"); }), "P.x must be finite and > 0, got nan");
+  EXPECT_EQ(MessageOf([] { RequireFinitePositive(HUGE_VAL, "P.x"); }), "P.x must be finite and > 0, got inf");
+}
+
+TEST(RequireFieldTest, NonNegativeFiniteAndWithin) {
+  EXPECT_NO_THROW(RequireFiniteNonNegative(0.0, "P.x"));
+  EXPECT_EQ(MessageOf([] { RequireFiniteNonNegative(-1.0, "P.x"); }), "P.x must be finite and >= 0, got -1");
+  EXPECT_NO_THROW(RequireFinite(-1e300, "P.x"));
+  EXPECT_EQ(MessageOf([] { RequireFinite(-HUGE_VAL, "P.x"); }), "P.x must be finite, got -inf");
+  EXPECT_NO_THROW(RequireWithin(1.0, 0.0, 1.0, "P.p"));
+  EXPECT_EQ(MessageOf([] { RequireWithin(1.5, 0.0, 1.0, "P.p"); }), "P.p must be within [0, 1], got 1.5");
+  EXPECT_EQ(MessageOf([] { RequireWithin(std::nan(""), 0.0, 1.0, "P.p"); }), "P.p must be within [0, 1], got nan");
+}
+
+TEST(RequireFieldTest, EachNamesTheFailingEntry) {
+  const std::array<double, 3> values = {1.0, 2.0, -3.0};
+  EXPECT_NO_THROW(RequireEach(values, "P.v", RequireFinite));
+  try {
+    RequireEach(values, "P.v", RequireFinitePositive);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "P.v[2] must be finite and > 0, got -3");
+  }
+}
+
+TEST(RequireFieldTest, ThrowFieldErrorStatesTheRule) {
+  EXPECT_EQ(MessageOf([] { ThrowFieldError("LandingParams.sink_m", "at least 0.1", 0.05); }),
+            "LandingParams.sink_m must be at least 0.1, got 0.05");
 }
 
 }  // namespace
