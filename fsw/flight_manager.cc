@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::fsw {
 namespace {
 
@@ -124,7 +126,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       if (t_s - tilted_since_s_ >= fs.tilt_failure_s) {
         terminated_ = true;
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
-              "attitude failure: tilt " + Format(tilt_rad * 180.0 / M_PI) + " deg for " +
+              "attitude failure: tilt " + Format(tilt_rad * 180.0 / kPi) + " deg for " +
                   Format(t_s - tilted_since_s_) + " s, motors off",
               &step);
         tilted_since_s_ = -1.0;

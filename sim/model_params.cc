@@ -5,12 +5,12 @@
 #include <vector>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kLengthTolerance_m = 1e-3;
 constexpr double kAngleTolerance_rad = 1e-3;
 

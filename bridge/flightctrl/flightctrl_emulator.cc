@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 #include "bridge/wire/mk_debug_layout.h"
 
 namespace hexsim::flightctrl {
@@ -41,7 +42,7 @@ int16_t ToS16(double v) {
   return static_cast<int16_t>(r);
 }
 
-constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 }  // namespace
 

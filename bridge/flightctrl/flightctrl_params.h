@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "bridge/wire/constants.h"
 #include "bridge/wire/mk_messages.h"
 
 namespace hexsim::flightctrl {
@@ -36,7 +37,7 @@ struct FlightCtrlParams {
   double stick_p = 1.0;
   /// Nick/roll stick sum -> angle setpoint: theta_sp = nick x this, phi_sp = roll x this.
   /// Positive nick is nose up (theta > 0), positive roll is right side down (phi > 0).
-  double angle_rad_per_stick_unit = 0.2 * 3.14159265358979323846 / 180.0;
+  double angle_rad_per_stick_unit = 0.2 * kPi / 180.0;
   /// Yaw stick sum -> yaw rate setpoint r_sp (body FRD, positive clockwise from above).
   double yaw_rate_rad_s_per_stick_unit = 0.01;
   double gas_min_unit = 8.0;    ///< Gas_Min: lowest motor setpoint while the motors run.

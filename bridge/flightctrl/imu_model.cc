@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -11,7 +12,7 @@ namespace {
 // (exact discretisation of tau dy/dt = x - y); 1 means no filtering.
 double LowpassAlpha(double hz, double dt_s) {
   if (hz <= 0.0) return 1.0;
-  return 1.0 - std::exp(-2.0 * M_PI * hz * dt_s);
+  return 1.0 - std::exp(-2.0 * kPi * hz * dt_s);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -46,8 +47,8 @@ void AttitudeFilter::Update(const ImuReading& imu, double dt_s) {
   roll_rad_ += (p + sphi * tth * q + cphi * tth * r) * dt_s;
   nick_rad_ += (cphi * q - sphi * r) * dt_s;
   heading_rad_ += (sphi * q + cphi * r) / cth * dt_s;
-  heading_rad_ = std::fmod(heading_rad_, 2.0 * M_PI);
-  if (heading_rad_ < 0.0) heading_rad_ += 2.0 * M_PI;
+  heading_rad_ = std::fmod(heading_rad_, 2.0 * kPi);
+  if (heading_rad_ < 0.0) heading_rad_ += 2.0 * kPi;
 
   // Slow accelerometer correction (drift compensation) while |f| is near g.
   if (tau_s_ > 0.0 && acc_usable) {

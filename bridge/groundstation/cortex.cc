@@ -4,11 +4,10 @@
 
 #include "bridge/groundstation/random.h"
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::groundstation {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Independent random streams of this stage.
 constexpr uint64_t kJitterStream = 1;

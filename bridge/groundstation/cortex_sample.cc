@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::groundstation {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 double WrapPi(double angle_rad) {
   double a = std::fmod(angle_rad + kPi, 2.0 * kPi);

@@ -1,11 +1,9 @@
 #include "bridge/groundstation/dirty_derivative.h"
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::groundstation {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 DirtyDerivative::DirtyDerivative(double cutoff_hz) : tau_s_(1.0 / (2.0 * kPi * cutoff_hz)) {
   HEXSIM_CHECK(cutoff_hz > 0.0);

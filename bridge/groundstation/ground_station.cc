@@ -7,11 +7,11 @@
 
 #include "bridge/groundstation/random.h"
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::groundstation {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Tolerance when comparing sample times with push instants.
 constexpr double kTimeEps = 1e-9;
 // Independent random streams of this stage.

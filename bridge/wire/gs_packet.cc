@@ -5,11 +5,10 @@
 #include <type_traits>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::wire::gs {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // CRC-32 table for the reflected IEEE polynomial, built once at compile time.
 struct CrcTable {

@@ -4,13 +4,9 @@
 #include <cmath>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
-namespace {
-
-constexpr double kHalfPi = 1.5707963267948966;
-
-}  // namespace
 
 void Validate(const FlatnessParams& params) {
   RequireFinitePositive(params.mass_kg, "FlatnessParams.mass_kg");
@@ -24,7 +20,7 @@ void Validate(const CommandLimits& limits, const FlatnessParams& vehicle) {
   RequireFinitePositive(limits.accel_max_down_m_s2, "CommandLimits.accel_max_down_m_s2");
   RequireFinitePositive(limits.yaw_rate_max_rad_s, "CommandLimits.yaw_rate_max_rad_s");
   if (!std::isfinite(limits.max_tilt_rad) || limits.max_tilt_rad <= 0.0 ||
-      limits.max_tilt_rad >= kHalfPi) {
+      limits.max_tilt_rad >= kPi / 2) {
     ThrowFieldError("CommandLimits.max_tilt_rad", "in (0, pi/2)", limits.max_tilt_rad);
   }
   const double weight_N = vehicle.mass_kg * vehicle.gravity_m_s2;

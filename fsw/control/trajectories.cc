@@ -9,11 +9,10 @@
 #include <type_traits>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------
 // A rest sample at a point.

@@ -6,11 +6,10 @@
 #include <string>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Throws when a join differs by more than `tolerance` in the named quantity.
 void CheckJoin(double difference, double tolerance, std::size_t index, const char* what) {

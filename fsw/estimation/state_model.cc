@@ -2,10 +2,10 @@
 
 #include <cmath>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Quantities shared by f, A and B at one (x, u): bias-corrected rates, trig of the
 // Euler angles, rotor sums.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
 #include "sim/render/renderer.h"
 #include "sim/render/video_writer.h"
 #include "sim/world.h"
@@ -23,7 +24,7 @@ struct RecordingOptions {
   std::string ffmpeg = "ffmpeg";    ///< encoder program (PATH name or path); empty: PNG frames
   int crf = 23;                     ///< x264 quality (lower is better)
   std::string preset = "veryfast";  ///< x264 speed preset
-  double prop_rad_s_per_unit = 5.0 * 2.0 * 3.14159265358979 / 230.0;  ///< drawn propeller rate, see PropSpinner
+  double prop_rad_s_per_unit = 5.0 * 2.0 * kPi / 230.0;  ///< drawn propeller rate, see PropSpinner
   double trail_spacing_m = 0.01;    ///< minimum distance between trail points
 };
 

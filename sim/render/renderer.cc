@@ -8,12 +8,11 @@
 #include <string>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Rotor spin directions epsilon_i of eq. (2)/(12) when the model has no "epsilon"
 // numeric: +1 for motors 1, 3, 5.

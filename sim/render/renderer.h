@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
 #include "sim/render/osmesa_context.h"
 #include "sim/render/render_error.h"
 #include "sim/vehicle_params.h"
@@ -122,7 +123,7 @@ class Trail {
 class PropSpinner {
  public:
   /// `rad_s_per_unit`: drawn angular rate per motor unit [rad/s per unit]; >= 0 (checked, aborts).
-  explicit PropSpinner(double rad_s_per_unit = 5.0 * 2.0 * 3.14159265358979 / 230.0);
+  explicit PropSpinner(double rad_s_per_unit = 5.0 * 2.0 * kPi / 230.0);
   /// Advances every angle by omega_i * rad_s_per_unit * dt_s (dt_s >= 0; checked, aborts).
   void Advance(const sim::RotorArray& omega, double dt_s);
   /// Angle of each propeller along its own direction of rotation [rad], in [0, 2 pi).

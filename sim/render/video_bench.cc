@@ -10,13 +10,12 @@
 #include <filesystem>
 #include <memory>
 
+#include "bridge/wire/constants.h"
 #include "sim/model_params.h"
 
 namespace hexsim::render {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A figure eight at about 1 m/s, 1.2 m above the floor, and its reference path.
 Eigen::Vector3d FigureEight(double t_s) {

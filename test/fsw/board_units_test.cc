@@ -1,5 +1,6 @@
 // Tests of fsw/board_units.cc: the D-frame conversion per debug index and the SI ->
 // ExternControl mapping with its rounding and clamps.
+#include "bridge/wire/constants.h"
 #include "fsw/board_units.h"
 
 #include <gtest/gtest.h>
@@ -29,8 +30,8 @@ TEST(BoardUnitsTest, DebugFrameIndicesMapToBodyFrdSi) {
   for (int i = 0; i < 6; ++i) debug.analog[layout::kMotorIndex[i]] = 130 + i;
   const BoardSample s = FromDebugOut(debug, 12.5, DebugUnits{});
   EXPECT_DOUBLE_EQ(s.imu.t_s, 12.5);
-  EXPECT_NEAR(s.theta_board_rad, 5.0 * M_PI / 180.0, 1e-12);
-  EXPECT_NEAR(s.phi_board_rad, -10.0 * M_PI / 180.0, 1e-12);
+  EXPECT_NEAR(s.theta_board_rad, 5.0 * kPi / 180.0, 1e-12);
+  EXPECT_NEAR(s.phi_board_rad, -10.0 * kPi / 180.0, 1e-12);
   EXPECT_NEAR(s.imu.f_body_m_s2.x(), 0.12, 1e-12);
   EXPECT_NEAR(s.imu.f_body_m_s2.y(), -0.34, 1e-12);
   EXPECT_NEAR(s.imu.f_body_m_s2.z(), -9.81, 1e-12);

@@ -1,4 +1,5 @@
 // Tests sim/model_params.cc: the shipped models' parameters and geometry, and bad input.
+#include "bridge/wire/constants.h"
 #include "sim/model_params.h"
 
 #include <gtest/gtest.h>
@@ -77,7 +78,7 @@ TEST_F(ModelParamsTest, ShippedVehicleHasTheDocumentedParameters) {
   EXPECT_DOUBLE_EQ(p.motor_min, 8.0);
   EXPECT_DOUBLE_EQ(p.motor_max, 230.0);
   EXPECT_DOUBLE_EQ(p.k_m_per_s, 20.0);
-  EXPECT_NEAR(p.alpha_rad, M_PI / 3.0, 1e-15);
+  EXPECT_NEAR(p.alpha_rad, kPi / 3.0, 1e-15);
   EXPECT_EQ(p.epsilon, (RotorArray{1, -1, 1, -1, 1, -1}));
   // Hover near 139 motor units, as the design says.
   EXPECT_NEAR(std::sqrt(p.mass_kg * 9.81 / (6.0 * p.k_F)), 138.7, 0.1);

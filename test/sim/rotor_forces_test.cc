@@ -1,4 +1,5 @@
 // Tests sim/rotor_forces.cc: eq. (1)-(3), (7) summed over the rotors against eq. (8)-(12).
+#include "bridge/wire/constants.h"
 #include "sim/rotor_forces.h"
 
 #include <gtest/gtest.h>
@@ -10,8 +11,6 @@
 
 namespace hexsim::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A HexaKopter laid out as in models/hexakopter.xml: hubs at l1, angle -(i*60 deg) in FLU,
 // h above the CoM, thrust axes up.

@@ -1,4 +1,5 @@
 // Tests sim/world.cc: the MuJoCo HexaKopter in the room against the report's model.
+#include "bridge/wire/constants.h"
 #include "sim/world.h"
 
 #include <gtest/gtest.h>
@@ -213,8 +214,8 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
     // Roll/pitch/yaw deltas faded in over 1 s so that the open-loop attitude oscillates
     // about level instead of drifting (tilt up to ~0.15 rad, speeds up to ~1.5 m/s).
     const double fade = t < 1.0 ? t * t * (3.0 - 2.0 * t) : 1.0;
-    world_->SetMotorSetpoints(Mix(wh + 2.0 * std::sin(2 * M_PI * 0.4 * t), fade * 2.0 * std::sin(2 * M_PI * 1.3 * t),
-                                  fade * 2.0 * std::sin(2 * M_PI * 1.7 * t), fade * 5.0 * std::sin(2 * M_PI * 0.5 * t)));
+    world_->SetMotorSetpoints(Mix(wh + 2.0 * std::sin(2 * kPi * 0.4 * t), fade * 2.0 * std::sin(2 * kPi * 1.3 * t),
+                                  fade * 2.0 * std::sin(2 * kPi * 1.7 * t), fade * 5.0 * std::sin(2 * kPi * 0.5 * t)));
     world_->Step();
     const TruthState s = world_->Truth();
     ASSERT_FALSE(s.on_ground) << "t=" << s.t_s << " z=" << s.p_world_m.z();
@@ -252,7 +253,7 @@ TEST_F(WorldTest, AccelerationsMatchEq11AndEulerRatesMatchEq13) {
         prev.q_world_body * Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * dt * w_flu.norm(), w_flu.normalized()));
     const Vec3 rates = EulerRates(Euler(RNedFrd(q_mid)), pqr);
     Vec3 de = Euler(R) - Euler(RNedFrd(prev.q_world_body));
-    de.z() = std::remainder(de.z(), 2 * M_PI);
+    de.z() = std::remainder(de.z(), 2 * kPi);
     worst_eq13 = std::max(worst_eq13, (de / dt - rates).norm() / std::max(rates.norm(), 1e-3));
     prev = s;
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
 #include "bridge/wire/mk_debug_layout.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
@@ -514,7 +515,6 @@ TEST(FlightCtrlEmulatorTest, WorldTruthConvertsFromFluToFrd) {
   EXPECT_EQ(f.omega_unit[5], 100.0);
 }
 
-
 // Roll phi and nick theta of body FRD w.r.t. NED from the world's FLU -> z-up attitude.
 void TruthEuler(const sim::TruthState& t, double* phi, double* theta) {
   const Eigen::Matrix3d T = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
@@ -556,8 +556,8 @@ HoverResult FlyConstantExternControl(const ImuParams& imu, uint8_t gas, double d
     if (world->time_s() > 0.01) r.external_all_along &= emu.external_control_active();
     double phi, theta;
     TruthEuler(world->Truth(), &phi, &theta);
-    r.max_abs_phi_deg = std::max(r.max_abs_phi_deg, std::abs(phi) * 180.0 / M_PI);
-    r.max_abs_theta_deg = std::max(r.max_abs_theta_deg, std::abs(theta) * 180.0 / M_PI);
+    r.max_abs_phi_deg = std::max(r.max_abs_phi_deg, std::abs(phi) * 180.0 / kPi);
+    r.max_abs_theta_deg = std::max(r.max_abs_theta_deg, std::abs(theta) * 180.0 / kPi);
   }
   r.z_end_m = world->Truth().p_world_m.z();
   EXPECT_EQ(world->data()->warning[mjWARN_BADQACC].number, 0);

@@ -2,12 +2,12 @@
 // the 99.9% confidence interval of the sample), biases, vibration, quantisation,
 // saturation, the board filter and the FLU -> FRD conversion.
 #include "bridge/flightctrl/imu_model.h"
+#include "bridge/wire/constants.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
-
 
 namespace hexsim::flightctrl {
 namespace {
@@ -81,7 +81,7 @@ TEST(ImuModelTest, BoardLowpassShrinksNoiseAsTheoryPredicts) {
   }
   // THEN the output variance is sigma^2 a / (2 - a). The samples are correlated, so
   // the interval is widened by the effective-sample-size factor (1 + rho) / (1 - rho).
-  const double a = 1.0 - std::exp(-2.0 * M_PI * 100.0 * kDt_s);
+  const double a = 1.0 - std::exp(-2.0 * kPi * 100.0 * kDt_s);
   const double sigma_in = 0.01 / std::sqrt(kDt_s);
   const double sigma_out = sigma_in * std::sqrt(a / (2.0 - a));
   const double rho = 1.0 - a;
@@ -179,7 +179,7 @@ TEST(ImuModelTest, LowpassStepResponseFollowsTheTimeConstant) {
   double y = 0.0;
   for (int i = 0; i < 16; ++i) y = imu.Update(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), {}, kDt_s).f_frd_m_s2.x();
   // THEN the output is 1 - exp(-t / tau), about 63%.
-  const double tau_s = 1.0 / (2.0 * M_PI * 10.0);
+  const double tau_s = 1.0 / (2.0 * kPi * 10.0);
   EXPECT_NEAR(y, 1.0 - std::exp(-0.016 / tau_s), 1e-12);
   EXPECT_NEAR(y, 0.63, 0.01);
 }
@@ -203,7 +203,7 @@ TEST(ImuModelTest, LowpassFollowsAChangedIntervalButNotItsRounding) {
     if (i < 8) y_slower = slower.Update(Eigen::Vector3d::Zero(), step, {}, 2.0 * kDt_s).f_frd_m_s2.x();
   }
   // THEN an interval twice as long filters as its own time constant says
-  const double tau_s = 1.0 / (2.0 * M_PI * 10.0);
+  const double tau_s = 1.0 / (2.0 * kPi * 10.0);
   EXPECT_NEAR(y_slower, 1.0 - std::exp(-0.016 / tau_s), 1e-12);
 }
 

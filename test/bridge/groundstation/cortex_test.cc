@@ -4,12 +4,12 @@
 
 #include <cmath>
 
+#include "bridge/wire/constants.h"
 #include "test/bridge/groundstation/test_truth.h"
 
 namespace hexsim::groundstation {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTol = 1e-12;
 
 sim::TruthState MujocoTruth(const Eigen::Vector3d& p_world, const Eigen::Quaterniond& q) {

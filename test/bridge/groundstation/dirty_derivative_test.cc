@@ -4,10 +4,10 @@
 
 #include <cmath>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::groundstation {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(DirtyDerivativeTest, TimeConstantFromCutoff) {
   EXPECT_NEAR(DirtyDerivative(2.0).tau_s(), 1.0 / (4.0 * kPi), 1e-15);

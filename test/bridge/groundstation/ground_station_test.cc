@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "bridge/wire/constants.h"
 #include "bridge/wire/gs_packet.h"
 #include "bridge/wire/time_sync.h"
 
@@ -15,7 +16,6 @@ namespace {
 using wire::gs::Packet;
 using wire::gs::PoseMsg;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kCortexPeriod = 0.005;  // 200 Hz
 constexpr double kZ99 = 2.5758;          // two-sided 99% normal quantile
 

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "bridge/groundstation/cortex.h"
+#include "bridge/wire/constants.h"
 #include "test/bridge/groundstation/test_truth.h"
 
 namespace hexsim::hexgs {
@@ -52,7 +53,7 @@ TEST(AxisMappingTest, YUpRoomMapsKnownPoses) {
   // WHEN the body is 1.2 m up, 2 m east, 1.5 m north, turned 90 deg about MoCap up (y)
   MocapPose pose;
   pose.p_mocap_m = {1.5, 1.2, 2.0};
-  pose.q_mocap_body = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  pose.q_mocap_body = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()));
   const groundstation::CortexSample s = mapping.ToCortex(pose, 3.0);
   // THEN NED is (1.0, 2.0, -1.2) and the heading is -90 deg (a left turn seen from above:
   // rotating +x toward -z, i.e. from north toward west)
@@ -61,7 +62,7 @@ TEST(AxisMappingTest, YUpRoomMapsKnownPoses) {
   EXPECT_NEAR(s.p_ned_m.z(), -1.2, 1e-12);
   EXPECT_NEAR(s.euler_rad[0], 0.0, 1e-12);
   EXPECT_NEAR(s.euler_rad[1], 0.0, 1e-12);
-  EXPECT_NEAR(s.euler_rad[2], -M_PI / 2, 1e-12);
+  EXPECT_NEAR(s.euler_rad[2], -kPi / 2, 1e-12);
   EXPECT_EQ(s.t_s, 3.0);
   EXPECT_TRUE(mapping.MocapFromNed(s.p_ned_m).isApprox(pose.p_mocap_m, 1e-12));
 }

@@ -7,10 +7,10 @@
 #include <limits>
 #include <random>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::wire::gs {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 PoseMsg RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> pos(-10, 10), ang(-kPi, kPi), half(-kPi / 2, kPi / 2),

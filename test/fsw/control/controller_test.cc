@@ -1,6 +1,7 @@
 // Tests of fsw/control/controller.cc: the law's pieces (feedforward, feedback, heading
 // wrap, integrator with anti-windup) and closed-loop behaviour against a scripted
 // point-mass plant of eq. (25) with a lagged attitude loop, stepped in simulated time.
+#include "bridge/wire/constants.h"
 #include "fsw/control/controller.h"
 
 #include <cmath>
@@ -14,8 +15,6 @@
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The vehicle as the position loop sees it: eq. (25) translation with the plant's own
 // mass, roll/pitch following their setpoints with a first-order lag (the board's inner

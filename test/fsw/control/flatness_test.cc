@@ -1,5 +1,6 @@
 // Tests of fsw/control/flatness.cc: eq. (25)/(28) and their inverses, the flatness round
 // trip from trajectories, and the saturation limits of the u_c -> nu map.
+#include "bridge/wire/constants.h"
 #include "fsw/control/flatness.h"
 
 #include <cmath>
@@ -13,8 +14,6 @@
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Limits wide enough never to act on the accelerations used below.
 CommandLimits WideLimits() {

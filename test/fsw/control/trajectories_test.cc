@@ -2,6 +2,7 @@
 // samples (finite differences / trapezoid rule over a fine time grid, which also finds
 // any jump in p, v or a), joins are continuous, and each shape does what its
 // parameters say (speeds, heights, arrival, radius, figure-eight speed).
+#include "bridge/wire/constants.h"
 #include "fsw/control/trajectories.h"
 
 #include <algorithm>
@@ -14,8 +15,6 @@
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Checks, step by step over [-0.1, T + 0.1], that p' = v, v' = a, a' = j and
 // psi' = psi_rate by the trapezoid rule. A jump or a wrong derivative in p, v or psi

@@ -1,5 +1,6 @@
 // Tests of fsw/control/trajectory.cc: heading wrap, EndOf, and the sequence's timing
 // and join checks.
+#include "bridge/wire/constants.h"
 #include "fsw/control/trajectory.h"
 
 #include <memory>
@@ -13,8 +14,6 @@
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(TrajectoryTest, WrapHeadingMapsToHalfOpenInterval) {
   EXPECT_NEAR(WrapHeading(0.5), 0.5, 1e-15);

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "bridge/wire/constants.h"
 #include "test/fsw/estimation/sensor_sim.h"
 
 namespace hexsim::fsw {
@@ -20,8 +21,6 @@ using testsupport::DeliveredCamera;
 using testsupport::SensorSim;
 using testsupport::SensorSimParams;
 using testsupport::StateError;
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The report's hover point, heading 0.3 rad, small gyro biases.
 StateVec HoverTruth() {

@@ -6,10 +6,10 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 StateVec RandomState(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::fsw::testsupport {
 namespace {
-
-constexpr double kTwoPi = 6.28318530717958647692;
 
 // The simulator generates rotor speeds directly, i.e. the setpoint motor model.
 SensorSimParams WithSetpointMotors(SensorSimParams p) {
@@ -33,8 +33,8 @@ void SensorSim::MakeImuSample() {
 
   // The true input held over the next interval: smooth roll/pitch/yaw excitation and a
   // collective motor oscillation about hover.
-  const double wa = kTwoPi * params_.attitude_freq_hz;
-  const double wm = kTwoPi * params_.motor_freq_hz;
+  const double wa = 2.0 * kPi * params_.attitude_freq_hz;
+  const double wm = 2.0 * kPi * params_.motor_freq_hz;
   // (roll and pitch integrate to zero-mean sinusoids, so the truth hovers about a point)
   rate_true_ << params_.attitude_amp_rad * wa * std::cos(wa * t_s_),
       params_.attitude_amp_rad * 0.7 * wa * std::cos(0.7 * wa * t_s_),

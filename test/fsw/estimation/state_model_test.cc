@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Point {
   StateVec x;

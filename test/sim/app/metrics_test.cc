@@ -9,6 +9,8 @@
 
 #include <unistd.h>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::app {
 namespace {
 
@@ -25,7 +27,7 @@ class MetricsTest : public ::testing::Test {
     for (int i = 0; i <= 2000; ++i) {
       const double t = i * 0.005;
       // psi crosses +pi -> -pi to exercise wrapping.
-      double psi = std::fmod(3.0 + 0.05 * t + M_PI, 2 * M_PI) - M_PI;
+      double psi = std::fmod(3.0 + 0.05 * t + kPi, 2 * kPi) - kPi;
       truth << t << "," << 0.1 * t << ",0,-1," << 0 << ",0," << psi << ",0.1,0,0\n";
     }
     std::ofstream est(dir_ + "/estimate.csv");
@@ -35,7 +37,7 @@ class MetricsTest : public ::testing::Test {
     std::normal_distribution<double> noise(0.0, 0.02);
     for (int i = 0; i < 400; ++i) {
       const double t = 0.0123 + i * 0.025;
-      double psi = std::fmod(3.0 + 0.05 * t + 0.01 + M_PI, 2 * M_PI) - M_PI;
+      double psi = std::fmod(3.0 + 0.05 * t + 0.01 + kPi, 2 * kPi) - kPi;
       est << t << "," << 0.1 * t + 0.05 + noise(rng) << ",0,-1,0.1,0,0,0,0," << psi << "\n";
     }
     std::ofstream ctl(dir_ + "/control.csv");

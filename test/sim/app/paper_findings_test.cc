@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bridge/wire/constants.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
@@ -105,7 +106,7 @@ std::vector<double> MeasuredCameraNoiseStd(const std::string& dir) {
     for (size_t i = 0; i < stamp.size(); ++i) {
       if (stamp[i] < t_truth.front() || stamp[i] > t_truth.back()) continue;
       double e = c[i] - Interpolate(t_truth, t, stamp[i], &hint);
-      if (k == 3) e = std::remainder(e, 2.0 * M_PI);
+      if (k == 3) e = std::remainder(e, 2.0 * kPi);
       sum += e;
       sum_sq += e * e;
       ++n;

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::render::test {
 
 // Loads MJCF text through a MuJoCo virtual file system; throws with MuJoCo's message.
@@ -49,7 +51,6 @@ inline std::string InlineRoomXml(bool with_vehicle = true) {
       <geom name="core" type="box" size="0.09 0.09 0.03" rgba="0.15 0.15 0.15 1" mass="1.2"/>
       <geom name="battery" type="box" pos="-0.03 0 -0.06" size="0.07 0.03 0.02" rgba="0.1 0.3 0.9 1" mass="0.4"/>
 )";
-    const double kPi = 3.14159265358979323846;
     for (int i = 0; i < 6; ++i) {
       const double a = i * kPi / 3.0;
       const double x = 0.3 * std::cos(a), y = -0.3 * std::sin(a);

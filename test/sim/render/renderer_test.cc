@@ -7,6 +7,7 @@
 #include <random>
 
 #include "bridge/groundstation/cortex.h"
+#include "bridge/wire/constants.h"
 #include "sim/model_params.h"
 #include "test/sim/render/render_test_util.h"
 
@@ -17,7 +18,6 @@ using test::CountTrue;
 using test::DiffMask;
 using test::MaskCentroid;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kW = 320;
 constexpr int kH = 240;
 
