@@ -330,6 +330,8 @@ double World::time_s() const { return static_cast<double>(impl_->steps) * impl_-
 
 double World::timestep_s() const { return impl_->dt_s; }
 
+double World::gravity_m_s2() const { return -impl_->m->opt.gravity[2]; }
+
 TruthState World::Truth() const {
   const Impl& s = *impl_;
   const int body = s.geometry.body_id;

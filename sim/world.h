@@ -117,7 +117,11 @@ class World {
 
   /// Simulation time: number of steps since the last reset times timestep_s().
   double time_s() const;
+  /// The physics step of the model [s].
   double timestep_s() const;
+  /// The magnitude of gravity in the room model's <option gravity>, which points along
+  /// MuJoCo's -z [m/s^2]: the one value of g on the simulator's side.
+  double gravity_m_s2() const;
   /// The truth at the current instant (computed on demand; cheap).
   TruthState Truth() const;
 

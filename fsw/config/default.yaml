@@ -6,7 +6,7 @@
 
 vehicle:                       # report Section II-B; omega in motor units 0-255
   mass_kg: 2.0
-  g_m_s2: 9.81
+  g_m_s2: 9.81                 # standard gravity to three digits, as the simulated room's (models/mocap_room.xml)
   k_F_N_per_unit2: 0.00017     # thrust per omega^2, eq. (1); hover omega = sqrt(m g / 6 k_F)
   lambda_1: 0.0001             # rotor drag N / (unit m/s), eq. (3)
   lam1x: 0.0001                # rotor drag used on body x by eq. (22); omit to use lambda_1

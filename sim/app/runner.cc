@@ -569,9 +569,9 @@ void PlaceVehicle(const Scenario& scenario, sim::World* world) {
   if (scenario.initial.on_floor) {
     world->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
   } else {
-    // In the air at hover speed.
+    // In the air at hover speed, omega_h = sqrt(m g / 6 k_F) (eq. (1)).
     const sim::VehicleParams& vp = world->params();
-    const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
+    const double omega_h = std::sqrt(vp.mass_kg * world->gravity_m_s2() / (6.0 * vp.k_F));
     world->Reset(p_world, yaw_world, omega_h);
   }
 }

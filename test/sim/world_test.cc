@@ -282,7 +282,7 @@ TEST_F(WorldTest, LandedVehicleRestsAndItsImuReadsPlusG) {
   EXPECT_NEAR(t.p_world_m.z(), t0.p_world_m.z(), 1e-6);
   EXPECT_NEAR(t.p_world_m.x(), 1.0, 1e-6);
   EXPECT_LT(t.v_world_m_s.norm(), 1e-6);
-  EXPECT_NEAR(t.f_imu_body_m_s2.z(), kG, 1e-4);
+  EXPECT_NEAR(t.f_imu_body_m_s2.z(), world_->gravity_m_s2(), 1e-4);
   EXPECT_NEAR(t.f_imu_body_m_s2.head<2>().norm(), 0.0, 1e-4);
   EXPECT_EQ(t.omega, RotorArray{});
 }

@@ -14,6 +14,7 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -31,6 +32,7 @@
 
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
+#include "sim/model_params.h"
 
 namespace hexsim::app {
 namespace {
@@ -240,6 +242,17 @@ void ExpectLogsAndNoOrphans(const std::string& run_dir, pid_t fsw_pid) {
     EXPECT_TRUE(Gone(fsw_pid, 2.0)) << "hexfsw pid " << fsw_pid << " still exists";
   }
   EXPECT_TRUE(ProcessesMentioning(run_dir).empty()) << "a process of run " << run_dir << " remains";
+}
+
+// --- One value of g ----------------------------------------------------------
+
+// The simulated room's gravity (models/mocap_room.xml, read by the World) is the value
+// hexfsw's default config assumes, so that the hover PlaceVehicle starts at is hexfsw's.
+TEST(RunnerTest, TheFlightSoftwaresDefaultGravityIsTheRoomModels) {
+  const std::unique_ptr<sim::World> world = sim::World::Load(sim::DefaultRoomModelPath());
+  const YAML::Node fsw = YAML::LoadFile(DefaultFswConfigPath());
+  EXPECT_EQ(fsw["vehicle"]["g_m_s2"].as<double>(), world->gravity_m_s2());
+  EXPECT_EQ(world->gravity_m_s2(), 9.81);
 }
 
 // --- Determinism -------------------------------------------------------------
