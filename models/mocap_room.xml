@@ -23,8 +23,9 @@
 -->
 <mujoco model="mocap_room">
   <!-- gravity: standard gravity (9.80665 m/s^2) to three digits, the one value of g in the
-       simulator (World::gravity_m_s2() reads it); hexfsw's vehicle.g_m_s2 in
-       fsw/config/default.yaml has the same value, which a test checks. -->
+       simulator (World::gravity_m_s2() reads it for the physics, the hover start and the
+       emulated board's 1 g); hexfsw's vehicle.g_m_s2 in fsw/config/default.yaml has the
+       same value, which a test checks. -->
   <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81" collision="predefined"/>
 
   <visual>

@@ -37,6 +37,7 @@ void ValidateFlightCtrlParams(const FlightCtrlParams& p) {
   RequireFiniteNonNegative(p.integrator_min_gas_unit, "FlightCtrlParams.integrator_min_gas_unit");
   RequireFinite(p.acc_correction_tau_s, "FlightCtrlParams.acc_correction_tau_s");
   RequireFiniteNonNegative(p.acc_correction_window, "FlightCtrlParams.acc_correction_window");
+  RequireFinitePositive(p.gravity_m_s2, "FlightCtrlParams.gravity_m_s2");
   RequireFiniteNonNegative(p.battery_voltage_V, "FlightCtrlParams.battery_voltage_V");
   for (const auto& [index, text] : p.label_overrides) {
     if (index < 0 || index >= static_cast<int>(wire::mk::kAnalogCount) || text.size() > wire::mk::kLabelChars) {

@@ -71,6 +71,10 @@ struct FlightCtrlParams {
   double acc_correction_tau_s = 2.0;
   /// The correction is applied only while |specific force| is within this fraction of g.
   double acc_correction_window = 0.25;
+  /// The g the accelerometer reads at rest, its 1 g calibration [m/s^2]: the room's
+  /// gravity, which hexsim sets from the world model (sim::World::gravity_m_s2()); the
+  /// default is that model's value.
+  double gravity_m_s2 = 9.81;
 
   /// Battery voltage reported in the `D` frame [V].
   double battery_voltage_V = 14.8;

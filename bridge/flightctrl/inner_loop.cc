@@ -9,8 +9,6 @@
 namespace hexsim::flightctrl {
 namespace {
 
-constexpr double kGravity_m_s2 = 9.80665;
-
 double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
 
 // Tilt from the specific force at rest, f = -R_ned_body^T g (body FRD).
@@ -32,12 +30,14 @@ sim::RotorArray MixHexa(double base, double d_phi, double d_theta, double d_psi)
 }
 
 AttitudeFilter::AttitudeFilter(const FlightCtrlParams& params)
-    : tau_s_(params.acc_correction_tau_s), window_(params.acc_correction_window) {}
+    : tau_s_(params.acc_correction_tau_s),
+      window_(params.acc_correction_window),
+      gravity_m_s2_(params.gravity_m_s2) {}
 
 void AttitudeFilter::Update(const ImuReading& imu, double dt_s) {
   HEXSIM_CHECK(dt_s > 0.0);
   const Eigen::Vector3d& f = imu.f_frd_m_s2;
-  const double f_rel = f.norm() / kGravity_m_s2;
+  const double f_rel = f.norm() / gravity_m_s2_;
   const bool acc_usable = std::abs(f_rel - 1.0) <= window_;
 
   // Gyro integration, eq. (13).

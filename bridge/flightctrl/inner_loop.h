@@ -21,7 +21,7 @@ sim::RotorArray MixHexa(double base_unit, double delta_phi_unit, double delta_th
 /// with roll and nick pulled slowly toward the accelerometer tilt (complementary filter).
 class AttitudeFilter {
  public:
-  /// Uses params.acc_correction_tau_s and acc_correction_window. The estimate starts
+  /// Uses params.acc_correction_tau_s, acc_correction_window and gravity_m_s2. The estimate starts
   /// level, as the board's accelerometer calibration defines level at power-up.
   explicit AttitudeFilter(const FlightCtrlParams& params);
 
@@ -38,6 +38,7 @@ class AttitudeFilter {
  private:
   double tau_s_;
   double window_;
+  double gravity_m_s2_;
   double roll_rad_ = 0.0;
   double nick_rad_ = 0.0;
   double heading_rad_ = 0.0;

@@ -181,6 +181,7 @@ int RunFcEmulator(const FcEmulatorOptions& o) {
     params.baud = o.baud;
     params.gas_min_unit = world->params().motor_min;
     params.gas_max_unit = world->params().motor_max;
+    params.gravity_m_s2 = world->gravity_m_s2();
     flightctrl::RcScript rc;
     rc.arm_time_s = o.arm_time_s;
     rc.throttle_unit = o.throttle_unit;

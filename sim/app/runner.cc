@@ -152,8 +152,11 @@ void LockstepRun::Start() {
   world_options.param_overrides = scenario_.vehicle;
   world_ = sim::World::Load(config_.room_model_path, world_options);
   PlaceVehicle(scenario_, world_.get());
-  fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
-                                                          scenario_.rc, scenario_.seed);
+  // The board's accelerometer is calibrated in the room's gravity.
+  flightctrl::FlightCtrlParams fc_params = scenario_.flightctrl;
+  fc_params.gravity_m_s2 = world_->gravity_m_s2();
+  fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(fc_params, scenario_.imu, scenario_.rc,
+                                                          scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
   for (const FaultSpec& f : scenario_.faults) {
     if (f.type == "mocap_outage") gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);

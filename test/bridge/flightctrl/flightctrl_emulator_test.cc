@@ -31,7 +31,7 @@ class Board {
   explicit Board(const FlightCtrlParams& p = {}, const RcScript& rc = NeverArmed(),
                  const ImuParams& imu = NoiseFreeImuParams())
       : emu(p, imu, rc, 1) {
-    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
+    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
     emu.Sense(0.0, truth);
   }
   static RcScript NeverArmed() {
@@ -534,7 +534,7 @@ struct HoverResult {
 
 HoverResult FlyConstantExternControl(const ImuParams& imu, uint8_t gas, double duration_s) {
   auto world = sim::World::Load(sim::DefaultRoomModelPath());
-  const double omega_h = std::sqrt(world->params().mass_kg * 9.80665 / (6.0 * world->params().k_F));
+  const double omega_h = std::sqrt(world->params().mass_kg * world->gravity_m_s2() / (6.0 * world->params().k_F));
   world->Reset(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0, omega_h);
   // A kick of the body rates, so that the loop has something to hold.
   world->SetState(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),

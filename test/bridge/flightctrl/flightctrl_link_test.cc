@@ -32,7 +32,7 @@ struct Received {
 class PtyRig {
  public:
   PtyRig() : emu(FlightCtrlParams{}, NoiseFreeImuParams(), Armed(), 1) {
-    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
+    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
     link = FlightCtrlLink::CreatePty(&emu, &clock_writer);
     client = std::make_unique<wire::SerialPort>(link->device_path(), wire::SerialPortParams{57600});
     emu.Sense(0.0, truth);
@@ -191,7 +191,7 @@ TEST(FlightCtrlLinkTest, FramesNobodyReadsAreDroppedAndCounted) {
   FlightCtrlEmulator emu(FlightCtrlParams{}, NoiseFreeImuParams(), RcScript{}, 1);
   auto link = FlightCtrlLink::CreatePty(&emu);
   ImuTruth truth;
-  truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
+  truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
   const mk::EncodedFrame d = mk::Encode(mk::DebugRequest{1}, mk::kFcAddress);
   for (long k = 0; k <= 400000 && link->counters().tx_dropped == 0; ++k) {
     const double t = k * kDt_s;

@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kDt_s = 0.001;
 constexpr double kZ999 = 3.29;  // two-sided 99.9% normal quantile
-const Eigen::Vector3d kRestF(0.0, 0.0, -9.80665);
+const Eigen::Vector3d kRestF(0.0, 0.0, -9.81);
 
 // Everything off; tests switch on one error source at a time.
 ImuParams Quiet() {

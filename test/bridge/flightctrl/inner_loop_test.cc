@@ -11,7 +11,8 @@
 namespace hexsim::flightctrl {
 namespace {
 
-constexpr double kG = 9.80665;
+// The 1 g the board is calibrated to.
+const double kG = FlightCtrlParams{}.gravity_m_s2;
 constexpr double kLoopDt_s = 0.002048;
 
 ImuReading Level() {

@@ -247,11 +247,13 @@ void ExpectLogsAndNoOrphans(const std::string& run_dir, pid_t fsw_pid) {
 // --- One value of g ----------------------------------------------------------
 
 // The simulated room's gravity (models/mocap_room.xml, read by the World) is the value
-// hexfsw's default config assumes, so that the hover PlaceVehicle starts at is hexfsw's.
-TEST(RunnerTest, TheFlightSoftwaresDefaultGravityIsTheRoomModels) {
+// hexfsw's default config assumes, so that the hover PlaceVehicle starts at is hexfsw's,
+// and the default of the board's 1 g (the runner sets it from the world).
+TEST(RunnerTest, TheFlightSoftwaresAndTheBoardsDefaultGravityIsTheRoomModels) {
   const std::unique_ptr<sim::World> world = sim::World::Load(sim::DefaultRoomModelPath());
   const YAML::Node fsw = YAML::LoadFile(DefaultFswConfigPath());
   EXPECT_EQ(fsw["vehicle"]["g_m_s2"].as<double>(), world->gravity_m_s2());
+  EXPECT_EQ(flightctrl::FlightCtrlParams{}.gravity_m_s2, world->gravity_m_s2());
   EXPECT_EQ(world->gravity_m_s2(), 9.81);
 }
 
