@@ -116,18 +116,23 @@ double ChildProcess::PeakRssMb() const {
   return 0.0;
 }
 
+bool ChildProcess::Wait(double timeout_s, ChildExit* exit) {
+  // Most children exit within milliseconds: look every millisecond at first, then every 10.
+  for (double waited = 0.0; waited < timeout_s;) {
+    if (Poll(exit)) return true;
+    const double slice_s = waited < 0.05 ? 0.001 : 0.01;
+    SleepSeconds(slice_s);
+    waited += slice_s;
+  }
+  return Poll(exit);
+}
+
 ChildExit ChildProcess::Terminate(int signal, double grace_s) {
   ChildExit e;
   if (Poll(&e)) return e;
   ::kill(pid_, signal);
   ::kill(pid_, SIGCONT);  // a stopped child acts on the signal only once it runs again
-  // Most children exit within milliseconds: look every millisecond at first, then every 10.
-  for (double waited = 0.0; waited < grace_s;) {
-    if (Poll(&e)) return e;
-    const double slice_s = waited < 0.05 ? 0.001 : 0.01;
-    SleepSeconds(slice_s);
-    waited += slice_s;
-  }
+  if (Wait(grace_s, &e)) return e;
   ::kill(pid_, SIGKILL);
   int status = 0;
   ::waitpid(pid_, &status, 0);

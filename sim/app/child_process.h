@@ -34,6 +34,9 @@ class ChildProcess {
 
   /// Non-blocking check: returns true (and fills `exit`) once the child has ended.
   bool Poll(ChildExit* exit);
+  /// Waits up to `timeout_s` for the child to end: returns true (and fills `exit`) once
+  /// it has, false when it still runs at the timeout.
+  bool Wait(double timeout_s, ChildExit* exit);
   /// Sends `signal`, then waits up to `grace_s` for the child to end; sends SIGKILL if
   /// it has not. Returns how it ended.
   ChildExit Terminate(int signal, double grace_s);

@@ -3,19 +3,21 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
-#include "test/fsw/child_process.h"
+#include "sim/app/child_process.h"
 
 namespace hexsim::fsw {
 namespace {
 
 using ::testing::HasSubstr;
-using testing::RunToCompletion;
 
 const std::string kHexfsw = std::string(HEXSIM_BIN_DIR) + "/hexfsw";
 const std::string kDefaultConfig = std::string(HEXSIM_SOURCE_DIR) + "/fsw/config/default.yaml";
@@ -25,6 +27,32 @@ std::string TempDir() {
   const char* dir = mkdtemp(pattern);
   EXPECT_NE(dir, nullptr);
   return dir ? dir : "";
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Runs `argv` to completion, for at most `timeout_ms` of wall clock (then it is
+// killed), with its output in files of a fresh directory; returns its exit code (128 +
+// the signal when one ended it) and what it printed in `*out` and `*err` when given.
+int RunToCompletion(const std::vector<std::string>& argv, int timeout_ms, std::string* out = nullptr,
+                    std::string* err = nullptr) {
+  const std::string dir = TempDir();
+  app::ChildExit exit;
+  {
+    app::ChildProcess child(argv, dir + "/stdout", dir + "/stderr");
+    if (!child.Wait(timeout_ms * 1e-3, &exit)) {
+      ADD_FAILURE() << argv[0] << " still runs after " << timeout_ms << " ms";
+      exit = child.Terminate(SIGKILL, 1.0);
+    }
+  }
+  if (out) *out = ReadFile(dir + "/stdout");
+  if (err) *err = ReadFile(dir + "/stderr");
+  return exit.exited ? exit.code : 128 + exit.signal;
 }
 
 // Runs a shell command and returns its stdout.

@@ -39,15 +39,15 @@ TEST(HexfswFlightTest, TakesOffHoversAndLandsInTheSimulatedRoom) {
   rig.StartHexfsw({"flight.trajectory=[{type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5},"
                    " {type: hover, duration_s: 5.0}, {type: land}]"},
                   /*with_ground_station=*/true);
-  ASSERT_NE(rig.ground_station(), nullptr) << rig.child().err();
-  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.child().err();
+  ASSERT_NE(rig.ground_station(), nullptr) << rig.FswStderr();
+  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.FswStderr();
   const double z0_m = rig.Truth().p_world_m.z();
   // WHEN 22 s of flight run in lockstep
   double max_height_m = 0.0;
   double hover_error_sum_m = 0.0;
   int hover_samples = 0;
   for (double t = 0.1; t <= 22.0; t += 0.1) {
-    ASSERT_TRUE(rig.RunUntil(t)) << rig.failure << "\n" << rig.child().err();
+    ASSERT_TRUE(rig.RunUntil(t)) << rig.failure << "\n" << rig.FswStderr();
     const sim::TruthState truth = rig.Truth();
     const double height_m = truth.p_world_m.z() - z0_m;
     max_height_m = std::max(max_height_m, height_m);
@@ -57,8 +57,7 @@ TEST(HexfswFlightTest, TakesOffHoversAndLandsInTheSimulatedRoom) {
       ++hover_samples;
     }
   }
-  rig.child().Signal(SIGTERM);
-  EXPECT_EQ(rig.child().Wait(kAnswerTimeoutMs), 0) << rig.child().err();
+  EXPECT_EQ(rig.StopHexfsw(), 0) << rig.FswStderr();
   // THEN it climbed to about 1 m, held the point, and came back down to the floor
   EXPECT_NEAR(max_height_m, 1.0, 0.25);
   ASSERT_GT(hover_samples, 0);
@@ -83,8 +82,7 @@ TEST(HexfswFlightTest, SameScenarioGivesBitIdenticalLogs) {
     ASSERT_NE(rig.ground_station(), nullptr);
     ASSERT_TRUE(rig.WaitFirstFrame());
     ASSERT_TRUE(rig.RunUntil(8.0)) << rig.failure;
-    rig.child().Signal(SIGTERM);
-    ASSERT_EQ(rig.child().Wait(kAnswerTimeoutMs), 0);
+    ASSERT_EQ(rig.StopHexfsw(), 0);
     *estimate = ReadFile(rig.dir() + "/log/estimate.csv");
     *control = ReadFile(rig.dir() + "/log/control.csv");
     *camera = ReadFile(rig.dir() + "/log/camera.csv");

@@ -24,11 +24,11 @@ TEST(HexfswHandshakeTest, CompletesHandshakeAndAnswersEveryDebugFrame) {
   // GIVEN hexfsw started on the emulated board's pty with the sim clock
   LockstepRig rig;
   rig.StartHexfsw();
-  ASSERT_TRUE(rig.child().WaitForStdout("gs listening on tcp://127.0.0.1:", kAnswerTimeoutMs))
-      << rig.child().err();
-  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.child().err();
+  ASSERT_TRUE(rig.WaitForFswStdout("gs listening on tcp://127.0.0.1:", kAnswerTimeoutMs))
+      << rig.FswStderr();
+  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.FswStderr();
   // WHEN 2 s of simulation run in lockstep
-  ASSERT_TRUE(rig.RunUntil(2.0)) << rig.failure << "\n" << rig.child().err();
+  ASSERT_TRUE(rig.RunUntil(2.0)) << rig.failure << "\n" << rig.FswStderr();
   // THEN the handshake went v, 18 x a, d, and every D frame was answered by one `b`
   const auto& rx = rig.emulator().rx_counters();
   EXPECT_EQ(rx.version_request, 1u);
@@ -42,8 +42,7 @@ TEST(HexfswHandshakeTest, CompletesHandshakeAndAnswersEveryDebugFrame) {
   EXPECT_EQ(rig.emulator().last_extern_control()->config & 1, 1);
   EXPECT_EQ(rig.emulator().last_extern_control()->gas, 0);  // waiting: no camera, not armed
   // AND SIGTERM ends it cleanly with complete logs
-  rig.child().Signal(SIGTERM);
-  EXPECT_EQ(rig.child().Wait(kAnswerTimeoutMs), 0) << rig.child().err();
+  EXPECT_EQ(rig.StopHexfsw(), 0) << rig.FswStderr();
   const std::string events = ReadFile(rig.dir() + "/log/events.log");
   EXPECT_THAT(events, HasSubstr("debug layout recognised"));
   EXPECT_THAT(events, HasSubstr("stopped by signal"));
@@ -58,15 +57,15 @@ TEST(HexfswHandshakeTest, UnknownLabelTableIsRefusedWithAClearMessage) {
   LockstepRig rig;
   rig.CorruptLabel(mk::layout::kGyroNick, "Analog16");
   rig.StartHexfsw();
-  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.child().err();
+  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.FswStderr();
   // WHEN the handshake runs, hexfsw stops answering after the labels
   EXPECT_FALSE(rig.RunUntil(1.0));
   // THEN it exits with code 4, naming the index, the expected and the actual label
-  EXPECT_EQ(rig.child().Wait(kAnswerTimeoutMs), 4);
-  EXPECT_THAT(rig.child().err(), HasSubstr("refusing to fly"));
-  EXPECT_THAT(rig.child().err(), HasSubstr("16"));
-  EXPECT_THAT(rig.child().err(), HasSubstr("GyroNick"));
-  EXPECT_THAT(rig.child().err(), HasSubstr("Analog16"));
+  EXPECT_EQ(rig.WaitHexfswExit(kAnswerTimeoutMs), 4);
+  EXPECT_THAT(rig.FswStderr(), HasSubstr("refusing to fly"));
+  EXPECT_THAT(rig.FswStderr(), HasSubstr("16"));
+  EXPECT_THAT(rig.FswStderr(), HasSubstr("GyroNick"));
+  EXPECT_THAT(rig.FswStderr(), HasSubstr("Analog16"));
   // AND it never subscribed to D frames
   EXPECT_EQ(rig.emulator().rx_counters().debug_request, 0u);
   EXPECT_THAT(ReadFile(rig.dir() + "/log/events.log"), HasSubstr("refusing to fly"));
@@ -75,13 +74,13 @@ TEST(HexfswHandshakeTest, UnknownLabelTableIsRefusedWithAClearMessage) {
 TEST(HexfswHandshakeTest, UnpluggedDeviceEndsHexfswWithinOneSecond) {
   LockstepRig rig;
   rig.StartHexfsw();
-  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.child().err();
-  ASSERT_TRUE(rig.RunUntil(1.0)) << rig.failure << "\n" << rig.child().err();
+  ASSERT_TRUE(rig.WaitFirstFrame()) << rig.FswStderr();
+  ASSERT_TRUE(rig.RunUntil(1.0)) << rig.failure << "\n" << rig.FswStderr();
   // WHEN the pty master disappears mid-run (the USB adapter is unplugged)
   rig.pty().CloseMaster();
   // THEN hexfsw exits with code 5 and its message within a second
-  EXPECT_EQ(rig.child().Wait(1000), 5) << rig.child().err();
-  EXPECT_THAT(rig.child().err(), HasSubstr("serial link lost"));
+  EXPECT_EQ(rig.WaitHexfswExit(1000), 5) << rig.FswStderr();
+  EXPECT_THAT(rig.FswStderr(), HasSubstr("serial link lost"));
   const std::string events = ReadFile(rig.dir() + "/log/events.log");
   EXPECT_THAT(events, HasSubstr("serial link lost"));
   EXPECT_GE(CountLines(ReadFile(rig.dir() + "/log/control.csv")), 1u + static_cast<size_t>(rig.debug_delivered));

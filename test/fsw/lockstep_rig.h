@@ -4,6 +4,9 @@
 // with the hexfsw child process by the rules of docs/lockstep.md.
 #pragma once
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -21,9 +24,9 @@
 #include "bridge/wire/mk_debug_layout.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
+#include "sim/app/child_process.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
-#include "test/fsw/child_process.h"
 
 namespace hexsim::fsw::testing {
 
@@ -38,6 +41,10 @@ inline std::string ReadFile(const std::string& path) {
   text << in.rdbuf();
   return text.str();
 }
+
+/// The exit code of a child that exited, 128 + the signal for one a signal ended (the
+/// shell's convention).
+inline int ExitStatus(const app::ChildExit& exit) { return exit.exited ? exit.code : 128 + exit.signal; }
 
 /// Returns the number of lines of `text`.
 inline size_t CountLines(const std::string& text) {
@@ -78,13 +85,47 @@ class LockstepRig {
       argv.push_back("--set");
       argv.push_back(o);
     }
-    child_ = std::make_unique<ChildProcess>(argv);
+    child_ = std::make_unique<app::ChildProcess>(argv, dir_ + "/hexfsw.stdout", dir_ + "/hexfsw.stderr");
     if (!with_ground_station) return;
-    const std::string url = child_->WaitForLine("gs listening on ", kAnswerTimeoutMs);
+    const std::string url = WaitForFswStdout("gs listening on ", kAnswerTimeoutMs).value_or("");
     gs_ = std::make_unique<groundstation::GroundStationEmulator>();
     gs_link_ = std::make_unique<wire::gs::PacketChannel>(wire::ConnectLink(url));
     gs_link_->link().WaitConnected(kAnswerTimeoutMs);
   }
+
+  /// Waits up to `timeout_ms` (wall clock) for a line of hexfsw's stdout that contains
+  /// `text` and returns the rest of that line after it; nullopt on timeout or when
+  /// hexfsw ended without printing it.
+  std::optional<std::string> WaitForFswStdout(const std::string& text, int timeout_ms) {
+    for (int waited_ms = 0;; waited_ms += 5) {
+      // Whether it still runs is asked before the file is read, so that nothing it
+      // printed before it ended is missed.
+      app::ChildExit exit;
+      const bool ended = child_->Poll(&exit);
+      std::istringstream lines(FswStdout());
+      for (std::string line; std::getline(lines, line) && !lines.eof();) {
+        const size_t at = line.find(text);
+        if (at != std::string::npos) return line.substr(at + text.size());
+      }
+      if (ended || waited_ms >= timeout_ms) return std::nullopt;
+      usleep(5000);
+    }
+  }
+
+  /// Waits up to `timeout_ms` (wall clock) for hexfsw to end and returns its ExitStatus,
+  /// or -1 when it still runs.
+  int WaitHexfswExit(int timeout_ms) {
+    app::ChildExit exit;
+    return child_->Wait(timeout_ms * 1e-3, &exit) ? ExitStatus(exit) : -1;
+  }
+
+  /// Sends hexfsw SIGTERM and returns its ExitStatus (SIGKILL ends it after
+  /// kAnswerTimeoutMs, and the status then says so).
+  int StopHexfsw() { return ExitStatus(child_->Terminate(SIGTERM, kAnswerTimeoutMs * 1e-3)); }
+
+  /// What hexfsw printed so far.
+  std::string FswStdout() const { return ReadFile(dir_ + "/hexfsw.stdout"); }
+  std::string FswStderr() const { return ReadFile(dir_ + "/hexfsw.stderr"); }
 
   /// Rewrites the board's `A` answer for `index` to carry `label` instead.
   void CorruptLabel(uint8_t index, const std::string& label) { bad_label_ = {index, label}; }
@@ -141,7 +182,6 @@ class LockstepRig {
 
   flightctrl::FlightCtrlEmulator& emulator() { return *emulator_; }
   groundstation::GroundStationEmulator* ground_station() { return gs_.get(); }
-  ChildProcess& child() { return *child_; }
   wire::PtyPair& pty() { return pty_; }
   const std::string& dir() const { return dir_; }
 
@@ -192,7 +232,7 @@ class LockstepRig {
   wire::PtyPair pty_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<flightctrl::FlightCtrlEmulator> emulator_;
-  std::unique_ptr<ChildProcess> child_;
+  std::unique_ptr<app::ChildProcess> child_;
   std::unique_ptr<groundstation::GroundStationEmulator> gs_;
   std::unique_ptr<wire::gs::PacketChannel> gs_link_;
   std::optional<std::pair<uint8_t, std::string>> bad_label_;

@@ -24,6 +24,21 @@ TEST(ChildProcessTest, ReportsExitCodeAndOutput) {
   EXPECT_NE(TailOfFile(Temp("c_err"), 5).find("err"), std::string::npos);
 }
 
+TEST(ChildProcessTest, WaitReturnsOnceTheChildEndsAndFalseAtTheTimeout) {
+  // GIVEN a child that ends after 0.2 s
+  ChildProcess child({"/bin/sh", "-c", "sleep 0.2; exit 4"}, Temp("w_out"), Temp("w_err"));
+  ChildExit exit;
+  // THEN a wait of 10 ms times out, and a long one returns its exit code
+  EXPECT_FALSE(child.Wait(0.01, &exit));
+  EXPECT_TRUE(child.Wait(30.0, &exit));
+  EXPECT_TRUE(exit.exited);
+  EXPECT_EQ(exit.code, 4);
+  // AND once it has ended, waiting returns at once with the same exit
+  ChildExit again;
+  EXPECT_TRUE(child.Wait(0.0, &again));
+  EXPECT_EQ(again.code, 4);
+}
+
 TEST(ChildProcessTest, TerminateEndsAHungChild) {
   std::remove(Temp("h_out").c_str());
   ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ready; sleep 30"}, Temp("h_out"),
