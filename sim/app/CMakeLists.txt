@@ -5,6 +5,7 @@ add_library(hexsim_app STATIC
   csv_table.cc
   metrics.cc
   child_process.cc
+  wall_clock.cc
   suite.cc
   scenario.cc
   runner.cc

@@ -1,7 +1,6 @@
 #include "sim/app/bench_command.h"
 
 #include <sys/resource.h>
-#include <time.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,18 +10,13 @@
 #include "bridge/wire/pty.h"
 #include "bridge/wire/pty_answerer.h"
 #include "sim/app/runner.h"
+#include "sim/app/wall_clock.h"
 #include "sim/app/yaml_reader.h"
 #include "sim/render/render_error.h"
 #include "sim/render/video_bench.h"
 
 namespace hexsim::app {
 namespace {
-
-double WallNow_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 // Bare physics: the same model, from the same initial state, stepped through the motor
 // setpoints the closed loop applied at each step, so that it does the same physics work

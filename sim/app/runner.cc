@@ -2,7 +2,6 @@
 
 #include <poll.h>
 #include <signal.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -24,6 +23,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
 #include "sim/app/truth_log.h"
+#include "sim/app/wall_clock.h"
 #include "sim/app/yaml_reader.h"
 
 namespace hexsim::app {
@@ -32,12 +32,6 @@ namespace {
 
 volatile sig_atomic_t g_stop_signal = 0;
 void OnStopSignal(int signal) { g_stop_signal = signal; }
-
-double WallNow_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int64_t ToUs(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
 

@@ -14,6 +14,7 @@
 
 #include "sim/app/child_process.h"
 #include "sim/app/metrics.h"
+#include "sim/app/wall_clock.h"
 #include "sim/app/yaml_reader.h"
 
 namespace hexsim::app {
@@ -168,11 +169,6 @@ int RunSuite(const SuiteOptions& options) {
   size_t next = 0, done = 0;
   std::vector<size_t> running;
   std::vector<double> started(cases.size(), 0.0);
-  auto wall = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-  };
   while (done < cases.size()) {
     while (running.size() < static_cast<size_t>(std::max(1, options.jobs)) && next < cases.size()) {
       Case& c = cases[next];
@@ -184,13 +180,13 @@ int RunSuite(const SuiteOptions& options) {
       }
       c.process = std::make_unique<ChildProcess>(argv, c.run_dir + "/hexsim.stdout",
                                                  c.run_dir + "/hexsim.stderr");
-      started[next] = wall();
+      started[next] = WallNow_s();
       running.push_back(next++);
     }
     for (auto it = running.begin(); it != running.end();) {
       Case& c = cases[*it];
       if (c.process->Poll(&c.exit)) {
-        c.wall_s = wall() - started[*it];
+        c.wall_s = WallNow_s() - started[*it];
         ++done;
         it = running.erase(it);
       } else {

@@ -2,6 +2,7 @@ hexsim_gtest(app_yaml_reader_test SOURCES yaml_reader_test.cc LIBS hexsim_app)
 hexsim_gtest(app_metrics_test SOURCES metrics_test.cc csv_table_test.cc LIBS hexsim_app)
 hexsim_gtest(app_truth_log_test SOURCES truth_log_test.cc LIBS hexsim_app)
 hexsim_gtest(app_child_process_test SOURCES child_process_test.cc LIBS hexsim_app)
+hexsim_gtest(app_wall_clock_test SOURCES wall_clock_test.cc LIBS hexsim_app)
 
 # The flight report tool on a synthetic run directory.
 add_test(NAME flight_report_tool
