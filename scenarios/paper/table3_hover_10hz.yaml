@@ -1,8 +1,8 @@
 # The report's Table III (Section IV): the Table I hover about n, e, d = 1.5, -0.5, -0.5
 # with the camera at 10 Hz instead of 2 Hz, same 0.1 s processing, 0.19 +- 0.06 s link
 # delay and camera noise (0.02 m, 0.017 rad). The report expected "excellent estimation
-# performance" at 10 Hz; this flight is also the control check of the closed-loop issue
-# (hover tracking error |mean| < 5 cm and std < 5 cm per axis).
+# performance" at 10 Hz; this flight also checks the closed-loop control (hover
+# tracking error |mean| < 5 cm and std < 5 cm per axis).
 name: table3_hover_10hz
 description: Hover at (1.5, -0.5, -0.5) with 10 Hz camera, the report's delays and noise.
 duration_s: 50

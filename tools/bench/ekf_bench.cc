@@ -1,6 +1,7 @@
-// Estimator cost per IMU sample and per delayed camera update (issue 5 goals: prediction
-// with 10 sub-steps plus the accelerometer update < 20 us; a delayed camera update that
-// replays 0.5 s of 40 Hz IMU < 500 us). Prints Google Benchmark figures.
+// Estimator cost per IMU sample and per delayed camera update, against the goals printed
+// with the figures: prediction with 10 sub-steps plus the accelerometer update < 20 us; a
+// delayed camera update that replays 0.5 s of 40 Hz IMU < 500 us. Prints Google
+// Benchmark figures.
 #include <cmath>
 #include <cstdio>
 #include <random>

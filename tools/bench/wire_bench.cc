@@ -112,7 +112,8 @@ void BM_DecodeOneDFrameToMessage(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeOneDFrameToMessage)->Unit(benchmark::kNanosecond);
 
-// Console output plus one plain summary line per figure the issue asks for.
+// Console output plus one plain summary line per headline figure (the decoder's
+// throughput and the cost of encoding a D frame).
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   SummaryReporter() : ConsoleReporter(isatty(STDOUT_FILENO) != 0 ? OO_Color : OO_None) {}

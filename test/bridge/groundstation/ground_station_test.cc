@@ -71,7 +71,7 @@ std::vector<Delivered> Drive(GroundStation& gs, double duration_s, SampleFn&& sa
   return Drive(gs, duration_s, sample_at, [](double) {});
 }
 
-// Issue 4: over 10,000 seeded samples the link delay's mean and std, the noise std
+// Over 10,000 seeded samples the link delay's mean and std, the noise std
 // and the drop rate match the configuration within the sample's 99% interval.
 TEST(GroundStationTest, StatisticsOf10000SamplesMatchTheConfiguration) {
   GroundStationParams p;
@@ -286,7 +286,7 @@ TEST(GroundStationTest, DerivedVelocitiesInBodyFrame) {
   }
 }
 
-// Issue 4: in trigger mode the answer is the buffered sample nearest the trigger
+// In trigger mode the answer is the buffered sample nearest the trigger
 // instant (vehicle clock, its offset applied) and carries the trigger's sequence.
 TEST(GroundStationTest, TriggerModeAnswersWithTheNearestSample) {
   GroundStationParams p;
@@ -355,7 +355,7 @@ TEST(GroundStationTest, TriggerOutsideTheBufferIsUnanswered) {
   EXPECT_EQ(push.stats().triggers_unanswerable, 1U);
 }
 
-// Issue 4: time-sync exchanges through the emulator's service (default link delays,
+// Time-sync exchanges through the emulator's service (default link delays,
 // pushed poses sharing the link) let the vehicle recover a 250 ms offset within
 // 5 ms after 300 exchanges, with its uncertainty reported.
 TEST(GroundStationTest, TimeSyncServiceLetsTheVehicleRecoverTheOffset) {

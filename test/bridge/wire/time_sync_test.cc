@@ -53,7 +53,7 @@ TEST(TimeSyncTest, ExactWithSymmetricFixedDelays) {
   EXPECT_NEAR(est.estimate().min_round_trip_s, 0.1, 2e-6);
 }
 
-// Issue 4: a 250 ms offset recovered within 5 ms after 300 exchanges under the
+// A 250 ms offset recovered within 5 ms after 300 exchanges under the
 // default link delays, with an uncertainty that covers the error. With iid Gaussian
 // one-way delays no estimator beats sigma / sqrt(2 n) = 0.06 / sqrt(600) = 2.45 ms, so
 // 5 ms is about a 2-sigma bound: the next test checks the rate over 100 seeds.

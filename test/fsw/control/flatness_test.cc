@@ -87,7 +87,7 @@ TEST(FlatnessTest, HeadingRateInverseRoundTrip) {
   }
 }
 
-// The brief's round trip: trajectory -> (T, phi, theta, r) -> accelerations via eq. (25)
+// The flatness round trip: trajectory -> (T, phi, theta, r) -> accelerations via eq. (25)
 // and heading rate via eq. (28) recover the trajectory's own values.
 void ExpectTrajectoryRoundTrip(const Trajectory& trajectory, double q_rad_s) {
   const FlatnessParams p;

@@ -13,8 +13,8 @@ set_tests_properties(flight_report_tool PROPERTIES LABELS unit)
 hexsim_gtest(app_scenario_test SOURCES scenario_test.cc LIBS hexsim_app)
 hexsim_gtest(app_fc_emulator_command_test SOURCES fc_emulator_command_test.cc LIBS hexsim_app)
 
-# --- regression suite and run behaviour (issue 6) ---
-# Closed-loop runs through the real hexsim and hexfsw executables.
+# Closed-loop runs through the real hexsim and hexfsw executables: run behaviour and
+# the suite runner.
 hexsim_gtest(app_runner_test SOURCES runner_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_runner_test hexsim hexfsw)
 hexsim_gtest(app_suite_test SOURCES suite_test.cc LIBS hexsim_app LABELS flight)
@@ -36,13 +36,11 @@ add_custom_target(regression_update_golden
   DEPENDS hexsim hexfsw
   COMMENT "Rewriting scenarios/regression/*.golden.json"
   USES_TERMINAL)
-# --- end regression suite ---
 
-# --- paper: the report's Section IV findings flown with scenarios/paper (label flight) ---
+# The report's Section IV findings, flown with scenarios/paper.
 hexsim_gtest(app_paper_findings_test SOURCES paper_findings_test.cc LIBS hexsim_app
              LABELS flight)
 add_dependencies(app_paper_findings_test hexsim hexfsw)
-# --- end paper ---
 hexsim_gtest(app_run_video_test SOURCES run_video_test.cc LABELS flight)
 
 # The flight report on a short real flight (hexsim run --report).

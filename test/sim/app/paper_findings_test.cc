@@ -205,8 +205,8 @@ TEST(PaperFindings, VarianceBugShrinksInjectedNoise) {
   }
 }
 
-// Issue 6's control requirement: hovering with the 10 Hz camera and realistic noise,
-// the tracking error has |mean| < 5 cm and std < 5 cm on every axis.
+// Closed-loop control: hovering with the 10 Hz camera and realistic noise, the tracking
+// error has |mean| < 5 cm and std < 5 cm on every axis.
 TEST(PaperFindings, TenHertzHoverHoldsWithinFiveCentimetres) {
   const Flight f = Fly("table3_hover_10hz");
   for (const char* s : kPosition) {
