@@ -19,6 +19,6 @@ add_library(hexsim_core STATIC
   world.cc)
 hexsim_headers(hexsim_core environment.h model_params.h motor_model.h rotor_forces.h world.h)
 target_link_libraries(hexsim_core PUBLIC hexsim_frames hexsim_standard_normal hexsim_param_schema
-  mujoco::mujoco Eigen3::Eigen)
+  hexsim_check mujoco::mujoco Eigen3::Eigen)
 # DefaultRoomModelPath() points into the source tree's models/ folder.
 target_compile_definitions(hexsim_core PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")

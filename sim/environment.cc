@@ -1,24 +1,20 @@
 #include "sim/environment.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
-#include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::sim {
 
 void ValidateEnvironment(const EnvironmentOptions& o) {
-  if (!o.wind_world_m_s.allFinite()) throw std::invalid_argument("environment: wind_world_m_s must be finite");
-  if (!std::isfinite(o.gust_std_m_s) || o.gust_std_m_s < 0.0) {
-    throw std::invalid_argument("environment: gust_std_m_s must be >= 0, got " + std::to_string(o.gust_std_m_s));
-  }
-  if (!std::isfinite(o.gust_tau_s) || o.gust_tau_s <= 0.0) {
-    throw std::invalid_argument("environment: gust_tau_s must be > 0, got " + std::to_string(o.gust_tau_s));
-  }
+  RequireEach(o.wind_world_m_s, "EnvironmentOptions.wind_world_m_s", RequireFinite);
+  RequireFiniteNonNegative(o.gust_std_m_s, "EnvironmentOptions.gust_std_m_s");
+  RequireFinitePositive(o.gust_tau_s, "EnvironmentOptions.gust_tau_s");
 }
 
 Environment::Environment(const EnvironmentOptions& options, double dt_s) : options_(options) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   ValidateEnvironment(options_);
   // Exact discretisation: x' = phi x + sigma sqrt(1 - phi^2) n keeps the variance sigma^2.
   phi_ = std::exp(-dt_s / options_.gust_tau_s);
@@ -41,7 +37,6 @@ void Environment::Advance() {
 }
 
 double GroundEffectGain(double height_m, double prop_radius_m) {
-  assert(prop_radius_m > 0.0);
   // Cheeseman and Bennett (1955), limited to z >= R/2.
   const double z = std::max(height_m, 0.5 * prop_radius_m);
   const double ratio = prop_radius_m / (4.0 * z);

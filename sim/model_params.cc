@@ -1,15 +1,16 @@
 #include "sim/model_params.h"
 
-#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <vector>
+
+#include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kLengthTolerance_m = 1e-3;
 constexpr double kAngleTolerance_rad = 1e-3;
 
@@ -256,7 +257,7 @@ void ScaleVehicleMass(mjModel* m, int body_id, double mass_kg, const std::string
 }
 
 void CopyBodyInertia(const mjModel& from, mjModel* to) {
-  assert(from.nbody == to->nbody);
+  HEXSIM_CHECK(from.nbody == to->nbody);
   for (int b = 0; b < from.nbody; ++b) {
     to->body_mass[b] = from.body_mass[b];
     for (int k = 0; k < 3; ++k) {

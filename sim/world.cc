@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
 
+#include "bridge/wire/check.h"
 #include "sim/motor_model.h"
 #include "sim/rotor_forces.h"
 
@@ -230,8 +229,7 @@ World::~World() = default;
 
 std::unique_ptr<World> World::Load(const std::string& room_xml_path, const WorldOptions& options) {
   if (!std::isfinite(options.timestep_s) || options.timestep_s <= 0.0 || options.timestep_s > 0.01) {
-    throw std::invalid_argument("WorldOptions.timestep_s must be in (0, 0.01] s, got " +
-                                std::to_string(options.timestep_s));
+    ThrowFieldError("WorldOptions.timestep_s", "in (0, 0.01] s", options.timestep_s);
   }
   ValidateEnvironment(options.environment);
 
@@ -283,10 +281,7 @@ void World::SetMotorSpeeds(const RotorArray& omega) {
 }
 
 void World::SetMotorFailed(int index, bool failed) {
-  if (index < 0 || index >= kNumRotors) {
-    std::fprintf(stderr, "hexsim::sim::World::SetMotorFailed: motor index %d outside 0-5\n", index);
-    std::abort();
-  }
+  HEXSIM_CHECK_MSG(index >= 0 && index < kNumRotors, "motor index outside 0-5");
   impl_->motors.failed[index] = failed;
 }
 
@@ -334,6 +329,8 @@ void World::StepTo(double t_s) {
 double World::time_s() const { return static_cast<double>(impl_->steps) * impl_->dt_s; }
 
 double World::timestep_s() const { return impl_->dt_s; }
+
+double World::gravity_m_s2() const { return -impl_->m->opt.gravity[2]; }
 
 TruthState World::Truth() const {
   const Impl& s = *impl_;

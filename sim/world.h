@@ -53,7 +53,7 @@ class World {
   /// puts it (on the floor at the origin for mocap_room.xml), at rest, motors off, t = 0.
   /// Throws ModelError naming the file and the missing or malformed item (also for a
   /// MuJoCo compiler warning, an integrator other than Euler, or a bad override), and
-  /// std::invalid_argument for a timestep outside (0, 0.01] s or bad environment options.
+  /// hexsim::InputError for a timestep outside (0, 0.01] s or bad environment options.
   static std::unique_ptr<World> Load(const std::string& room_xml_path,
                                      const WorldOptions& options = {});
   ~World();
@@ -79,7 +79,7 @@ class World {
   void SetMotorFailed(int index, bool failed);
   /// Replaces the environment options (wind, gusts, ground effect), effective immediately
   /// (the rotor forces are recomputed), and restarts the gust process from options.seed.
-  /// Throws std::invalid_argument on bad options.
+  /// Throws hexsim::InputError on bad options.
   void SetEnvironment(const EnvironmentOptions& environment);
   /// Places the vehicle at rest with its CoM at `p_world_m` and heading `yaw_rad` (about
   /// world z), all six motors running at ClampSetpoint(omega) with that setpoint, no motor
@@ -104,7 +104,11 @@ class World {
 
   /// Simulation time: number of steps since the last reset times timestep_s().
   double time_s() const;
+  /// The physics step of the model [s].
   double timestep_s() const;
+  /// The magnitude of gravity in the room model's <option gravity>, which points along
+  /// MuJoCo's -z [m/s^2]: the one value of g on the simulator's side.
+  double gravity_m_s2() const;
   /// The truth at the current instant (computed on demand; cheap).
   TruthState Truth() const;
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "bridge/wire/constants.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/schema/schema.h"
 
@@ -37,7 +38,7 @@ struct FlightCtrlParams {
   double stick_p = 1.0;
   /// Nick/roll stick sum -> angle setpoint: theta_sp = nick x this, phi_sp = roll x this.
   /// Positive nick is nose up (theta > 0), positive roll is right side down (phi > 0).
-  double angle_rad_per_stick_unit = 0.2 * 3.14159265358979323846 / 180.0;
+  double angle_rad_per_stick_unit = 0.2 * kPi / 180.0;
   /// Yaw stick sum -> yaw rate setpoint r_sp (body FRD, positive clockwise from above).
   double yaw_rate_rad_s_per_stick_unit = 0.01;
   double gas_min_unit = 8.0;    ///< Gas_Min: lowest motor setpoint while the motors run.
@@ -71,12 +72,16 @@ struct FlightCtrlParams {
   double acc_correction_tau_s = 2.0;
   /// The correction is applied only while |specific force| is within this fraction of g.
   double acc_correction_window = 0.25;
+  /// The g the accelerometer reads at rest, its 1 g calibration [m/s^2]: the room's
+  /// gravity, which hexsim sets from the world model (sim::World::gravity_m_s2()); the
+  /// default is that model's value.
+  double gravity_m_s2 = 9.81;
 
   /// Battery voltage reported in the `D` frame [V].
   double battery_voltage_V = 14.8;
 };
 
-/// Throws std::invalid_argument naming the first field that is out of range (baud not
+/// Throws hexsim::InputError naming the first field that is out of range (baud not
 /// a standard rate, a non-positive period or timeout, Gas_Min >= Gas_Max, a negative or
 /// non-finite gain, ExternalControl outside 0-255, a label override outside 0-31 or
 /// longer than 16 characters).

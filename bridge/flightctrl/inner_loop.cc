@@ -1,13 +1,13 @@
 #include "bridge/flightctrl/inner_loop.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::flightctrl {
 namespace {
-
-constexpr double kGravity_m_s2 = 9.80665;
 
 double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
 
@@ -30,12 +30,14 @@ sim::RotorArray MixHexa(double base, double d_phi, double d_theta, double d_psi)
 }
 
 AttitudeFilter::AttitudeFilter(const FlightCtrlParams& params)
-    : tau_s_(params.acc_correction_tau_s), window_(params.acc_correction_window) {}
+    : tau_s_(params.acc_correction_tau_s),
+      window_(params.acc_correction_window),
+      gravity_m_s2_(params.gravity_m_s2) {}
 
 void AttitudeFilter::Update(const ImuReading& imu, double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   const Eigen::Vector3d& f = imu.f_frd_m_s2;
-  const double f_rel = f.norm() / kGravity_m_s2;
+  const double f_rel = f.norm() / gravity_m_s2_;
   const bool acc_usable = std::abs(f_rel - 1.0) <= window_;
 
   // Gyro integration, eq. (13).
@@ -45,8 +47,8 @@ void AttitudeFilter::Update(const ImuReading& imu, double dt_s) {
   roll_rad_ += (p + sphi * tth * q + cphi * tth * r) * dt_s;
   nick_rad_ += (cphi * q - sphi * r) * dt_s;
   heading_rad_ += (sphi * q + cphi * r) / cth * dt_s;
-  heading_rad_ = std::fmod(heading_rad_, 2.0 * M_PI);
-  if (heading_rad_ < 0.0) heading_rad_ += 2.0 * M_PI;
+  heading_rad_ = std::fmod(heading_rad_, 2.0 * kPi);
+  if (heading_rad_ < 0.0) heading_rad_ += 2.0 * kPi;
 
   // Slow accelerometer correction (drift compensation) while |f| is near g.
   if (tau_s_ > 0.0 && acc_usable) {
@@ -64,7 +66,7 @@ InnerLoop::InnerLoop(const FlightCtrlParams& params) : params_(params), attitude
 
 const sim::RotorArray& InnerLoop::Step(const ImuReading& imu, const StickSetpoint& sp, bool motors_on,
                                        double dt_s) {
-  assert(dt_s > 0.0);
+  HEXSIM_CHECK(dt_s > 0.0);
   const FlightCtrlParams& P = params_;
   attitude_.Update(imu, dt_s);
 

@@ -9,4 +9,4 @@ hexsim_headers(hexsim_param_schema schema.h)
 
 add_library(hexsim_schema STATIC yaml_schema.cc)
 hexsim_headers(hexsim_schema yaml_schema.h)
-target_link_libraries(hexsim_schema PUBLIC hexsim_param_schema hexsim_wire yaml-cpp Eigen3::Eigen)
+target_link_libraries(hexsim_schema PUBLIC hexsim_param_schema hexsim_check yaml-cpp Eigen3::Eigen)

@@ -1,9 +1,16 @@
+# hexsim_check: HEXSIM_CHECK and hexsim::InputError (check.h) and the shared constants
+# (constants.h), standard library only,
+# for every library, including the pure-math ones that link nothing else of ours.
+add_library(hexsim_check STATIC check.cc)
+hexsim_headers(hexsim_check check.h constants.h)
+
 # hexsim_wire: everything that crosses a process boundary. Linked by both hexsim
 # and hexfsw, so it may use the C++ standard library and POSIX only.
-add_library(hexsim_wire STATIC check.cc clock.cc)
-hexsim_folder_headers(wire_headers)
+add_library(hexsim_wire STATIC clock.cc)
+file(GLOB wire_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.h)
+list(REMOVE_ITEM wire_headers check.h constants.h)
 hexsim_headers(hexsim_wire ${wire_headers})
-target_link_libraries(hexsim_wire PUBLIC Threads::Threads)
+target_link_libraries(hexsim_wire PUBLIC hexsim_check Threads::Threads)
 
 # MikroKopter serial protocol and the serial/pty transports.
 target_sources(hexsim_wire PRIVATE

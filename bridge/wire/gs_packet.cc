@@ -1,14 +1,14 @@
 #include "bridge/wire/gs_packet.h"
 
-#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
 
+#include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
+
 namespace hexsim::wire::gs {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // CRC-32 table for the reflected IEEE polynomial, built once at compile time.
 struct CrcTable {
@@ -166,7 +166,7 @@ size_t PayloadSize(PacketType type) {
     case PacketType::kTimeSyncRequest: return kTimeSyncRequestPayloadSize;
     case PacketType::kTimeSyncReply: return kTimeSyncReplyPayloadSize;
   }
-  assert(false && "unknown packet type");
+  HEXSIM_CHECK_MSG(false, "unknown packet type");
   return 0;
 }
 
@@ -177,8 +177,7 @@ size_t Encode(const Packet& packet, uint8_t* out, size_t capacity) {
   const PacketType type = packet.type();
   const size_t payload = PayloadSize(type);
   const size_t total = kHeaderSize + payload + kCrcSize;
-  assert(capacity >= total && "Encode: output buffer too small");
-  (void)capacity;
+  HEXSIM_CHECK_MSG(capacity >= total, "Encode: output buffer too small");
   out[0] = kMagic0;
   out[1] = kMagic1;
   out[2] = kVersion;

@@ -1,9 +1,8 @@
 #include "fsw/control/controller.h"
 
-#include <cassert>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 
@@ -11,12 +10,7 @@ void Validate(const ControllerParams& params) {
   Validate(params.vehicle);
   Validate(params.lqr);
   Validate(params.limits, params.vehicle);
-  if (!std::isfinite(params.integral_limit_m_s) || params.integral_limit_m_s <= 0.0) {
-    std::ostringstream s;
-    s << "ControllerParams.integral_limit_m_s must be finite and > 0, got "
-      << params.integral_limit_m_s;
-    throw std::invalid_argument(s.str());
-  }
+  RequireFinitePositive(params.integral_limit_m_s, "ControllerParams.integral_limit_m_s");
 }
 
 namespace {
@@ -32,8 +26,8 @@ FlatnessLqrController::FlatnessLqrController(const ControllerParams& params)
 ControlOutput FlatnessLqrController::Compute(const ControlInput& in,
                                              const TrajectorySample& reference,
                                              ControllerState* state) const {
-  assert(state != nullptr);
-  assert(std::isfinite(in.dt_s) && in.dt_s >= 0.0);
+  HEXSIM_CHECK(state != nullptr);
+  HEXSIM_CHECK(std::isfinite(in.dt_s) && in.dt_s >= 0.0);
   ControlOutput out;
   out.reference = reference;
 

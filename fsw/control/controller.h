@@ -25,7 +25,7 @@ struct ControllerParams {
   double integral_limit_m_s = 1.0;   ///< anti-windup clamp on each position-error integral (> 0) [m s]
 };
 
-/// Throws std::invalid_argument naming the field when any parameter is invalid.
+/// Throws hexsim::InputError naming the field when any parameter is invalid.
 void Validate(const ControllerParams& params);
 
 /// The schema of ControllerParams (bridge/schema/schema.h): keys and ranges. The
@@ -88,15 +88,18 @@ struct ControlOutput {
 class FlatnessLqrController {
  public:
   /// Validates `params` and computes the LQR gain by solving the CARE; throws
-  /// std::invalid_argument naming the field on bad parameters.
+  /// hexsim::InputError naming the field on bad parameters.
   explicit FlatnessLqrController(const ControllerParams& params);
 
   /// Evaluates the law: u_c = [a_ref; psi'_ref] - K [x - x_ref; integral], mapped to nu
   /// within the limits. With the integrator on, the integral of p - p_ref advances by
   /// dt_s (explicit Euler) only when the translational command is not saturated (so it
   /// cannot wind up) and is then clamped to +-integral_limit_m_s per axis; without it
-  /// `state` is left untouched. Preconditions: `state` not null, finite inputs,
-  /// in.dt_s >= 0, |phi| and |theta| < pi/2.
+  /// `state` is left untouched. Preconditions: `state` not null and in.dt_s finite and
+  /// >= 0 (both checked, aborts); finite inputs and |phi|, |theta| < pi/2 (not checked:
+  /// on a tumbling vehicle the estimate passes 90 degrees before the attitude-failure
+  /// failsafe stops the motors; the yaw-rate command is then meaningless, but within its
+  /// limit).
   ControlOutput Compute(const ControlInput& in, const TrajectorySample& reference,
                         ControllerState* state) const;
 

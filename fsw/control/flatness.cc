@@ -1,51 +1,37 @@
 #include "fsw/control/flatness.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
-#include <string>
+
+#include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
-namespace {
-
-constexpr double kHalfPi = 1.5707963267948966;
-
-[[noreturn]] void Fail(const char* field, const char* rule, double value) {
-  std::ostringstream s;
-  s << field << " must be " << rule << ", got " << value;
-  throw std::invalid_argument(s.str());
-}
-
-void RequirePositive(double value, const char* field) {
-  if (!std::isfinite(value) || value <= 0.0) Fail(field, "finite and > 0", value);
-}
-
-}  // namespace
 
 void Validate(const FlatnessParams& params) {
-  RequirePositive(params.mass_kg, "FlatnessParams.mass_kg");
-  RequirePositive(params.gravity_m_s2, "FlatnessParams.gravity_m_s2");
+  RequireFinitePositive(params.mass_kg, "FlatnessParams.mass_kg");
+  RequireFinitePositive(params.gravity_m_s2, "FlatnessParams.gravity_m_s2");
 }
 
 void Validate(const CommandLimits& limits, const FlatnessParams& vehicle) {
   Validate(vehicle);
-  RequirePositive(limits.accel_max_horizontal_m_s2, "CommandLimits.accel_max_horizontal_m_s2");
-  RequirePositive(limits.accel_max_up_m_s2, "CommandLimits.accel_max_up_m_s2");
-  RequirePositive(limits.accel_max_down_m_s2, "CommandLimits.accel_max_down_m_s2");
-  RequirePositive(limits.yaw_rate_max_rad_s, "CommandLimits.yaw_rate_max_rad_s");
+  RequireFinitePositive(limits.accel_max_horizontal_m_s2, "CommandLimits.accel_max_horizontal_m_s2");
+  RequireFinitePositive(limits.accel_max_up_m_s2, "CommandLimits.accel_max_up_m_s2");
+  RequireFinitePositive(limits.accel_max_down_m_s2, "CommandLimits.accel_max_down_m_s2");
+  RequireFinitePositive(limits.yaw_rate_max_rad_s, "CommandLimits.yaw_rate_max_rad_s");
   if (!std::isfinite(limits.max_tilt_rad) || limits.max_tilt_rad <= 0.0 ||
-      limits.max_tilt_rad >= kHalfPi) {
-    Fail("CommandLimits.max_tilt_rad", "in (0, pi/2)", limits.max_tilt_rad);
+      limits.max_tilt_rad >= kPi / 2) {
+    ThrowFieldError("CommandLimits.max_tilt_rad", "in (0, pi/2)", limits.max_tilt_rad);
   }
   const double weight_N = vehicle.mass_kg * vehicle.gravity_m_s2;
   if (!std::isfinite(limits.thrust_min_N) || limits.thrust_min_N < 0.0 ||
       limits.thrust_min_N >= weight_N) {
-    Fail("CommandLimits.thrust_min_N", "finite, >= 0 and below the weight m g", limits.thrust_min_N);
+    ThrowFieldError("CommandLimits.thrust_min_N", "finite, >= 0 and below the weight m g",
+                    limits.thrust_min_N);
   }
   if (!std::isfinite(limits.thrust_max_N) || limits.thrust_max_N <= weight_N) {
-    Fail("CommandLimits.thrust_max_N", "finite and above the weight m g", limits.thrust_max_N);
+    ThrowFieldError("CommandLimits.thrust_max_N", "finite and above the weight m g",
+                    limits.thrust_max_N);
   }
 }
 
@@ -70,7 +56,6 @@ Eigen::Vector3d AccelerationFromThrust(double thrust_N, double phi_rad, double t
 
 double HeadingRateFromBodyRates(double phi_rad, double theta_rad, double q_rad_s,
                                 double r_rad_s) {
-  assert(std::abs(theta_rad) < kHalfPi);
   // eq. (28)
   return (q_rad_s * std::sin(phi_rad) + r_rad_s * std::cos(phi_rad)) / std::cos(theta_rad);
 }
@@ -95,7 +80,6 @@ ThrustAttitude InvertTranslational(const Eigen::Vector3d& a_ned_m_s2, double psi
 
 double YawRateFromHeadingRate(double psi_rate_rad_s, double phi_rad, double theta_rad,
                               double q_rad_s) {
-  assert(std::abs(phi_rad) < kHalfPi && std::abs(theta_rad) < kHalfPi);
   // eq. (28) solved for r.
   return (psi_rate_rad_s * std::cos(theta_rad) - q_rad_s * std::sin(phi_rad)) /
          std::cos(phi_rad);

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 #include <string>
+
+#include "bridge/wire/check.h"
+#include "bridge/wire/constants.h"
 
 namespace hexsim::fsw {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Throws when a join differs by more than `tolerance` in the named quantity.
 void CheckJoin(double difference, double tolerance, std::size_t index, const char* what) {
@@ -17,7 +17,7 @@ void CheckJoin(double difference, double tolerance, std::size_t index, const cha
     std::ostringstream s;
     s << "SequenceTrajectory: join " << index - 1 << " -> " << index << ": " << what
       << " differs by " << difference << " (tolerance " << tolerance << ")";
-    throw std::invalid_argument(s.str());
+    throw InputError(s.str());
   }
 }
 
@@ -37,10 +37,10 @@ TrajectoryStart EndOf(const Trajectory& trajectory) {
 SequenceTrajectory::SequenceTrajectory(std::vector<std::unique_ptr<Trajectory>> parts,
                                        double join_tolerance)
     : parts_(std::move(parts)) {
-  if (parts_.empty()) throw std::invalid_argument("SequenceTrajectory: no parts");
+  if (parts_.empty()) throw InputError("SequenceTrajectory: no parts");
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     if (!parts_[i]) {
-      throw std::invalid_argument("SequenceTrajectory: part " + std::to_string(i) + " is null");
+      throw InputError("SequenceTrajectory: part " + std::to_string(i) + " is null");
     }
   }
   // Start times are the running sum of the durations.

@@ -1,9 +1,9 @@
 #include "fsw/estimation/estimator.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
-#include <stdexcept>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -179,9 +179,8 @@ CameraStatus Estimator::AddCamera(const CameraFix& fix) {
 }
 
 void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const StateCov& P) {
-  if (!Finite(sample) || !x.allFinite() || !P.allFinite()) {
-    throw std::invalid_argument("Estimator::InitializeAt: non-finite sample, state or covariance");
-  }
+  HEXSIM_REQUIRE(Finite(sample) && x.allFinite() && P.allFinite(),
+                 "Estimator::InitializeAt: non-finite sample, state or covariance");
   ResetToUninitialized();
   // The first record carries the initial state; no update is applied at its time.
   ImuRecord record;
@@ -203,7 +202,7 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
 }
 
 void Estimator::SetFloor(double floor_d_m) {
-  assert(!std::isnan(floor_d_m));
+  HEXSIM_CHECK(!std::isnan(floor_d_m));
   floor_d_m_ = floor_d_m;
 }
 

@@ -6,6 +6,7 @@ add_library(hexsim_app STATIC
   fault_schedule.cc
   progress.cc
   child_process.cc
+  wall_clock.cc
   suite.cc
   scenario.cc
   runner.cc

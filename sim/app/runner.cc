@@ -2,7 +2,6 @@
 
 #include <poll.h>
 #include <signal.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -26,6 +25,7 @@
 #include "sim/app/fault_schedule.h"
 #include "sim/app/progress.h"
 #include "sim/app/truth_log.h"
+#include "sim/app/wall_clock.h"
 #include "sim/frames.h"
 
 namespace hexsim::app {
@@ -34,12 +34,6 @@ namespace {
 
 volatile sig_atomic_t g_stop_signal = 0;
 void OnStopSignal(int signal) { g_stop_signal = signal; }
-
-double WallNow_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int64_t ToUs(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
 
@@ -128,8 +122,11 @@ void LockstepRun::Start() {
   world_options.param_overrides = scenario_.vehicle;
   world_ = sim::World::Load(config_.room_model_path, world_options);
   PlaceVehicle(scenario_, world_.get());
-  fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(scenario_.flightctrl, scenario_.imu,
-                                                          scenario_.rc, scenario_.seed);
+  // The board's accelerometer is calibrated in the room's gravity.
+  flightctrl::FlightCtrlParams fc_params = scenario_.flightctrl;
+  fc_params.gravity_m_s2 = world_->gravity_m_s2();
+  fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(fc_params, scenario_.imu, scenario_.rc,
+                                                          scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
   for (const FaultSpec& f : faults_.faults()) {
     if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
@@ -486,9 +483,9 @@ void PlaceVehicle(const Scenario& scenario, sim::World* world) {
   if (scenario.initial.on_floor) {
     world->ResetOnFloor(p_world.x(), p_world.y(), yaw_world);
   } else {
-    // In the air at hover speed.
+    // In the air at hover speed, omega_h = sqrt(m g / 6 k_F) (eq. (1)).
     const sim::VehicleParams& vp = world->params();
-    const double omega_h = std::sqrt(vp.mass_kg * 9.81 / (6.0 * vp.k_F));
+    const double omega_h = std::sqrt(vp.mass_kg * world->gravity_m_s2() / (6.0 * vp.k_F));
     world->Reset(p_world, yaw_world, omega_h);
   }
 }

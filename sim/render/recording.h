@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
 #include "sim/render/renderer.h"
 #include "sim/render/video_writer.h"
 #include "sim/world.h"
@@ -23,7 +24,7 @@ struct RecordingOptions {
   std::string ffmpeg = "ffmpeg";    ///< encoder program (PATH name or path); empty: PNG frames
   int crf = 23;                     ///< x264 quality (lower is better)
   std::string preset = "veryfast";  ///< x264 speed preset
-  double prop_rad_s_per_unit = 5.0 * 2.0 * 3.14159265358979 / 230.0;  ///< drawn propeller rate, see PropSpinner
+  double prop_rad_s_per_unit = 5.0 * 2.0 * kPi / 230.0;  ///< drawn propeller rate, see PropSpinner
   double trail_spacing_m = 0.01;    ///< minimum distance between trail points
 };
 
@@ -89,11 +90,13 @@ class LiveRecorder {
   LiveRecorder& operator=(const LiveRecorder&) = delete;
 
   /// Advances the recorder to the World's current time, rendering the frames that are
-  /// due. Throws VideoError if the encoder has failed.
+  /// due. Throws VideoError if the encoder has failed. Precondition (checked, aborts):
+  /// Finish() has not been called.
   void OnStep(const sim::World& world, const LiveExtras& extras = {});
 
   /// Finishes the video and returns what was written; throws VideoError if it could not
-  /// be completed (the partial output is removed). Further OnStep() calls are not allowed.
+  /// be completed (the partial output is removed). Called once (checked, aborts); no
+  /// OnStep() may follow.
   RecordingResult Finish();
 
   /// Frames written so far.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/wire/constants.h"
 #include "bridge/wire/mk_debug_layout.h"
 #include "sim/frames.h"
 #include "sim/model_params.h"
@@ -31,7 +32,7 @@ class Board {
   explicit Board(const FlightCtrlParams& p = {}, const RcScript& rc = NeverArmed(),
                  const ImuParams& imu = NoiseFreeImuParams())
       : emu(p, imu, rc, 1) {
-    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.80665);
+    truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
     emu.Sense(0.0, truth);
   }
   static RcScript NeverArmed() {
@@ -515,7 +516,6 @@ TEST(FlightCtrlEmulatorTest, WorldTruthConvertsFromFluToFrd) {
   EXPECT_EQ(f.omega_unit[5], 100.0);
 }
 
-
 // Roll phi and nick theta of body FRD w.r.t. NED from the world's FLU -> z-up attitude.
 void TruthEuler(const sim::TruthState& t, double* phi, double* theta) {
   const Eigen::Matrix3d R_ned_frd = sim::NedFrdFromWorldFlu(t.q_world_flu.toRotationMatrix());
@@ -534,7 +534,7 @@ struct HoverResult {
 
 HoverResult FlyConstantExternControl(const ImuParams& imu, uint8_t gas, double duration_s) {
   auto world = sim::World::Load(sim::DefaultRoomModelPath());
-  const double omega_h = std::sqrt(world->params().mass_kg * 9.80665 / (6.0 * world->params().k_F));
+  const double omega_h = std::sqrt(world->params().mass_kg * world->gravity_m_s2() / (6.0 * world->params().k_F));
   world->Reset(Eigen::Vector3d(0.0, 0.0, 1.5), 0.0, omega_h);
   // A kick of the body rates, so that the loop has something to hold.
   world->SetState(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
@@ -556,8 +556,8 @@ HoverResult FlyConstantExternControl(const ImuParams& imu, uint8_t gas, double d
     if (world->time_s() > 0.01) r.external_all_along &= emu.external_control_active();
     double phi, theta;
     TruthEuler(world->Truth(), &phi, &theta);
-    r.max_abs_phi_deg = std::max(r.max_abs_phi_deg, std::abs(phi) * 180.0 / M_PI);
-    r.max_abs_theta_deg = std::max(r.max_abs_theta_deg, std::abs(theta) * 180.0 / M_PI);
+    r.max_abs_phi_deg = std::max(r.max_abs_phi_deg, std::abs(phi) * 180.0 / kPi);
+    r.max_abs_theta_deg = std::max(r.max_abs_theta_deg, std::abs(theta) * 180.0 / kPi);
   }
   r.z_end_m = world->Truth().p_world_m.z();
   EXPECT_EQ(world->data()->warning[mjWARN_BADQACC].number, 0);

@@ -127,7 +127,7 @@ TEST(FlightCtrlParamsTest, ExternalControlIsAByte) {
   FlightCtrlParams p;
   for (int bad : {-1, 256}) {
     p.external_control = bad;
-    EXPECT_THAT(Rejection(p), HasSubstr("FlightCtrlParams.external_control must be 0-255, got " +
+    EXPECT_THAT(Rejection(p), HasSubstr("FlightCtrlParams.external_control must be within [0, 255], got " +
                                         std::to_string(bad)));
   }
   for (int good : {0, 129, 255}) {

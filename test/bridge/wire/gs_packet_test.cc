@@ -7,10 +7,10 @@
 #include <limits>
 #include <random>
 
+#include "bridge/wire/constants.h"
+
 namespace hexsim::wire::gs {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 PoseMsg RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> pos(-10, 10), ang(-kPi, kPi), half(-kPi / 2, kPi / 2),
@@ -54,6 +54,18 @@ TEST(GsPacketTest, SizesMatchTheDocumentedLayout) {
   EXPECT_EQ(PacketSize(PacketType::kTimeSyncRequest), 24U);
   EXPECT_EQ(PacketSize(PacketType::kTimeSyncReply), 40U);
   EXPECT_EQ(kMaxPacketSize, 128U);
+}
+
+TEST(GsPacketDeathTest, EncodeIntoTooSmallABufferAbortsInEveryBuild) {
+  // GIVEN a pose packet and a buffer one byte short of its size
+  Packet p;
+  p.body = PoseMsg{};
+  std::vector<uint8_t> out(PacketSize(PacketType::kPose) - 1);
+  // THEN encoding aborts instead of writing past the buffer
+  EXPECT_DEATH(Encode(p, out.data(), out.size()), "check failed: .*output buffer too small");
+  // AND the exact size is enough
+  out.resize(PacketSize(PacketType::kPose));
+  EXPECT_EQ(Encode(p, out.data(), out.size()), out.size());
 }
 
 // GIVEN a pose with distinctive values WHEN encoded THEN each field sits at its

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "bridge/wire/constants.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
@@ -105,7 +106,7 @@ std::vector<double> MeasuredCameraNoiseStd(const std::string& dir) {
     for (size_t i = 0; i < stamp.size(); ++i) {
       if (stamp[i] < t_truth.front() || stamp[i] > t_truth.back()) continue;
       double e = c[i] - Interpolate(t_truth, t, stamp[i], &hint);
-      if (k == 3) e = std::remainder(e, 2.0 * M_PI);
+      if (k == 3) e = std::remainder(e, 2.0 * kPi);
       sum += e;
       sum_sq += e * e;
       ++n;
@@ -204,8 +205,8 @@ TEST(PaperFindings, VarianceBugShrinksInjectedNoise) {
   }
 }
 
-// Issue 6's control requirement: hovering with the 10 Hz camera and realistic noise,
-// the tracking error has |mean| < 5 cm and std < 5 cm on every axis.
+// Closed-loop control: hovering with the 10 Hz camera and realistic noise, the tracking
+// error has |mean| < 5 cm and std < 5 cm on every axis.
 TEST(PaperFindings, TenHertzHoverHoldsWithinFiveCentimetres) {
   const Flight f = Fly("table3_hover_10hz");
   for (const char* s : kPosition) {
