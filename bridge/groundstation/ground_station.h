@@ -116,6 +116,13 @@ struct GroundStationParams {
 /// uplink.std_s must be finite and >= 0, got -1") when a value is out of range.
 void Validate(const GroundStationParams& params);
 
+/// The schema of one link direction's delay (bridge/schema/schema.h).
+template <class V>
+void VisitParams(V& v, LinkDelayParams& d) {
+  v.Num("mean_s", d.mean_s, 0, 10);
+  v.Num("std_s", d.std_s, 0, 10);
+}
+
 /// The schema of the Ground Station stage (bridge/schema/schema.h), shared by a
 /// scenario's `ground_station:` section and hexgs's configuration. The seed, the
 /// vehicle clock offset and the packet limits are set by the program, not read.
@@ -137,14 +144,8 @@ void VisitParams(V& v, GroundStationParams& p) {
     v.Num("drop_probability", p.link.drop_probability, 0, 1);
     v.Num("outage_rate_hz", p.link.outage_rate_hz, 0, 100);
     v.Num("outage_mean_s", p.link.outage_mean_s, 1e-6, 1e6);
-    v.Section("downlink", [&] {
-      v.Num("mean_s", p.link.downlink.mean_s, 0, 10);
-      v.Num("std_s", p.link.downlink.std_s, 0, 10);
-    });
-    v.Section("uplink", [&] {
-      v.Num("mean_s", p.link.uplink.mean_s, 0, 10);
-      v.Num("std_s", p.link.uplink.std_s, 0, 10);
-    });
+    v.Section("downlink", [&] { VisitParams(v, p.link.downlink); });
+    v.Section("uplink", [&] { VisitParams(v, p.link.uplink); });
     v.Bool("allow_reordering", p.link.allow_reordering);
   });
   v.Section("noise", [&] {

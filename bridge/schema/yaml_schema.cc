@@ -1,5 +1,6 @@
 #include "bridge/schema/yaml_schema.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -307,14 +308,14 @@ void YamlReader::ReadRow(const YAML::Node& node, const std::string& path, double
                   "expected a list of " + std::to_string(n) + " numbers, got " +
                       (node.IsSequence() ? "a list of " + std::to_string(node.size()) : Describe(node)));
   }
-  double values[64];
-  HEXSIM_CHECK(n <= 64);
+  // Every element is checked before any is stored, so a bad row leaves `out` as it was.
+  std::vector<double> values(n);
   for (size_t i = 0; i < n; ++i) {
     const std::string element = path + "[" + std::to_string(i) + "]";
     values[i] = ToDouble(node[i], element);
     CheckRange(node[i], element, values[i], lo, hi);
   }
-  for (size_t i = 0; i < n; ++i) out[i] = values[i];
+  std::copy(values.begin(), values.end(), out);
 }
 
 void YamlReader::ReadRowAt(const char* key, double* out, size_t n, double lo, double hi) {
@@ -323,7 +324,7 @@ void YamlReader::ReadRowAt(const char* key, double* out, size_t n, double lo, do
   ReadRow(node, PathOf(key), out, n, lo, hi);
 }
 
-size_t YamlReader::BeginRows(const char* key, size_t) {
+size_t YamlReader::BeginRows(const char* key) {
   const YAML::Node node = Value(key);
   if (!node) return kAbsent;
   if (!node.IsSequence()) throw ErrorAt(node, PathOf(key), "expected a list, got " + Describe(node));

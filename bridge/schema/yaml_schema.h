@@ -97,7 +97,7 @@ class YamlReader {
   }
   template <size_t N>
   void Rows(const char* key, std::vector<std::array<double, N>>& value, double lo, double hi) {
-    const size_t count = BeginRows(key, N);
+    const size_t count = BeginRows(key);
     if (count == kAbsent) return;
     value.assign(count, std::array<double, N>{});
     for (size_t i = 0; i < count; ++i) ReadRowElement(key, i, value[i].data(), N, lo, hi);
@@ -164,7 +164,7 @@ class YamlReader {
   void BeginSection(const char* key);
   size_t BeginList(const char* key);
   void BeginListElement(const char* key, size_t index);
-  size_t BeginRows(const char* key, size_t n);
+  size_t BeginRows(const char* key);
   void ReadRowElement(const char* key, size_t index, double* out, size_t n, double lo, double hi);
   std::vector<std::string> BeginKeyedList(const char* key);
   void BeginKeyedElement(const std::string& name);
