@@ -40,11 +40,13 @@ BoardSample FromDebugOut(const wire::mk::DebugOut& debug, double t_s, const Debu
 }
 
 ExternControlFields ToExternControl(const AttitudeCommand& command, const VehicleConfig& vehicle,
-                                    const ExternControlUnits& units) {
+                                    const ExternControlUnits& units, double thrust_scale) {
   HEXSIM_CHECK(vehicle.k_F_N_per_unit2 > 0.0);
+  HEXSIM_CHECK(thrust_scale > 0.0);
   ExternControlFields out;
-  // Thrust shared by six equal rotors, T = 6 k_F omega^2 (eq. (1)).
-  const double omega = std::sqrt(std::max(command.thrust_N, 0.0) / (6.0 * vehicle.k_F_N_per_unit2));
+  // Thrust shared by six equal rotors, T = 6 s k_F omega^2 (eq. (1), thrust scale s).
+  const double omega = std::sqrt(std::max(command.thrust_N, 0.0) /
+                                 (6.0 * thrust_scale * vehicle.k_F_N_per_unit2));
   out.gas = RoundClamp(omega, units.gas_min_unit, units.gas_max_unit);
   out.nick = RoundClamp(command.theta_rad / units.nick_rad_per_unit, -units.nick_max_unit,
                         units.nick_max_unit);

@@ -32,13 +32,15 @@ struct ExternControlFields {
   int gas = 0;   ///< base motor value, motor units
 };
 
-/// Maps an SI command to ExternControl units: gas = omega = sqrt(T / (6 k_F)) (eq. (1)
-/// with equal rotors), nick = theta / nick_rad_per_unit, roll = phi / roll_rad_per_unit,
-/// yaw = r / yaw_rad_s_per_unit, each rounded to the nearest unit and clamped to the
-/// table's limits. Preconditions: finite command, k_F > 0 (checked, aborts), non-zero
-/// scales (the config loader guarantees the last two).
+/// Maps an SI command to ExternControl units: gas = omega = sqrt(T / (6 s k_F)) (eq. (1)
+/// with equal rotors, s = `thrust_scale`, the estimator's thrust per omega^2 relative to
+/// the configured vehicle's, so that T is the thrust of the configured mass), nick =
+/// theta / nick_rad_per_unit, roll = phi / roll_rad_per_unit, yaw = r / yaw_rad_s_per_unit,
+/// each rounded to the nearest unit and clamped to the table's limits. Preconditions:
+/// finite command, k_F > 0 and thrust_scale > 0 (checked, aborts), non-zero scales (the
+/// config loader guarantees them).
 ExternControlFields ToExternControl(const AttitudeCommand& command, const VehicleConfig& vehicle,
-                                    const ExternControlUnits& units);
+                                    const ExternControlUnits& units, double thrust_scale);
 
 /// The ExternControl frame carrying `fields`, with frame counter `frame` and external
 /// control enabled (Config bit 0) when `enable` is true.

@@ -88,6 +88,18 @@ struct FlightConfig {
   double armed_hold_s = 0.5;           ///< armed for this long before takeoff starts
   double landed_speed_m_s = 0.1;       ///< |vertical speed| below this near the floor -> landed
   double landed_hold_s = 1.0;          ///< landed for this long -> motors to idle
+  /// During the takeoff the vehicle counts as on the floor until liftoff_fixes
+  /// consecutive camera fixes put it this far above the mean of the fixes taken while it
+  /// waited: on the floor the filter's thrust model does not hold (the floor carries
+  /// what the rotors do not), so the thrust scale is learned only after the liftoff.
+  double liftoff_height_m = 0.05;
+  int liftoff_fixes = 2;               ///< consecutive fixes above liftoff_height_m -> liftoff
+  /// ... or until the mean body-z specific force of the last liftoff_accel_samples IMU
+  /// samples is this much beyond its mean while the vehicle waited (the floor can only
+  /// push: a vehicle accelerating upward has left it). Detects a liftoff long before a
+  /// slow or delayed camera can.
+  double liftoff_accel_m_s2 = 0.5;
+  int liftoff_accel_samples = 5;       ///< IMU samples averaged for liftoff_accel_m_s2
   /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
   /// where the previous one ended, the takeoff where the vehicle stands when armed;
   /// the land's touchdown_d_m is set to the d of that takeoff point when the flight
@@ -215,6 +227,10 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Num("armed_hold_s", x.armed_hold_s, 0, 60);
   v.Num("landed_speed_m_s", x.landed_speed_m_s, 0, 5);
   v.Num("landed_hold_s", x.landed_hold_s, 0, 60);
+  v.Num("liftoff_height_m", x.liftoff_height_m, 0.001, 1);
+  v.Int("liftoff_fixes", x.liftoff_fixes, 1, 100);
+  v.Num("liftoff_accel_m_s2", x.liftoff_accel_m_s2, 0.01, 20);
+  v.Int("liftoff_accel_samples", x.liftoff_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });
 }
 

@@ -54,8 +54,77 @@ const char* ToString(FlightMode mode) {
 FlightManager::FlightManager(const FswConfig& config)
     : config_(config), controller_(config.control) {}
 
+FlightManager::FixNote FlightManager::NoteCameraFix(double t_img_s, double d_ned_m) {
+  FixNote note;
+  if (!std::isfinite(d_ned_m) || !std::isfinite(t_img_s)) return note;
+  if (phase_ == Phase::kWait) {
+    rest_fix_d_sum_m_ += d_ned_m;
+    ++rest_fixes_;
+    last_floor_fix_t_s_ = t_img_s;
+    return note;
+  }
+  if (!awaiting_liftoff_) return note;
+  const double floor_d_m = rest_fixes_ > 0 ? rest_fix_d_sum_m_ / rest_fixes_ : touchdown_d_m_;
+  const double height_m = floor_d_m - d_ned_m;
+  if (height_m > config_.flight.liftoff_height_m) {
+    ++fixes_above_floor_;
+  } else {
+    fixes_above_floor_ = 0;
+    last_floor_fix_t_s_ = std::max(last_floor_fix_t_s_, t_img_s);
+  }
+  if (fixes_above_floor_ < config_.flight.liftoff_fixes) return note;
+  awaiting_liftoff_ = false;
+  note.liftoff_t_s = last_floor_fix_t_s_;
+  note.event = "liftoff: camera " + Format(height_m) + " m above the floor (mean of " +
+               std::to_string(rest_fixes_) + " fixes at rest), left it after t=" +
+               Format(note.liftoff_t_s);
+  return note;
+}
+
+FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2) {
+  FixNote note;
+  if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
+  if (phase_ == Phase::kWait) {
+    rest_f_z_sum_m_s2_ += f_z_body_m_s2;
+    ++rest_f_z_samples_;
+    return note;
+  }
+  if (!awaiting_liftoff_ || rest_f_z_samples_ == 0) return note;
+  const std::size_t window = static_cast<std::size_t>(config_.flight.liftoff_accel_samples);
+  recent_f_z_.emplace_back(t_s, f_z_body_m_s2);
+  if (recent_f_z_.size() > window) {
+    last_floor_imu_t_s_ = recent_f_z_.front().first;
+    recent_f_z_.pop_front();
+  }
+  if (recent_f_z_.size() < window) return note;
+  double mean = 0.0;
+  for (const auto& sample : recent_f_z_) mean += sample.second / static_cast<double>(window);
+  const double rest_mean = rest_f_z_sum_m_s2_ / rest_f_z_samples_;
+  // Body z points down: more upward specific force is a more negative f_z.
+  const double excess_m_s2 = rest_mean - mean;
+  if (excess_m_s2 < config_.flight.liftoff_accel_m_s2) return note;
+  awaiting_liftoff_ = false;
+  note.liftoff_t_s = last_floor_imu_t_s_ >= 0.0 ? last_floor_imu_t_s_ : recent_f_z_.front().first;
+  note.event = "liftoff: upward specific force " + Format(excess_m_s2) +
+               " m/s^2 beyond the floor's over " + std::to_string(window) +
+               " IMU samples, left it after t=" + Format(note.liftoff_t_s);
+  return note;
+}
+
 void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::string& why,
                           FlightStep* step) {
+  // Any phase but the takeoff's own flying phase ends the wait for the liftoff; waiting
+  // starts a new floor average.
+  if (phase != Phase::kFlying) awaiting_liftoff_ = false;
+  if (phase == Phase::kWait || phase == Phase::kIdle) {
+    rest_fix_d_sum_m_ = 0.0;
+    rest_fixes_ = 0;
+    rest_f_z_sum_m_s2_ = 0.0;
+    rest_f_z_samples_ = 0;
+  }
+  recent_f_z_.clear();
+  last_floor_imu_t_s_ = -1.0;
+  fixes_above_floor_ = 0;
   phase_ = phase;
   phase_t0_s_ = t_s;
   landed_since_s_ = -1.0;
@@ -163,6 +232,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
         std::get<LandingParams>(segments.back()).touchdown_d_m = touchdown_d_m_;
         flight_ = MakeSequence(start, segments);
         controller_state_ = ControllerState{};
+        awaiting_liftoff_ = true;
         Enter(Phase::kFlying, FlightMode::kTakeoff, t_s,
               "armed, takeoff from n=" + Format(start.p_ned_m[0]) + " e=" + Format(start.p_ned_m[1]) +
                   " d=" + Format(start.p_ned_m[2]),

@@ -6,7 +6,9 @@
 // (fsw/control); it reads no clock and does no I/O.
 #pragma once
 
+#include <deque>
 #include <memory>
+#include <utility>
 #include <string>
 
 #include "fsw/config.h"
@@ -50,6 +52,29 @@ class FlightManager {
   /// True while the vehicle rests on the floor with the motors off: waiting, or idle
   /// after a landing (not after motors were stopped in the air by the attitude failure).
   bool resting() const { return phase_ == Phase::kWait || (phase_ == Phase::kIdle && !terminated_); }
+  /// True while the vehicle is in the air, after the liftoff (NoteCameraFix) and before
+  /// the motors go to idle: only then does its motion say what its thrust is, so only
+  /// then may the estimator learn the thrust scale (Estimator::HoldOnFloor, ReleaseFloor).
+  bool airborne() const {
+    return (phase_ == Phase::kFlying && !awaiting_liftoff_) || phase_ == Phase::kHold ||
+           phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
+  }
+
+  /// What a camera fix told the state machine.
+  struct FixNote {
+    std::string event;          ///< the event to log ("liftoff ..."), empty when none
+    double liftoff_t_s = -1.0;  ///< when the vehicle left the floor (liftoff), else -1
+  };
+  /// Tells the state machine the image time and d of a camera fix [s, m NED]. While
+  /// waiting the fixes are averaged into the floor's height; during the takeoff,
+  /// liftoff_fixes consecutive fixes liftoff_height_m above it are the liftoff, dated
+  /// at the image time of the last fix before them (the vehicle was still on the floor).
+  FixNote NoteCameraFix(double t_img_s, double d_ned_m);
+  /// Tells the state machine an IMU sample's time and body-z specific force [s, m/s^2,
+  /// FRD: about -g at rest]. While waiting they are averaged; during the takeoff,
+  /// liftoff_accel_samples samples whose mean is liftoff_accel_m_s2 beyond that average
+  /// are the liftoff, dated at the sample before them.
+  FixNote NoteSpecificForce(double t_s, double f_z_body_m_s2);
 
  private:
   enum class Phase { kWait, kFlying, kHold, kFailsafeLand, kBlind, kIdle };
@@ -71,6 +96,15 @@ class FlightManager {
   double touchdown_d_m_ = 0.0;    // d of the takeoff point
   double tilted_since_s_ = -1.0;  // start of the current over-tilt in the air, -1: none
   bool terminated_ = false;       // motors stopped in the air (attitude failure)
+  bool awaiting_liftoff_ = false; // taking off, not yet seen above the floor
+  double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d while waiting
+  int rest_fixes_ = 0;
+  int fixes_above_floor_ = 0;      // consecutive fixes above the floor during the takeoff
+  double last_floor_fix_t_s_ = -1.0;  // image time of the last fix at the floor
+  double rest_f_z_sum_m_s2_ = 0.0;    // sum and count of the body-z specific force while waiting
+  int rest_f_z_samples_ = 0;
+  std::deque<std::pair<double, double>> recent_f_z_;  // (t, f_z) of the latest samples
+  double last_floor_imu_t_s_ = -1.0;  // time of the sample before the window
   std::unique_ptr<SequenceTrajectory> flight_;   // the configured trajectory
   std::unique_ptr<Trajectory> hold_;             // failsafe hold
   std::unique_ptr<LandingTrajectory> landing_;   // failsafe landing

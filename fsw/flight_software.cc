@@ -84,7 +84,7 @@ class App {
   std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
   void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
   void AfterAnswer(double t_s);
-  std::string UseCamera(const CameraMeasurement& m);
+  std::string UseCamera(double t_s, const CameraMeasurement& m);
   int LinkLost(double t_s, const std::string& why);
   void SendRelease();
   void LogStats(double t_s);
@@ -107,6 +107,7 @@ class App {
   const GroundAnchor anchor_;         // the estimator's policy while resting on the floor
   GroundAnchorState anchor_state_;
   double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
+  double thrust_scale_ = 1.0;         // the estimator's latest thrust scale (kept when it is lost)
   FlightManager flight_;
   std::vector<uint8_t> tx_;
   std::vector<mk::Frame> rx_frames_;
@@ -188,10 +189,12 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
     last_fix_t_img_s_ = std::max(last_fix_t_img_s_, estimate.t_s - estimate.cam_age_s);
   }
   const double last_fused_t_s = last_fix_t_img_s_;
+  if (estimate.initialized) thrust_scale_ = estimate.x[kThrustScale];
   const FlightStep step = flight_.Step(t_s, estimate, armed, last_fused_t_s);
   if (!step.event.empty()) Event(t_s, EventLevel::kInfo, "flight", step.event);
   const ExternControlFields fields =
-      step.motors_on ? ToExternControl(step.command, config_.vehicle, config_.units.extern_control)
+      step.motors_on ? ToExternControl(step.command, config_.vehicle, config_.units.extern_control,
+                                       thrust_scale_)
                      : ExternControlFields{};
   // 3. Ground Station packets due now, before the serial answer.
   gs_->SendDue(t_s);
@@ -203,15 +206,19 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
 
 // Fuses one camera packet when it has a vehicle time and is new; returns what became
 // of it, as camera.csv names it.
-std::string App::UseCamera(const CameraMeasurement& m) {
+std::string App::UseCamera(double t_s, const CameraMeasurement& m) {
   if (m.duplicate) return "duplicate";
   if (!m.has_time) return "no_clock";
+  const FlightManager::FixNote note = flight_.NoteCameraFix(m.t_img_s, m.p_ned_m[2]);
+  if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);
+  if (note.liftoff_t_s >= 0.0) estimator_.ReleaseFloor(note.liftoff_t_s);
   // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
   // (ground anchor).
   if (std::optional<Estimator> fresh =
           anchor_.ReanchorForFix(config_.estimator, estimator_.initialized(), &anchor_state_)) {
     estimator_ = std::move(*fresh);
   }
+  if (!flight_.airborne()) estimator_.HoldOnFloor();
   const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
   if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
     last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
@@ -228,6 +235,10 @@ std::string App::UseCamera(const CameraMeasurement& m) {
 void App::AfterAnswer(double t_s) {
   // The frame's IMU sample; while resting on the floor the filter then restarts where
   // the vehicle rests, on that floor (ground anchor).
+  const FlightManager::FixNote note = flight_.NoteSpecificForce(t_s, frame_imu_.f_body_m_s2[2]);
+  if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);
+  if (note.liftoff_t_s >= 0.0) estimator_.ReleaseFloor(note.liftoff_t_s);
+  if (!flight_.airborne()) estimator_.HoldOnFloor();
   const ImuStepFilter filter = AddImuObserved(&estimator_, frame_imu_);
   if (const std::optional<RestRestart> restart =
           anchor_.AfterImu(frame_imu_, filter, &anchor_state_)) {
@@ -236,7 +247,7 @@ void App::AfterAnswer(double t_s) {
     estimator_.SetFloor(restart->floor_d_m);
   }
   // The camera packets read at the frame, each with its camera.csv row.
-  for (const CameraMeasurement& m : cameras_) log_->Camera(MakeCameraRow(t_s, m, UseCamera(m)));
+  for (const CameraMeasurement& m : cameras_) log_->Camera(MakeCameraRow(t_s, m, UseCamera(t_s, m)));
   cameras_.clear();
   // The estimate at t_s with every measurement received up to t_s.
   const EstimatorOutput estimate = estimator_.Output();

@@ -1,13 +1,16 @@
 #include "fsw/log_rows.h"
 
 #include <sstream>
+#include <tuple>
 
 namespace hexsim::fsw {
 
 EstimateRow MakeEstimateRow(double t_s, const EstimatorOutput& estimate) {
+  static_assert(std::tuple_size<decltype(EstimateRow::x)>::value == kStateDim,
+                "estimate.csv has one column per state");
   EstimateRow row;
   row.t_s = t_s;
-  for (int i = 0; i < 12; ++i) {
+  for (int i = 0; i < kStateDim; ++i) {
     row.x[i] = estimate.x[i];
     row.P_diag[i] = estimate.P_diag[i];
   }

@@ -45,9 +45,10 @@ serial:
   startup_timeout_s: 10.0      # give up the start-up handshake after this
   confirm_timeout_frames: 5    # a `B` not seen within this many later `b` frames is missing
 
-estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz
-  P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001]   # SI^2
-  Q_diag_psd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07]   # SI^2 / s
+estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz s
+                               # (s: thrust scale, thrust per omega^2 per mass = s k_F / m)
+  P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01]   # SI^2
+  Q_diag_psd: [0.0, 0.0, 0.0, 0.001, 0.001, 0.001, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-06]   # SI^2 / s
   G_diag_psd: [2e-05, 2e-05, 2e-05, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]   # p q r (rad/s)^2 s, m1..m6 unit^2 s
   R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: traditional only)
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
@@ -67,6 +68,8 @@ estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi thet
   acc_gate_chi2: 21.1          # chi-square gate, accelerometer update (0: off)
   cam_gate_chi2: 23.5          # chi-square gate, camera update (0: off)
   cam_gate_max_consecutive: 10 # after this many gated fixes the next is fused ungated
+  thrust_scale_min: 0.5        # the thrust-scale state is kept inside [min, max]
+  thrust_scale_max: 2.0
   init_camera_fixes: 1         # camera fixes averaged for initialisation
   init_average_samples: 20     # IMU samples averaged for the initial attitude and bias
   init_gyro_bias_from_mean: true   # initial gyro bias from the mean gyro at rest

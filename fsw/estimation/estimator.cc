@@ -14,6 +14,12 @@ std::size_t HistoryCapacity(const EstimatorParams& p) {
   return static_cast<std::size_t>(std::ceil(p.max_delay_s / p.imu_period_min_s)) + 2;
 }
 
+// The thrust scale as a known constant: its covariance row and column zero.
+void FixThrustScale(StateCov* P) {
+  P->row(kThrustScale).setZero();
+  P->col(kThrustScale).setZero();
+}
+
 const EstimatorParams& Validated(const EstimatorParams& p) {
   ValidateEstimatorParams(p);
   return p;
@@ -191,6 +197,7 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
   record.x = x;
   record.x[kPsi] = WrapPi(x[kPsi]);
   record.P = 0.5 * (P + P.transpose());
+  if (HeldAt(sample.t_s)) FixThrustScale(&record.P);
   history_.PushBack(record);
 
   x_ = record.x;
@@ -199,6 +206,37 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
   last_imu_ = sample;
   have_last_imu_ = true;
   initialized_ = true;
+}
+
+void Estimator::HoldOnFloor() {
+  if (hold_until_s_ == std::numeric_limits<double>::infinity() &&
+      hold_from_s_ != std::numeric_limits<double>::infinity()) {
+    return;
+  }
+  hold_from_s_ = initialized_ ? t_now_s_ : -std::numeric_limits<double>::infinity();
+  hold_until_s_ = std::numeric_limits<double>::infinity();
+  if (!initialized_) return;
+  FixThrustScale(&P_);
+  FixThrustScale(&history_.back().P);
+}
+
+void Estimator::ReleaseFloor(double t_liftoff_s) {
+  if (!(hold_until_s_ == std::numeric_limits<double>::infinity() &&
+        hold_from_s_ != std::numeric_limits<double>::infinity())) {
+    return;
+  }
+  if (!initialized_) {
+    hold_from_s_ = hold_until_s_ = std::numeric_limits<double>::infinity();
+    return;
+  }
+  const long found = history_.FindAtOrBefore(t_liftoff_s);
+  const std::size_t k = found < 0 ? 0 : static_cast<std::size_t>(found);
+  ImuRecord& start = history_.at(k);
+  hold_until_s_ = start.t_s;
+  FixThrustScale(&start.P);
+  start.P(kThrustScale, kThrustScale) = params_.P0_diag[kThrustScale];
+  ++counters_.replays;
+  ReplayFrom(k, /*count_newest_imu=*/false);
 }
 
 void Estimator::SetFloor(double floor_d_m) {
@@ -268,7 +306,7 @@ void Estimator::InitializeFromFixes() {
   f_mean /= static_cast<double>(init_imu_.size());
   w_mean /= static_cast<double>(init_imu_.size());
 
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x.segment<3>(kN) = p_ned_m;
   x[kPhi] = std::atan2(-f_mean[1], -f_mean[2]);
   x[kTheta] = std::atan2(f_mean[0], std::hypot(f_mean[1], f_mean[2]));
@@ -286,16 +324,22 @@ void Estimator::PredictSpan(double dt_s, const InputVec& u, StateVec* x, StateCo
   model_.Predict(dt_s, params_.substeps * pieces, u, x, P, omega);
 }
 
-void Estimator::KeepAboveFloor(StateVec* x_io) const {
-  // Ground contact: the vehicle cannot be below the floor nor move down into it.
+void Estimator::Constrain(double t_s, StateVec* x_io, StateCov* P) const {
   StateVec& x = *x_io;
-  if (!(x[kD] > floor_d_m_)) return;
-  x[kD] = floor_d_m_;
-  // NED down velocity = third row of eq. (14) times (u, v, w); remove it if downward.
+  x[kThrustScale] = std::clamp(x[kThrustScale], params_.thrust_scale_min, params_.thrust_scale_max);
+  // NED down velocity = third row of eq. (14) times (u, v, w).
   const Eigen::Vector3d down_in_body(-std::sin(x[kTheta]), std::sin(x[kPhi]) * std::cos(x[kTheta]),
                                      std::cos(x[kPhi]) * std::cos(x[kTheta]));
   const double v_down_m_s = down_in_body.dot(x.segment<3>(kU));
-  if (v_down_m_s > 0.0) x.segment<3>(kU) -= v_down_m_s * down_in_body;
+  // Held on the floor: no vertical motion, the thrust scale a known constant.
+  if (HeldAt(t_s)) {
+    x.segment<3>(kU) -= v_down_m_s * down_in_body;
+    if (P != nullptr) FixThrustScale(P);
+  }
+  // Ground contact: the vehicle cannot be below the floor nor move down into it.
+  if (!(x[kD] > floor_d_m_)) return;
+  x[kD] = floor_d_m_;
+  if (v_down_m_s > 0.0 && !HeldAt(t_s)) x.segment<3>(kU) -= v_down_m_s * down_in_body;
 }
 
 EstimatorOutput Estimator::PredictOutput(const ImuSample& sample) const {
@@ -311,7 +355,7 @@ EstimatorOutput Estimator::PredictOutput(const ImuSample& sample) const {
   RotorVec omega = newest.omega_lag;
   PredictSpan(dt_s, newest.u, &x, nullptr, &omega);
   if (!x.allFinite()) return lost;
-  KeepAboveFloor(&x);
+  Constrain(sample.t_s, &x, nullptr);
   out.t_s = sample.t_s;
   out.x = x;
   out.w_body_rad_s = sample.w_body_rad_s - x.segment<3>(kBx);
@@ -389,9 +433,13 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
     const RotorVec omega_now = model_.RotorSpeeds(omega, next.u.tail<6>());
     UpdateResult result;
     Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
-    if (params_.accel_model == AccelModel::kRotorDrag) {
+    if (params_.accel_model == AccelModel::kRotorDrag && HeldAt(t_end)) {
       const Linearized<2> m = LinearizeRotorDragAccel(params_, x, omega_now, next.f_body_m_s2);
       innovation.head<2>() = m.innovation;
+      result = KalmanUpdate(m, params_.acc_gate_chi2, &x, &P, nullptr);
+    } else if (params_.accel_model == AccelModel::kRotorDrag) {
+      const Linearized<3> m = LinearizeRotorDragThrustAccel(params_, x, omega_now, next.f_body_m_s2);
+      innovation = m.innovation;
       result = KalmanUpdate(m, params_.acc_gate_chi2, &x, &P, nullptr);
     } else {
       const Linearized<3> m = LinearizeGravityAccel(params_, x, next.f_body_m_s2);
@@ -406,7 +454,12 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
         if (result == UpdateResult::kSingular) ++counters_.acc_singular;
       }
     }
-    KeepAboveFloor(&x);
+    Constrain(t_end, &x, &P);
+    // Off the floor from here: the thrust scale is learned again, from its P0.
+    if (HeldAt(rec.t_s) && !HeldAt(t_end)) {
+      FixThrustScale(&P);
+      P(kThrustScale, kThrustScale) = params_.P0_diag[kThrustScale];
+    }
     next.x = x;
     next.P = P;
     next.omega_lag = omega;

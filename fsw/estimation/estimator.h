@@ -170,6 +170,19 @@ class Estimator {
   /// constraint off; it survives resets. Aborts on NaN (checked in every build).
   void SetFloor(double floor_d_m);
 
+  /// Holds the vehicle on the floor from now on: after each IMU step its NED vertical
+  /// velocity is zero (the floor carries what the rotors do not, so the thrust model of
+  /// eq. (11) does not hold), and the thrust scale is a known constant (its covariance
+  /// row and column are kept zero, so no measurement moves it). For a vehicle standing
+  /// on the floor, also while its thrust builds up for the takeoff. No effect when
+  /// already holding.
+  void HoldOnFloor();
+  /// Ends the hold: the vehicle left the floor at `t_liftoff_s`. The filter replays
+  /// from the record at or before that time (the oldest when it is older) without the
+  /// hold, the thrust scale's variance restarting at P0, so every camera fix since then
+  /// is fused with the thrust model. No effect when not holding.
+  void ReleaseFloor(double t_liftoff_s);
+
   /// True once initialised (and not reset since).
   bool initialized() const { return initialized_; }
   /// Time of the newest IMU sample [s]; meaningful when initialized().
@@ -196,8 +209,11 @@ class Estimator {
   // P null: the mean only.
   void PredictSpan(double dt_s, const InputVec& u, StateVec* x, StateCov* P,
                    RotorVec* omega) const;
-  // The ground contact constraint of SetFloor on `x`.
-  void KeepAboveFloor(StateVec* x) const;
+  // The constraints on `x` at time `t_s`: the ground contact of SetFloor, the floor
+  // hold and the thrust-scale bounds; with P, the hold's zero thrust-scale covariance.
+  void Constrain(double t_s, StateVec* x, StateCov* P) const;
+  // True when the floor hold applies at `t_s`.
+  bool HeldAt(double t_s) const { return t_s >= hold_from_s_ && t_s < hold_until_s_; }
   UpdateResult FuseCamera(CameraRecord* cam, StateVec* x, StateCov* P,
                           Eigen::Vector4d* innovation) const;
   void ReplayFrom(std::size_t k, bool count_newest_imu);
@@ -210,6 +226,9 @@ class Estimator {
   bool initialized_ = false;
   double t_now_s_ = 0.0;
   double floor_d_m_ = std::numeric_limits<double>::infinity();  // see SetFloor
+  // The floor hold (HoldOnFloor) applies in [hold_from_s_, hold_until_s_).
+  double hold_from_s_ = std::numeric_limits<double>::infinity();
+  double hold_until_s_ = std::numeric_limits<double>::infinity();
   StateVec x_ = StateVec::Zero();
   StateCov P_ = StateCov::Zero();
   Eigen::Vector3d innov_acc_ = Eigen::Vector3d::Zero();

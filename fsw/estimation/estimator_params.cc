@@ -48,6 +48,9 @@ void ValidateEstimatorParams(const EstimatorParams& p) {
     ThrowFieldError("EstimatorParams.cam_gate_max_consecutive", ">= 0", p.cam_gate_max_consecutive);
   }
 
+  RequireWithin(p.thrust_scale_min, 0.1, 1.0, "EstimatorParams.thrust_scale_min");
+  RequireWithin(p.thrust_scale_max, 1.0, 10.0, "EstimatorParams.thrust_scale_max");
+
   // Start-up.
   RequireWithin(p.init_camera_fixes, 1, 1000, "EstimatorParams.init_camera_fixes");
   RequireWithin(p.init_average_samples, 1, 100000, "EstimatorParams.init_average_samples");

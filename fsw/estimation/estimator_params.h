@@ -47,14 +47,18 @@ struct EstimatorParams {
   double k_m_per_s = 20.0;                    ///< eq. (15) motor rate (kFirstOrderLag only)
 
   // --- filter tuning, eq. (17), (21), (23) ---
-  /// Initial covariance diagonal P0, state order [n e d u v w phi theta psi bx by bz].
-  Eigen::Matrix<double, 12, 1> P0_diag =
-      (Eigen::Matrix<double, 12, 1>() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003,
-       0.01, 1e-4, 1e-4, 1e-4).finished();
-  /// Process noise PSD diagonal Q (same order); the report left all but the bias entries 0.
-  Eigen::Matrix<double, 12, 1> Q_diag_psd =
-      (Eigen::Matrix<double, 12, 1>() << 0, 0, 0, 0, 0, 0, 0, 0, 0, 1e-7, 1e-7, 1e-7)
-          .finished();
+  /// Initial covariance diagonal P0, state order [n e d u v w phi theta psi bx by bz s]
+  /// (s: the thrust scale, whose initial value is 1).
+  Eigen::Matrix<double, 13, 1> P0_diag =
+      (Eigen::Matrix<double, 13, 1>() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003,
+       0.01, 1e-4, 1e-4, 1e-4, 0.01).finished();
+  /// Process noise PSD diagonal Q (same order). The report left all but the bias entries
+  /// 0; the velocity entries stand for the accelerations the model leaves out (wind, a
+  /// moved centre of mass, drag beyond eq. (3)), the thrust-scale entry lets s follow a
+  /// battery's sag.
+  Eigen::Matrix<double, 13, 1> Q_diag_psd =
+      (Eigen::Matrix<double, 13, 1>() << 0, 0, 0, 1e-3, 1e-3, 1e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
+       1e-6).finished();
   /// Input noise PSD diagonal G, order [p q r m1..m6]: (rad/s)^2 s and unit^2 s.
   Eigen::Matrix<double, 9, 1> G_diag_psd =
       (Eigen::Matrix<double, 9, 1>() << 2e-5, 2e-5, 2e-5, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
@@ -97,6 +101,11 @@ struct EstimatorParams {
   /// After this many consecutive gated camera fixes the next one is fused ungated
   /// (recovery from a diverged estimate); 0 never overrides.
   int cam_gate_max_consecutive = 10;
+
+  /// The thrust-scale state is kept inside [thrust_scale_min, thrust_scale_max]: a
+  /// vehicle outside it is not one this configuration can fly.
+  double thrust_scale_min = 0.5;
+  double thrust_scale_max = 2.0;
 
   // --- start-up ---
   /// Camera fixes averaged (position, circular mean of heading) for initialisation.
@@ -143,6 +152,8 @@ void VisitParams(V& v, EstimatorParams& x) {
   v.Num("acc_gate_chi2", x.acc_gate_chi2, 0, 1e9);
   v.Num("cam_gate_chi2", x.cam_gate_chi2, 0, 1e9);
   v.Int("cam_gate_max_consecutive", x.cam_gate_max_consecutive, 0, 100000);
+  v.Num("thrust_scale_min", x.thrust_scale_min, 0.1, 1);
+  v.Num("thrust_scale_max", x.thrust_scale_max, 1, 10);
   v.Int("init_camera_fixes", x.init_camera_fixes, 1, 1000);
   v.Int("init_average_samples", x.init_average_samples, 1, 10000);
   v.Bool("init_gyro_bias_from_mean", x.init_gyro_bias_from_mean);

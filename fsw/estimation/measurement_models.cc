@@ -12,12 +12,12 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x_
   StateVec& x = *x_io;
   StateCov& P = *P_io;
   using MatM = Eigen::Matrix<double, M, M>;
-  using Mat12M = Eigen::Matrix<double, 12, M>;
+  using MatNM = Eigen::Matrix<double, kStateDim, M>;
 
   // Innovation covariance S = H P H^T + R.
   // Every product below is small and fixed-size: lazyProduct keeps Eigen off its blocked
   // GEMM path, which costs several times more at these sizes.
-  const Mat12M PHt = P.lazyProduct(m.H.transpose());
+  const MatNM PHt = P.lazyProduct(m.H.transpose());
   MatM S = m.H.lazyProduct(PHt);
   S.diagonal() += m.R_var;
   const Eigen::LLT<MatM> llt(S);
@@ -30,15 +30,15 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x_
   if (gate_chi2 > 0.0 && d2 > gate_chi2) return UpdateResult::kGated;
 
   // Gain K = P H^T S^-1 and the state correction.
-  const Mat12M K = llt.solve(PHt.transpose()).transpose();
+  const MatNM K = llt.solve(PHt.transpose()).transpose();
   x += K * m.innovation;
   x[kPsi] = WrapPi(x[kPsi]);
 
-  // Joseph form, expanded so that every product is 12 x M:
+  // Joseph form, expanded so that every product is N x M:
   // (I - K H) P (I - K H)^T = Mj - (Mj H^T) K^T with Mj = P - K (H P), H P = PHt^T.
   const StateCov Mj = P - K.lazyProduct(PHt.transpose());
-  const Mat12M MjHt = Mj.lazyProduct(m.H.transpose());
-  const Mat12M KR = K * m.R_var.asDiagonal();
+  const MatNM MjHt = Mj.lazyProduct(m.H.transpose());
+  const MatNM KR = K * m.R_var.asDiagonal();
   P = Mj - MjHt.lazyProduct(K.transpose()) + KR.lazyProduct(K.transpose());
   P = 0.5 * (P + P.transpose()).eval();
   return UpdateResult::kFused;
@@ -65,6 +65,21 @@ Linearized<2> LinearizeRotorDragAccel(const EstimatorParams& params, const State
   m.H(0, kU) = cx;
   m.H(1, kV) = cy;
   m.R_var = params.R_acc_var_m2_s4.head<2>();
+  return m;
+}
+
+Linearized<3> LinearizeRotorDragThrustAccel(const EstimatorParams& params, const StateVec& x,
+                                            const RotorVec& omega,
+                                            const Eigen::Vector3d& f_body_m_s2) {
+  const Linearized<2> xy = LinearizeRotorDragAccel(params, x, omega, f_body_m_s2);
+  // Thrust of eq. (1) scaled by s, per mass, along body -z.
+  const double thrust_per_scale_m_s2 = params.k_F_N_per_unit2 / params.mass_kg * omega.squaredNorm();
+  Linearized<3> m;
+  m.innovation << xy.innovation, f_body_m_s2[2] + x[kThrustScale] * thrust_per_scale_m_s2;
+  m.H.setZero();
+  m.H.topRows<2>() = xy.H;
+  m.H(2, kThrustScale) = -thrust_per_scale_m_s2;
+  m.R_var << xy.R_var, params.R_acc_var_m2_s4[2];
   return m;
 }
 

@@ -14,7 +14,7 @@ namespace hexsim::fsw {
 template <int M>
 struct Linearized {
   Eigen::Matrix<double, M, 1> innovation;  ///< z - h(x), angles wrapped
-  Eigen::Matrix<double, M, 12> H;          ///< dh/dx at x
+  Eigen::Matrix<double, M, kStateDim> H;         ///< dh/dx at x
   Eigen::Matrix<double, M, 1> R_var;       ///< measurement noise variances (diagonal R)
 };
 
@@ -40,6 +40,15 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x,
 Linearized<2> LinearizeRotorDragAccel(const EstimatorParams& params, const StateVec& x,
                                       const RotorVec& omega,
                                       const Eigen::Vector3d& f_body_m_s2);
+
+/// The rotor-drag model of LinearizeRotorDragAccel with the body z axis added: in the
+/// air the z accelerometer measures the thrust per mass, -s k_F (sum omega^2) / m, with s
+/// the thrust-scale state; this row is what makes s observable without waiting for the
+/// camera to see the position drift. Only for a vehicle off the floor (on it, the floor
+/// carries part of the weight and z reads about -g whatever the thrust).
+Linearized<3> LinearizeRotorDragThrustAccel(const EstimatorParams& params, const StateVec& x,
+                                            const RotorVec& omega,
+                                            const Eigen::Vector3d& f_body_m_s2);
 
 /// Traditional accelerometer model (AccelModel::kTraditional): zero linear acceleration,
 /// so f_body = (g sin theta + alpha_x, -g cos theta sin phi + alpha_y, -g cos theta cos phi),

@@ -13,6 +13,7 @@ struct Point {
   double u, v, w, p, q, r;
   double sphi, cphi, sth, cth, tth, spsi, cpsi;
   double sum_omega, sum_omega2;
+  double thrust_scale;
 };
 
 Point MakePoint(const StateVec& x, const Eigen::Vector3d& w_meas, const RotorVec& omega) {
@@ -33,6 +34,7 @@ Point MakePoint(const StateVec& x, const Eigen::Vector3d& w_meas, const RotorVec
   pt.cpsi = std::cos(x[kPsi]);
   pt.sum_omega = omega.sum();
   pt.sum_omega2 = omega.squaredNorm();
+  pt.thrust_scale = x[kThrustScale];
   return pt;
 }
 
@@ -60,13 +62,14 @@ StateVec DerivativeAt(const EstimatorParams& params, const Point& t) {
   f[kV] = t.p * t.w - t.r * t.u + g * t.sphi * t.cth -
           params.lambda1_y_N_per_unit_m_s / m * t.sum_omega * t.v;
   f[kW] = t.q * t.u - t.p * t.v + g * t.cphi * t.cth -
-          params.k_F_N_per_unit2 / m * t.sum_omega2;
+          t.thrust_scale * params.k_F_N_per_unit2 / m * t.sum_omega2;
   // Eq. (13): Euler-angle kinematics.
   f[kPhi] = t.p + (t.sphi * t.q + t.cphi * t.r) * t.tth;
   f[kTheta] = t.cphi * t.q - t.sphi * t.r;
   f[kPsi] = (t.sphi * t.q + t.cphi * t.r) / t.cth;
-  // Eq. (20): constant gyro biases.
+  // Eq. (20): constant gyro biases; the thrust scale is constant too.
   f.segment<3>(kBx).setZero();
+  f[kThrustScale] = 0.0;
   return f;
 }
 
@@ -122,6 +125,7 @@ void JacobiansAt(const EstimatorParams& params, const Point& t, const RotorVec& 
   A(kW, kTheta) = -g * t.cphi * t.sth;
   A(kW, kBx) = t.v;
   A(kW, kBy) = -t.u;
+  A(kW, kThrustScale) = -params.k_F_N_per_unit2 / m * t.sum_omega2;
 
   // Euler-angle rows, eq. (13).
   const double qs_rc = t.sphi * t.q + t.cphi * t.r;  // q sin(phi) + r cos(phi)
@@ -141,16 +145,22 @@ void JacobiansAt(const EstimatorParams& params, const Point& t, const RotorVec& 
   A(kPsi, kBz) = -t.cphi / t.cth;
 
   // Input columns: the gyros enter exactly opposite to the biases...
-  B.block<12, 3>(0, kP) = -A.block<12, 3>(0, kBx);
+  B.block<kStateDim, 3>(0, kP) = -A.block<kStateDim, 3>(0, kBx);
   // ...and the rotor speeds through the drag and thrust terms of eq. (11).
   for (int i = 0; i < 6; ++i) {
     B(kU, kM1 + i) = -kx * t.u;
     B(kV, kM1 + i) = -ky * t.v;
-    B(kW, kM1 + i) = -2.0 * params.k_F_N_per_unit2 / m * omega[i];
+    B(kW, kM1 + i) = -2.0 * t.thrust_scale * params.k_F_N_per_unit2 / m * omega[i];
   }
 }
 
 }  // namespace
+
+StateVec ConfiguredVehicleAtRest() {
+  StateVec x = StateVec::Zero();
+  x[kThrustScale] = 1.0;
+  return x;
+}
 
 double WrapPi(double angle_rad) {
   const double two_pi = 2.0 * kPi;
@@ -203,16 +213,16 @@ void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec*
     x += h * f;
 
     // Eq. (17): P += h (A P + P A^T + B G B^T + Q). A is zero outside rows 0-8 and
-    // columns 3-11, and B outside rows 3-8, so only those blocks are multiplied. A P is
+    // columns 3-12, and B outside rows 3-8, so only those blocks are multiplied. A P is
     // formed as (P A^T) with P symmetric: column i is the sum of a_ik times column k of
-    // P, contiguous 12-vectors, over the nonzero a_ik only (about 60 % of the block).
+    // P, contiguous state vectors, over the nonzero a_ik only (about 55 % of the block).
     if (P_io != nullptr) {
       JacobiansAt(params_, t, omega, &A, &B);
       StateCov& P = *P_io;
-      Eigen::Matrix<double, 12, 9> PAt;
+      Eigen::Matrix<double, kStateDim, 9> PAt;
       for (int i = 0; i < 9; ++i) {
         StateVec column = StateVec::Zero();  // summed in registers, stored once
-        for (int k = 0; k < 9; ++k) {
+        for (int k = 0; k < kStateDim - kU; ++k) {
           const double a = A(i, kU + k);
           if (a != 0.0) column += a * P.col(kU + k);
         }

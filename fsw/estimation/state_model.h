@@ -1,7 +1,8 @@
-// The EKF's process model (report Section II-C1): the state of eq. (18), the input of
-// eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20) with the gyros
-// corrected by the bias states, its analytic Jacobians, and the covariance
-// prediction of eq. (17) integrated over sub-steps.
+// The EKF's process model (report Section II-C1): the state of eq. (18) plus a thrust
+// scale, the input of eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20)
+// with the gyros corrected by the bias states and the thrust of eq. (11) multiplied by
+// the thrust scale, its analytic Jacobians, and the covariance prediction of eq. (17)
+// integrated over sub-steps.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,31 +11,42 @@
 
 namespace hexsim::fsw {
 
+/// Number of states: the twelve of eq. (18) and the thrust scale.
+inline constexpr int kStateDim = 13;
 /// State eq. (18): [n e d] NED position [m], [u v w] body FRD velocity [m/s],
-/// [phi theta psi] ZYX Euler angles of FRD w.r.t. NED [rad], [bx by bz] gyro biases [rad/s].
-using StateVec = Eigen::Matrix<double, 12, 1>;
-/// 12x12 state covariance.
-using StateCov = Eigen::Matrix<double, 12, 12>;
+/// [phi theta psi] ZYX Euler angles of FRD w.r.t. NED [rad], [bx by bz] gyro biases
+/// [rad/s]; then the thrust scale s [1]: the vehicle's thrust per omega^2 per mass is
+/// s k_F / m (1 when the vehicle is the one configured; it absorbs a mass or propeller
+/// difference and the thrust lost as the battery sags, as PX4's hover-thrust estimate does).
+using StateVec = Eigen::Matrix<double, kStateDim, 1>;
+/// State covariance.
+using StateCov = Eigen::Matrix<double, kStateDim, kStateDim>;
 /// Input eq. (19): gyros [p q r] FRD [rad/s] and six motor values [motor units].
 using InputVec = Eigen::Matrix<double, 9, 1>;
 /// Rotor speeds omega_1..omega_6 in motor units.
 using RotorVec = Eigen::Matrix<double, 6, 1>;
 /// df/dx.
-using JacobianA = Eigen::Matrix<double, 12, 12>;
+using JacobianA = Eigen::Matrix<double, kStateDim, kStateDim>;
 /// df/du (motor columns: with respect to the rotor speeds omega used by the model).
-using JacobianB = Eigen::Matrix<double, 12, 9>;
+using JacobianB = Eigen::Matrix<double, kStateDim, 9>;
 
 /// Indices into StateVec.
 enum StateIndex : int {
-  kN = 0, kE, kD, kU, kV, kW, kPhi, kTheta, kPsi, kBx, kBy, kBz,
+  kN = 0, kE, kD, kU, kV, kW, kPhi, kTheta, kPsi, kBx, kBy, kBz, kThrustScale,
 };
 /// Indices into InputVec.
 enum InputIndex : int { kP = 0, kQ, kR, kM1 };
 
+/// The state of the configured vehicle at rest at the NED origin, level, heading
+/// north, no gyro bias: every state 0 but the thrust scale, which is 1.
+StateVec ConfiguredVehicleAtRest();
+
 /// Wraps an angle to [-pi, pi); `angle_rad` must be finite.
 double WrapPi(double angle_rad);
 
-/// The continuous process model f(x, u) and its Jacobians, eq. (11), (13), (14), (20).
+/// The continuous process model f(x, u) and its Jacobians, eq. (11), (13), (14), (20),
+/// with the thrust term of eq. (11) multiplied by the thrust-scale state, which (like the
+/// biases of eq. (20)) is constant in the model and moves only by its process noise.
 /// Pure functions of const parameters; the motor-lag state lives with the caller.
 class StateModel {
  public:
@@ -67,7 +79,7 @@ class StateModel {
  private:
   EstimatorParams params_;
   Eigen::Matrix<double, 9, 1> G_psd_;
-  Eigen::Matrix<double, 12, 1> Q_psd_;
+  StateVec Q_psd_;
 };
 
 }  // namespace hexsim::fsw

@@ -38,6 +38,10 @@ struct StateColumn {
   bool angle;
 };
 
+// The two-sided 95 % interval of the chi-square distribution with 3 degrees of freedom.
+constexpr double kChi2Dof3Lower95 = 0.2158;
+constexpr double kChi2Dof3Upper95 = 9.3484;
+
 constexpr StateColumn kStates[] = {
     {"n", "n_m", "n_m", false},           {"e", "e_m", "e_m", false},
     {"d", "d_m", "d_m", false},           {"phi", "phi_rad", "phi_rad", true},
@@ -107,6 +111,47 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
       }
     }
     out["estimation"][s.name] = ToJson(ComputeStats(errors));
+  }
+
+  // NEES of the position and of the body velocity on the filter's own (diagonal)
+  // variances, per counted row: e^T diag(P)^-1 e, chi-square with 3 dof when the filter
+  // is consistent.
+  struct NeesGroup {
+    const char* name;
+    StateColumn states[3];
+    const char* variance[3];
+  };
+  const NeesGroup groups[] = {
+      {"position", {kStates[0], kStates[1], kStates[2]}, {"P_n", "P_e", "P_d"}},
+      {"velocity", {kStates[6], kStates[7], kStates[8]}, {"P_u", "P_v", "P_w"}},
+  };
+  for (const NeesGroup& g : groups) {
+    // An estimate.csv without the variances (not hexfsw's) has no NEES.
+    if (!estimate.Has(g.variance[0]) || !estimate.Has(g.variance[1]) || !estimate.Has(g.variance[2])) {
+      continue;
+    }
+    std::vector<double> nees;
+    int inside = 0;
+    size_t hints[3] = {0, 0, 0};
+    for (size_t i = 0; i < t_est.size(); ++i) {
+      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
+          t_est[i] > t_truth.back()) {
+        continue;
+      }
+      double value = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = estimate.Column(g.states[k].estimate)[i] -
+                         Interpolate(t_truth, truth.Column(g.states[k].truth), t_est[i], &hints[k]);
+        value += e * e / estimate.Column(g.variance[k])[i];
+      }
+      nees.push_back(value);
+      if (value >= kChi2Dof3Lower95 && value <= kChi2Dof3Upper95) ++inside;
+    }
+    const ErrorStats stats = ComputeStats(nees);
+    out["nees"][g.name] = {{"mean", stats.mean},
+                           {"in_95", nees.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                  : static_cast<double>(inside) / nees.size()},
+                           {"samples", stats.samples}};
   }
 
   // Tracking error, truth minus reference, over the rows flown in a tracking mode.

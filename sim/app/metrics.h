@@ -43,7 +43,11 @@ struct MetricsOptions {
 };
 
 /// Reads truth.csv, estimate.csv and control.csv of `run_dir` and returns the
-/// "estimation" and "tracking" sections of metrics.json. Throws InputError naming the
+/// "estimation", "nees" and "tracking" sections of metrics.json. "nees" holds, for the
+/// position (n e d) and the body velocity (u v w), the filter's normalised estimation
+/// error squared on its own variances (estimate.csv's P_ columns): its mean (3 for a
+/// consistent filter) and in_95, the fraction of rows inside chi-square(3)'s two-sided
+/// 95 % interval [0.216, 9.35]. Throws InputError naming the
 /// file when a CSV is missing or malformed.
 nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options);
 

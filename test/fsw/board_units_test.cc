@@ -50,7 +50,7 @@ TEST(BoardUnitsTest, HoverThrustGivesHoverGas) {
   const VehicleConfig vehicle;
   AttitudeCommand command;
   command.thrust_N = vehicle.mass_kg * vehicle.g_m_s2;
-  const ExternControlFields f = ToExternControl(command, vehicle, ExternControlUnits{});
+  const ExternControlFields f = ToExternControl(command, vehicle, ExternControlUnits{}, 1.0);
   EXPECT_EQ(f.gas, 139);
   EXPECT_EQ(f.nick, 0);
   EXPECT_EQ(f.roll, 0);
@@ -69,14 +69,14 @@ TEST(BoardUnitsTest, AnglesAndRatesRoundAndClamp) {
   command.phi_rad = -0.031;    // -1.55 -> -2
   command.r_rad_s = 0.1;       // 2
   command.thrust_N = 1e4;      // far above gas_max
-  ExternControlFields f = ToExternControl(command, VehicleConfig{}, units);
+  ExternControlFields f = ToExternControl(command, VehicleConfig{}, units, 1.0);
   EXPECT_EQ(f.nick, 23);
   EXPECT_EQ(f.roll, -2);
   EXPECT_EQ(f.yaw, 2);
   EXPECT_EQ(f.gas, 200);
   command.theta_rad = -5.0;
   command.thrust_N = -1.0;  // never a negative gas
-  f = ToExternControl(command, VehicleConfig{}, units);
+  f = ToExternControl(command, VehicleConfig{}, units, 1.0);
   EXPECT_EQ(f.nick, -100);
   EXPECT_EQ(f.gas, 0);
   const wire::mk::ExternControl b = MakeExternControl(f, 42, true);

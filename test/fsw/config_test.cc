@@ -44,7 +44,7 @@ TEST(ConfigTest, DumpParsesBackToTheSameValues) {
   const std::string text = R"(
 vehicle: {mass_kg: 2.25, lambda_1: 0.00012}
 estimator: {accel_model: traditional, delay_compensation: false, substeps: 7,
-            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3]}
+            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.4]}
 camera: {mode: trigger, rate_hz: 4, clock_offset: fixed, fixed_offset_s: -0.25, gs_read: on_arrival}
 failsafe: {tilt_failure_rad: 0.9, tilt_failure_s: 0.5}
 control: {lqr: {use_integrator: true}}

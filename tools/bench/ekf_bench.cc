@@ -41,7 +41,7 @@ std::vector<ImuSample> MakeImuStream(int n) {
 
 Estimator StartedFilter(const EstimatorParams& params, const ImuSample& first) {
   Estimator est(params);
-  StateVec x = StateVec::Zero();
+  StateVec x = hexsim::fsw::ConfiguredVehicleAtRest();
   x.head<3>() << 1.5, -0.5, -0.5;
   est.InitializeAt(first, x, params.P0_diag.asDiagonal());
   return est;

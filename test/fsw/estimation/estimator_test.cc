@@ -24,8 +24,8 @@ using testsupport::StateError;
 
 // The report's hover point, heading 0.3 rad, small gyro biases.
 StateVec HoverTruth() {
-  StateVec x = StateVec::Zero();
-  x << 1.5, -0.5, -0.5, 0, 0, 0, 0, 0, 0.3, 0.01, -0.02, 0.005;
+  StateVec x = ConfiguredVehicleAtRest();
+  x << 1.5, -0.5, -0.5, 0, 0, 0, 0, 0, 0.3, 0.01, -0.02, 0.005, 1.0;
   return x;
 }
 
@@ -213,7 +213,7 @@ TEST(EstimatorConsistency, AverageNeesOf50RunsStaysInside95PercentBounds) {
     for (int i = kBx; i <= kBz; ++i) x0[i] = std::sqrt(params.P0_diag[i]) * N(rng);
     SensorSim sim(sp, x0);
     StateVec x0_est = x0;
-    for (int i = 0; i < 12; ++i) x0_est[i] += std::sqrt(params.P0_diag[i]) * N(rng);
+    for (int i = 0; i < kStateDim; ++i) x0_est[i] += std::sqrt(params.P0_diag[i]) * N(rng);
     Estimator est(params);
     est.InitializeAt(sim.imu(), x0_est, params.P0_diag.asDiagonal());
     // WHEN the filter runs on the simulated data
@@ -232,11 +232,11 @@ TEST(EstimatorConsistency, AverageNeesOf50RunsStaysInside95PercentBounds) {
     ASSERT_EQ(est.counters().camera_stale, 0u);
     ASSERT_GT(est.counters().replays, 150u);
   }
-  // THEN the run-averaged NEES lies inside the two-sided 95% bounds of chi2(12 * 50) / 50
+  // THEN the run-averaged NEES lies inside the two-sided 95% bounds of chi2(13 * 50) / 50
   // at 85% or more of the check times (95% expected; neighbouring checks are correlated),
   // and its time average lies inside them too
-  const double lo = Chi2Quantile(12.0 * kRuns, -1.959964) / kRuns;
-  const double hi = Chi2Quantile(12.0 * kRuns, 1.959964) / kRuns;
+  const double lo = Chi2Quantile(double{kStateDim} * kRuns, -1.959964) / kRuns;
+  const double hi = Chi2Quantile(double{kStateDim} * kRuns, 1.959964) / kRuns;
   int inside = 0;
   double mean = 0.0;
   for (int i = 0; i < n_checks; ++i) {
@@ -324,7 +324,7 @@ Estimator RestingFilter(const EstimatorParams& params, double psi = 0.0) {
   Estimator est(params);
   ImuSample s = RestingSample(0.0, 0, 0, Eigen::Vector3d::Zero());
   s.motors.setConstant(138.7);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kPsi] = psi;
   est.InitializeAt(s, x, params.P0_diag.asDiagonal());
   return est;
@@ -347,7 +347,7 @@ TEST(EstimatorRobustness, FloorStopsAVehicleOnTheGroundFromFallingThrough) {
   ImuSample s = HoverSample(0.0);
   s.motors.setConstant(8.0);
   for (Estimator* est : {&free_fall, &on_floor}) {
-    est->InitializeAt(s, StateVec::Zero(), params.P0_diag.asDiagonal());
+    est->InitializeAt(s, ConfiguredVehicleAtRest(), params.P0_diag.asDiagonal());
   }
   // WHEN 0.5 s of IMU samples pass without a camera fix
   for (int i = 1; i <= 20; ++i) {
@@ -453,7 +453,7 @@ TEST(EstimatorOutputPredictor, LeavesOutTheAccelerometerUpdateAndFollowsTheFilte
   Estimator fresh{EstimatorParams{}};
   EXPECT_FALSE(fresh.PredictOutput(ClimbingSample(0.1)).initialized);
   // A prediction that overflows is not handed out: AddImu resets on it.
-  StateVec x_fast = StateVec::Zero();
+  StateVec x_fast = ConfiguredVehicleAtRest();
   x_fast[kV] = 1e10;
   ImuSample spinning = ClimbingSample(0.0);
   spinning.w_body_rad_s[2] = 1e300;  // r v overflows in du/dt
@@ -506,7 +506,7 @@ TEST(EstimatorRobustness, ImuHiccupIsCountedAndPredictedThroughWithMoreSubsteps)
   params.R_acc_var_m2_s4.setConstant(1e6);
   Estimator est(params);
   const ImuSample s = HoverSample(0.0);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kU] = 1.0;
   est.InitializeAt(s, x, params.P0_diag.asDiagonal());
   // WHEN the next sample comes 0.15 s later (above the 0.07 s threshold)
@@ -645,7 +645,7 @@ TEST(EstimatorModels, TraditionalAccelModelCorrectsRollAndPitch) {
   EstimatorParams params;
   params.accel_model = AccelModel::kTraditional;
   Estimator est(params);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kPhi] = 0.1;
   x[kTheta] = -0.1;
   est.InitializeAt(HoverSample(0.0), x, params.P0_diag.asDiagonal());

@@ -14,7 +14,7 @@ namespace {
 StateVec RandomState(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   StateVec x;
-  for (int i = 0; i < 12; ++i) x[i] = U(rng);
+  for (int i = 0; i < kStateDim; ++i) x[i] = U(rng);
   x.segment<2>(kPhi) *= 0.6;
   x[kPsi] *= kPi;
   return x;
@@ -22,7 +22,7 @@ StateVec RandomState(std::mt19937_64& rng) {
 
 StateCov RandomCovariance(std::mt19937_64& rng) {
   std::normal_distribution<double> N(0.0, 0.1);
-  Eigen::Matrix<double, 12, 12> L;
+  StateCov L;
   for (int i = 0; i < 144; ++i) L(i) = N(rng);
   return L * L.transpose() + StateCov::Identity() * 1e-3;
 }
@@ -32,7 +32,7 @@ template <typename F>
 Eigen::MatrixXd NumericH(F innovation_of, const StateVec& x, int rows) {
   Eigen::MatrixXd H(rows, 12);
   const double h = 1e-6;
-  for (int j = 0; j < 12; ++j) {
+  for (int j = 0; j < kStateDim; ++j) {
     StateVec xp = x, xm = x;
     xp[j] += h;
     xm[j] -= h;
@@ -89,7 +89,7 @@ TEST(GravityAccel, MatchesRotatedGravityAndItsJacobian) {
 
 TEST(Camera, HeadingInnovationIsWrapped) {
   // GIVEN a heading estimate just below +pi and a measurement just above -pi
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kPsi] = kPi - 0.01;
   // WHEN linearised
   const Linearized<4> m =
@@ -116,7 +116,7 @@ TEST(KalmanUpdate, JosephFormEqualsStandardFormAndStaysSymmetricPositiveDefinite
     ASSERT_EQ(KalmanUpdate(m, 0.0, &x, &P, &nis), UpdateResult::kFused);
     // THEN x and P equal the textbook K = P H^T S^-1, P = (I - K H) P
     const Eigen::Matrix4d S = m.H * P0 * m.H.transpose() + Eigen::Matrix4d(m.R_var.asDiagonal());
-    const Eigen::Matrix<double, 12, 4> K = P0 * m.H.transpose() * S.inverse();
+    const Eigen::Matrix<double, kStateDim, 4> K = P0 * m.H.transpose() * S.inverse();
     StateVec x_ref = x0 + K * m.innovation;
     x_ref[kPsi] = WrapPi(x_ref[kPsi]);
     const StateCov P_ref = (StateCov::Identity() - K * m.H) * P0;
@@ -130,7 +130,7 @@ TEST(KalmanUpdate, JosephFormEqualsStandardFormAndStaysSymmetricPositiveDefinite
 
 TEST(KalmanUpdate, GateRejectsOutlierAndLeavesStateUntouched) {
   // GIVEN a confident estimate and a camera fix 1 m away (sigma 0.02 m)
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   StateCov P = StateCov::Identity() * 1e-4;
   const Linearized<4> m = LinearizeCamera(x, Eigen::Vector3d(1.0, 0, 0), 0.0,
                                           Eigen::Vector4d::Constant(4e-4));

@@ -58,7 +58,7 @@ void SensorSim::MakeImuSample() {
     const double s = omega_true_.sum();
     f_true << -m.lambda1_x_N_per_unit_m_s / m.mass_kg * s * x_[kU] + m.alpha_x_m_s2,
         -m.lambda1_y_N_per_unit_m_s / m.mass_kg * s * x_[kV] + m.alpha_y_m_s2,
-        -m.k_F_N_per_unit2 / m.mass_kg * omega_true_.squaredNorm();
+        -x_[kThrustScale] * m.k_F_N_per_unit2 / m.mass_kg * omega_true_.squaredNorm();
   } else {
     const double g = m.gravity_m_s2;
     f_true << g * std::sin(x_[kTheta]) + m.alpha_x_m_s2,
@@ -112,7 +112,7 @@ void SensorSim::Step() {
 
   // Process noise Q as a random walk over the interval (the report: biases only).
   if (params_.noise) {
-    for (int i = 0; i < 12; ++i) x_[i] += std::sqrt(m.Q_diag_psd[i] * dt) * normal_(rng_);
+    for (int i = 0; i < kStateDim; ++i) x_[i] += std::sqrt(m.Q_diag_psd[i] * dt) * normal_(rng_);
   }
   x_[kPsi] = WrapPi(x_[kPsi]);
   MakeImuSample();

@@ -20,7 +20,7 @@ struct Point {
 Point RandomPoint(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   Point pt;
-  for (int i = 0; i < 12; ++i) pt.x[i] = U(rng);
+  for (int i = 0; i < kStateDim; ++i) pt.x[i] = U(rng);
   pt.x.segment<3>(kU) *= 2.0;           // m/s
   pt.x.segment<2>(kPhi) *= 0.6;         // roll, pitch within +-0.6 rad
   pt.x[kPsi] *= kPi;
@@ -33,7 +33,7 @@ Point RandomPoint(std::mt19937_64& rng) {
 // Central differences of Derivative in each state and input entry.
 void NumericJacobians(const StateModel& model, const Point& pt, JacobianA* A, JacobianB* B) {
   const double h = 1e-6;
-  for (int j = 0; j < 12; ++j) {
+  for (int j = 0; j < kStateDim; ++j) {
     StateVec xp = pt.x, xm = pt.x;
     xp[j] += h;
     xm[j] -= h;
@@ -80,8 +80,8 @@ TEST(StateModel, AnalyticJacobiansMatchNumericalDifferentiation) {
     model.Jacobians(pt.x, pt.w, pt.omega, &A, &B);
     NumericJacobians(model, pt, &An, &Bn);
     // THEN they agree entry by entry
-    for (int r = 0; r < 12; ++r) {
-      for (int c = 0; c < 12; ++c) {
+    for (int r = 0; r < kStateDim; ++r) {
+      for (int c = 0; c < kStateDim; ++c) {
         ASSERT_NEAR(A(r, c), An(r, c), 1e-6 * (1.0 + std::abs(An(r, c))))
             << "A(" << r << "," << c << ") trial " << trial;
       }
@@ -97,7 +97,7 @@ TEST(StateModel, DerivativeMatchesReportEquationsAtAKnownPoint) {
   // GIVEN a level vehicle moving forward at 2 m/s with a pure yaw rate
   EstimatorParams params;
   const StateModel model(params);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kU] = 2.0;
   x[kPsi] = kPi / 2;  // heading east
   x[kBz] = 0.1;
@@ -124,7 +124,7 @@ TEST(StateModel, HoverIsAnEquilibrium) {
                                    (6 * params.k_F_N_per_unit2));
   InputVec u = InputVec::Zero();
   u.tail<6>().setConstant(omega_h);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   x[kN] = 1.5;
   x[kPsi] = 0.3;
   StateVec x0 = x;
@@ -144,7 +144,7 @@ TEST(StateModel, PredictOneSubstepIsOneEulerStepOfEq17) {
   const StateModel model(params);
   std::mt19937_64 rng(7);
   const Point pt = RandomPoint(rng);
-  Eigen::Matrix<double, 12, 12> L = Eigen::Matrix<double, 12, 12>::Random() * 0.1;
+  StateCov L = StateCov::Random() * 0.1;
   const StateCov P0 = L * L.transpose() + StateCov::Identity() * 1e-3;
   InputVec u;
   u << pt.w, pt.omega;
@@ -175,7 +175,7 @@ TEST(StateModel, MotorLagFollowsEq15) {
   const StateModel model(params);
   InputVec u = InputVec::Zero();
   u.tail<6>().setConstant(150.0);
-  StateVec x = StateVec::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
   StateCov P = StateCov::Identity();
   RotorVec omega = RotorVec::Constant(100.0);
   // WHEN predicted over one time constant 1/k_m

@@ -65,6 +65,43 @@ TEST_F(MetricsTest, EstimationErrorMatchesInjectedOffsetAndNoise) {
   EXPECT_NEAR(m["estimation"]["psi"]["std"].get<double>(), 0.0, 1e-6);
 }
 
+TEST_F(MetricsTest, NeesIsTheErrorOnTheFiltersOwnVariances) {
+  // GIVEN an estimate whose n error is 0.05 + N(0, 0.02) with P_n = 0.02^2 and no e, d,
+  // u, v, w error
+  std::ofstream est(dir_ + "/estimate.csv");
+  est.precision(12);
+  est << "t_s,n_m,e_m,d_m,u_m_s,v_m_s,w_m_s,phi_rad,theta_rad,psi_rad,P_n,P_e,P_d,P_u,P_v,P_w\n";
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  double expected_sum = 0.0;
+  int expected_inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.0123 + i * 0.025;
+    const double e = 0.05 + noise(rng);
+    const double nees = e * e / 4e-4;
+    expected_sum += nees;
+    expected_inside += (nees >= 0.2158 && nees <= 9.3484) ? 1 : 0;
+    const double psi = std::fmod(3.0 + 0.05 * t + kPi, 2 * kPi) - kPi;
+    est << t << "," << 0.1 * t + e << ",0,-1,0.1,0,0,0,0," << psi << ",0.0004,1,1,1,1,1\n";
+  }
+  est.close();
+  // WHEN metrics are computed
+  const nlohmann::json m = ComputeErrorMetrics(dir_, {});
+  // THEN the position NEES is the mean of e^2 / P_n (about (0.05^2 + 0.02^2) / 0.02^2 =
+  // 7.25: an overconfident filter) with the fraction of rows inside chi2(3)'s 95 %
+  // interval, and the velocity NEES is 0
+  EXPECT_NEAR(m["nees"]["position"]["mean"].get<double>(), expected_sum / 400, 1e-6);
+  EXPECT_NEAR(m["nees"]["position"]["mean"].get<double>(), 7.25, 0.8);
+  EXPECT_NEAR(m["nees"]["position"]["in_95"].get<double>(), expected_inside / 400.0, 1e-12);
+  EXPECT_EQ(m["nees"]["position"]["samples"].get<size_t>(), 400u);
+  EXPECT_NEAR(m["nees"]["velocity"]["mean"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(m["nees"]["velocity"]["in_95"].get<double>(), 0.0);
+}
+
+TEST_F(MetricsTest, NoVarianceColumnsNoNees) {
+  EXPECT_FALSE(ComputeErrorMetrics(dir_, {}).contains("nees"));
+}
+
 TEST_F(MetricsTest, TrackingCountsOnlyTrackingModes) {
   const nlohmann::json m = ComputeErrorMetrics(dir_, {});
   EXPECT_EQ(m["tracking"]["n"]["samples"].get<size_t>(), 300u);
