@@ -1,5 +1,8 @@
 #include "sim/model_params.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -91,6 +94,13 @@ Eigen::Vector3d Vec(const mjtNum* v) { return Eigen::Vector3d(v[0], v[1], v[2]);
 std::string DefaultRoomModelPath() { return HEXSIM_SOURCE_DIR "/models/mocap_room.xml"; }
 
 std::string DefaultVehicleModelPath() { return HEXSIM_SOURCE_DIR "/models/hexakopter.xml"; }
+
+std::vector<std::string> VehicleOverrideNames() {
+  std::vector<std::string> names;
+  for (const ScalarSpec& spec : kScalars) names.emplace_back(spec.name);
+  names.emplace_back(kMassOverrideKey);
+  return names;
+}
 
 VehicleParams ReadVehicleParams(const mjModel* m, const std::string& source,
                                 const std::map<std::string, double>& overrides) {
@@ -243,6 +253,38 @@ void RecomputeMassConstants(mjModel* m) {
   mj_deleteData(d);
 }
 
+// A geom or site placed at its body's inertial frame (sameframe 2) moves when that frame
+// does: give it its full offset from the body frame (0) so that it stays where it is.
+void DetachFromInertialFrames(mjModel* m) {
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_sameframe[g] == 2) m->geom_sameframe[g] = 0;
+  }
+  for (int i = 0; i < m->nsite; ++i) {
+    if (m->site_sameframe[i] == 2) m->site_sameframe[i] = 0;
+  }
+}
+
+// Body `b`'s inertial frame no longer coincides with its body frame: switch off the
+// compiler's shortcuts that assumed it did (sameframe, a diagonal mass matrix), then
+// recount the consecutive simple dofs as the compiler does.
+void MarkInertialFrameMoved(mjModel* m, int b) {
+  m->body_sameframe[b] = 0;
+  m->body_simple[b] = 0;
+  int count = 0;
+  for (int i = m->nv - 1; i >= 0; --i) {
+    count = m->body_simple[m->dof_bodyid[i]] ? count + 1 : 0;
+    m->dof_simplenum[i] = count;
+  }
+  DetachFromInertialFrames(m);
+}
+
+// The inertia tensor about the CoM of body `b`, in the body frame.
+Eigen::Matrix3d InertiaTensorBody(const mjModel* m, int b) {
+  const mjtNum* q = m->body_iquat + 4 * b;
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  return R * Vec(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
+}
+
 }  // namespace
 
 void ScaleVehicleMass(mjModel* m, int body_id, double mass_kg, const std::string& source) {
@@ -253,6 +295,38 @@ void ScaleVehicleMass(mjModel* m, int body_id, double mass_kg, const std::string
   const double factor = mass_kg / m->body_subtreemass[body_id];
   m->body_mass[body_id] *= factor;
   for (int k = 0; k < 3; ++k) m->body_inertia[3 * body_id + k] *= factor;
+  RecomputeMassConstants(m);
+}
+
+void ScaleVehicleInertia(mjModel* m, int body_id, const Eigen::Vector3d& scale_flu, const std::string& source) {
+  HEXSIM_CHECK(scale_flu.allFinite() && scale_flu.minCoeff() > 0.0);
+  // D I D in the body frame, then back to principal moments and axes (MuJoCo's form).
+  const Eigen::Vector3d d = scale_flu.cwiseSqrt();
+  const Eigen::Matrix3d scaled = d.asDiagonal() * InertiaTensorBody(m, body_id) * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scaled);
+  HEXSIM_CHECK(eigen.info() == Eigen::Success);
+  const Eigen::Vector3d moments = eigen.eigenvalues();
+  Eigen::Matrix3d axes = eigen.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);
+  if (moments[0] + moments[1] < moments[2]) {
+    std::ostringstream msg;
+    msg << "vehicle inertia scaled by (" << scale_flu.x() << ", " << scale_flu.y() << ", " << scale_flu.z()
+        << ") has principal moments " << moments[0] << ", " << moments[1] << ", " << moments[2]
+        << " that violate the triangle inequality (no rigid body has them)";
+    throw ModelError(Describe(source, msg.str()));
+  }
+  const Eigen::Quaterniond q(axes);
+  const double quat[4] = {q.w(), q.x(), q.y(), q.z()};
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * body_id + k] = moments[k];
+  for (int k = 0; k < 4; ++k) m->body_iquat[4 * body_id + k] = quat[k];
+  MarkInertialFrameMoved(m, body_id);
+  RecomputeMassConstants(m);
+}
+
+void OffsetVehicleCom(mjModel* m, int body_id, const Eigen::Vector3d& offset_flu_m) {
+  HEXSIM_CHECK(offset_flu_m.allFinite());
+  for (int k = 0; k < 3; ++k) m->body_ipos[3 * body_id + k] += offset_flu_m[k];
+  MarkInertialFrameMoved(m, body_id);
   RecomputeMassConstants(m);
 }
 
@@ -269,14 +343,8 @@ void CopyBodyInertia(const mjModel& from, mjModel* to) {
     to->body_sameframe[b] = from.body_sameframe[b];
     to->body_simple[b] = from.body_simple[b];
   }
-  // A geom or site placed at `to`'s own inertial frame (2) is not at the copied one:
-  // use its full offset from the body frame (0).
-  for (int g = 0; g < to->ngeom; ++g) {
-    if (to->geom_sameframe[g] == 2) to->geom_sameframe[g] = 0;
-  }
-  for (int i = 0; i < to->nsite; ++i) {
-    if (to->site_sameframe[i] == 2) to->site_sameframe[i] = 0;
-  }
+  // A geom or site placed at `to`'s own inertial frame is not at the copied one.
+  DetachFromInertialFrames(to);
   to->stat = from.stat;
   RecomputeMassConstants(to);
 }

@@ -11,6 +11,7 @@
 #include <array>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "sim/vehicle_params.h"
 
@@ -64,6 +65,28 @@ void CheckVehicleGeometry(const VehicleParams& params, const VehicleGeometry& ge
 /// recomputes the model's derived constants. Throws ModelError naming `source` unless
 /// `mass_kg` is finite and positive.
 void ScaleVehicleMass(mjModel* model, int body_id, double mass_kg, const std::string& source);
+
+/// Multiplies the vehicle body's rotational inertia about its centre of mass per body
+/// axis: with I the inertia tensor in body FLU and D = diag(sqrt(scale_flu)), the body
+/// gets D I D (each moment I_jj times scale_j, each product I_jk times
+/// sqrt(scale_j scale_k)), so that a torque about body axis j alone gives an angular
+/// acceleration about j of 1/scale_j times the unscaled one. Mass and centre of mass are
+/// unchanged; derived constants are recomputed. Precondition: every scale is finite and
+/// > 0 (checked, aborts). Throws ModelError naming `source` when the scaled principal
+/// moments violate the triangle inequality (no rigid body has such an inertia).
+void ScaleVehicleInertia(mjModel* model, int body_id, const Eigen::Vector3d& scale_flu,
+                         const std::string& source);
+
+/// Moves the vehicle body's centre of mass by `offset_flu_m` in the body frame (FLU),
+/// keeping its mass and its inertia about the centre of mass; every geom and site stays
+/// where it is in the body frame, so the rotor hubs, the landing gear and the IMU do not
+/// move. Recomputes the derived constants. Precondition: the offset is finite (checked,
+/// aborts).
+void OffsetVehicleCom(mjModel* model, int body_id, const Eigen::Vector3d& offset_flu_m);
+
+/// The names WorldOptions::param_overrides accepts: every scalar <custom> numeric the
+/// vehicle model must have, then kMassOverrideKey.
+std::vector<std::string> VehicleOverrideNames();
 
 /// Gives `to` the body masses, centres of mass and inertias (and the model statistics)
 /// of `from`, with the frame shortcuts that depend on them, and recomputes its derived

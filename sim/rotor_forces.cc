@@ -19,11 +19,12 @@ BodyWrench RotorWrench(const VehicleParams& p, const RotorVectors& r_rotor_com_b
     const Eigen::Vector3d v_hub = in.v_air_flu_m_s + in.w_flu_rad_s.cross(r);
     const Eigen::Vector3d v_perp = v_hub - v_hub.dot(k_b) * k_b;
     const Eigen::Vector3d w_cross_k = in.w_flu_rad_s.cross(k_b);
-    // eq. (1): thrust (with ground effect) and rotor drag.
-    const Eigen::Vector3d f = -in.thrust_gain[i] * p.k_F * omega * omega * k_b -
+    // eq. (1): thrust (with ground effect and the rotor's own scale) and rotor drag.
+    const double scale = p.motor_thrust_scale[i];
+    const Eigen::Vector3d f = -in.thrust_gain[i] * scale * p.k_F * omega * omega * k_b -
                               omega * (p.lambda_1 * v_perp - lambda_2 * w_cross_k);
-    // eq. (2): reaction moment and drag moments.
-    const Eigen::Vector3d m = -p.k_M * p.epsilon[i] * omega * omega * k_b -
+    // eq. (2): reaction moment (scaled with the thrust) and drag moments.
+    const Eigen::Vector3d m = -p.k_M * scale * p.epsilon[i] * omega * omega * k_b -
                               omega * (p.mu_1 * v_perp + mu_2 * w_cross_k);
     w.force_body_N += f;
     w.torque_body_N_m += r.cross(f) + m;

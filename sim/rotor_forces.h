@@ -32,11 +32,13 @@ struct BodyWrench {
 
 /// Sums eq. (1) and (2) over the rotors, each evaluated with its own hub velocity
 /// v_i = v_air + Omega x r_i (eq. (7)) and perpendicular part x - (x.k_b) k_b (eq. (3)):
-///   f_i = -gain_i k_F omega_i^2 k_b - omega_i (lambda_1 v_i_perp - lambda_2 Omega x k_b)
-///   m_i = -k_M eps_i omega_i^2 k_b - omega_i (mu_1 v_i_perp + mu_2 Omega x k_b)
-/// with the hub-referenced lambda_2 = lambda_2' - lambda_1 h and mu_2 = mu_2' + mu_1 h,
+///   f_i = -gain_i s_i k_F omega_i^2 k_b - omega_i (lambda_1 v_i_perp - lambda_2 Omega x k_b)
+///   m_i = -s_i k_M eps_i omega_i^2 k_b - omega_i (mu_1 v_i_perp + mu_2 Omega x k_b)
+/// with s_i = params.motor_thrust_scale[i], the hub-referenced lambda_2 = lambda_2' -
+/// lambda_1 h and mu_2 = mu_2' + mu_1 h (h = params.h_m, the modelled CoM depth: these are
+/// properties of the rotors, which stay the same when the CoM is moved),
 /// and returns sum f_i and sum (r_i x f_i + m_i). `r_rotor_com_body_m` are the hubs
-/// relative to the CoM, `axis_rotor_body` the unit thrust axes (up).
+/// relative to the (actual) CoM, `axis_rotor_body` the unit thrust axes (up).
 BodyWrench RotorWrench(const VehicleParams& params, const RotorVectors& r_rotor_com_body_m,
                        const RotorVectors& axis_rotor_body, const RotorInputs& inputs);
 

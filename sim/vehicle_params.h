@@ -36,6 +36,10 @@ struct VehicleParams {
   RotorArray epsilon{};          ///< spin direction epsilon_i of eq. (2), +1 or -1
   double prop_radius_m = 0.0;    ///< propeller radius (ground effect)
   double omega_rad_s_per_unit = 0.0;  ///< propeller speed per motor unit (display only)
+  /// Per-rotor factor on k_F and k_M, i.e. on that rotor's thrust and reaction torque (a
+  /// weaker or stronger motor and propeller; rotor drag and motor speed are unchanged).
+  /// Not a model numeric: it comes from WorldOptions::motor_thrust_scale. 1 = as modelled.
+  RotorArray motor_thrust_scale{1, 1, 1, 1, 1, 1};
 };
 
 }  // namespace hexsim::sim

@@ -85,8 +85,9 @@ mjModel* LoadWithoutVisualGeoms(const std::string& path, const mjModel& full) {
   return m;
 }
 
-// The lowest point of the vehicle's collision geoms along body z, relative to the CoM.
-double ContactBottomZ(const mjModel* m, const VehicleGeometry& g) {
+// The lowest point of the vehicle's collision geoms along body z, relative to the body
+// point `ref_body_m`.
+double ContactBottomZ(const mjModel* m, const VehicleGeometry& g, const Eigen::Vector3d& ref_body_m) {
   double bottom = 0.0;
   bool found = false;
   for (int i = 0; i < m->ngeom; ++i) {
@@ -97,32 +98,47 @@ double ContactBottomZ(const mjModel* m, const VehicleGeometry& g) {
     }
     if (!collides) continue;
     const double reach = m->geom_type[i] == mjGEOM_SPHERE ? m->geom_size[3 * i] : m->geom_rbound[i];
-    const double z = m->geom_pos[3 * i + 2] - g.com_body_m.z() - reach;
+    const double z = m->geom_pos[3 * i + 2] - ref_body_m.z() - reach;
     bottom = found ? std::min(bottom, z) : z;
     found = true;
   }
   return bottom;
 }
 
+// Checks the vehicle mismatch of `options` that needs no model (InputError).
+void ValidateVehicleMismatch(const WorldOptions& options) {
+  for (int k = 0; k < 3; ++k) {
+    const std::string axis = "[" + std::to_string(k) + "]";
+    RequireFinitePositive(options.inertia_scale[k], "WorldOptions.inertia_scale" + axis);
+    RequireFinite(options.com_offset_flu_m[k], "WorldOptions.com_offset_flu_m" + axis);
+  }
+  for (int i = 0; i < kNumRotors; ++i) {
+    RequireFiniteNonNegative(options.motor_thrust_scale[i],
+                             "WorldOptions.motor_thrust_scale[" + std::to_string(i) + "]");
+  }
+}
+
 }  // namespace
 
 struct World::Impl {
   Impl(std::unique_ptr<mjModel, ModelDeleter> model, const VehicleParams& p, const VehicleGeometry& g,
-       const EnvironmentOptions& env)
+       const Eigen::Vector3d& com_offset_flu_m, const EnvironmentOptions& env)
       : m(std::move(model)),
         d(mj_makeData(m.get())),
         params(p),
         geometry(g),
+        com_offset_body_m(com_offset_flu_m),
         dt_s(m->opt.timestep),
         decay(MotorDecay(p, m->opt.timestep)),
         environment(env, m->opt.timestep),
-        contact_bottom_z_m(ContactBottomZ(m.get(), g)) {}
+        contact_bottom_z_m(ContactBottomZ(m.get(), g, g.com_body_m - com_offset_flu_m)) {}
 
   std::unique_ptr<mjModel, ModelDeleter> m;       // the physics: collision geoms only
   std::unique_ptr<mjModel, ModelDeleter> visual;  // every geom, for drawing
   std::unique_ptr<mjData, DataDeleter> d;
   VehicleParams params;
-  VehicleGeometry geometry;
+  VehicleGeometry geometry;            // about the actual CoM
+  Eigen::Vector3d com_offset_body_m;   // actual minus modelled CoM, body FLU
   double dt_s;
   double decay;  // exp(-k_m dt), eq. (15)
   MotorState motors;
@@ -136,11 +152,15 @@ struct World::Impl {
   Eigen::Vector3d r_com_world() const {
     return Vec(d->xipos + 3 * geometry.body_id) - Vec(d->xpos + 3 * geometry.body_id);
   }
-  // CoM velocity, world frame (the free joint's linear velocity is the body origin's).
-  Eigen::Vector3d v_com_world() const {
+  // The modelled CoM (the truth point, TruthState) minus the body origin, world frame.
+  Eigen::Vector3d r_ref_world() const { return r_com_world() - R_world_body() * com_offset_body_m; }
+  // Velocity of the point body origin + r_world, world frame (the free joint's linear
+  // velocity is the body origin's).
+  Eigen::Vector3d v_point_world(const Eigen::Vector3d& r_world) const {
     const Eigen::Vector3d w_world = R_world_body() * w_body();
-    return Vec(d->qvel + geometry.dof_adr) + w_world.cross(r_com_world());
+    return Vec(d->qvel + geometry.dof_adr) + w_world.cross(r_world);
   }
+  Eigen::Vector3d v_com_world() const { return v_point_world(r_com_world()); }
 
   // Rotor forces for the current kinematics into xfrc_applied (world frame, at the CoM).
   void ApplyRotorWrench() {
@@ -177,15 +197,15 @@ struct World::Impl {
     mj_checkAcc(model, data);
   }
 
-  // Places the CoM at p with attitude q and the given velocities.
+  // Places the modelled CoM at p with attitude q and the given velocities.
   void Place(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_in, const Eigen::Vector3d& v_world_m_s,
              const Eigen::Vector3d& w_flu_rad_s) {
     const Eigen::Quaterniond q = q_in.normalized();
-    const Eigen::Vector3d r_com_world = q * geometry.com_body_m;
+    const Eigen::Vector3d r_ref_world = q * (geometry.com_body_m - com_offset_body_m);
     mjtNum* qpos = d->qpos + geometry.qpos_adr;
     mjtNum* qvel = d->qvel + geometry.dof_adr;
-    const Eigen::Vector3d origin = p_world_m - r_com_world;
-    const Eigen::Vector3d v_origin = v_world_m_s - (q * w_flu_rad_s).cross(r_com_world);
+    const Eigen::Vector3d origin = p_world_m - r_ref_world;
+    const Eigen::Vector3d v_origin = v_world_m_s - (q * w_flu_rad_s).cross(r_ref_world);
     for (int k = 0; k < 3; ++k) {
       qpos[k] = origin[k];
       qvel[k] = v_origin[k];
@@ -232,6 +252,7 @@ std::unique_ptr<World> World::Load(const std::string& room_xml_path, const World
     ThrowFieldError("WorldOptions.timestep_s", "in (0, 0.01] s", options.timestep_s);
   }
   ValidateEnvironment(options.environment);
+  ValidateVehicleMismatch(options);
 
   // Compile the MJCF; MuJoCo's error buffer names the element and line.
   char error[1024] = "";
@@ -248,16 +269,29 @@ std::unique_ptr<World> World::Load(const std::string& room_xml_path, const World
   m->opt.timestep = options.timestep_s;
 
   // Vehicle geometry, mass override, parameters, and their consistency.
-  const VehicleGeometry geometry = ReadVehicleGeometry(m.get(), room_xml_path);
+  const VehicleGeometry modelled = ReadVehicleGeometry(m.get(), room_xml_path);
+  const int body = modelled.body_id;
   const auto mass = options.param_overrides.find(kMassOverrideKey);
-  if (mass != options.param_overrides.end()) {
-    ScaleVehicleMass(m.get(), geometry.body_id, mass->second, room_xml_path);
+  if (mass != options.param_overrides.end()) ScaleVehicleMass(m.get(), body, mass->second, room_xml_path);
+  VehicleParams params = ReadVehicleParams(m.get(), room_xml_path, options.param_overrides);
+  CheckVehicleGeometry(params, modelled, room_xml_path);
+
+  // The vehicle as it differs from its model: inertia, CoM, rotor strengths. The rotor
+  // lever arms are then read about the moved CoM.
+  if (options.inertia_scale != Eigen::Vector3d::Ones()) {
+    ScaleVehicleInertia(m.get(), body, options.inertia_scale, room_xml_path);
   }
-  const VehicleParams params = ReadVehicleParams(m.get(), room_xml_path, options.param_overrides);
-  CheckVehicleGeometry(params, geometry, room_xml_path);
+  if (options.com_offset_flu_m.norm() >= params.arm_length_m) {
+    ThrowFieldError("WorldOptions.com_offset_flu_m (length)", "shorter than arm_length",
+                    options.com_offset_flu_m.norm());
+  }
+  if (options.com_offset_flu_m != Eigen::Vector3d::Zero()) OffsetVehicleCom(m.get(), body, options.com_offset_flu_m);
+  const VehicleGeometry geometry = ReadVehicleGeometry(m.get(), room_xml_path);
+  params.motor_thrust_scale = options.motor_thrust_scale;
 
   std::unique_ptr<World> world(new World());
-  world->impl_ = std::make_unique<Impl>(std::move(m), params, geometry, options.environment);
+  world->impl_ =
+      std::make_unique<Impl>(std::move(m), params, geometry, options.com_offset_flu_m, options.environment);
   world->impl_->visual = std::move(visual);
   // Start from the model's own initial pose, at rest, motors off.
   world->impl_->Forward();
@@ -338,11 +372,11 @@ TruthState World::Truth() const {
   const RowMajor3 R = s.R_world_body();
   TruthState t;
   t.t_s = time_s();
-  t.p_world_m = Vec(s.d->xipos + 3 * body);
+  t.p_world_m = Vec(s.d->xipos + 3 * body) - R * s.com_offset_body_m;
   const mjtNum* q = s.d->xquat + 4 * body;
   t.q_world_flu = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
   t.w_flu_rad_s = s.w_body();
-  t.v_world_m_s = s.v_com_world();
+  t.v_world_m_s = s.v_point_world(s.r_ref_world());
   t.v_flu_m_s = R.transpose() * t.v_world_m_s;
 
   // Specific force at the IMU: its acceleration minus gravity, from MuJoCo's qacc (which

@@ -42,6 +42,18 @@ struct WorldOptions {
   /// vehicle mass instead (mass and inertia scaled together). Geometric items (arm_length,
   /// alpha, h) must still agree with the model's geometry.
   std::map<std::string, double> param_overrides;
+  /// Multiplies the vehicle's rotational inertia about its CoM per body axis (FLU x, y,
+  /// z), mass unchanged, after any mass_kg (ScaleVehicleInertia). Each finite and > 0.
+  Eigen::Vector3d inertia_scale = Eigen::Vector3d::Ones();
+  /// Moves the vehicle's centre of mass by this vector in the body frame (FLU) [m]; the
+  /// geometry (rotor hubs, landing gear, IMU, MoCap markers) stays, so the rotor forces
+  /// act about the moved CoM (equal rotor speeds give a moment F x offset) and the
+  /// inertia about the CoM is kept. Positions and velocities in and out of the World
+  /// stay those of the modelled CoM (see TruthState). Finite and shorter than arm_length.
+  Eigen::Vector3d com_offset_flu_m = Eigen::Vector3d::Zero();
+  /// Multiplies each rotor's thrust and reaction torque (VehicleParams::motor_thrust_scale;
+  /// index 0 is motor 1), e.g. 0.85 for a weak motor. Each finite and >= 0.
+  RotorArray motor_thrust_scale{1, 1, 1, 1, 1, 1};
 };
 
 /// The room and vehicle as a MuJoCo model and data, the rotor-force "plugin" and the
@@ -52,8 +64,10 @@ class World {
   /// parameters from its <custom><numeric> entries. The vehicle starts where the model
   /// puts it (on the floor at the origin for mocap_room.xml), at rest, motors off, t = 0.
   /// Throws ModelError naming the file and the missing or malformed item (also for a
-  /// MuJoCo compiler warning, an integrator other than Euler, or a bad override), and
-  /// hexsim::InputError for a timestep outside (0, 0.01] s or bad environment options.
+  /// MuJoCo compiler warning, an integrator other than Euler, a bad override or an
+  /// inertia_scale that leaves no physical inertia), and hexsim::InputError for a timestep
+  /// outside (0, 0.01] s, bad environment options, or an inertia_scale, com_offset_flu_m
+  /// or motor_thrust_scale outside what WorldOptions documents.
   static std::unique_ptr<World> Load(const std::string& room_xml_path,
                                      const WorldOptions& options = {});
   ~World();
@@ -81,16 +95,18 @@ class World {
   /// (the rotor forces are recomputed), and restarts the gust process from options.seed.
   /// Throws hexsim::InputError on bad options.
   void SetEnvironment(const EnvironmentOptions& environment);
-  /// Places the vehicle at rest with its CoM at `p_world_m` and heading `yaw_rad` (about
-  /// world z), all six motors running at ClampSetpoint(omega) with that setpoint, no motor
-  /// failed, gusts restarted. Resets time to 0.
+  /// Places the vehicle at rest with its modelled CoM (TruthState::p_world_m) at
+  /// `p_world_m` and heading `yaw_rad` (about world z), all six motors running at
+  /// ClampSetpoint(omega) with that setpoint, no motor failed, gusts restarted. Resets
+  /// time to 0.
   void Reset(const Eigen::Vector3d& p_world_m, double yaw_rad, double omega);
   /// Places the vehicle at rest on its landing gear on the floor at (x, y), motors stopped,
   /// settled into its contact equilibrium; resets time to 0. Without a floor geom in the
   /// model the feet are placed at z = 0 and not settled.
   void ResetOnFloor(double x_m, double y_m, double yaw_rad);
-  /// Sets the vehicle's CoM position, attitude and velocities, keeping time, motors and
-  /// environment; for tests and scenario initial states. `q_world_flu` is normalised.
+  /// Sets the position and velocity of the vehicle's modelled CoM (as TruthState reports
+  /// them), its attitude and body rates, keeping time, motors and environment; for tests
+  /// and scenario initial states. `q_world_flu` is normalised.
   void SetState(const Eigen::Vector3d& p_world_m, const Eigen::Quaterniond& q_world_flu,
                 const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_flu_rad_s);
 

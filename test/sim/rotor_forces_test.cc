@@ -52,6 +52,30 @@ TEST(RotorWrench, HoverThrustBalancesWeightWithNoMoment) {
   EXPECT_NEAR(w.torque_body_N_m.norm(), 0.0, 1e-12);
 }
 
+TEST(RotorWrench, MotorThrustScaleScalesThatRotorsThrustAndReactionTorque) {
+  // GIVEN rotor 6 at 85% (motor_thrust_scale) and only rotor 6 spinning, at rest,
+  // WHEN the wrench is computed, THEN its thrust is 0.85 k_F omega^2 and its moment is
+  // r_6 x f plus 0.85 of the reaction torque; with all six spinning, the total thrust
+  // lacks 0.15 k_F omega^2 and the vehicle is pushed toward rotor 6 (roll left, nose down).
+  Layout l = MakeLayout();
+  l.p.motor_thrust_scale = {1, 1, 1, 1, 1, 0.85};
+  const double omega = 140.0;
+  RotorInputs in;
+  in.omega[5] = omega;
+  const BodyWrench w = RotorWrench(l.p, l.r, l.axis, in);
+  const double thrust = 0.85 * l.p.k_F * omega * omega;
+  EXPECT_NEAR((w.force_body_N - Eigen::Vector3d(0, 0, thrust)).norm(), 0.0, 1e-12);
+  // Reaction -k_M eps omega^2 k_b with k_b = -z (FLU) and eps_6 = -1: -z.
+  const Eigen::Vector3d reaction(0, 0, -0.85 * l.p.k_M * omega * omega);
+  EXPECT_NEAR((w.torque_body_N_m - (l.r[5].cross(w.force_body_N) + reaction)).norm(), 0.0, 1e-12);
+
+  in.omega.fill(omega);
+  const BodyWrench all = RotorWrench(l.p, l.r, l.axis, in);
+  EXPECT_NEAR(all.force_body_N.z(), 5.85 * l.p.k_F * omega * omega, 1e-9);
+  EXPECT_LT(all.torque_body_N_m.x(), 0.0);  // rotor 6 is on the left (+y): left side down
+  EXPECT_GT(all.torque_body_N_m.y(), 0.0);  // and in front (+x): nose down
+}
+
 TEST(RotorWrench, ForceSumIsEq8ForRandomStates) {
   // GIVEN random rotor speeds, air velocity and body rates, WHEN the per-rotor model is
   // summed, THEN it equals eq. (8): -k_F sum(w^2) k_b - sum(w)(lambda_1 v_perp - lambda_2'

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bridge/wire/check.h"
 #include "sim/frames.h"
 #include "test/sim/mujoco_warning_guard.h"
 
@@ -598,6 +600,163 @@ TEST(WorldLoadTest, UnknownOverrideNamesIt) {
   WorldOptions o;
   o.param_overrides = {{"k_f", 1e-4}};
   ExpectModelError([&] { World::Load(DefaultRoomModelPath(), o); }, {"mocap_room.xml", "\"k_f\""});
+}
+
+// ------------------------------------------------------------ a vehicle unlike its model
+
+// The six rotor hubs in the world frame (the geometry the MoCap and the rotors share).
+std::array<Vec3, kNumRotors> HubsWorld(const World& w) {
+  std::array<Vec3, kNumRotors> hubs;
+  for (int i = 0; i < kNumRotors; ++i) {
+    const int site = mj_name2id(w.model(), mjOBJ_SITE, ("rotor" + std::to_string(i + 1)).c_str());
+    hubs[i] = Vec3(w.data()->site_xpos + 3 * site);
+  }
+  return hubs;
+}
+
+std::unique_ptr<World> LoadWith(const WorldOptions& o) { return World::Load(DefaultRoomModelPath(), o); }
+
+TEST(WorldMismatchTest, InertiaScaleDividesTheAngularAccelerationAboutEachAxis) {
+  // GIVEN the nominal vehicle and one whose inertia is scaled by s = (1.2, 0.8, 1.1) per
+  // FLU axis, both in free air with motor deltas that give a pure roll, pitch or yaw torque,
+  // WHEN the accelerations are computed, THEN the angular acceleration about the torque's
+  // axis j is 1/s_j times the nominal one, while the mass and the translational
+  // acceleration are unchanged.
+  testing::MujocoWarningGuard guard;
+  const std::unique_ptr<World> nominal = World::Load(DefaultRoomModelPath());
+  WorldOptions o;
+  o.inertia_scale = Vec3(1.2, 0.8, 1.1);
+  const std::unique_ptr<World> scaled = LoadWith(o);
+  EXPECT_EQ(scaled->params().mass_kg, nominal->params().mass_kg);
+  // Every moment of inertia scales by s_j; the product I_xz by sqrt(s_x s_z).
+  const Mat3 I0 = InertiaBody(*nominal), I1 = InertiaBody(*scaled);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(I1(j, j), o.inertia_scale[j] * I0(j, j), 1e-12) << j;
+  EXPECT_NEAR(I1(0, 2), std::sqrt(1.2 * 1.1) * I0(0, 2), 1e-12);
+  const double w = OmegaHover(*nominal);
+  const RotorArray torques[3] = {Mix(w, 10, 0, 0), Mix(w, 0, 10, 0), Mix(w, 0, 0, 10)};
+  for (int j = 0; j < 3; ++j) {
+    SCOPED_TRACE(j);
+    for (World* world : {nominal.get(), scaled.get()}) {
+      world->Reset(Vec3(0, 0, 1.5), 0.0, 0.0);
+      world->SetMotorSpeeds(torques[j]);
+    }
+    const Vec3 a0 = AngularAccelBody(*nominal), a1 = AngularAccelBody(*scaled);
+    EXPECT_GT(std::abs(a0[j]), 0.5);
+    EXPECT_NEAR(a1[j], a0[j] / o.inertia_scale[j], 1e-9 * std::abs(a0[j]));
+    EXPECT_NEAR((ComAccelWorld(*scaled) - ComAccelWorld(*nominal)).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(WorldMismatchTest, InertiaScaleWithoutARigidBodyIsAModelError) {
+  // The nominal principal moments are about 0.029, 0.039, 0.058 kg m^2: tripling I_zz
+  // breaks I_xx + I_yy >= I_zz.
+  WorldOptions o;
+  o.inertia_scale = Vec3(1.0, 1.0, 3.0);
+  ExpectModelError([&] { LoadWith(o); }, {"mocap_room.xml", "triangle inequality"});
+  o.inertia_scale = Vec3(1.0, -1.0, 1.0);
+  EXPECT_THROW(LoadWith(o), InputError);
+}
+
+TEST(WorldMismatchTest, ComOffsetMovesTheCentreOfMassAndNotTheGeometry) {
+  // GIVEN a vehicle whose CoM is 1 cm forward and 0.5 cm left of the model's,
+  // WHEN placed like the nominal one, THEN the truth point is where it was placed, the
+  // rotor hubs are where the nominal vehicle's are, the true CoM is offset from the truth
+  // point by R * offset, and the mass is unchanged.
+  testing::MujocoWarningGuard guard;
+  const std::unique_ptr<World> nominal = World::Load(DefaultRoomModelPath());
+  WorldOptions o;
+  o.com_offset_flu_m = Vec3(0.01, 0.005, 0.0);
+  const std::unique_ptr<World> offset = LoadWith(o);
+  EXPECT_EQ(offset->params().mass_kg, nominal->params().mass_kg);
+  const Vec3 p(0.3, -0.2, 1.5);
+  const double yaw = 0.7;
+  for (World* world : {nominal.get(), offset.get()}) world->Reset(p, yaw, 0.0);
+  EXPECT_NEAR((offset->Truth().p_world_m - p).norm(), 0.0, 1e-12);
+  const std::array<Vec3, kNumRotors> h0 = HubsWorld(*nominal), h1 = HubsWorld(*offset);
+  for (int i = 0; i < kNumRotors; ++i) EXPECT_NEAR((h1[i] - h0[i]).norm(), 0.0, 1e-12) << i;
+  const int body = mj_name2id(offset->model(), mjOBJ_BODY, kVehicleBodyName);
+  const Vec3 com(offset->data()->xipos + 3 * body);
+  const Vec3 expected = p + Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * o.com_offset_flu_m;
+  EXPECT_NEAR((com - expected).norm(), 0.0, 1e-12);
+  // The same on the floor: the gear stands where the nominal gear stands.
+  for (World* world : {nominal.get(), offset.get()}) world->ResetOnFloor(0.5, 0.5, 0.0);
+  EXPECT_NEAR((offset->Truth().p_world_m - nominal->Truth().p_world_m).norm(), 0.0, 1e-4);
+}
+
+TEST(WorldMismatchTest, ComOffsetTurnsEqualRotorSpeedsIntoAPitchingMoment) {
+  // GIVEN the CoM 1 cm forward of the model's and six equal rotor speeds (hover),
+  // WHEN the rotor wrench is applied, THEN its moment about the moved CoM is
+  // (A - G') x F = F x offset (the thrust acts behind the CoM): +T d about body y (FLU),
+  // i.e. nose down, and after 0.3 s of flight the vehicle has pitched nose down.
+  testing::MujocoWarningGuard guard;
+  WorldOptions o;
+  const double d = 0.01;
+  o.com_offset_flu_m = Vec3(d, 0.0, 0.0);
+  const std::unique_ptr<World> w = LoadWith(o);
+  w->Reset(Vec3(0, 0, 1.5), 0.0, OmegaHover(*w));
+  const int body = mj_name2id(w->model(), mjOBJ_BODY, kVehicleBodyName);
+  const Vec3 force(w->data()->xfrc_applied + 6 * body);
+  const Vec3 torque(w->data()->xfrc_applied + 6 * body + 3);
+  const double thrust = force.z();
+  EXPECT_NEAR(thrust, w->params().mass_kg * kG, 1e-9);
+  EXPECT_NEAR((torque - force.cross(o.com_offset_flu_m)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(torque.y(), thrust * d, 1e-12);
+  EXPECT_GT(AngularAccelBody(*w).y(), 0.0);
+  w->StepTo(0.3);
+  const Vec3 euler = Euler(RNedFrd(w->Truth().q_world_flu));
+  EXPECT_LT(euler.y(), -0.01);              // theta < 0: nose down
+  EXPECT_LT(std::abs(euler.x()), 1e-3);     // no roll
+}
+
+TEST(WorldMismatchTest, ComOffsetOutsideTheRotorsIsAnInputError) {
+  WorldOptions o;
+  o.com_offset_flu_m = Vec3(0.3, 0.0, 0.0);
+  EXPECT_THROW(LoadWith(o), InputError);
+  o.com_offset_flu_m = Vec3(std::nan(""), 0.0, 0.0);
+  EXPECT_THROW(LoadWith(o), InputError);
+}
+
+TEST(WorldMismatchTest, WeakMotorTipsTheVehicleTowardIt) {
+  // GIVEN motor 6 (front left, 300 deg clockwise from forward) at 85% thrust and six equal
+  // speeds, WHEN flown for 0.3 s, THEN the total thrust lacks 0.15 of one rotor's, the
+  // vehicle rolls left and pitches nose down (toward rotor 6), and hub 6 is the lowest.
+  testing::MujocoWarningGuard guard;
+  WorldOptions o;
+  o.motor_thrust_scale = {1, 1, 1, 1, 1, 0.85};
+  const std::unique_ptr<World> w = LoadWith(o);
+  EXPECT_EQ(w->params().motor_thrust_scale, o.motor_thrust_scale);
+  const double omega = OmegaHover(*w);
+  w->Reset(Vec3(0, 0, 1.5), 0.0, omega);
+  const int body = mj_name2id(w->model(), mjOBJ_BODY, kVehicleBodyName);
+  const double k_F = w->params().k_F;
+  EXPECT_NEAR(w->data()->xfrc_applied[6 * body + 2], 5.85 * k_F * omega * omega, 1e-9);
+  w->StepTo(0.3);
+  const Vec3 euler = Euler(RNedFrd(w->Truth().q_world_flu));
+  EXPECT_LT(euler.x(), -0.005);  // phi < 0: left side down
+  EXPECT_LT(euler.y(), -0.005);  // theta < 0: nose down
+  const std::array<Vec3, kNumRotors> hubs = HubsWorld(*w);
+  for (int i = 0; i < 5; ++i) EXPECT_LT(hubs[5].z(), hubs[i].z()) << i;
+  o.motor_thrust_scale[2] = -0.1;
+  EXPECT_THROW(LoadWith(o), InputError);
+}
+
+TEST(WorldMismatchTest, IdentityMismatchFliesExactlyAsTheModel) {
+  // GIVEN the default options and options that spell out the identity (scale 1, offset 0),
+  // WHEN both fly the same motor steps, THEN the truth is bit-identical.
+  const std::unique_ptr<World> a = World::Load(DefaultRoomModelPath());
+  WorldOptions o;
+  o.inertia_scale = Vec3(1, 1, 1);
+  o.com_offset_flu_m = Vec3::Zero();
+  o.motor_thrust_scale = {1, 1, 1, 1, 1, 1};
+  const std::unique_ptr<World> b = LoadWith(o);
+  for (World* w : {a.get(), b.get()}) {
+    w->Reset(Vec3(0, 0, 1.5), 0.2, 140.0);
+    w->SetMotorSetpoints(Mix(140.0, 3, -2, 1));
+    w->StepTo(1.0);
+  }
+  EXPECT_EQ(a->Truth().p_world_m, b->Truth().p_world_m);
+  EXPECT_EQ(a->Truth().q_world_flu.coeffs(), b->Truth().q_world_flu.coeffs());
+  EXPECT_EQ(a->Truth().f_imu_flu_m_s2, b->Truth().f_imu_flu_m_s2);
 }
 
 }  // namespace
