@@ -23,9 +23,7 @@ namespace {
 // (the same flight, the same floor contacts) without the loop around it.
 double PhysicsOnlyFactor(const Scenario& scenario, const std::string& model, long steps,
                          const std::vector<SetpointChange>& changes) {
-  sim::WorldOptions options = scenario.world;
-  options.param_overrides = scenario.vehicle;
-  auto world = sim::World::Load(model, options);
+  auto world = sim::World::Load(model, scenario.world);
   PlaceVehicle(scenario, world.get());
   const double start = WallNow_s();
   size_t next = 0;

@@ -118,9 +118,7 @@ void LockstepRun::Start() {
   WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
 
   // The world and the two emulators.
-  sim::WorldOptions world_options = scenario_.world;
-  world_options.param_overrides = scenario_.vehicle;
-  world_ = sim::World::Load(config_.room_model_path, world_options);
+  world_ = sim::World::Load(config_.room_model_path, scenario_.world);
   PlaceVehicle(scenario_, world_.get());
   // The board's accelerometer is calibrated in the room's gravity.
   flightctrl::FlightCtrlParams fc_params = scenario_.flightctrl;

@@ -90,6 +90,40 @@ void VisitRender(V& v, RenderSettings& r) {
   }
 }
 
+// The `vehicle:` section: the model's <custom> numerics and mass_kg by name (absent =
+// the model's value), then how the flown vehicle differs from its model.
+template <class V>
+void VisitVehicle(V& v, sim::WorldOptions& w) {
+  for (const std::string& name : sim::VehicleOverrideNames()) {
+    // NaN stands for "not given": a reader leaves it when the key is absent, a writer
+    // leaves the key out. sim::World::Load checks the range of what is given.
+    const auto given = w.param_overrides.find(name);
+    double value = given != w.param_overrides.end() ? given->second : std::nan("");
+    v.Num(name.c_str(), value, -kBig, kBig);
+    if (std::isfinite(value)) w.param_overrides[name] = value;
+  }
+  v.Nums("inertia_scale", w.inertia_scale, 0.01, 100);
+  v.Nums("com_offset_flu_m", w.com_offset_flu_m, -0.1, 0.1);
+  v.Nums("motor_thrust_scale", w.motor_thrust_scale, 0, 2);
+}
+
+// `vehicle.inertia_scale` may be one number for all three axes: it becomes a list of three
+// before the file is read (errors still point at the number).
+void BroadcastInertiaScale(const YAML::Node& root) {
+  if (!root.IsMap()) return;
+  const YAML::Node vehicle = root["vehicle"];
+  if (!vehicle.IsDefined() || !vehicle.IsMap()) return;
+  const YAML::Node scale = vehicle["inertia_scale"];
+  if (!scale.IsDefined() || !scale.IsScalar()) return;
+  YAML::Node axes(YAML::NodeType::Sequence);
+  for (int k = 0; k < 3; ++k) axes.push_back(scale);
+  // Rebind the key to the list (assigning to the value would turn the number itself into
+  // the list that holds it).
+  YAML::Node writable = vehicle;
+  writable.remove("inertia_scale");
+  writable["inertia_scale"] = axes;
+}
+
 // The whole scenario file, in the order scenarios/README.md documents it.
 template <class V>
 void VisitScenario(V& v, Scenario& s) {
@@ -100,7 +134,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Num("duration_s", s.duration_s, 0.1, 36000);
   v.Int("seed", s.seed, 0, 1LL << 62);
   v.Section("physics", [&] { v.Num("timestep_s", s.world.timestep_s, 1e-5, 0.01); });
-  v.NumMap("vehicle", s.vehicle, -kBig, kBig);
+  v.Section("vehicle", [&] { VisitVehicle(v, s.world); });
   v.Section("initial", [&] {
     v.Nums("position_ned_m", s.initial.p_ned_m, -kBig, kBig);
     v.Num("psi_rad", s.initial.psi_rad, -kPi, kPi);
@@ -178,6 +212,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& s
     if (!root.IsMap()) break;  // the reader reports a non-map top level
     applied.insert(schema::ApplyOverride(root, assignment));
   }
+  BroadcastInertiaScale(root);
   Scenario s;
   s.file = path;
   const YamlReader reader = schema::ReadParams(

@@ -10,7 +10,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -57,8 +56,7 @@ struct Scenario {
   std::string description;
   double duration_s = 30.0;
   uint64_t seed = 1;
-  sim::WorldOptions world;                      ///< timestep and environment
-  std::map<std::string, double> vehicle;        ///< overrides of model <custom> parameters
+  sim::WorldOptions world;                      ///< timestep, environment, `vehicle:` overrides
   InitialState initial;
   flightctrl::RcScript rc = DefaultScenarioRc();
   flightctrl::FlightCtrlParams flightctrl;

@@ -5,6 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <string>
 
 #include "bridge/wire/check.h"
 
@@ -174,6 +177,111 @@ TEST(ScenarioTest, BadValueFromAnOverrideNamesTheOverride) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(ScenarioTest, VehicleSectionReadsOverridesAndMismatch) {
+  const Scenario s = LoadScenario(WriteScenario("veh", R"(
+name: v
+duration_s: 3
+vehicle:
+  mass_kg: 2.2
+  k_F: 0.00018
+  inertia_scale: [1.2, 1.2, 1.0]
+  com_offset_flu_m: [0.01, 0, -0.005]
+  motor_thrust_scale: [1, 1, 1, 1, 1, 0.85]
+)"));
+  EXPECT_EQ(s.world.param_overrides, (std::map<std::string, double>{{"mass_kg", 2.2}, {"k_F", 0.00018}}));
+  EXPECT_EQ(s.world.inertia_scale, Eigen::Vector3d(1.2, 1.2, 1.0));
+  EXPECT_EQ(s.world.com_offset_flu_m, Eigen::Vector3d(0.01, 0.0, -0.005));
+  EXPECT_EQ(s.world.motor_thrust_scale, (sim::RotorArray{1, 1, 1, 1, 1, 0.85}));
+  // Defaults are the identity and no override.
+  const Scenario d = LoadScenario(WriteScenario("veh0", "name: v\nduration_s: 3\n"));
+  EXPECT_TRUE(d.world.param_overrides.empty());
+  EXPECT_EQ(d.world.inertia_scale, Eigen::Vector3d::Ones());
+  EXPECT_EQ(d.world.com_offset_flu_m, Eigen::Vector3d::Zero());
+  EXPECT_EQ(d.world.motor_thrust_scale, (sim::RotorArray{1, 1, 1, 1, 1, 1}));
+  // One number stands for all three inertia axes.
+  const Scenario one =
+      LoadScenario(WriteScenario("veh1", "name: v\nduration_s: 3\nvehicle: {inertia_scale: 1.1}\n"));
+  EXPECT_EQ(one.world.inertia_scale, Eigen::Vector3d(1.1, 1.1, 1.1));
+}
+
+TEST(ScenarioTest, BadVehicleValuesNameFileLineAndKey) {
+  const std::string negative = LoadError("name: x\nduration_s: 5\nvehicle:\n  inertia_scale: [1, -1, 1]\n");
+  EXPECT_NE(negative.find(":4:"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("vehicle.inertia_scale[1]"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("outside"), std::string::npos) << negative;
+  const std::string scalar = LoadError("name: x\nduration_s: 5\nvehicle:\n  inertia_scale: -2\n");
+  EXPECT_NE(scalar.find(":4:"), std::string::npos) << scalar;
+  EXPECT_NE(scalar.find("vehicle.inertia_scale[0]"), std::string::npos) << scalar;
+  const std::string short_list =
+      LoadError("name: x\nduration_s: 5\nvehicle:\n  com_offset_flu_m: [0.01, 0]\n");
+  EXPECT_NE(short_list.find(":4:"), std::string::npos) << short_list;
+  EXPECT_NE(short_list.find("vehicle.com_offset_flu_m"), std::string::npos) << short_list;
+  EXPECT_NE(short_list.find("list of 3"), std::string::npos) << short_list;
+  const std::string motors =
+      LoadError("name: x\nduration_s: 5\nvehicle: {motor_thrust_scale: [1, 1, 1, 1, 1, -0.5]}\n");
+  EXPECT_NE(motors.find("vehicle.motor_thrust_scale[5]"), std::string::npos) << motors;
+  const std::string five = LoadError("name: x\nduration_s: 5\nvehicle: {motor_thrust_scale: [1, 1, 1, 1, 1]}\n");
+  EXPECT_NE(five.find("list of 6"), std::string::npos) << five;
+  const std::string unknown = LoadError("name: x\nduration_s: 5\nvehicle:\n  k_f: 0.0002\n");
+  EXPECT_NE(unknown.find(":4:"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("vehicle.k_f"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown key"), std::string::npos) << unknown;
+}
+
+TEST(ScenarioTest, VehicleMismatchFromSetOverrides) {
+  // A list element is overridden by index when the file has the list, a whole list always.
+  const std::string with_list =
+      WriteScenario("vset", "name: x\nduration_s: 5\nvehicle: {com_offset_flu_m: [0, 0, 0]}\n");
+  const Scenario a = LoadScenario(with_list, {"vehicle.com_offset_flu_m.0=0.01", "vehicle.k_M=3e-6"});
+  EXPECT_EQ(a.world.com_offset_flu_m, Eigen::Vector3d(0.01, 0.0, 0.0));
+  EXPECT_EQ(a.world.param_overrides.at("k_M"), 3e-6);
+  const std::string bare = WriteScenario("vset0", "name: x\nduration_s: 5\n");
+  const Scenario b = LoadScenario(bare, {"vehicle.motor_thrust_scale=[1, 1, 0.9, 1, 1, 1]",
+                                         "vehicle.inertia_scale=1.3"});
+  EXPECT_EQ(b.world.motor_thrust_scale, (sim::RotorArray{1, 1, 0.9, 1, 1, 1}));
+  EXPECT_EQ(b.world.inertia_scale, Eigen::Vector3d(1.3, 1.3, 1.3));
+  try {
+    LoadScenario(bare, {"vehicle.inertia_scale=[1, 0, 1]"});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set vehicle.inertia_scale="), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("vehicle.inertia_scale[1]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioTest, VehicleMismatchDumpReloadsToTheSameFlight) {
+  // GIVEN a scenario with every vehicle key, WHEN its dump is loaded again, THEN the dump
+  // is the same text, the world options are equal, and worlds loaded from both fly the
+  // same motor steps bit-identically.
+  const Scenario original = LoadScenario(WriteScenario("vdump", R"(
+name: v
+duration_s: 3
+vehicle:
+  mass_kg: 2.1
+  lambda_1: 0.00012
+  inertia_scale: [1.1, 0.9, 1.05]
+  com_offset_flu_m: [0.01, -0.004, 0.002]
+  motor_thrust_scale: [1, 0.95, 1, 1, 1, 0.85]
+fsw: {camera: {rate_hz: 5}}
+)"));
+  const std::string dump = DumpScenario(original);
+  const Scenario again = LoadScenario(WriteScenario("vdump2", dump));
+  EXPECT_EQ(DumpScenario(again), dump);
+  EXPECT_EQ(again.world.param_overrides, original.world.param_overrides);
+  EXPECT_EQ(again.world.inertia_scale, original.world.inertia_scale);
+  EXPECT_EQ(again.world.com_offset_flu_m, original.world.com_offset_flu_m);
+  EXPECT_EQ(again.world.motor_thrust_scale, original.world.motor_thrust_scale);
+  std::unique_ptr<sim::World> worlds[2] = {sim::World::Load(sim::DefaultRoomModelPath(), original.world),
+                                           sim::World::Load(sim::DefaultRoomModelPath(), again.world)};
+  for (auto& w : worlds) {
+    w->Reset(Eigen::Vector3d(0, 0, 1.5), 0.0, 145.0);
+    w->SetMotorSetpoints({150, 140, 145, 150, 140, 160});
+    w->StepTo(0.5);
+  }
+  EXPECT_EQ(worlds[0]->Truth().p_world_m, worlds[1]->Truth().p_world_m);
+  EXPECT_EQ(worlds[0]->Truth().q_world_flu.coeffs(), worlds[1]->Truth().q_world_flu.coeffs());
 }
 
 TEST(ScenarioTest, NonScalarKeyIsAnErrorNotACrash) {
