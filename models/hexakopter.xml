@@ -92,8 +92,26 @@
     <numeric name="epsilon" data="1 -1 1 -1 1 -1"/>
     <!-- propeller radius, for ground effect [m] (10 inch propeller) -->
     <numeric name="prop_radius" data="0.127"/>
-    <!-- propeller speed per motor unit, for display only [rad/s / unit] (about 5300 rpm at hover) -->
+    <!-- propeller speed per motor unit at the nominal battery voltage [rad/s / unit] (about 5300 rpm
+         at hover): the shaft speed of the rotors' mechanical power k_M omega^2 x speed -->
     <numeric name="omega_rad_s_per_unit" data="4.0"/>
+    <!-- the 4S LiPo flight pack (sim/battery.h); see models/README.md for the sources -->
+    <!-- cells in series [-] -->
+    <numeric name="battery_cells" data="4"/>
+    <!-- charge of a full pack [mAh] -->
+    <numeric name="battery_capacity_mAh" data="5000"/>
+    <!-- series resistance of the pack with its leads [ohm] -->
+    <numeric name="battery_internal_resistance_ohm" data="0.05"/>
+    <!-- motor and BL-Ctrl efficiency, shaft power / electrical power [-] -->
+    <numeric name="battery_efficiency" data="0.7"/>
+    <!-- FlightCtrl, BL-Ctrls, onboard computer, camera and radio [A] -->
+    <numeric name="battery_avionics_current_A" data="1.0"/>
+    <!-- terminal voltage at which k_F holds (rotor speed = motor setpoint) [V]; 4 x 3.7 V -->
+    <numeric name="battery_nominal_voltage_V" data="14.8"/>
+    <!-- per-cell open-circuit voltage [V] at the states of charge [-] above it (Chen and
+         Rincon-Mora 2006, Li-polymer cell) -->
+    <numeric name="battery_ocv_soc" data="0 0.05 0.1 0.15 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1"/>
+    <numeric name="battery_ocv_cell_V" data="2.654 3.516 3.675 3.71 3.725 3.748 3.773 3.803 3.841 3.888 3.946 4.017 4.103"/>
   </custom>
 
   <worldbody>

@@ -146,6 +146,43 @@ VehicleParams ReadVehicleParams(const mjModel* m, const std::string& source,
   return p;
 }
 
+BatteryParams ReadBatteryParams(const mjModel* m, const std::string& source) {
+  // One value each, except the table's two columns.
+  auto scalar = [&](const char* name) {
+    const std::vector<double> data = NumericData(m, source, name);
+    if (data.size() != 1) {
+      throw ModelError(Describe(source, NumericItem(name) + " must have exactly one value, has " +
+                                            std::to_string(data.size())));
+    }
+    return data[0];
+  };
+  BatteryParams p;
+  const double cells = scalar("battery_cells");
+  if (cells != std::round(cells) || cells < 1.0 || cells > 24.0) {
+    throw ModelError(Describe(source, NumericItem("battery_cells") + " must be a whole number of cells, 1-24"));
+  }
+  p.cells = static_cast<int>(cells);
+  p.capacity_mAh = scalar("battery_capacity_mAh");
+  p.internal_resistance_ohm = scalar("battery_internal_resistance_ohm");
+  p.efficiency = scalar("battery_efficiency");
+  p.avionics_current_A = scalar("battery_avionics_current_A");
+  p.nominal_voltage_V = scalar("battery_nominal_voltage_V");
+  const std::vector<double> soc = NumericData(m, source, "battery_ocv_soc");
+  const std::vector<double> volts = NumericData(m, source, "battery_ocv_cell_V");
+  if (soc.size() != volts.size()) {
+    throw ModelError(Describe(source, NumericItem("battery_ocv_soc") + " and " + NumericItem("battery_ocv_cell_V") +
+                                          " must have the same length"));
+  }
+  for (size_t k = 0; k < soc.size(); ++k) p.ocv_cell_V.push_back({soc[k], volts[k]});
+  // The same rules as a scenario's values; the message names the model's item.
+  try {
+    ValidateBatteryParams(p);
+  } catch (const InputError& e) {
+    throw ModelError(Describe(source, std::string("battery <custom> numerics: ") + e.what()));
+  }
+  return p;
+}
+
 VehicleGeometry ReadVehicleGeometry(const mjModel* m, const std::string& source) {
   VehicleGeometry g;
   // The vehicle body and its free joint.

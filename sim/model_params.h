@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 
+#include "sim/battery.h"
 #include "sim/vehicle_params.h"
 
 namespace hexsim::sim {
@@ -48,6 +49,14 @@ struct VehicleGeometry {
 /// Throws ModelError naming `source` and the missing, malformed or unknown item.
 VehicleParams ReadVehicleParams(const mjModel* model, const std::string& source,
                                 const std::map<std::string, double>& overrides = {});
+
+/// Reads the flight pack from the battery_* <custom><numeric> entries of `model`
+/// (battery_cells, battery_capacity_mAh, battery_internal_resistance_ohm,
+/// battery_efficiency, battery_avionics_current_A, battery_nominal_voltage_V, and the
+/// per-cell table battery_ocv_soc / battery_ocv_cell_V, the same length), with
+/// initial_soc 1. Throws ModelError naming `source` and the missing, malformed or
+/// invalid item.
+BatteryParams ReadBatteryParams(const mjModel* model, const std::string& source);
 
 /// Finds the vehicle body, its free joint, the sites rotor1..rotor6 and imu, and the floor.
 /// Throws ModelError naming `source` and the missing or misplaced item.

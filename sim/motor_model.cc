@@ -18,12 +18,23 @@ double MotorDecay(const VehicleParams& params, double dt_s) {
   return std::exp(-params.k_m_per_s * dt_s);
 }
 
-void AdvanceMotors(double decay, MotorState* state) {
-  // eq. (15) integrated exactly over one step with the setpoint held.
+void AdvanceMotors(double decay, double supply_ratio, MotorState* state) {
+  // eq. (15) integrated exactly over one step with the setpoint and the supply held.
   for (int i = 0; i < kNumRotors; ++i) {
-    const double target = state->failed[i] ? 0.0 : state->omega_des[i];
+    const double target = state->failed[i] ? 0.0 : state->omega_des[i] * supply_ratio;
     state->omega[i] = target + (state->omega[i] - target) * decay;
   }
+}
+
+double RotorMechanicalPower_W(const VehicleParams& params, const MotorState& state) {
+  // Torque k_M omega^2 [N m] times shaft speed [rad/s], per running rotor.
+  double power_W = 0.0;
+  for (int i = 0; i < kNumRotors; ++i) {
+    if (state.failed[i]) continue;
+    const double omega = state.omega[i];
+    power_W += params.k_M * omega * omega * omega * params.omega_rad_s_per_unit;
+  }
+  return power_W;
 }
 
 }  // namespace hexsim::sim

@@ -23,7 +23,15 @@ double ClampSetpoint(double omega_des, const VehicleParams& params);
 double MotorDecay(const VehicleParams& params, double dt_s);
 
 /// Advances every motor by one step of eq. (15) solved exactly for a setpoint held over the
-/// step: omega <- omega_des + (omega - omega_des) * decay. A failed motor's target is 0.
-void AdvanceMotors(double decay, MotorState* state);
+/// step: omega <- target + (omega - target) * decay, with target = omega_des * supply_ratio.
+/// supply_ratio is the battery's terminal voltage over its nominal voltage: the BL-Ctrl
+/// turns the setpoint into a PWM duty, so a rotor's speed scales with the supply (1 for
+/// the ideal supply). A failed motor's target is 0.
+void AdvanceMotors(double decay, double supply_ratio, MotorState* state);
+
+/// The rotors' mechanical power [W]: sum over running rotors of the aerodynamic torque
+/// k_M omega_i^2 times the shaft speed omega_i * omega_rad_s_per_unit. A failed rotor
+/// gives no torque and draws nothing.
+double RotorMechanicalPower_W(const VehicleParams& params, const MotorState& state);
 
 }  // namespace hexsim::sim

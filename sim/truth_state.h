@@ -23,6 +23,9 @@ struct TruthState {
   RotorArray omega{};      ///< motor speeds, MikroKopter motor units (0-255)
   RotorArray omega_des{};  ///< clamped motor setpoints in force
   bool on_ground = false;  ///< landing gear touching the floor
+  double battery_V = 0.0;          ///< battery terminal voltage [V]
+  double battery_current_A = 0.0;  ///< current drawn from the battery [A]
+  double battery_soc = 1.0;        ///< battery state of charge [0-1]
 };
 
 }  // namespace hexsim::sim

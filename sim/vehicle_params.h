@@ -35,7 +35,7 @@ struct VehicleParams {
   double h_m = 0.0;              ///< CoM below the geometric centre A
   RotorArray epsilon{};          ///< spin direction epsilon_i of eq. (2), +1 or -1
   double prop_radius_m = 0.0;    ///< propeller radius (ground effect)
-  double omega_rad_s_per_unit = 0.0;  ///< propeller speed per motor unit (display only)
+  double omega_rad_s_per_unit = 0.0;  ///< propeller shaft speed per motor unit (rotor power, display)
 };
 
 }  // namespace hexsim::sim

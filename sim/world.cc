@@ -108,11 +108,13 @@ double ContactBottomZ(const mjModel* m, const VehicleGeometry& g) {
 
 struct World::Impl {
   Impl(std::unique_ptr<mjModel, ModelDeleter> model, const VehicleParams& p, const VehicleGeometry& g,
-       const EnvironmentOptions& env)
+       const EnvironmentOptions& env, const BatteryParams& pack, bool pack_enabled)
       : m(std::move(model)),
         d(mj_makeData(m.get())),
         params(p),
         geometry(g),
+        battery_params(pack),
+        battery_enabled(pack_enabled),
         dt_s(m->opt.timestep),
         decay(MotorDecay(p, m->opt.timestep)),
         environment(env, m->opt.timestep),
@@ -123,6 +125,9 @@ struct World::Impl {
   std::unique_ptr<mjData, DataDeleter> d;
   VehicleParams params;
   VehicleGeometry geometry;
+  BatteryParams battery_params;
+  bool battery_enabled;  // false: the ideal supply
+  BatteryState supply;   // at the current instant
   double dt_s;
   double decay;  // exp(-k_m dt), eq. (15)
   MotorState motors;
@@ -164,12 +169,20 @@ struct World::Impl {
     torque = R * w.torque_body_N_m;
   }
 
+  // The supply's voltage and current for the current motor speeds and state of charge.
+  void UpdateSupply() {
+    const double p_mech_W = RotorMechanicalPower_W(params, motors);
+    supply = battery_enabled ? BatteryOutput(battery_params, supply.soc, p_mech_W)
+                             : IdealSupply(battery_params, p_mech_W);
+  }
+
   // Everything MuJoCo computes for the current qpos/qvel, with the rotor wrench in between.
   void Forward() {
     mjModel* model = m.get();
     mjData* data = d.get();
     mj_step1(model, data);  // positions, contacts, velocities
     ApplyRotorWrench();
+    UpdateSupply();
     mj_fwdActuation(model, data);
     mj_fwdAcceleration(model, data);
     mj_fwdConstraint(model, data);
@@ -208,6 +221,7 @@ struct World::Impl {
     motors = MotorState{};
     motors.omega.fill(omega_set);
     motors.omega_des.fill(omega_set);
+    supply.soc = battery_enabled ? battery_params.initial_soc : 1.0;
     environment.Reset();
     Forward();
   }
@@ -217,8 +231,10 @@ struct World::Impl {
     mj_Euler(m.get(), d.get());
     ++steps;
     d->time = static_cast<double>(steps) * dt_s;
-    // eq. (15) and the gusts over the same step.
-    AdvanceMotors(decay, &motors);
+    // eq. (15) at the supply's voltage, the battery and the gusts over the same step
+    // (the ideal supply's ratio is exactly 1).
+    AdvanceMotors(decay, supply.voltage_V / battery_params.nominal_voltage_V, &motors);
+    if (battery_enabled) supply.soc = DischargedSoc(battery_params, supply.soc, supply.current_A, dt_s);
     environment.Advance();
     Forward();
   }
@@ -255,9 +271,19 @@ std::unique_ptr<World> World::Load(const std::string& room_xml_path, const World
   }
   const VehicleParams params = ReadVehicleParams(m.get(), room_xml_path, options.param_overrides);
   CheckVehicleGeometry(params, geometry, room_xml_path);
+  // The pack: the model's, with the values the options give (the ideal supply uses only
+  // its nominal voltage and efficiency).
+  BatteryParams pack = ReadBatteryParams(m.get(), room_xml_path);
+  if (options.battery.enabled) {
+    ValidateBatteryParams(options.battery.given);
+    pack = MergeBatteryParams(pack, options.battery.given);
+    ValidateBatteryParams(pack);
+  }
 
   std::unique_ptr<World> world(new World());
-  world->impl_ = std::make_unique<Impl>(std::move(m), params, geometry, options.environment);
+  world->impl_ = std::make_unique<Impl>(std::move(m), params, geometry, options.environment, pack,
+                                        options.battery.enabled);
+  world->impl_->supply.soc = options.battery.enabled ? pack.initial_soc : 1.0;
   world->impl_->visual = std::move(visual);
   // Start from the model's own initial pose, at rest, motors off.
   world->impl_->Forward();
@@ -265,6 +291,10 @@ std::unique_ptr<World> World::Load(const std::string& room_xml_path, const World
 }
 
 const VehicleParams& World::params() const { return impl_->params; }
+
+const BatteryParams& World::battery_params() const { return impl_->battery_params; }
+
+const BatteryState& World::battery() const { return impl_->supply; }
 
 const RotorArray& World::motor_setpoints() const { return impl_->motors.omega_des; }
 
@@ -308,6 +338,7 @@ void World::ResetOnFloor(double x_m, double y_m, double yaw_rad) {
   s.d->time = 0.0;
   s.Place(settled.p_world_m, settled.q_world_flu, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   mju_zero(s.d->qacc_warmstart, s.m->nv);
+  s.supply.soc = s.battery_enabled ? s.battery_params.initial_soc : 1.0;
   s.environment.Reset();
   s.Forward();
 }
@@ -356,6 +387,9 @@ TruthState World::Truth() const {
 
   t.omega = s.motors.omega;
   t.omega_des = s.motors.omega_des;
+  t.battery_V = s.supply.voltage_V;
+  t.battery_current_A = s.supply.current_A;
+  t.battery_soc = s.supply.soc;
   for (int c = 0; c < s.d->ncon && !t.on_ground; ++c) {
     const mjContact& con = s.d->contact[c];
     t.on_ground = s.m->geom_bodyid[con.geom1] == body || s.m->geom_bodyid[con.geom2] == body;

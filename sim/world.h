@@ -27,6 +27,7 @@
 #include <memory>
 #include <string>
 
+#include "sim/battery.h"
 #include "sim/environment.h"
 #include "sim/model_params.h"
 #include "sim/truth_state.h"
@@ -42,6 +43,9 @@ struct WorldOptions {
   /// vehicle mass instead (mass and inertia scaled together). Geometric items (arm_length,
   /// alpha, h) must still agree with the model's geometry.
   std::map<std::string, double> param_overrides;
+  /// The flight pack (sim/battery.h) or, when not enabled, the ideal supply at the
+  /// model's battery_nominal_voltage_V.
+  BatteryOptions battery;
 };
 
 /// The room and vehicle as a MuJoCo model and data, the rotor-force "plugin" and the
@@ -53,7 +57,8 @@ class World {
   /// puts it (on the floor at the origin for mocap_room.xml), at rest, motors off, t = 0.
   /// Throws ModelError naming the file and the missing or malformed item (also for a
   /// MuJoCo compiler warning, an integrator other than Euler, or a bad override), and
-  /// hexsim::InputError for a timestep outside (0, 0.01] s or bad environment options.
+  /// hexsim::InputError for a timestep outside (0, 0.01] s, bad environment options or
+  /// a bad battery value (the message names the key).
   static std::unique_ptr<World> Load(const std::string& room_xml_path,
                                      const WorldOptions& options = {});
   ~World();
@@ -62,6 +67,11 @@ class World {
 
   /// Vehicle parameters read from the model (read-only).
   const VehicleParams& params() const;
+  /// The flight pack in use: the model's battery numerics with the options' values.
+  const BatteryParams& battery_params() const;
+  /// The supply at the current instant: terminal voltage, current and state of charge
+  /// (the ideal supply: nominal voltage, the current the rotors need at it, SoC 1).
+  const BatteryState& battery() const;
 
   /// Sets the six motor setpoints in motor units; each is clamped to
   /// [motor_min, motor_max] (Gas_Min..Gas_Max), except that a setpoint <= 0 (or NaN)
@@ -83,10 +93,11 @@ class World {
   void SetEnvironment(const EnvironmentOptions& environment);
   /// Places the vehicle at rest with its CoM at `p_world_m` and heading `yaw_rad` (about
   /// world z), all six motors running at ClampSetpoint(omega) with that setpoint, no motor
-  /// failed, gusts restarted. Resets time to 0.
+  /// failed, gusts restarted, the battery at its initial state of charge. Resets time to 0.
   void Reset(const Eigen::Vector3d& p_world_m, double yaw_rad, double omega);
   /// Places the vehicle at rest on its landing gear on the floor at (x, y), motors stopped,
-  /// settled into its contact equilibrium; resets time to 0. Without a floor geom in the
+  /// settled into its contact equilibrium, the battery at its initial state of charge;
+  /// resets time to 0. Without a floor geom in the
   /// model the feet are placed at z = 0 and not settled.
   void ResetOnFloor(double x_m, double y_m, double yaw_rad);
   /// Sets the vehicle's CoM position, attitude and velocities, keeping time, motors and
@@ -95,8 +106,10 @@ class World {
                 const Eigen::Vector3d& v_world_m_s, const Eigen::Vector3d& w_flu_rad_s);
 
   /// Advances one physics step: integrates MuJoCo's accelerations, advances the motors
-  /// (eq. (15), exact) and the gusts, then computes kinematics, contacts, rotor forces and
-  /// accelerations at the new time.
+  /// (eq. (15), exact, toward setpoint x terminal voltage / nominal voltage), the
+  /// battery's state of charge (with the current at the step's start) and the gusts, then
+  /// computes kinematics, contacts, rotor forces, the supply and accelerations at the
+  /// new time.
   void Step();
   /// Steps until time_s() >= t_s (no step if already there). Time is kept as an integer
   /// number of steps, so StepTo(k * timestep_s()) lands exactly on step k.

@@ -45,6 +45,22 @@ int16_t ToS16(double v) {
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
+// The firmware's low-battery check (main.c): every 20 ms; below the threshold it beeps
+// for 6000 ms. Cell counting (LipoDetection): at most 4.3 V per cell, 2 to 6 cells.
+constexpr double kBatteryCheckPeriod_s = 0.020;
+constexpr double kLowBatteryBeep_s = 6.0;
+constexpr int kMaxCellVoltage_0p1V = 43;
+constexpr int kPerCellWarningBelow_0p1V = 50;
+
+// The threshold the firmware derives from UnterspannungsWarnung and the first voltage
+// it measures (counts of 0.1 V), in volts.
+double LowVoltageThreshold_V(int warning_0p1V, int first_voltage_0p1V) {
+  if (warning_0p1V >= kPerCellWarningBelow_0p1V) return warning_0p1V * layout::kVoltageVPerCount;
+  int cells = 2;
+  while (cells < 7 && first_voltage_0p1V >= cells * kMaxCellVoltage_0p1V) ++cells;
+  return cells * warning_0p1V * layout::kVoltageVPerCount;
+}
+
 }  // namespace
 
 ImuTruth ImuTruthFromWorld(const sim::TruthState& truth) {
@@ -52,6 +68,7 @@ ImuTruth ImuTruthFromWorld(const sim::TruthState& truth) {
   t.w_frd_rad_s = sim::FrdFromFlu(truth.w_flu_rad_s);
   t.f_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_flu_m_s2);
   t.omega_unit = truth.omega;
+  t.battery_V = truth.battery_V;
   return t;
 }
 
@@ -131,9 +148,33 @@ void FlightCtrlEmulator::Sense(double t_s, const ImuTruth& truth) {
     imu_.Update(truth.w_frd_rad_s, truth.f_frd_m_s2, truth.omega_unit, dt_s);
     last_imu_s_ = t_s;
     imu_started_ = true;
+    battery_V_ = truth.battery_V;
+    if (!battery_measured_) {
+      low_voltage_threshold_V_ = LowVoltageThreshold_V(params_.low_voltage_warning_0p1V,
+                                                       ToS16(battery_V_ / layout::kVoltageVPerCount));
+      battery_measured_ = true;
+      next_battery_check_s_ = t_s;
+    }
   }
+  CheckBattery(t_s);
   ProcessRx(t_s);
   ServiceSubscriptions(t_s);
+}
+
+void FlightCtrlEmulator::CheckBattery(double t_s) {
+  if (!battery_measured_ || t_s + kTimeEps_s < next_battery_check_s_) return;
+  next_battery_check_s_ += kBatteryCheckPeriod_s;
+  if (next_battery_check_s_ <= t_s) next_battery_check_s_ = t_s + kBatteryCheckPeriod_s;
+  // As main.c: compared in 0.1 V counts; the beeper starts only when idle, the flag
+  // clears only once the voltage is back and the beeping is over.
+  const int voltage_0p1V = ToS16(battery_V_ / layout::kVoltageVPerCount);
+  const int threshold_0p1V = ToS16(low_voltage_threshold_V_ / layout::kVoltageVPerCount);
+  if (voltage_0p1V < threshold_0p1V) {
+    low_battery_ = true;
+    if (t_s >= beep_end_s_) beep_end_s_ = t_s + kLowBatteryBeep_s;
+  } else if (t_s >= beep_end_s_) {
+    low_battery_ = false;
+  }
 }
 
 void FlightCtrlEmulator::OnRxBytes(const uint8_t* data, size_t size, double t_s) {
@@ -292,7 +333,7 @@ mk::DebugOut FlightCtrlEmulator::MakeDebugOut() const {
   d.analog[layout::kHeight] = 0;
   d.analog[layout::kAccZ] = ToS16(imu.f_frd_m_s2.z() * acc_count);
   d.analog[layout::kGas] = ToS16(armed_ ? loop_.gas_in_use_unit() : 0.0);
-  d.analog[layout::kVoltage] = ToS16(params_.battery_voltage_V / layout::kVoltageVPerCount);
+  d.analog[layout::kVoltage] = ToS16(battery_V_ / layout::kVoltageVPerCount);
   for (int i = 0; i < sim::kNumRotors; ++i) d.analog[layout::kMotorIndex[i]] = ToS16(motors_[i]);
   d.analog[layout::kGyroNick] = ToS16(imu.w_frd_rad_s.y() * rate_count);
   d.analog[layout::kGyroRoll] = ToS16(imu.w_frd_rad_s.x() * rate_count);

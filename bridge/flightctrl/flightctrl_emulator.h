@@ -43,14 +43,17 @@ struct TxFrame {
   bool expects_answer = false;   ///< true for V, A and D (docs/lockstep.md)
 };
 
-/// What the IMU senses: true rates and specific force in the board axes (body FRD).
+/// What the board's ADC samples: the IMU's true rates and specific force in the board
+/// axes (body FRD), and the battery voltage at its voltage divider.
 struct ImuTruth {
   Eigen::Vector3d w_frd_rad_s = Eigen::Vector3d::Zero();  ///< body rates p, q, r
   Eigen::Vector3d f_frd_m_s2 = Eigen::Vector3d::Zero();   ///< specific force at the IMU
   sim::RotorArray omega_unit{};                           ///< motor speeds (vibration)
+  double battery_V = 0.0;                                 ///< battery terminal voltage [V]
 };
 
-/// Converts the world's truth (body FLU) to the board axes, body FRD (sim/frames.h).
+/// Converts the world's truth (body FLU) to the board axes, body FRD (sim/frames.h),
+/// with the battery's terminal voltage.
 ImuTruth ImuTruthFromWorld(const sim::TruthState& truth);
 
 /// What the board did with the bytes the PC sent.
@@ -96,7 +99,17 @@ struct FlightCtrlTxCounters {
 ///   line: n = 2 gives about 45 Hz), the first at once when the interval changes, 0
 ///   stops; lapses params.debug_lapse_s after the last `d`. `c` n: the same for `C`
 ///   (board nick, roll and gyro-integrated heading). `D` Status bytes are 0;
-///   ImuSample counts the `D` frames sent (0 for the first), mod 32768.
+///   Voltage is the battery voltage of the last sample; ImuSample counts the `D`
+///   frames sent (0 for the first), mod 32768.
+/// - Low battery, as the firmware's main loop does it every 20 ms (FlightCtrl V0.8x
+///   main.c; fc.h FC_STATUS_LOWBAT): while the measured voltage (0.1 V counts) is below
+///   the warning threshold (params.low_voltage_warning_0p1V, per cell times the cells
+///   counted at the first measurement when < 50), the low-battery flag is set and, if
+///   the beeper is idle, it beeps for 6 s (pattern 0x0300); the flag clears only once
+///   the voltage is back above the threshold and the beeping has ended. The firmware
+///   does nothing else (no automatic descent: that is the NaviCtrl's or the PC's), and
+///   the flag goes to the NaviCtrl over SPI, not into the `D` frame, so the PC sees
+///   only the voltage.
 /// - `b`: taken at once; in force while Config bit 0 is set, the ExternalControl
 ///   setting is > 128 and less than params.external_timeout_s has passed since the
 ///   last accepted PC request of any kind; `B` [Frame] when Frame != 0.
@@ -169,6 +182,13 @@ class FlightCtrlEmulator {
 
   /// True when the motors run (RC armed).
   bool armed() const { return armed_; }
+  /// The firmware's FC_STATUS_LOWBAT: the battery voltage is (or was, while the beeper
+  /// still sounds) below the warning threshold.
+  bool low_battery() const { return low_battery_; }
+  /// True while the board's beeper sounds its low-battery warning.
+  bool beeping() const { return now_s_ < beep_end_s_; }
+  /// The low-voltage warning threshold in force [V]; 0 before the first voltage sample.
+  double low_voltage_threshold_V() const { return low_voltage_threshold_V_; }
   /// True when the last ExternControl is in force at the board's current time.
   bool external_control_active() const { return ExternalActive(now_s_); }
   /// The ExternalControl setting in effect: the fixed value, or for 248-255 the RC
@@ -215,6 +235,8 @@ class FlightCtrlEmulator {
   void Queue(const wire::mk::Message& msg, double t_s);
   // Periodic `D` and `C` frames and the lapse of their subscriptions.
   void ServiceSubscriptions(double t_s);
+  // The 20 ms low-battery check of the firmware's main loop.
+  void CheckBattery(double t_s);
   // Whether the last ExternControl is in force at t_s.
   bool ExternalActive(double t_s) const;
   // Called by the decoder for every accepted frame; t_s is its last byte's arrival.
@@ -238,6 +260,14 @@ class FlightCtrlEmulator {
   RcState rc_;
   StickSetpoint setpoint_;
   sim::RotorArray motors_{};
+
+  // Battery voltage (the last sample) and the low-voltage warning.
+  double battery_V_ = 0.0;
+  bool battery_measured_ = false;
+  double low_voltage_threshold_V_ = 0.0;
+  double next_battery_check_s_ = 0.0;
+  bool low_battery_ = false;
+  double beep_end_s_ = -1.0e300;
 
   // Subscriptions (interval 0 = off).
   double debug_interval_s_ = 0.0;

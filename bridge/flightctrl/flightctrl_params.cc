@@ -38,7 +38,7 @@ void ValidateFlightCtrlParams(const FlightCtrlParams& p) {
   RequireFinite(p.acc_correction_tau_s, "FlightCtrlParams.acc_correction_tau_s");
   RequireFiniteNonNegative(p.acc_correction_window, "FlightCtrlParams.acc_correction_window");
   RequireFinitePositive(p.gravity_m_s2, "FlightCtrlParams.gravity_m_s2");
-  RequireFiniteNonNegative(p.battery_voltage_V, "FlightCtrlParams.battery_voltage_V");
+  RequireWithin(p.low_voltage_warning_0p1V, 0, 247, "FlightCtrlParams.low_voltage_warning_0p1V");
   for (const auto& [index, text] : p.label_overrides) {
     if (index < 0 || index >= static_cast<int>(wire::mk::kAnalogCount) || text.size() > wire::mk::kLabelChars) {
       throw InputError("FlightCtrlParams.label_overrides[" + std::to_string(index) +

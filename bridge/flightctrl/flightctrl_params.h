@@ -77,14 +77,18 @@ struct FlightCtrlParams {
   /// default is that model's value.
   double gravity_m_s2 = 9.81;
 
-  /// Battery voltage reported in the `D` frame [V].
-  double battery_voltage_V = 14.8;
+  /// UnterspannungsWarnung, the low-voltage warning threshold in the firmware's 0.1 V
+  /// units: below 50 it is per cell and the board counts the cells at start (the
+  /// firmware's LipoDetection: the fewest of 2-6 cells of at most 4.3 V each that
+  /// explain the first voltage it measures), from 50 on it is the pack voltage. The
+  /// default, 33, is the firmware's: 3.3 V per cell, 13.2 V for a 4S pack.
+  int low_voltage_warning_0p1V = 33;
 };
 
 /// Throws hexsim::InputError naming the first field that is out of range (baud not
 /// a standard rate, a non-positive period or timeout, Gas_Min >= Gas_Max, a negative or
-/// non-finite gain, ExternalControl outside 0-255, a label override outside 0-31 or
-/// longer than 16 characters).
+/// non-finite gain, ExternalControl outside 0-255, UnterspannungsWarnung outside 0-247,
+/// a label override outside 0-31 or longer than 16 characters).
 void ValidateFlightCtrlParams(const FlightCtrlParams& params);
 
 /// The schema of FlightCtrlParams (bridge/schema/schema.h): a scenario's `flightctrl:`
@@ -109,7 +113,7 @@ void VisitParams(V& v, FlightCtrlParams& p) {
   v.Num("yaw_rate_integral_gain_unit_per_rad", p.yaw_rate_integral_gain_unit_per_rad, 0, kBig);
   v.Num("yaw_limit_unit", p.yaw_limit_unit, 0, 255);
   v.Num("acc_correction_tau_s", p.acc_correction_tau_s, -1, kBig);
-  v.Num("battery_voltage_V", p.battery_voltage_V, 0, 60);
+  v.Int("low_voltage_warning_0p1V", p.low_voltage_warning_0p1V, 0, 247);
 }
 
 }  // namespace hexsim::flightctrl

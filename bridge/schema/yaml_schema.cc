@@ -207,6 +207,19 @@ void YamlReader::BeginSection(const char* key) {
   CheckIsMap(stack_.back());
 }
 
+YamlReader::OptionalKind YamlReader::ReadOptionalKind(const char* key) {
+  const YAML::Node node = ChildOf(stack_.back().node, key, false);
+  if (!Present(node)) return OptionalKind::kAbsent;
+  if (node.IsMap()) return OptionalKind::kMapping;
+  const std::string path = PathOf(key);
+  if (node.IsScalar() && node.Scalar() == "none") {
+    stack_.back().read.insert(key);
+    nodes_.emplace(path, node);
+    return OptionalKind::kNone;
+  }
+  throw ErrorAt(node, path, "expected none or a mapping, got " + Describe(node));
+}
+
 void YamlReader::EndMap() {
   HEXSIM_CHECK(!stack_.empty());
   const MapContext& context = stack_.back();

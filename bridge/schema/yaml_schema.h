@@ -140,6 +140,19 @@ class YamlReader {
   }
   /// Extension: any YAML value, taken as it is (a copy); must be a mapping if present.
   void Raw(const char* key, YAML::Node& value);
+  /// Extension: a section that may instead be the word `none`. A mapping sets `present`
+  /// and is read by body() as Section; `none` clears `present`; an absent key keeps it
+  /// (body() then reads nothing). Anything else is an error.
+  template <class F>
+  void OptionalSection(const char* key, bool& present, F&& body) {
+    const OptionalKind kind = ReadOptionalKind(key);
+    if (kind == OptionalKind::kNone) {
+      present = false;
+      return;
+    }
+    if (kind == OptionalKind::kMapping) present = true;
+    Section(key, body);
+  }
 
   /// Rejects unknown keys of the top-level mapping. Call once, after the visit.
   void Finish();
@@ -155,6 +168,7 @@ class YamlReader {
 
  private:
   static constexpr size_t kAbsent = static_cast<size_t>(-1);
+  enum class OptionalKind { kAbsent, kNone, kMapping };
   struct MapContext {
     YAML::Node node;  // a mapping, or undefined/null when absent
     std::string path;
@@ -162,6 +176,7 @@ class YamlReader {
   };
 
   void BeginSection(const char* key);
+  OptionalKind ReadOptionalKind(const char* key);
   size_t BeginList(const char* key);
   void BeginListElement(const char* key, size_t index);
   size_t BeginRows(const char* key);
@@ -272,6 +287,15 @@ class YamlWriter {
     out_ << YAML::EndMap;
   }
   void Raw(const char* key, const YAML::Node& value);
+  /// `key: none` when not present, else the section.
+  template <class F>
+  void OptionalSection(const char* key, const bool& present, F&& body) {
+    if (!present) {
+      out_ << YAML::Key << key << YAML::Value << "none";
+      return;
+    }
+    Section(key, body);
+  }
 
   /// The YAML text written so far, closed (call once, after the visit).
   std::string Text();
@@ -355,6 +379,11 @@ class ParamLister {
     Add(key, "map", 0, 0, "");
   }
   void Raw(const char* key, const YAML::Node&) { Add(key, "any", 0, 0, ""); }
+  /// Lists the section's keys (the values of the visited struct, present or not).
+  template <class F>
+  void OptionalSection(const char* key, const bool&, F&& body) {
+    Section(key, body);
+  }
 
   /// The parameters listed so far, in declaration order.
   const std::vector<ParamInfo>& params() const { return params_; }

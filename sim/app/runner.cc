@@ -71,6 +71,8 @@ class LockstepRun {
   void Start();
   void StepOnce();
   void ApplyFaults(double t_s);
+  // Writes the board's low-battery flag to the event log when it changes.
+  void LogBoardBattery(double t_s);
   void DeliverDue(double t_s);
   void ReadFromFsw(double t_s, bool* got_bytes);
   void DrainGsLink(double t_s);
@@ -103,6 +105,7 @@ class LockstepRun {
   uint64_t serial_writes_ = 0;
   std::vector<uint8_t> tx_batch_;  // serial bytes due and not yet written
   bool tx_batch_due_ = false;      // tx_batch_ holds a frame that must go out now
+  bool board_low_battery_ = false; // the board's low-battery flag, as last logged
 };
 
 void LockstepRun::Start() {
@@ -192,6 +195,16 @@ void LockstepRun::ApplyFaults(double t_s) {
     }
     events_->Write(t_s, change.starts ? "WARN" : "INFO", DescribeTransition(change));
   }
+}
+
+void LockstepRun::LogBoardBattery(double t_s) {
+  if (fc_->low_battery() == board_low_battery_) return;
+  board_low_battery_ = fc_->low_battery();
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2) << "board low-battery warning "
+       << (board_low_battery_ ? "on" : "off") << ": battery " << world_->battery().voltage_V
+       << " V, threshold " << fc_->low_voltage_threshold_V() << " V";
+  events_->Write(t_s, board_low_battery_ ? "WARN" : "INFO", text.str());
 }
 
 void LockstepRun::CheckFswAlive(double t_s) {
@@ -331,6 +344,7 @@ void LockstepRun::StepOnce() {
   fc_->AfterPhysicsStep(*world_);
   const double t = world_->time_s();
   ApplyFaults(t);
+  LogBoardBattery(t);
 
   // The Cortex stage at the MoCap rate: truth.csv and the Ground Station's input.
   if (t + 1e-9 >= next_cortex_s_) {

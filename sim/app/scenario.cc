@@ -101,6 +101,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Int("seed", s.seed, 0, 1LL << 62);
   v.Section("physics", [&] { v.Num("timestep_s", s.world.timestep_s, 1e-5, 0.01); });
   v.NumMap("vehicle", s.vehicle, -kBig, kBig);
+  v.OptionalSection("battery", s.world.battery.enabled, [&] { VisitParams(v, s.world.battery.given); });
   v.Section("initial", [&] {
     v.Nums("position_ned_m", s.initial.p_ned_m, -kBig, kBig);
     v.Num("psi_rad", s.initial.psi_rad, -kPi, kPi);
@@ -156,6 +157,7 @@ void Check(const Scenario& s, const YamlReader& reader) {
       throw reader.ErrorFor(section, e.what());
     }
   };
+  validate("battery", [&] { sim::ValidateBatteryParams(s.world.battery.given); });
   validate("flightctrl", [&] { flightctrl::ValidateFlightCtrlParams(s.flightctrl); });
   validate("imu", [&] { flightctrl::ValidateImuParams(s.imu); });
   validate("ground_station", [&] { groundstation::Validate(s.ground_station.ground_station); });

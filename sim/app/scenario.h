@@ -57,7 +57,7 @@ struct Scenario {
   std::string description;
   double duration_s = 30.0;
   uint64_t seed = 1;
-  sim::WorldOptions world;                      ///< timestep and environment
+  sim::WorldOptions world;                      ///< timestep, environment and battery
   std::map<std::string, double> vehicle;        ///< overrides of model <custom> parameters
   InitialState initial;
   flightctrl::RcScript rc = DefaultScenarioRc();

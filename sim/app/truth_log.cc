@@ -16,10 +16,10 @@ constexpr const char* kHeader =
     "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,"
     "r_rad_s,omega_1,omega_2,omega_3,omega_4,omega_5,omega_6,omega_des_1,omega_des_2,"
     "omega_des_3,omega_des_4,omega_des_5,omega_des_6,acc_x_m_s2,acc_y_m_s2,"
-    "acc_z_m_s2\n";
+    "acc_z_m_s2,battery_V,battery_current_A,battery_soc\n";
 
-// Column ranges of a row and their formats: time "%.6f", state and specific force
-// "%.9g", motor speeds "%.6g".
+// Column ranges of a row and their formats: time "%.6f", state, specific force and
+// battery "%.9g", motor speeds "%.6g".
 constexpr int kStateFirst = 1, kMotorFirst = 13, kForceFirst = 25;
 
 }  // namespace
@@ -45,6 +45,9 @@ void TruthLog::Write(const sim::TruthState& truth, const groundstation::CortexSa
   // Specific force in body FRD.
   const Eigen::Vector3d f_imu_frd_m_s2 = sim::FrdFromFlu(truth.f_imu_flu_m_s2);
   for (int i = 0; i < 3; ++i) row[c++] = f_imu_frd_m_s2[i];
+  row[c++] = truth.battery_V;
+  row[c++] = truth.battery_current_A;
+  row[c++] = truth.battery_soc;
   taken_.push_back(row);
 }
 

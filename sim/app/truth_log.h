@@ -1,7 +1,7 @@
 // truth.csv: the Cortex stage's noise-free NED truth at the MoCap rate, with
-// the motor speeds and the IMU's specific force, for metrics and plots.
+// the motor speeds, the IMU's specific force and the battery, for metrics and plots.
 //
-// Formatting a row (28 numbers) on the closed loop's thread cost about 5 % of a
+// Formatting a row (31 numbers) on the closed loop's thread cost about 5 % of a
 // lockstep run, so the loop only copies each row's values; a writer thread of the
 // lowest priority (SCHED_IDLE) formats and writes them. Flush() hands the rows so far
 // to that thread without waiting (the loop calls it every simulated second, so a run
@@ -33,8 +33,9 @@ class TruthLog {
   TruthLog(const TruthLog&) = delete;
   TruthLog& operator=(const TruthLog&) = delete;
 
-  /// Takes one row: sim truth (time, motors, specific force in body FLU) and the same
-  /// state in NED (position, ZYX Euler angles, body FRD velocities and rates).
+  /// Takes one row: sim truth (time, motors, specific force in body FLU, battery voltage,
+  /// current and state of charge) and the same state in NED (position, ZYX Euler
+  /// angles, body FRD velocities and rates).
   void Write(const sim::TruthState& truth, const groundstation::CortexSample& ned);
   /// Hands the rows taken so far to the writer thread, which writes and flushes them
   /// soon after; does not wait for it.
@@ -44,7 +45,7 @@ class TruthLog {
   void Close();
 
   /// Columns of a row, in file order (t_s first).
-  static constexpr int kColumns = 28;
+  static constexpr int kColumns = 31;
 
  private:
   using Row = std::array<double, kColumns>;

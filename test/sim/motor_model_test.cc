@@ -36,7 +36,7 @@ TEST(AdvanceMotors, MatchesTheExactSolutionOfEq15) {
   s.omega_des.fill(200.0);
   const double decay = MotorDecay(p, dt);
   for (int n = 1; n <= 200; ++n) {
-    AdvanceMotors(decay, &s);
+    AdvanceMotors(decay, 1.0, &s);
     EXPECT_NEAR(s.omega[0], 200.0 - 100.0 * std::exp(-p.k_m_per_s * n * dt), 1e-9) << n;
   }
 }
@@ -49,7 +49,7 @@ TEST(AdvanceMotors, StepResponseReaches63PercentAtOneOverKm) {
   s.omega_des.fill(180.0);
   const int steps = static_cast<int>(std::lround(1.0 / (p.k_m_per_s * dt)));
   const double decay = MotorDecay(p, dt);
-  for (int n = 0; n < steps; ++n) AdvanceMotors(decay, &s);
+  for (int n = 0; n < steps; ++n) AdvanceMotors(decay, 1.0, &s);
   const double fraction = (s.omega[3] - 50.0) / (180.0 - 50.0);
   EXPECT_NEAR(fraction, 1.0 - std::exp(-1.0), 0.02 * (1.0 - std::exp(-1.0)));
 }
@@ -61,7 +61,7 @@ TEST(AdvanceMotors, FailedMotorSpinsDownOthersUnaffected) {
   s.omega_des.fill(150.0);
   s.failed[2] = true;
   const double decay = MotorDecay(p, 0.001);
-  for (int n = 0; n < 1000; ++n) AdvanceMotors(decay, &s);
+  for (int n = 0; n < 1000; ++n) AdvanceMotors(decay, 1.0, &s);
   EXPECT_NEAR(s.omega[2], 150.0 * std::exp(-20.0), 1e-9);
   EXPECT_DOUBLE_EQ(s.omega[1], 150.0);
 }

@@ -1,4 +1,5 @@
 // Tests sim/world.cc: the MuJoCo HexaKopter in the room against the report's model.
+#include "bridge/wire/check.h"
 #include "bridge/wire/constants.h"
 #include "sim/world.h"
 
@@ -598,6 +599,163 @@ TEST(WorldLoadTest, UnknownOverrideNamesIt) {
   WorldOptions o;
   o.param_overrides = {{"k_f", 1e-4}};
   ExpectModelError([&] { World::Load(DefaultRoomModelPath(), o); }, {"mocap_room.xml", "\"k_f\""});
+}
+
+// --- The battery --------------------------------------------------------------
+
+// The vehicle alone (no floor), the model's pack (or the ideal supply), motors at
+// `omega` in the air.
+std::unique_ptr<World> BatteryWorld(const BatteryOptions& battery, double omega) {
+  WorldOptions o;
+  o.battery = battery;
+  std::unique_ptr<World> w = World::Load(DefaultVehicleModelPath(), o);
+  w->Reset(Vec3(0, 0, 10), 0.0, omega);
+  return w;
+}
+
+BatteryOptions ModelPack() {
+  BatteryOptions b;
+  b.enabled = true;
+  return b;
+}
+
+// The rotors' mechanical power at equal speeds omega, from the model's constants.
+double HoverPower_W(const VehicleParams& p, double omega) {
+  return 6.0 * p.k_M * omega * omega * omega * p.omega_rad_s_per_unit;
+}
+
+// The test's own reading of the per-cell OCV table.
+double TableCellVoltage(const BatteryParams& p, double soc) {
+  for (size_t k = 1; k < p.ocv_cell_V.size(); ++k) {
+    if (soc <= p.ocv_cell_V[k][0]) {
+      const OcvRow& a = p.ocv_cell_V[k - 1];
+      const OcvRow& b = p.ocv_cell_V[k];
+      return a[1] + (soc - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+    }
+  }
+  return p.ocv_cell_V.back()[1];
+}
+
+TEST(WorldBatteryTest, HoverAtConstantThrustDrawsTheCurrentItsPowerPredicts) {
+  testing::MujocoWarningGuard guard;
+  // GIVEN the model's full pack and the six motors at the hover speed
+  const double omega_h = 139.0;
+  const std::unique_ptr<World> w = BatteryWorld(ModelPack(), omega_h);
+  const BatteryParams& b = w->battery_params();
+  // WHEN the pack carries the rotors' mechanical power
+  const double p_mech_W = HoverPower_W(w->params(), omega_h);
+  // THEN the current is P / (eta V) + I_avionics at the terminal voltage, which the test
+  // finds by fixed-point iteration of V = E - I R (within 2 %)
+  const double e_V = b.cells * TableCellVoltage(b, 1.0);
+  double v_V = e_V;
+  for (int k = 0; k < 100; ++k) {
+    v_V = e_V - b.internal_resistance_ohm * (p_mech_W / (b.efficiency * v_V) + b.avionics_current_A);
+  }
+  const double expected_A = p_mech_W / (b.efficiency * v_V) + b.avionics_current_A;
+  const TruthState t = w->Truth();
+  EXPECT_NEAR(t.battery_current_A, expected_A, 0.02 * expected_A);
+  EXPECT_NEAR(t.battery_V, v_V, 1e-6);
+  // A 2 kg hexacopter hovers on 15-20 A from a 4S pack.
+  EXPECT_GT(t.battery_current_A, 15.0);
+  EXPECT_LT(t.battery_current_A, 20.0);
+}
+
+TEST(WorldBatteryTest, VoltageOverA270sHoverFollowsOcvMinusIR) {
+  testing::MujocoWarningGuard guard;
+  // GIVEN the model's full pack and constant hover setpoints
+  const std::unique_ptr<World> w = BatteryWorld(ModelPack(), 139.0);
+  const BatteryParams& b = w->battery_params();
+  const double dt_s = w->timestep_s();
+  // WHEN it hovers 4.5 minutes, the test summing the charge drawn step by step
+  double drawn_C = 0.0;
+  double last_V = w->Truth().battery_V;
+  const int steps = static_cast<int>(std::lround(270.0 / dt_s));
+  for (int k = 1; k <= steps; ++k) {
+    drawn_C += w->battery().current_A * dt_s;
+    w->Step();
+    // Held in place (the thrust of a full pack would climb): the state, not the motors.
+    if (k % 1000 == 0) w->SetState(Vec3(0, 0, 10), Eigen::Quaterniond::Identity(), Vec3::Zero(), Vec3::Zero());
+    if (k % 30000 != 0) continue;
+    // THEN at every 30 s the state of charge is what the current drew, the voltage is
+    // cells OCV(SoC) - I R, and the voltage has fallen
+    const TruthState t = w->Truth();
+    const double soc = 1.0 - drawn_C / (b.capacity_mAh * 3.6);
+    EXPECT_NEAR(t.battery_soc, soc, 1e-9) << t.t_s;
+    EXPECT_NEAR(t.battery_V, b.cells * TableCellVoltage(b, soc) - t.battery_current_A * b.internal_resistance_ohm,
+                1e-6)
+        << t.t_s;
+    EXPECT_LT(t.battery_V, last_V) << t.t_s;
+    last_V = t.battery_V;
+  }
+  // About 1.3 Ah of 5 Ah drawn: a quarter of the pack.
+  EXPECT_NEAR(w->battery().soc, 0.74, 0.03);
+}
+
+TEST(WorldBatteryTest, ThrustPerMotorUnitScalesWithTheSquareOfTheVoltage) {
+  testing::MujocoWarningGuard guard;
+  // GIVEN packs with a flat OCV of 3.5 V and 4.2 V per cell, no resistance, no avionics
+  auto thrust_at = [](double cell_V, double* battery_V, double* omega) {
+    BatteryOptions pack = ModelPack();
+    pack.given.internal_resistance_ohm = 0.0;
+    pack.given.avionics_current_A = 0.0;
+    pack.given.ocv_cell_V = {{0.0, cell_V}, {1.0, cell_V}};
+    const std::unique_ptr<World> w = BatteryWorld(pack, 139.0);
+    // WHEN the motors have followed the same setpoint for 2 s (40 time constants)
+    w->SetMotorSetpoints({139, 139, 139, 139, 139, 139});
+    w->StepTo(2.0);
+    w->SetState(Vec3(0, 0, 10), Eigen::Quaterniond::Identity(), Vec3::Zero(), Vec3::Zero());
+    *battery_V = w->battery().voltage_V;
+    *omega = w->Truth().omega[0];
+    const mjtNum* f = w->data()->xfrc_applied + 6 * mj_name2id(w->model(), mjOBJ_BODY, "hexakopter");
+    return std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  };
+  double v_low = 0, v_high = 0, omega_low = 0, omega_high = 0;
+  const double f_low = thrust_at(3.5, &v_low, &omega_low);
+  const double f_high = thrust_at(4.2, &v_high, &omega_high);
+  // THEN rotor speed is setpoint x V / V_nominal and thrust goes as its square
+  EXPECT_DOUBLE_EQ(v_low, 14.0);
+  EXPECT_DOUBLE_EQ(v_high, 16.8);
+  EXPECT_NEAR(omega_low, 139.0 * 14.0 / 14.8, 1e-9);
+  EXPECT_NEAR(omega_high, 139.0 * 16.8 / 14.8, 1e-9);
+  EXPECT_NEAR(f_low / f_high, (14.0 / 16.8) * (14.0 / 16.8), 1e-9);
+}
+
+TEST(WorldBatteryTest, IdealSupplyKeepsTheNominalVoltageAndTheSetpoint) {
+  testing::MujocoWarningGuard guard;
+  // GIVEN no battery (the default)
+  const std::unique_ptr<World> w = BatteryWorld(BatteryOptions{}, 0.0);
+  w->SetMotorSetpoints({150, 150, 150, 150, 150, 150});
+  // WHEN the motors run for 60 s
+  w->StepTo(60.0);
+  // THEN the supply stays at the model's nominal voltage and the motors reach the setpoint
+  const TruthState t = w->Truth();
+  EXPECT_EQ(t.battery_V, 14.8);
+  EXPECT_EQ(t.battery_soc, 1.0);
+  EXPECT_NEAR(t.omega[0], 150.0, 1e-9);
+  EXPECT_NEAR(t.battery_current_A, HoverPower_W(w->params(), 150.0) / (0.7 * 14.8) + 1.0, 1e-6);
+}
+
+TEST(WorldBatteryTest, BadBatteryValuesAreErrorsNamingTheKey) {
+  testing::MujocoWarningGuard guard;
+  auto rejection = [](const BatteryOptions& b) -> std::string {
+    WorldOptions o;
+    o.battery = b;
+    try {
+      World::Load(DefaultVehicleModelPath(), o);
+    } catch (const hexsim::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  BatteryOptions b = ModelPack();
+  b.given.capacity_mAh = -1.0;
+  EXPECT_NE(rejection(b).find("battery.capacity_mAh"), std::string::npos) << rejection(b);
+  b = ModelPack();
+  b.given.initial_soc = 1.1;
+  EXPECT_NE(rejection(b).find("battery.initial_soc"), std::string::npos) << rejection(b);
+  b = ModelPack();
+  b.given.ocv_cell_V = {{0.0, 3.7}, {0.5, 3.6}, {1.0, 4.2}};
+  EXPECT_NE(rejection(b).find("battery.ocv_cell_V"), std::string::npos) << rejection(b);
 }
 
 }  // namespace

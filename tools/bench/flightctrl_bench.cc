@@ -41,6 +41,7 @@ ImuTruth HoverTruth() {
   t.w_frd_rad_s = Eigen::Vector3d(0.01, -0.02, 0.005);
   t.f_frd_m_s2 = Eigen::Vector3d(0.05, -0.03, -9.81);
   t.omega_unit.fill(138.7);
+  t.battery_V = 14.8;
   return t;
 }
 

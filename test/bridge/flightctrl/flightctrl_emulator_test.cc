@@ -33,6 +33,8 @@ class Board {
                  const ImuParams& imu = NoiseFreeImuParams())
       : emu(p, imu, rc, 1) {
     truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+  truth.battery_V = 14.8;
+    truth.battery_V = 14.8;
     emu.Sense(0.0, truth);
   }
   static RcScript NeverArmed() {
@@ -257,6 +259,57 @@ TEST(FlightCtrlEmulatorTest, DebugContentAtRestFollowsTheLayout) {
     for (uint8_t m : layout::kMotorIndex) EXPECT_EQ(o.analog[m], 0);
     EXPECT_EQ(o.analog[layout::kImuSample], static_cast<int16_t>(i));
   }
+}
+
+TEST(FlightCtrlEmulatorTest, DebugVoltageIsTheSampledBatteryVoltage) {
+  // GIVEN a board whose ADC sees 15.27 V, then 13.64 V
+  Board b;
+  b.truth.battery_V = 15.27;
+  b.Send(mk::DebugRequest{2});
+  b.RunTo(0.1);
+  b.truth.battery_V = 13.64;
+  b.RunTo(0.2);
+  // THEN the D frames it sends carry them in 0.1 V
+  const auto d = b.Sent('D');
+  ASSERT_GE(d.size(), 6u);
+  EXPECT_EQ(Board::As<mk::DebugOut>(d[1]).analog[layout::kVoltage], 153);  // d[0] left before the next sample
+  EXPECT_EQ(Board::As<mk::DebugOut>(d.back()).analog[layout::kVoltage], 136);
+}
+
+TEST(FlightCtrlEmulatorTest, LowBatteryWarningAsTheFirmware) {
+  // GIVEN a 4S pack (14.8 V at the board's first sample, so four cells counted;
+  // UnterspannungsWarnung 33: 3.3 V per cell), at 16.0 V
+  Board b;
+  b.truth.battery_V = 16.0;
+  b.RunTo(1.0);
+  EXPECT_NEAR(b.emu.low_voltage_threshold_V(), 13.2, 1e-12);
+  EXPECT_FALSE(b.emu.low_battery());
+  EXPECT_FALSE(b.emu.beeping());
+  // WHEN it sags to 13.1 V THEN within one 20 ms check the flag is set and it beeps
+  b.truth.battery_V = 13.1;
+  b.RunTo(1.03);
+  EXPECT_TRUE(b.emu.low_battery());
+  EXPECT_TRUE(b.emu.beeping());
+  // WHEN it recovers THEN the flag holds until the 6 s of beeping are over
+  b.truth.battery_V = 14.0;
+  b.RunTo(6.9);
+  EXPECT_TRUE(b.emu.low_battery());
+  b.RunTo(7.1);
+  EXPECT_FALSE(b.emu.beeping());
+  EXPECT_FALSE(b.emu.low_battery());
+}
+
+TEST(FlightCtrlEmulatorTest, LowVoltageWarningOf50OrMoreIsThePackVoltage) {
+  FlightCtrlParams p;
+  p.low_voltage_warning_0p1V = 105;
+  Board b(p);
+  b.truth.battery_V = 12.6;
+  b.RunTo(0.5);
+  EXPECT_NEAR(b.emu.low_voltage_threshold_V(), 10.5, 1e-12);
+  EXPECT_FALSE(b.emu.low_battery());
+  b.truth.battery_V = 10.4;
+  b.RunTo(0.6);
+  EXPECT_TRUE(b.emu.low_battery());
 }
 
 TEST(FlightCtrlEmulatorTest, DebugContentScalesRatesAndForces) {

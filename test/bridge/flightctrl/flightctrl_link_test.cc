@@ -33,6 +33,8 @@ class PtyRig {
  public:
   PtyRig() : emu(FlightCtrlParams{}, NoiseFreeImuParams(), Armed(), 1) {
     truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+  truth.battery_V = 14.8;
+    truth.battery_V = 14.8;
     link = FlightCtrlLink::CreatePty(&emu, &clock_writer);
     client = std::make_unique<wire::SerialPort>(link->device_path(), wire::SerialPortParams{57600});
     emu.Sense(0.0, truth);
@@ -192,6 +194,7 @@ TEST(FlightCtrlLinkTest, FramesNobodyReadsAreDroppedAndCounted) {
   auto link = FlightCtrlLink::CreatePty(&emu);
   ImuTruth truth;
   truth.f_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+  truth.battery_V = 14.8;
   const mk::EncodedFrame d = mk::Encode(mk::DebugRequest{1}, mk::kFcAddress);
   for (long k = 0; k <= 400000 && link->counters().tx_dropped == 0; ++k) {
     const double t = k * kDt_s;

@@ -59,7 +59,6 @@ const Field kNonNegative[] = {
     {"yaw_limit_unit", &FlightCtrlParams::yaw_limit_unit},
     {"integrator_min_gas_unit", &FlightCtrlParams::integrator_min_gas_unit},
     {"acc_correction_window", &FlightCtrlParams::acc_correction_window},
-    {"battery_voltage_V", &FlightCtrlParams::battery_voltage_V},
 };
 
 TEST(FlightCtrlParamsTest, DefaultsAreValidAndThoseOfTheStockBoard) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -155,6 +156,52 @@ TEST(ScenarioTest, DumpHoldsEveryDefault) {
   }
   // A "never" time is left out rather than written as a number no reader takes.
   EXPECT_EQ(dump.find("disarm_s"), std::string::npos) << dump;
+}
+
+TEST(ScenarioTest, BatteryIsNoneByDefaultAndNoneOrAMapping) {
+  // GIVEN no battery key, `battery: none`, and a map of some pack values
+  const Scenario absent = LoadScenario(WriteScenario("b0", "name: b\nduration_s: 3\n"));
+  const Scenario none = LoadScenario(WriteScenario("b1", "name: b\nduration_s: 3\nbattery: none\n"));
+  const Scenario pack = LoadScenario(WriteScenario(
+      "b2", "name: b\nduration_s: 3\nbattery: {capacity_mAh: 2200, initial_soc: 0.6,\n"
+            "  ocv_cell_V: [[0, 3.3], [1, 4.2]]}\n"));
+  // THEN the first two fly the ideal supply, the third the model's pack with those values
+  EXPECT_FALSE(absent.world.battery.enabled);
+  EXPECT_FALSE(none.world.battery.enabled);
+  EXPECT_TRUE(pack.world.battery.enabled);
+  EXPECT_EQ(pack.world.battery.given.capacity_mAh, 2200);
+  EXPECT_EQ(pack.world.battery.given.initial_soc, 0.6);
+  EXPECT_EQ(pack.world.battery.given.cells, 0);  // the model's
+  EXPECT_TRUE(std::isnan(pack.world.battery.given.internal_resistance_ohm));
+  ASSERT_EQ(pack.world.battery.given.ocv_cell_V.size(), 2u);
+  // AND each dump reads back to the same scenario, `none` included
+  for (const Scenario* s : {&absent, &pack}) {
+    // (A dump is compared with the dump of its reload: a scenario without `fsw:` is
+    // written `fsw: {}` once read back.)
+    const Scenario once = LoadScenario(WriteScenario("bdump", DumpScenario(*s)));
+    const std::string dump = DumpScenario(once);
+    const Scenario again = LoadScenario(WriteScenario("bdump2", dump));
+    EXPECT_EQ(DumpScenario(again), dump);
+    EXPECT_EQ(again.world.battery.enabled, s->world.battery.enabled);
+    EXPECT_EQ(again.world.battery.given.ocv_cell_V, s->world.battery.given.ocv_cell_V);
+  }
+  EXPECT_NE(DumpScenario(absent).find("battery: none"), std::string::npos) << DumpScenario(absent);
+  EXPECT_EQ(DumpScenario(pack).find("internal_resistance_ohm"), std::string::npos) << DumpScenario(pack);
+}
+
+TEST(ScenarioTest, BadBatteryValuesNameTheKey) {
+  const std::string head = "name: b\nduration_s: 3\n";
+  std::string e = LoadError(head + "battery: {capacity_mAh: -5000}\n");
+  EXPECT_NE(e.find("battery.capacity_mAh"), std::string::npos) << e;
+  EXPECT_NE(e.find(":3:"), std::string::npos) << e;
+  e = LoadError(head + "battery: {initial_soc: 1.2}\n");
+  EXPECT_NE(e.find("battery.initial_soc"), std::string::npos) << e;
+  e = LoadError(head + "battery: {ocv_cell_V: [[0, 3.8], [0.5, 3.7], [1, 4.2]]}\n");
+  EXPECT_NE(e.find("battery.ocv_cell_V"), std::string::npos) << e;
+  e = LoadError(head + "battery: {cels: 3}\n");
+  EXPECT_NE(e.find("battery.cels"), std::string::npos) << e;
+  e = LoadError(head + "battery: empty\n");
+  EXPECT_NE(e.find("none or a mapping"), std::string::npos) << e;
 }
 
 TEST(ScenarioTest, NoiseFreeImuKeepsKeysGivenBesideIt) {
