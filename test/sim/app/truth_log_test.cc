@@ -44,6 +44,9 @@ Sample RandomSample(std::mt19937_64& rng, double t_s) {
   s.ned.euler_rad = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-2;
   s.ned.v_frd_m_s = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 1e-5;
   s.ned.w_frd_rad_s = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  s.truth.battery_V = 15.0 + u(rng) * 1e-2;
+  s.truth.battery_current_A = 18.0 + u(rng) * 1e-1;
+  s.truth.battery_soc = 0.5 + u(rng) * 1e-3;
   return s;
 }
 
@@ -56,7 +59,9 @@ std::string PrintfLine(const Sample& s) {
   for (double w : s.truth.omega) n += std::snprintf(text + n, sizeof text - n, ",%.6g", w);
   for (double w : s.truth.omega_des) n += std::snprintf(text + n, sizeof text - n, ",%.6g", w);
   const Eigen::Vector3d& f = s.truth.f_imu_flu_m_s2;
-  std::snprintf(text + n, sizeof text - n, ",%.9g,%.9g,%.9g\n", f.x(), -f.y(), -f.z());
+  n += std::snprintf(text + n, sizeof text - n, ",%.9g,%.9g,%.9g", f.x(), -f.y(), -f.z());
+  std::snprintf(text + n, sizeof text - n, ",%.9g,%.9g,%.9g\n", s.truth.battery_V, s.truth.battery_current_A,
+                s.truth.battery_soc);
   return text;
 }
 
