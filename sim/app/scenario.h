@@ -56,7 +56,7 @@ struct Scenario {
   std::string description;
   double duration_s = 30.0;
   uint64_t seed = 1;
-  sim::WorldOptions world;                      ///< timestep, environment, `vehicle:` overrides
+  sim::WorldOptions world;                      ///< timestep, environment, battery, `vehicle:` overrides
   InitialState initial;
   flightctrl::RcScript rc = DefaultScenarioRc();
   flightctrl::FlightCtrlParams flightctrl;
