@@ -100,6 +100,12 @@ struct FlightConfig {
   /// slow or delayed camera can.
   double liftoff_accel_m_s2 = 0.5;
   int liftoff_accel_samples = 5;       ///< IMU samples averaged for liftoff_accel_m_s2
+  /// During a landing (the land segment or a failsafe landing), the mean over
+  /// touchdown_accel_samples IMU samples of the upward body-z specific force beyond the
+  /// thrust per mass the motors give (s k_F sum omega^2 / m, with the estimator's thrust
+  /// scale s) above this is the touchdown: the floor carries the vehicle, motors to idle.
+  double touchdown_accel_m_s2 = 0.5;
+  int touchdown_accel_samples = 5;     ///< IMU samples averaged for touchdown_accel_m_s2
   /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
   /// where the previous one ended, the takeoff where the vehicle stands when armed;
   /// the land's touchdown_d_m is set to the d of that takeoff point when the flight
@@ -231,6 +237,8 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Int("liftoff_fixes", x.liftoff_fixes, 1, 100);
   v.Num("liftoff_accel_m_s2", x.liftoff_accel_m_s2, 0.01, 20);
   v.Int("liftoff_accel_samples", x.liftoff_accel_samples, 1, 1000);
+  v.Num("touchdown_accel_m_s2", x.touchdown_accel_m_s2, 0.01, 20);
+  v.Int("touchdown_accel_samples", x.touchdown_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });
 }
 

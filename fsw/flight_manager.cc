@@ -81,9 +81,25 @@ FlightManager::FixNote FlightManager::NoteCameraFix(double t_img_s, double d_ned
   return note;
 }
 
-FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2) {
+FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2,
+                                                        double f_z_thrust_m_s2) {
   FixNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
+  // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
+  const bool landing = (phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
+                       phase_ == Phase::kFailsafeLand;
+  if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
+    const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
+    recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
+    if (recent_floor_push_m_s2_.size() > window) recent_floor_push_m_s2_.pop_front();
+    double mean = 0.0;
+    for (double push : recent_floor_push_m_s2_) mean += push / static_cast<double>(window);
+    if (recent_floor_push_m_s2_.size() == window && mean >= config_.flight.touchdown_accel_m_s2) {
+      touchdown_ = "touchdown: the floor carries " + Format(mean) + " m/s^2 over " +
+                   std::to_string(window) + " IMU samples, motors to idle";
+    }
+    return note;
+  }
   if (phase_ == Phase::kWait) {
     rest_f_z_sum_m_s2_ += f_z_body_m_s2;
     ++rest_f_z_samples_;
@@ -124,6 +140,8 @@ void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::s
   }
   recent_f_z_.clear();
   last_floor_imu_t_s_ = -1.0;
+  recent_floor_push_m_s2_.clear();
+  touchdown_.clear();
   fixes_above_floor_ = 0;
   phase_ = phase;
   phase_t0_s_ = t_s;
@@ -297,9 +315,10 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       const bool past_touchdown =
           part + 1 == flight_->size() &&
           t_rel - flight_->part_start_s(part) >= (land ? land->touchdown_time_s() : 0.0);
-      if (Landed(t_s, estimate, past_touchdown) ||
+      if (!touchdown_.empty() || Landed(t_s, estimate, past_touchdown) ||
           t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
-        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "landed, motors to idle", &step);
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s,
+              touchdown_.empty() ? "landed, motors to idle" : touchdown_, &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);
@@ -312,9 +331,11 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     case Phase::kFailsafeLand: {
       const double t_rel = t_s - phase_t0_s_;
       out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
-      if (Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||
+      if (!touchdown_.empty() || Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||
           t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
-        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "failsafe landing done, motors to idle", &step);
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s,
+              "failsafe landing done" + (touchdown_.empty() ? ", motors to idle" : ", " + touchdown_),
+              &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);

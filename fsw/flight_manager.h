@@ -71,10 +71,13 @@ class FlightManager {
   /// at the image time of the last fix before them (the vehicle was still on the floor).
   FixNote NoteCameraFix(double t_img_s, double d_ned_m);
   /// Tells the state machine an IMU sample's time and body-z specific force [s, m/s^2,
-  /// FRD: about -g at rest]. While waiting they are averaged; during the takeoff,
-  /// liftoff_accel_samples samples whose mean is liftoff_accel_m_s2 beyond that average
-  /// are the liftoff, dated at the sample before them.
-  FixNote NoteSpecificForce(double t_s, double f_z_body_m_s2);
+  /// FRD: about -g at rest], and the one the motors' thrust alone gives
+  /// (-s k_F sum omega^2 / m). While waiting the measured force is averaged; during the
+  /// takeoff, liftoff_accel_samples samples whose mean is liftoff_accel_m_s2 beyond that
+  /// average are the liftoff, dated at the sample before them; during a landing,
+  /// touchdown_accel_samples samples whose mean is touchdown_accel_m_s2 beyond the
+  /// thrust's are the touchdown: the next Step() sets the motors to idle.
+  FixNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
 
  private:
   enum class Phase { kWait, kFlying, kHold, kFailsafeLand, kBlind, kIdle };
@@ -105,6 +108,8 @@ class FlightManager {
   int rest_f_z_samples_ = 0;
   std::deque<std::pair<double, double>> recent_f_z_;  // (t, f_z) of the latest samples
   double last_floor_imu_t_s_ = -1.0;  // time of the sample before the window
+  std::deque<double> recent_floor_push_m_s2_;  // measured minus thrust specific force, landing
+  std::string touchdown_;             // the touchdown seen by NoteSpecificForce, "" before
   std::unique_ptr<SequenceTrajectory> flight_;   // the configured trajectory
   std::unique_ptr<Trajectory> hold_;             // failsafe hold
   std::unique_ptr<LandingTrajectory> landing_;   // failsafe landing

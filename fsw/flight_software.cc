@@ -235,7 +235,11 @@ std::string App::UseCamera(double t_s, const CameraMeasurement& m) {
 void App::AfterAnswer(double t_s) {
   // The frame's IMU sample; while resting on the floor the filter then restarts where
   // the vehicle rests, on that floor (ground anchor).
-  const FlightManager::FixNote note = flight_.NoteSpecificForce(t_s, frame_imu_.f_body_m_s2[2]);
+  // The body-z specific force the motors' thrust alone gives, with the learned scale.
+  const double f_z_thrust_m_s2 = -thrust_scale_ * config_.vehicle.k_F_N_per_unit2 /
+                                 config_.vehicle.mass_kg * frame_imu_.motors.squaredNorm();
+  const FlightManager::FixNote note =
+      flight_.NoteSpecificForce(t_s, frame_imu_.f_body_m_s2[2], f_z_thrust_m_s2);
   if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);
   if (note.liftoff_t_s >= 0.0) estimator_.ReleaseFloor(note.liftoff_t_s);
   if (!flight_.airborne()) estimator_.HoldOnFloor();

@@ -98,6 +98,12 @@ flight:
   armed_hold_s: 0.5            # armed this long before the takeoff starts
   landed_speed_m_s: 0.1        # vertical speed below this at the floor: touched down
   landed_hold_s: 1.0           # touched down this long: motors to idle
+  liftoff_height_m: 0.05       # takeoff: on the floor until liftoff_fixes camera fixes this far
+  liftoff_fixes: 2             # above the fixes at rest, or until the upward specific force is
+  liftoff_accel_m_s2: 0.5      # this far beyond its value at rest over liftoff_accel_samples
+  liftoff_accel_samples: 5     # IMU samples (docs/estimator.md, the floor)
+  touchdown_accel_m_s2: 0.5    # landing: upward specific force this far beyond the motors'
+  touchdown_accel_samples: 5   # thrust per mass over this many IMU samples: touchdown, motors to idle
   trajectory:                  # takeoff first, land last; each segment starts where the previous ended
     # types and fields: hover {duration_s}; smooth_line {end_ned_m, max_speed_m_s,
     # max_accel_m_s2, hover_before_s, hover_after_s}; takeoff {height_m,

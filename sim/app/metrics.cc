@@ -38,6 +38,13 @@ struct StateColumn {
   bool angle;
 };
 
+// Touchdown metrics: a flight rose more than kFlownM above where it stood; a contact is
+// within kContactM of that floor; a motor below kIdleMotorUnit is at idle (hover is
+// about 140 units).
+constexpr double kFlownM = 0.1;
+constexpr double kContactM = 0.005;
+constexpr double kIdleMotorUnit = 20.0;
+
 // The two-sided 95 % interval of the chi-square distribution with 3 degrees of freedom.
 constexpr double kChi2Dof3Lower95 = 0.2158;
 constexpr double kChi2Dof3Upper95 = 9.3484;
@@ -152,6 +159,48 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
                            {"in_95", nees.empty() ? std::numeric_limits<double>::quiet_NaN()
                                                   : static_cast<double>(inside) / nees.size()},
                            {"samples", stats.samples}};
+  }
+
+  // The touchdown, from truth alone: the floor is where the vehicle stood at the start;
+  // the first contact is the first instant after the highest point within kContactM of
+  // it; then how far it rose again above its lowest point since, while the motors ran,
+  // and how long until every motor setpoint was at idle and how high it was then.
+  {
+    const std::vector<double>& d = truth.Column("d_m");
+    const double floor_d_m = d.front();
+    size_t highest = 0;
+    for (size_t i = 0; i < d.size(); ++i) if (d[i] < d[highest]) highest = i;
+    size_t contact = d.size();
+    if (floor_d_m - d[highest] > kFlownM) {
+      for (size_t i = highest; i < d.size(); ++i) {
+        if (d[i] >= floor_d_m - kContactM) {
+          contact = i;
+          break;
+        }
+      }
+    }
+    if (contact < d.size()) {
+      std::vector<const std::vector<double>*> setpoints;
+      for (int k = 1; k <= 6; ++k) setpoints.push_back(&truth.Column("omega_des_" + std::to_string(k)));
+      double climb_m = 0.0;
+      double lowest_d_m = d[contact];
+      size_t idle = d.size();
+      for (size_t i = contact; i < d.size(); ++i) {
+        if (idle == d.size()) {
+          bool all_idle = true;
+          for (const std::vector<double>* column : setpoints) all_idle = all_idle && (*column)[i] < kIdleMotorUnit;
+          if (all_idle) idle = i;
+        }
+        lowest_d_m = std::max(lowest_d_m, d[i]);
+        if (idle == d.size()) climb_m = std::max(climb_m, lowest_d_m - d[i]);
+      }
+      out["touchdown"]["contact_s"] = t_truth[contact];
+      out["touchdown"]["climb_after_contact_m"] = climb_m;
+      if (idle < d.size()) {
+        out["touchdown"]["idle_after_contact_s"] = t_truth[idle] - t_truth[contact];
+        out["touchdown"]["height_at_idle_m"] = floor_d_m - d[idle];
+      }
+    }
   }
 
   // Tracking error, truth minus reference, over the rows flown in a tracking mode.

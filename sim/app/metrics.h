@@ -47,7 +47,11 @@ struct MetricsOptions {
 /// position (n e d) and the body velocity (u v w), the filter's normalised estimation
 /// error squared on its own variances (estimate.csv's P_ columns): its mean (3 for a
 /// consistent filter) and in_95, the fraction of rows inside chi-square(3)'s two-sided
-/// 95 % interval [0.216, 9.35]. Throws InputError naming the
+/// 95 % interval [0.216, 9.35]. "touchdown" (from truth.csv, for a vehicle that started
+/// on the floor, rose more than 0.1 m and came back within 5 mm of where it stood):
+/// contact_s, the first contact; climb_after_contact_m, the most it rose again above its
+/// lowest point since the contact while the motors ran; idle_after_contact_s and height_at_idle_m, when every
+/// motor setpoint was below 20 units and how far above the floor the vehicle was then. Throws InputError naming the
 /// file when a CSV is missing or malformed.
 nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options);
 

@@ -67,7 +67,7 @@ TEST(HexfswFlightTest, TakesOffHoversAndLandsInTheSimulatedRoom) {
   EXPECT_EQ(modes, (std::vector<std::string>{"wait", "takeoff", "hover", "land", "idle"}));
   const std::string events = ReadFile(rig.dir() + "/log/events.log");
   EXPECT_NE(events.find("armed, takeoff"), std::string::npos);
-  EXPECT_NE(events.find("landed, motors to idle"), std::string::npos);
+  EXPECT_NE(events.find("land -> idle: touchdown: the floor carries"), std::string::npos);
   EXPECT_GT(testing::CountLines(ReadFile(rig.dir() + "/log/camera.csv")), 100u);
 }
 

@@ -102,6 +102,38 @@ TEST_F(MetricsTest, NoVarianceColumnsNoNees) {
   EXPECT_FALSE(ComputeErrorMetrics(dir_, {}).contains("nees"));
 }
 
+TEST_F(MetricsTest, TouchdownFromTruthClimbIdleAndHeight) {
+  // GIVEN a truth that starts on the floor at d = -0.2, rises 1 m, comes down to the
+  // floor at t = 10 s, bounces 8 mm up at 10.2 s, lands again at 10.4 s and cuts its motors
+  // at 10.5 s
+  std::ofstream truth(dir_ + "/truth.csv");
+  truth << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s,omega_des_1,"
+           "omega_des_2,omega_des_3,omega_des_4,omega_des_5,omega_des_6\n";
+  for (int i = 0; i <= 1200; ++i) {
+    const double t = i * 0.01;
+    double d = -0.2;
+    if (t > 1.0 && t < 10.0) d = -0.2 - std::sin(kPi * (t - 1.0) / 9.0);
+    if (t > 10.1 && t < 10.3) d = -0.208;
+    const double omega = t > 0.9 && t < 10.5 ? 140.0 : 8.0;
+    truth << t << ",0,0," << d << ",0,0,0,0,0,0";
+    for (int k = 0; k < 6; ++k) truth << "," << omega;
+    truth << "\n";
+  }
+  truth.close();
+  // WHEN metrics are computed
+  const nlohmann::json m = ComputeErrorMetrics(dir_, {});
+  // THEN the contact is at 10 s, the climb 8 mm, idle 0.5 s later at the floor
+  ASSERT_TRUE(m.contains("touchdown"));
+  EXPECT_NEAR(m["touchdown"]["contact_s"].get<double>(), 10.0, 0.011);
+  EXPECT_NEAR(m["touchdown"]["climb_after_contact_m"].get<double>(), 0.008, 1e-9);
+  EXPECT_NEAR(m["touchdown"]["idle_after_contact_s"].get<double>(), 0.5, 0.011);
+  EXPECT_NEAR(m["touchdown"]["height_at_idle_m"].get<double>(), 0.0, 1e-9);
+}
+
+TEST_F(MetricsTest, NoFlightNoTouchdown) {
+  EXPECT_FALSE(ComputeErrorMetrics(dir_, {}).contains("touchdown"));
+}
+
 TEST_F(MetricsTest, TrackingCountsOnlyTrackingModes) {
   const nlohmann::json m = ComputeErrorMetrics(dir_, {});
   EXPECT_EQ(m["tracking"]["n"]["samples"].get<size_t>(), 300u);
