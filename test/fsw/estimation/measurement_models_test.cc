@@ -23,14 +23,14 @@ StateVec RandomState(std::mt19937_64& rng) {
 StateCov RandomCovariance(std::mt19937_64& rng) {
   std::normal_distribution<double> N(0.0, 0.1);
   StateCov L;
-  for (int i = 0; i < 144; ++i) L(i) = N(rng);
+  for (int i = 0; i < L.size(); ++i) L(i) = N(rng);
   return L * L.transpose() + StateCov::Identity() * 1e-3;
 }
 
 // Numerical dh/dx from innovations: y(x) = z - h(x), so H = -dy/dx.
 template <typename F>
 Eigen::MatrixXd NumericH(F innovation_of, const StateVec& x, int rows) {
-  Eigen::MatrixXd H(rows, 12);
+  Eigen::MatrixXd H(rows, kStateDim);
   const double h = 1e-6;
   for (int j = 0; j < kStateDim; ++j) {
     StateVec xp = x, xm = x;
@@ -64,6 +64,46 @@ TEST(RotorDragAccel, MatchesEq22AndItsJacobian) {
       x, 2);
   EXPECT_LT((m.H - Hn).cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_EQ(m.R_var, p.R_acc_var_m2_s4.head<2>());
+}
+
+TEST(RotorDragThrustAccel, ZRowIsTheScaledThrustPerMassAndXyRowsAreEq22) {
+  // GIVEN random states (thrust scale 0.5..1.5) and unequal rotors
+  EstimatorParams p;
+  p.lambda1_y_N_per_unit_m_s = 0.00012;
+  p.alpha_x_m_s2 = 0.05;
+  p.alpha_y_m_s2 = -0.03;
+  p.R_acc_var_m2_s4 << 0.05, 0.06, 0.07;
+  std::mt19937_64 rng(6);
+  RotorVec omega;
+  omega << 130, 135, 140, 145, 150, 155;
+  const double sum_omega2 = omega.squaredNorm();  // 122375
+  const Eigen::Vector3d z(0.1, -0.2, -9.3);
+  for (int trial = 0; trial < 20; ++trial) {
+    StateVec x = RandomState(rng);
+    x[kThrustScale] = 1.0 + 0.5 * x[kThrustScale];
+    // WHEN linearised with the z row and without it
+    const Linearized<3> m = LinearizeRotorDragThrustAccel(p, x, omega, z);
+    const Linearized<2> xy = LinearizeRotorDragAccel(p, x, omega, z);
+    // THEN rows 0-1 are the rotor-drag model's
+    EXPECT_EQ(m.innovation.head<2>(), xy.innovation);
+    EXPECT_EQ(m.H.topRows<2>(), xy.H);
+    EXPECT_EQ(m.R_var.head<2>(), xy.R_var);
+    // AND the z innovation is z - (-s k_F sum(omega^2) / m), by hand, with variance R[2]
+    EXPECT_NEAR(m.innovation[2], -9.3 + x[kThrustScale] * 0.00017 / 2.0 * sum_omega2, 1e-12);
+    EXPECT_EQ(m.R_var[2], 0.07);
+    // AND H row 2 is -k_F sum(omega^2) / m in the s column, zero elsewhere
+    EXPECT_NEAR(m.H(2, kThrustScale), -0.00017 / 2.0 * sum_omega2, 1e-12);
+    Eigen::RowVectorXd rest = m.H.row(2);
+    rest[kThrustScale] = 0.0;
+    EXPECT_EQ(rest, Eigen::RowVectorXd::Zero(kStateDim));
+    // AND H matches numerical differentiation of the innovation
+    const Eigen::MatrixXd Hn = NumericH(
+        [&](const StateVec& xx) -> Eigen::VectorXd {
+          return LinearizeRotorDragThrustAccel(p, xx, omega, z).innovation;
+        },
+        x, 3);
+    ASSERT_LT((m.H - Hn).cwiseAbs().maxCoeff(), 1e-7) << "trial " << trial;
+  }
 }
 
 TEST(GravityAccel, MatchesRotatedGravityAndItsJacobian) {

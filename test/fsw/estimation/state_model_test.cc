@@ -25,6 +25,7 @@ Point RandomPoint(std::mt19937_64& rng) {
   pt.x.segment<2>(kPhi) *= 0.6;         // roll, pitch within +-0.6 rad
   pt.x[kPsi] *= kPi;
   pt.x.segment<3>(kBx) *= 0.05;         // rad/s
+  pt.x[kThrustScale] = 1.0 + 0.5 * pt.x[kThrustScale];  // 0.5..1.5, off the configured 1
   for (int i = 0; i < 3; ++i) pt.w[i] = 1.5 * U(rng);
   for (int i = 0; i < 6; ++i) pt.omega[i] = 139.0 + 40.0 * U(rng);
   return pt;
@@ -114,6 +115,73 @@ TEST(StateModel, DerivativeMatchesReportEquationsAtAKnownPoint) {
   EXPECT_NEAR(f[kW], 9.81 - 0.00017 / 2.0 * 6 * 139.0 * 139.0, 1e-12);
   EXPECT_NEAR(f[kPsi], 0.5, 1e-12);
   EXPECT_EQ(f.segment<3>(kBx), Eigen::Vector3d::Zero());
+}
+
+TEST(StateModel, ThrustScaleScalesTheThrustTermOfEq11Only) {
+  // GIVEN a tilted, moving, rotating vehicle with unequal rotors, as configured (s = 1)
+  // and with 15 % less thrust per mass (s = 0.85)
+  EstimatorParams params;
+  const StateModel model(params);
+  StateVec x1 = ConfiguredVehicleAtRest();
+  x1.segment<3>(kU) << 0.4, -0.3, 0.2;
+  x1[kPhi] = 0.1;
+  x1[kTheta] = -0.2;
+  x1[kPsi] = 0.7;
+  StateVec x085 = x1;
+  x085[kThrustScale] = 0.85;
+  const Eigen::Vector3d w(0.1, -0.2, 0.3);
+  RotorVec omega;
+  omega << 130, 135, 140, 145, 150, 155;
+  const double thrust_per_mass_m_s2 = params.k_F_N_per_unit2 / params.mass_kg * omega.squaredNorm();
+  // WHEN f and its Jacobians are evaluated at both
+  const StateVec f1 = model.Derivative(x1, w, omega);
+  const StateVec f085 = model.Derivative(x085, w, omega);
+  JacobianA A;
+  JacobianB B;
+  model.Jacobians(x085, w, omega, &A, &B);
+  // THEN only w' differs, by 0.15 of the thrust per mass (the rest of w' is the same)
+  StateVec diff = f085 - f1;
+  EXPECT_NEAR(diff[kW], 0.15 * thrust_per_mass_m_s2, 1e-12);
+  diff[kW] = 0.0;
+  EXPECT_EQ(diff, StateVec::Zero());
+  // AND s itself is constant in the model
+  EXPECT_EQ(f085[kThrustScale], 0.0);
+  EXPECT_EQ(A.row(kThrustScale), Eigen::RowVectorXd::Zero(kStateDim));
+  EXPECT_EQ(B.row(kThrustScale), Eigen::RowVectorXd::Zero(9));
+  // AND dw'/ds is minus the thrust per mass, the only entry of s's column, and dw'/domega_i
+  // is -2 s k_F omega_i / m
+  EXPECT_NEAR(A(kW, kThrustScale), -thrust_per_mass_m_s2, 1e-12);
+  StateVec column = A.col(kThrustScale);
+  column[kW] = 0.0;
+  EXPECT_EQ(column, StateVec::Zero());
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(B(kW, kM1 + i),
+                -2.0 * 0.85 * params.k_F_N_per_unit2 / params.mass_kg * omega[i], 1e-12);
+  }
+}
+
+TEST(StateModel, ThrustScaledHoverIsAnEquilibrium) {
+  // GIVEN a level vehicle at rest with s = 0.85 and every rotor at its hover speed
+  // sqrt(m g / (6 s k_F)), faster than the configured vehicle's
+  EstimatorParams params;
+  const StateModel model(params);
+  const double omega_h = std::sqrt(params.mass_kg * params.gravity_m_s2 /
+                                   (6 * 0.85 * params.k_F_N_per_unit2));
+  InputVec u = InputVec::Zero();
+  u.tail<6>().setConstant(omega_h);
+  StateVec x = ConfiguredVehicleAtRest();
+  x[kThrustScale] = 0.85;
+  const StateVec x0 = x;
+  RotorVec omega = RotorVec::Zero();
+  // WHEN predicted for 1 s
+  model.Predict(1.0, 40, u, &x, nullptr, &omega);
+  // THEN it stays put, while at the configured vehicle's hover speed it would sink
+  EXPECT_LT((x - x0).norm(), 1e-9);
+  u.tail<6>().setConstant(std::sqrt(params.mass_kg * params.gravity_m_s2 /
+                                    (6 * params.k_F_N_per_unit2)));
+  x = x0;
+  model.Predict(1.0, 40, u, &x, nullptr, &omega);
+  EXPECT_NEAR(x[kW], 0.15 * params.gravity_m_s2, 1e-9);  // down, at 0.15 g for 1 s
 }
 
 TEST(StateModel, HoverIsAnEquilibrium) {
