@@ -324,18 +324,15 @@ void Estimator::PredictSpan(double dt_s, const InputVec& u, StateVec* x, StateCo
   model_.Predict(dt_s, params_.substeps * pieces, u, x, P, omega);
 }
 
-void Estimator::Constrain(double t_s, StateVec* x_io, StateCov* P) const {
+void Estimator::Constrain(double t_s, StateVec* x_io) const {
   StateVec& x = *x_io;
   x[kThrustScale] = std::clamp(x[kThrustScale], params_.thrust_scale_min, params_.thrust_scale_max);
   // NED down velocity = third row of eq. (14) times (u, v, w).
   const Eigen::Vector3d down_in_body(-std::sin(x[kTheta]), std::sin(x[kPhi]) * std::cos(x[kTheta]),
                                      std::cos(x[kPhi]) * std::cos(x[kTheta]));
   const double v_down_m_s = down_in_body.dot(x.segment<3>(kU));
-  // Held on the floor: no vertical motion, the thrust scale a known constant.
-  if (HeldAt(t_s)) {
-    x.segment<3>(kU) -= v_down_m_s * down_in_body;
-    if (P != nullptr) FixThrustScale(P);
-  }
+  // Held on the floor: no vertical motion.
+  if (HeldAt(t_s)) x.segment<3>(kU) -= v_down_m_s * down_in_body;
   // Ground contact: the vehicle cannot be below the floor nor move down into it.
   if (!(x[kD] > floor_d_m_)) return;
   x[kD] = floor_d_m_;
@@ -355,7 +352,7 @@ EstimatorOutput Estimator::PredictOutput(const ImuSample& sample) const {
   RotorVec omega = newest.omega_lag;
   PredictSpan(dt_s, newest.u, &x, nullptr, &omega);
   if (!x.allFinite()) return lost;
-  Constrain(sample.t_s, &x, nullptr);
+  Constrain(sample.t_s, &x);
   out.t_s = sample.t_s;
   out.x = x;
   out.w_body_rad_s = sample.w_body_rad_s - x.segment<3>(kBx);
@@ -412,6 +409,7 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
       if (!inside) break;
       if (cam.t_img_s > t) PredictSpan(cam.t_img_s - t, rec.u, &x, &P, &omega);
       t = cam.t_img_s;
+      if (HeldAt(t)) FixThrustScale(&P);
       Eigen::Vector4d innovation;
       cam.result = FuseCamera(&cam, &x, &P, &innovation);
       if (!cam.evaluated) NoteFirstCameraResult(&cam, innovation);
@@ -428,6 +426,10 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
     ImuRecord& next = history_.at(j + 1);
     PredictSpan(t_end - t, rec.u, &x, &P, &omega);
     t = t_end;
+    // Held: the thrust scale is a known constant before each update (the prediction's
+    // process noise on s would otherwise correlate it with the rest and let the update
+    // move it).
+    if (HeldAt(t)) FixThrustScale(&P);
 
     // Accelerometer update at t_j+1, eq. (21)-(22) or the traditional model.
     const RotorVec omega_now = model_.RotorSpeeds(omega, next.u.tail<6>());
@@ -454,7 +456,7 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
         if (result == UpdateResult::kSingular) ++counters_.acc_singular;
       }
     }
-    Constrain(t_end, &x, &P);
+    Constrain(t_end, &x);
     // Off the floor from here: the thrust scale is learned again, from its P0.
     if (HeldAt(rec.t_s) && !HeldAt(t_end)) {
       FixThrustScale(&P);

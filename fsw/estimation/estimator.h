@@ -210,8 +210,8 @@ class Estimator {
   void PredictSpan(double dt_s, const InputVec& u, StateVec* x, StateCov* P,
                    RotorVec* omega) const;
   // The constraints on `x` at time `t_s`: the ground contact of SetFloor, the floor
-  // hold and the thrust-scale bounds; with P, the hold's zero thrust-scale covariance.
-  void Constrain(double t_s, StateVec* x, StateCov* P) const;
+  // hold's zero vertical velocity and the thrust-scale bounds.
+  void Constrain(double t_s, StateVec* x) const;
   // True when the floor hold applies at `t_s`.
   bool HeldAt(double t_s) const { return t_s >= hold_from_s_ && t_s < hold_until_s_; }
   UpdateResult FuseCamera(CameraRecord* cam, StateVec* x, StateCov* P,
