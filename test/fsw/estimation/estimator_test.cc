@@ -724,5 +724,207 @@ TEST(EstimatorParamsCheck, ConstructorRejectsBadParameters) {
   }
 }
 
+// --- The thrust scale s: learned in the air, a known constant while held on the floor ---
+
+// The NED down velocity of state x: the third row of eq. (14) times (u, v, w).
+double DownVelocity(const StateVec& x) {
+  const Eigen::Vector3d down_in_body(-std::sin(x[kTheta]), std::sin(x[kPhi]) * std::cos(x[kTheta]),
+                                     std::cos(x[kPhi]) * std::cos(x[kTheta]));
+  return down_in_body.dot(x.segment<3>(kU));
+}
+
+// True when P's thrust-scale row and column are zero but for `diagonal` on the diagonal.
+bool ThrustScaleRowIs(const StateCov& P, double diagonal) {
+  StateCov Q = P;
+  if (Q(kThrustScale, kThrustScale) != diagonal) return false;
+  Q(kThrustScale, kThrustScale) = 0.0;
+  return Q.row(kThrustScale).isZero(0.0) && Q.col(kThrustScale).isZero(0.0);
+}
+
+// The result of running a filter over a hover of SensorSim's truth.
+struct ThrustScaleRun {
+  double s_true = 0.0;       // the truth's thrust scale at the end
+  double s_est = 0.0;        // the filter's
+  double P_s = 0.0;          // the filter's variance of s
+  double max_p_error_m = 0;  // largest position error over the run
+  EstimatorCounters counters;
+};
+
+// A filter started at the truth but for s = 1, flown over `duration_s` of a hover whose
+// truth has thrust scale `s_true`, camera 10 Hz delayed 0.29 s.
+ThrustScaleRun RunThrustScaleHover(double s_true, uint64_t seed, double duration_s) {
+  const EstimatorParams params;
+  SensorSimParams sp;
+  sp.model = params;
+  sp.seed = seed;
+  StateVec x0 = HoverTruth();
+  x0[kThrustScale] = s_true;
+  SensorSim sim(sp, x0);
+  StateVec x0_est = x0;
+  x0_est[kThrustScale] = 1.0;
+  Estimator est(params);
+  est.InitializeAt(sim.imu(), x0_est, params.P0_diag.asDiagonal());
+  ThrustScaleRun run;
+  while (sim.time_s() < duration_s) {
+    sim.Step();
+    est.AddImu(sim.imu());
+    for (const DeliveredCamera& c : sim.TakeArrivedCameras()) est.AddCamera(c.fix);
+    run.max_p_error_m = std::max(
+        run.max_p_error_m, (est.state().segment<3>(kN) - sim.truth().segment<3>(kN)).norm());
+  }
+  run.s_true = sim.truth()[kThrustScale];
+  run.s_est = est.state()[kThrustScale];
+  run.P_s = est.covariance()(kThrustScale, kThrustScale);
+  run.counters = est.counters();
+  return run;
+}
+
+TEST(EstimatorThrustScale, LearnsAVehicleWithLessOrMoreThrustThanConfigured) {
+  // GIVEN hovers of vehicles with 15 % less and 15 % more thrust per mass than
+  // configured (s = 0.85, 1.15), 20 seeds each, the filter starting at s = 1; and the
+  // same hovers of the configured vehicle (s = 1), same noise
+  constexpr int kSeeds = 20;
+  for (const double s_true : {0.85, 1.15}) {
+    double nees_sum = 0.0;
+    for (int seed = 0; seed < kSeeds; ++seed) {
+      // WHEN it runs for 10 s
+      const ThrustScaleRun run = RunThrustScaleHover(s_true, 300 + seed, 10.0);
+      const ThrustScaleRun matched = RunThrustScaleHover(1.0, 300 + seed, 10.0);
+      // THEN s is within 0.01 of the truth and no camera fix was gated
+      EXPECT_NEAR(run.s_est, run.s_true, 0.01) << "s " << s_true << " seed " << seed;
+      EXPECT_EQ(run.counters.camera_gated, matched.counters.camera_gated) << "seed " << seed;
+      EXPECT_EQ(run.counters.camera_fused, matched.counters.camera_fused) << "seed " << seed;
+      EXPECT_LE(run.counters.camera_gated, 1u);
+      // AND the position strays no further from the truth than for the configured
+      // vehicle (this script's hover strays up to about 0.18 m during the first second)
+      EXPECT_LT(run.max_p_error_m, matched.max_p_error_m + 0.005) << "seed " << seed;
+      EXPECT_LT(run.max_p_error_m, 0.2);
+      // AND P(s, s) has shrunk from P0 to below 0.01^2
+      EXPECT_LT(run.P_s, 1e-4);
+      nees_sum += (run.s_est - run.s_true) * (run.s_est - run.s_true) / run.P_s;
+    }
+    // AND the NEES of s averaged over the seeds lies inside the two-sided 99 % interval
+    // of chi2(20) / 20 (a consistent filter)
+    const double nees_mean = nees_sum / kSeeds;
+    std::printf("thrust scale %.2f: NEES of s over %d seeds %.2f\n", s_true, kSeeds, nees_mean);
+    EXPECT_GT(nees_mean, 7.43 / kSeeds);
+    EXPECT_LT(nees_mean, 40.0 / kSeeds);
+  }
+}
+
+TEST(EstimatorThrustScale, HeldOnTheFloorSIsAConstantAndTheVehicleDoesNotMoveVertically) {
+  // GIVEN a filter of a tilted vehicle resting on the floor with s = 0.9, held there
+  EstimatorParams params;
+  Estimator est(params);
+  const Eigen::Vector3d gyro(0.002, -0.001, 0.003);
+  StateVec x = ConfiguredVehicleAtRest();
+  x[kPhi] = 0.05;
+  x[kTheta] = -0.03;
+  x[kThrustScale] = 0.9;
+  est.InitializeAt(RestingSample(0.0, 0.05, -0.03, gyro), x, params.P0_diag.asDiagonal());
+  est.HoldOnFloor();
+  ASSERT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0));
+  // WHEN the motors ramp from idle to well above hover (the floor carrying what the rotors
+  // do not, the accelerometers reading gravity), with delayed camera fixes at rest
+  const uint64_t replays_before = est.counters().replays;
+  for (int i = 1; i <= 120; ++i) {
+    ImuSample s = RestingSample(0.025 * i, 0.05, -0.03, gyro);
+    s.motors.setConstant(8.0 + 1.6 * i);  // up to 200
+    ASSERT_EQ(est.AddImu(s), ImuStatus::kProcessed);
+    if (i % 4 == 0) {
+      CameraFix fix;
+      fix.t_img_s = s.t_s - 0.1012;
+      est.AddCamera(fix);
+    }
+    // THEN after every step s is exactly 0.9, its covariance row and column exactly zero,
+    // and the NED vertical velocity zero
+    ASSERT_EQ(est.state()[kThrustScale], 0.9) << "t " << s.t_s;
+    ASSERT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0)) << "t " << s.t_s;
+    ASSERT_NEAR(DownVelocity(est.state()), 0.0, 1e-12) << "t " << s.t_s;
+  }
+  // AND every fix but the first (older than the filter) was fused through a replay
+  EXPECT_EQ(est.counters().camera_stale, 1u);
+  EXPECT_EQ(est.counters().camera_fused, 29u);
+  EXPECT_EQ(est.counters().replays, replays_before + 29);
+  // AND HoldOnFloor while held changes nothing
+  const StateVec x_held = est.state();
+  est.HoldOnFloor();
+  EXPECT_EQ(est.state(), x_held);
+
+  // WHEN released at the newest instant
+  est.ReleaseFloor(est.time_s());
+  // THEN the filter replayed once and P(s, s) restarts at P0, the rest of s's row zero
+  EXPECT_EQ(est.counters().replays, replays_before + 30);
+  EXPECT_TRUE(ThrustScaleRowIs(est.covariance(), params.P0_diag[kThrustScale]));
+  // AND a second release changes nothing
+  est.ReleaseFloor(est.time_s());
+  EXPECT_EQ(est.counters().replays, replays_before + 30);
+}
+
+TEST(EstimatorThrustScale, HoldSurvivesInitializeAt) {
+  // GIVEN a filter held on the floor before it is initialised
+  EstimatorParams params;
+  Estimator est(params);
+  est.HoldOnFloor();
+  // WHEN it is initialised with a full P0, and again after a few samples
+  est.InitializeAt(HoverSample(0.0), ConfiguredVehicleAtRest(), params.P0_diag.asDiagonal());
+  // THEN the thrust scale's covariance row and column are zero
+  EXPECT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0));
+  for (int i = 1; i <= 4; ++i) est.AddImu(HoverSample(0.025 * i));
+  EXPECT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0));
+  est.InitializeAt(HoverSample(0.2), ConfiguredVehicleAtRest(), params.P0_diag.asDiagonal());
+  EXPECT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0));
+  // AND an unheld filter keeps P0 there
+  Estimator free(params);
+  free.InitializeAt(HoverSample(0.0), ConfiguredVehicleAtRest(), params.P0_diag.asDiagonal());
+  EXPECT_TRUE(ThrustScaleRowIs(free.covariance(), params.P0_diag[kThrustScale]));
+}
+
+TEST(EstimatorThrustScale, ReleasedAfterTheLiftoffSIsLearnedFromTheLastInstantOnTheFloor) {
+  // GIVEN a still hover of a vehicle with s = 0.85 seen by a filter held at s = 1 for 2 s
+  // (as if on the floor)
+  const EstimatorParams params;
+  SensorSimParams sp;
+  sp.model = params;
+  sp.seed = 77;
+  sp.motor_amp_units = 0.0;  // no collective excitation: the truth keeps its height
+  StateVec x0 = HoverTruth();
+  x0[kThrustScale] = 0.85;
+  SensorSim sim(sp, x0);
+  StateVec x0_est = x0;
+  x0_est[kThrustScale] = 1.0;
+  Estimator est(params);
+  est.HoldOnFloor();
+  est.InitializeAt(sim.imu(), x0_est, params.P0_diag.asDiagonal());
+  while (sim.time_s() < 2.0) {
+    sim.Step();
+    est.AddImu(sim.imu());
+    for (const DeliveredCamera& c : sim.TakeArrivedCameras()) est.AddCamera(c.fix);
+    ASSERT_EQ(est.state()[kThrustScale], 1.0);
+    ASSERT_NEAR(DownVelocity(est.state()), 0.0, 1e-12);
+  }
+  // WHEN released with the liftoff at 1.5 s, and run for 10 s more
+  const uint64_t replays_before = est.counters().replays;
+  est.ReleaseFloor(1.5);
+  // THEN it replays once from there, learning s at once from the z accelerometer
+  EXPECT_EQ(est.counters().replays, replays_before + 1);
+  EXPECT_LT(est.state()[kThrustScale], 0.9);
+  const double P_s_released = est.covariance()(kThrustScale, kThrustScale);
+  EXPECT_GT(P_s_released, 0.0);
+  EXPECT_LT(P_s_released, params.P0_diag[kThrustScale]);
+  const uint64_t gated_before = est.counters().camera_gated;
+  while (sim.time_s() < 12.0) {
+    sim.Step();
+    est.AddImu(sim.imu());
+    for (const DeliveredCamera& c : sim.TakeArrivedCameras()) est.AddCamera(c.fix);
+  }
+  // AND after 10 s s is within 0.01 of the truth, with no fix gated since the release
+  // and the position as close to the truth as the configured vehicle's in this script
+  // (LearnsAVehicleWithLessOrMoreThrustThanConfigured)
+  EXPECT_NEAR(est.state()[kThrustScale], sim.truth()[kThrustScale], 0.01);
+  EXPECT_EQ(est.counters().camera_gated, gated_before);
+  EXPECT_LT((est.state().segment<3>(kN) - sim.truth().segment<3>(kN)).norm(), 0.1);
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

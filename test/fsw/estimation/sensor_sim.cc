@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/constants.h"
 
 namespace hexsim::fsw::testsupport {
@@ -18,7 +19,8 @@ SensorSimParams WithSetpointMotors(SensorSimParams p) {
 
 SensorSim::SensorSim(const SensorSimParams& params, const StateVec& x0_truth)
     : params_(WithSetpointMotors(params)), model_(params_.model), rng_(params_.seed),
-      x_(x0_truth) {
+      x_(x0_truth), hover_thrust_scale_(x0_truth[kThrustScale]) {
+  HEXSIM_CHECK(hover_thrust_scale_ > 0.0);
   MakeImuSample();
 }
 
@@ -39,7 +41,9 @@ void SensorSim::MakeImuSample() {
   rate_true_ << params_.attitude_amp_rad * wa * std::cos(wa * t_s_),
       params_.attitude_amp_rad * 0.7 * wa * std::cos(0.7 * wa * t_s_),
       params_.yaw_rate_amp_rad_s * std::sin(0.5 * wa * t_s_);
-  const double omega_hover = std::sqrt(m.mass_kg * m.gravity_m_s2 / (6.0 * m.k_F_N_per_unit2));
+  // Hover speed of the true vehicle: its thrust per omega^2 is s k_F with its initial s.
+  const double omega_hover =
+      std::sqrt(m.mass_kg * m.gravity_m_s2 / (6.0 * hover_thrust_scale_ * m.k_F_N_per_unit2));
   omega_true_.setConstant(omega_hover + params_.motor_amp_units * std::sin(wm * t_s_));
 
   // Measured input: held-input noise of variance G / dt gives B G B^T dt per interval.

@@ -41,7 +41,10 @@ struct DeliveredCamera {
 /// Steps the scripted world one IMU period at a time.
 class SensorSim {
  public:
-  /// Starts the truth at `x0_truth` at time 0; the first IMU sample is for t = 0.
+  /// Starts the truth at `x0_truth` at time 0; the first IMU sample is for t = 0. The
+  /// motors oscillate about the hover speed of the truth's initial thrust scale
+  /// x0_truth[kThrustScale] (> 0, checked, aborts), so a vehicle with less thrust than
+  /// configured hovers too, on faster rotors.
   SensorSim(const SensorSimParams& params, const StateVec& x0_truth);
 
   /// The IMU sample at the current time.
@@ -69,6 +72,7 @@ class SensorSim {
   std::normal_distribution<double> normal_{0.0, 1.0};
   double t_s_ = 0.0;
   StateVec x_;
+  double hover_thrust_scale_;  // the truth's initial thrust scale, for the hover speed
   Eigen::Vector3d rate_true_ = Eigen::Vector3d::Zero();  // held over the interval
   RotorVec omega_true_ = RotorVec::Zero();               // held over the interval
   ImuSample imu_;
