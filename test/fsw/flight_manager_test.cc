@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -219,6 +220,157 @@ TEST(FlightManagerTest, RestingWhileWaitingAndAfterALanding) {
   const FlightStep step = FlyUntil(60.0, &manager, &vehicle, &t);
   ASSERT_EQ(step.mode, FlightMode::kIdle);
   EXPECT_TRUE(manager.resting());
+}
+
+// --- The liftoff: the takeoff counts as on the floor until the vehicle is seen leaving it ---
+
+// A board armed from t = 0 with the vehicle resting: the manager waits for armed_hold_s.
+class LiftoffTest : public ::testing::Test {
+ protected:
+  // Steps the state machine at *t and advances it one frame.
+  FlightStep Frame() {
+    vehicle.estimate.t_s = t;
+    const FlightStep step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+    t += kDt;
+    return step;
+  }
+  // Frames until the takeoff starts; the mode then is takeoff.
+  void WaitForTakeoff() {
+    while (Frame().mode == FlightMode::kWait) ASSERT_LT(t, 2.0);
+  }
+  const FswConfig config = ParseConfig("", "default");
+  FlightManager manager{config};
+  ScriptedVehicle vehicle;
+  double t = 0.0;
+};
+
+TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
+  // GIVEN a wait with body-z specific forces alternating -9.51 and -10.11 m/s^2 (mean
+  // -9.81, the last -10.11) and non-finite samples among them
+  ASSERT_EQ(config.flight.liftoff_accel_m_s2, 0.5);
+  ASSERT_EQ(config.flight.liftoff_accel_samples, 5);
+  EXPECT_TRUE(manager.resting());
+  EXPECT_FALSE(manager.airborne());
+  for (int i = 0; i < 10; ++i) {
+    const FlightManager::FixNote note = manager.NoteSpecificForce(t, i % 2 ? -10.11 : -9.51);
+    EXPECT_TRUE(note.event.empty());
+    EXPECT_EQ(note.liftoff_t_s, -1.0);
+    manager.NoteSpecificForce(t, std::nan(""));
+    manager.NoteSpecificForce(std::nan(""), -30.0);
+    manager.NoteSpecificForce(t, -INFINITY);
+    Frame();
+  }
+  // WHEN the takeoff starts
+  WaitForTakeoff();
+  // THEN the vehicle is neither resting nor airborne
+  EXPECT_FALSE(manager.resting());
+  EXPECT_FALSE(manager.airborne());
+  // WHEN 30 samples come 0.45 m/s^2 beyond the rest mean (0.05 short of the threshold),
+  // then floor samples
+  double t_f = t;
+  for (int i = 0; i < 30; ++i, t_f += 0.001) {
+    const FlightManager::FixNote note = manager.NoteSpecificForce(t_f, -9.81 - 0.45);
+    // THEN there is no liftoff
+    ASSERT_TRUE(note.event.empty());
+    ASSERT_EQ(note.liftoff_t_s, -1.0);
+  }
+  for (int i = 0; i < 10; ++i, t_f += 0.001) manager.NoteSpecificForce(t_f, -9.81);
+  const double last_floor_t_s = t_f - 0.001;
+  EXPECT_FALSE(manager.airborne());
+  // WHEN samples come 0.6 m/s^2 beyond the rest mean (a NaN among them): the window's
+  // mean excess is 0.12 per sample, 0.6 at the fifth
+  FlightManager::FixNote note;
+  int high = 0;
+  while (note.liftoff_t_s < 0.0 && high < 10) {
+    note = manager.NoteSpecificForce(t_f, -9.81 - 0.6);
+    ++high;
+    t_f += 0.001;
+    if (high == 2) {
+      EXPECT_EQ(manager.NoteSpecificForce(t_f, std::nan("")).liftoff_t_s, -1.0);
+    }
+  }
+  // THEN the fifth is the liftoff, dated at the floor sample before the window
+  EXPECT_EQ(high, 5);
+  EXPECT_DOUBLE_EQ(note.liftoff_t_s, last_floor_t_s);
+  EXPECT_NE(note.event.find("liftoff: upward specific force 0.600 m/s^2"), std::string::npos)
+      << note.event;
+  EXPECT_NE(note.event.find("over 5 IMU samples"), std::string::npos) << note.event;
+  EXPECT_TRUE(manager.airborne());
+  EXPECT_FALSE(manager.resting());
+  // AND there is only one liftoff
+  EXPECT_EQ(manager.NoteSpecificForce(t_f, -15.0).liftoff_t_s, -1.0);
+  EXPECT_TRUE(manager.airborne());
+  // AND the flight goes on in the air until the landing's idle, which is on the floor again
+  FlightStep step = Frame();
+  EXPECT_TRUE(step.motors_on);
+  while (step.mode != FlightMode::kIdle && t < 60.0) {
+    step = Frame();
+    if (step.mode != FlightMode::kIdle) {
+      ASSERT_TRUE(manager.airborne()) << t;
+    }
+  }
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_FALSE(manager.airborne());
+}
+
+TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheRestMeanAreTheLiftoff) {
+  // GIVEN a wait with camera fixes alternating d = +0.02 and -0.06 m (mean -0.02, the
+  // first +0.02, the last -0.06) and non-finite ones among them
+  ASSERT_EQ(config.flight.liftoff_height_m, 0.05);
+  ASSERT_EQ(config.flight.liftoff_fixes, 2);
+  for (int i = 0; i < 10; ++i) {
+    const FlightManager::FixNote note = manager.NoteCameraFix(t - 0.29, i % 2 ? -0.06 : 0.02);
+    EXPECT_TRUE(note.event.empty());
+    EXPECT_EQ(note.liftoff_t_s, -1.0);
+    manager.NoteCameraFix(t - 0.29, std::nan(""));
+    manager.NoteCameraFix(std::nan(""), -5.0);
+    Frame();
+  }
+  WaitForTakeoff();
+  EXPECT_FALSE(manager.airborne());
+  // WHEN fixes come 0.045 m above the rest mean (above the first fix by 0.085), one
+  // 0.055 m above it (above the last by only 0.015) followed by one at the floor, and
+  // a NaN between two high ones
+  double t_img = t;
+  for (int i = 0; i < 5; ++i, t_img += 0.1) {
+    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.065).liftoff_t_s, -1.0);
+  }
+  EXPECT_EQ(manager.NoteCameraFix(t_img, -0.075).liftoff_t_s, -1.0);
+  t_img += 0.1;
+  const double floor_fix_t_s = t_img;
+  EXPECT_EQ(manager.NoteCameraFix(floor_fix_t_s, -0.02).liftoff_t_s, -1.0);
+  t_img += 0.1;
+  // THEN the floor fix reset the count: the next high fix is the first again
+  EXPECT_EQ(manager.NoteCameraFix(t_img, -0.075).liftoff_t_s, -1.0);
+  EXPECT_FALSE(manager.airborne());
+  t_img += 0.1;
+  EXPECT_EQ(manager.NoteCameraFix(t_img, std::nan("")).liftoff_t_s, -1.0);
+  t_img += 0.1;
+  // AND the second consecutive high fix is the liftoff, dated at the last fix at the floor
+  const FlightManager::FixNote note = manager.NoteCameraFix(t_img, -0.08);
+  EXPECT_DOUBLE_EQ(note.liftoff_t_s, floor_fix_t_s);
+  EXPECT_NE(note.event.find("liftoff: camera 0.060 m above the floor (mean of 10 fixes at rest)"),
+            std::string::npos)
+      << note.event;
+  EXPECT_TRUE(manager.airborne());
+  // AND later fixes, low or high, change nothing
+  EXPECT_EQ(manager.NoteCameraFix(t_img + 0.1, -0.5).liftoff_t_s, -1.0);
+  EXPECT_EQ(manager.NoteCameraFix(t_img + 0.2, -0.02).liftoff_t_s, -1.0);
+  EXPECT_TRUE(manager.airborne());
+}
+
+TEST_F(LiftoffTest, NoLiftoffWhileWaitingNorBeforeTheTakeoff) {
+  // GIVEN a wait (not yet armed long enough)
+  // WHEN high fixes and large upward specific forces arrive
+  for (int i = 0; i < 10; ++i) {
+    const double t_s = 0.01 * i;
+    // THEN none is a liftoff and the vehicle stays resting
+    EXPECT_EQ(manager.NoteCameraFix(t_s, -1.0).liftoff_t_s, -1.0);
+    EXPECT_EQ(manager.NoteSpecificForce(t_s, -20.0).liftoff_t_s, -1.0);
+  }
+  EXPECT_TRUE(manager.resting());
+  EXPECT_FALSE(manager.airborne());
 }
 
 }  // namespace
