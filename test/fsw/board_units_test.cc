@@ -86,5 +86,42 @@ TEST(BoardUnitsTest, AnglesAndRatesRoundAndClamp) {
   EXPECT_EQ(MakeExternControl(f, 1, false).config & 1, 0);
 }
 
+TEST(BoardUnitsTest, GasUsesTheThrustScale) {
+  // GIVEN thrusts from 2 N to twice the hover thrust
+  const VehicleConfig vehicle;
+  const ExternControlUnits units;
+  AttitudeCommand command;
+  for (const double thrust_N : {2.0, 10.0, vehicle.mass_kg * vehicle.g_m_s2, 30.0, 39.0}) {
+    command.thrust_N = thrust_N;
+    // WHEN mapped for the configured vehicle (s = 1) and one with 19 % less thrust per
+    // omega^2 (s = 0.81)
+    const ExternControlFields configured = ToExternControl(command, vehicle, units, 1.0);
+    const ExternControlFields weaker = ToExternControl(command, vehicle, units, 0.81);
+    // THEN the weaker vehicle's gas is the configured one's omega times 1 / sqrt(0.81) =
+    // 1 / 0.9, rounded
+    const double omega = std::sqrt(thrust_N / (6.0 * vehicle.k_F_N_per_unit2));
+    EXPECT_EQ(configured.gas, std::lround(omega)) << thrust_N;
+    EXPECT_EQ(weaker.gas, std::lround(omega / 0.9)) << thrust_N;
+    // AND the sticks do not depend on it
+    EXPECT_EQ(weaker.nick, configured.nick);
+    EXPECT_EQ(weaker.roll, configured.roll);
+    EXPECT_EQ(weaker.yaw, configured.yaw);
+  }
+  // AND at the hover thrust: 139 (omega 138.7) for the configured vehicle, 154 for it
+  command.thrust_N = vehicle.mass_kg * vehicle.g_m_s2;
+  EXPECT_EQ(ToExternControl(command, vehicle, units, 0.81).gas, 154);
+}
+
+TEST(BoardUnitsDeathTest, NonPositiveThrustScaleAborts) {
+  // GIVEN a command for the hover thrust
+  AttitudeCommand command;
+  command.thrust_N = 19.62;
+  // WHEN mapped with a thrust scale of 0 or below THEN the check aborts
+  EXPECT_DEATH(ToExternControl(command, VehicleConfig{}, ExternControlUnits{}, 0.0),
+               "check failed: thrust_scale > 0.0");
+  EXPECT_DEATH(ToExternControl(command, VehicleConfig{}, ExternControlUnits{}, -0.5),
+               "check failed: thrust_scale > 0.0");
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

@@ -89,6 +89,64 @@ flight:
   EXPECT_DOUBLE_EQ(std::get<FigureEightParams>(again.flight.trajectory[4]).laps, 2.0);
 }
 
+TEST(ConfigTest, ThrustScaleAndLiftoffKeysLoadAndAreDumped) {
+  // GIVEN a config setting the thrust scale's bounds, P0 and Q and the liftoff detection
+  const std::string text = R"(
+estimator: {thrust_scale_min: 0.6, thrust_scale_max: 1.7,
+            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.04],
+            Q_diag_psd: [0, 0, 0, 0.002, 0.002, 0.002, 0, 0, 0, 1e-7, 1e-7, 1e-7, 3e-6]}
+flight: {liftoff_height_m: 0.08, liftoff_fixes: 3, liftoff_accel_m_s2: 0.7,
+         liftoff_accel_samples: 8}
+)";
+  // WHEN it is loaded
+  const FswConfig config = ParseConfig(text, "t.yaml");
+  // THEN the values are set
+  EXPECT_DOUBLE_EQ(config.estimator.thrust_scale_min, 0.6);
+  EXPECT_DOUBLE_EQ(config.estimator.thrust_scale_max, 1.7);
+  EXPECT_DOUBLE_EQ(config.estimator.P0_diag[12], 0.04);
+  EXPECT_DOUBLE_EQ(config.estimator.Q_diag_psd[12], 3e-6);
+  EXPECT_DOUBLE_EQ(config.flight.liftoff_height_m, 0.08);
+  EXPECT_EQ(config.flight.liftoff_fixes, 3);
+  EXPECT_DOUBLE_EQ(config.flight.liftoff_accel_m_s2, 0.7);
+  EXPECT_EQ(config.flight.liftoff_accel_samples, 8);
+  // AND the dump names every key and parses back to the same values
+  const std::string dump = DumpConfig(config);
+  for (const char* key : {"thrust_scale_min", "thrust_scale_max", "liftoff_height_m",
+                          "liftoff_fixes", "liftoff_accel_m_s2", "liftoff_accel_samples"}) {
+    EXPECT_THAT(dump, HasSubstr(key));
+  }
+  const FswConfig again = ParseConfig(dump, "dump.yaml");
+  EXPECT_EQ(DumpConfig(again), dump);
+  EXPECT_DOUBLE_EQ(again.estimator.thrust_scale_max, 1.7);
+  EXPECT_DOUBLE_EQ(again.estimator.P0_diag[12], 0.04);
+  EXPECT_EQ(again.flight.liftoff_accel_samples, 8);
+  // AND the defaults are those documented in default.yaml
+  const FswConfig defaults = ParseConfig("", "empty.yaml");
+  EXPECT_DOUBLE_EQ(defaults.estimator.thrust_scale_min, 0.5);
+  EXPECT_DOUBLE_EQ(defaults.estimator.thrust_scale_max, 2.0);
+  EXPECT_DOUBLE_EQ(defaults.flight.liftoff_height_m, 0.05);
+  EXPECT_EQ(defaults.flight.liftoff_fixes, 2);
+}
+
+TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {
+  EXPECT_THAT(ErrorOf("estimator:\n  thrust_scale_min: 1.2\n"),
+              HasSubstr("test.yaml:2: key 'estimator.thrust_scale_min': value 1.2 is outside"));
+  EXPECT_THAT(ErrorOf("estimator:\n  thrust_scale_max: 0.9\n"),
+              HasSubstr("test.yaml:2: key 'estimator.thrust_scale_max': value 0.9 is outside"));
+  EXPECT_THAT(ErrorOf("flight:\n  liftoff_height_m: 0\n"),
+              HasSubstr("test.yaml:2: key 'flight.liftoff_height_m': value 0"));
+  EXPECT_THAT(ErrorOf("flight:\n  liftoff_fixes: 0\n"),
+              HasSubstr("test.yaml:2: key 'flight.liftoff_fixes': value 0"));
+  EXPECT_THAT(ErrorOf("flight:\n  liftoff_accel_m_s2: 25\n"),
+              HasSubstr("test.yaml:2: key 'flight.liftoff_accel_m_s2': value 25"));
+  EXPECT_THAT(ErrorOf("flight:\n  liftoff_accel_samples: 1001\n"),
+              HasSubstr("test.yaml:2: key 'flight.liftoff_accel_samples': value 1001"));
+  EXPECT_THAT(ErrorOf("estimator:\n  P0_diag: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"),
+              HasSubstr("key 'estimator.P0_diag': expected a list of 13 numbers, got a list of 12"));
+  EXPECT_THAT(ErrorOf("", {"flight.liftoff_fixes=-2"}),
+              HasSubstr("--set flight.liftoff_fixes=-2: key 'flight.liftoff_fixes': value"));
+}
+
 TEST(ConfigTest, UnknownKeyNamesKeyAndLine) {
   EXPECT_THAT(ErrorOf("vehicle:\n  mass_kg: 2.0\n  mass_kgg: 2.0\n"),
               HasSubstr("test.yaml:3: key 'vehicle.mass_kgg': unknown key"));
