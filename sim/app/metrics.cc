@@ -120,6 +120,12 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     out["estimation"][s.name] = ToJson(ComputeStats(errors));
   }
 
+  // Time in each flight mode, from control.csv's rows (each holds until the next).
+  for (const char* m : {"wait", "takeoff", "hover", "track", "land", "idle", "failsafe"}) out["modes"][m] = 0.0;
+  for (size_t c = 0; c + 1 < t_ctl.size(); ++c) {
+    out["modes"][mode[c]] = out["modes"].value(mode[c], 0.0) + (t_ctl[c + 1] - t_ctl[c]);
+  }
+
   // NEES of the position and of the body velocity on the filter's own (diagonal)
   // variances, per counted row: e^T diag(P)^-1 e, chi-square with 3 dof when the filter
   // is consistent.
@@ -294,10 +300,14 @@ nlohmann::json CountCameraStatuses(const std::string& camera_csv_path) {
   for (const char* status : {"fused", "gated", "stale", "duplicate"}) {
     counts[std::string("camera_") + status] = 0;
   }
+  counts["camera_gated_streak"] = 0;
   // A table without rows has no text column to count.
   if (camera.rows() == 0) return counts;
+  int streak = 0;
   for (const std::string& status : camera.TextColumn("status")) {
     counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
+    streak = status == "gated" ? streak + 1 : 0;
+    counts["camera_gated_streak"] = std::max(counts["camera_gated_streak"].get<int>(), streak);
   }
   return counts;
 }

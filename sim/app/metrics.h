@@ -43,7 +43,9 @@ struct MetricsOptions {
 };
 
 /// Reads truth.csv, estimate.csv and control.csv of `run_dir` and returns the
-/// "estimation", "nees" and "tracking" sections of metrics.json. "nees" holds, for the
+/// "estimation", "nees", "modes", "touchdown" and "tracking" sections of metrics.json.
+/// "modes" holds the seconds spent in each control.csv mode (wait, takeoff, hover, track,
+/// land, idle, failsafe, always present). "nees" holds, for the
 /// position (n e d) and the body velocity (u v w), the filter's normalised estimation
 /// error squared on its own variances (estimate.csv's P_ columns): its mean (3 for a
 /// consistent filter) and in_95, the fraction of rows inside chi-square(3)'s two-sided
@@ -75,7 +77,8 @@ void AddExpectVerdict(const std::vector<ExpectBound>& bounds, nlohmann::json* me
 
 /// Counts the rows of hexfsw's camera.csv at `camera_csv_path` by status, as
 /// {"camera_STATUS": n}: camera_fused, camera_gated, camera_stale and camera_duplicate
-/// always (0 when none), any other status seen as well. Throws InputError naming the
+/// always (0 when none), any other status seen as well, and camera_gated_streak, the
+/// longest run of consecutive gated rows. Throws InputError naming the
 /// file when it is missing or malformed, or has rows but no text column `status`.
 nlohmann::json CountCameraStatuses(const std::string& camera_csv_path);
 

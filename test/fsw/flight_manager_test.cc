@@ -253,12 +253,12 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   EXPECT_TRUE(manager.resting());
   EXPECT_FALSE(manager.airborne());
   for (int i = 0; i < 10; ++i) {
-    const FlightManager::FixNote note = manager.NoteSpecificForce(t, i % 2 ? -10.11 : -9.51);
+    const FlightManager::FixNote note = manager.NoteSpecificForce(t, i % 2 ? -10.11 : -9.51, -9.81);
     EXPECT_TRUE(note.event.empty());
     EXPECT_EQ(note.liftoff_t_s, -1.0);
-    manager.NoteSpecificForce(t, std::nan(""));
-    manager.NoteSpecificForce(std::nan(""), -30.0);
-    manager.NoteSpecificForce(t, -INFINITY);
+    manager.NoteSpecificForce(t, std::nan(""), -9.81);
+    manager.NoteSpecificForce(std::nan(""), -30.0, -9.81);
+    manager.NoteSpecificForce(t, -INFINITY, -9.81);
     Frame();
   }
   // WHEN the takeoff starts
@@ -270,12 +270,12 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   // then floor samples
   double t_f = t;
   for (int i = 0; i < 30; ++i, t_f += 0.001) {
-    const FlightManager::FixNote note = manager.NoteSpecificForce(t_f, -9.81 - 0.45);
+    const FlightManager::FixNote note = manager.NoteSpecificForce(t_f, -9.81 - 0.45, -9.81);
     // THEN there is no liftoff
     ASSERT_TRUE(note.event.empty());
     ASSERT_EQ(note.liftoff_t_s, -1.0);
   }
-  for (int i = 0; i < 10; ++i, t_f += 0.001) manager.NoteSpecificForce(t_f, -9.81);
+  for (int i = 0; i < 10; ++i, t_f += 0.001) manager.NoteSpecificForce(t_f, -9.81, -9.81);
   const double last_floor_t_s = t_f - 0.001;
   EXPECT_FALSE(manager.airborne());
   // WHEN samples come 0.6 m/s^2 beyond the rest mean (a NaN among them): the window's
@@ -283,11 +283,11 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   FlightManager::FixNote note;
   int high = 0;
   while (note.liftoff_t_s < 0.0 && high < 10) {
-    note = manager.NoteSpecificForce(t_f, -9.81 - 0.6);
+    note = manager.NoteSpecificForce(t_f, -9.81 - 0.6, -9.81);
     ++high;
     t_f += 0.001;
     if (high == 2) {
-      EXPECT_EQ(manager.NoteSpecificForce(t_f, std::nan("")).liftoff_t_s, -1.0);
+      EXPECT_EQ(manager.NoteSpecificForce(t_f, std::nan(""), -9.81).liftoff_t_s, -1.0);
     }
   }
   // THEN the fifth is the liftoff, dated at the floor sample before the window
@@ -299,7 +299,7 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   EXPECT_TRUE(manager.airborne());
   EXPECT_FALSE(manager.resting());
   // AND there is only one liftoff
-  EXPECT_EQ(manager.NoteSpecificForce(t_f, -15.0).liftoff_t_s, -1.0);
+  EXPECT_EQ(manager.NoteSpecificForce(t_f, -15.0, -9.81).liftoff_t_s, -1.0);
   EXPECT_TRUE(manager.airborne());
   // AND the flight goes on in the air until the landing's idle, which is on the floor again
   FlightStep step = Frame();
@@ -367,7 +367,7 @@ TEST_F(LiftoffTest, NoLiftoffWhileWaitingNorBeforeTheTakeoff) {
     const double t_s = 0.01 * i;
     // THEN none is a liftoff and the vehicle stays resting
     EXPECT_EQ(manager.NoteCameraFix(t_s, -1.0).liftoff_t_s, -1.0);
-    EXPECT_EQ(manager.NoteSpecificForce(t_s, -20.0).liftoff_t_s, -1.0);
+    EXPECT_EQ(manager.NoteSpecificForce(t_s, -20.0, -9.81).liftoff_t_s, -1.0);
   }
   EXPECT_TRUE(manager.resting());
   EXPECT_FALSE(manager.airborne());

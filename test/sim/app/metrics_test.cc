@@ -236,14 +236,22 @@ TEST(RunCountsTest, CameraRowsAreCountedByStatusWithTheUsualOnesAlwaysThere) {
   // THEN each status has its count and the usual ones missing here are 0
   EXPECT_EQ(counts, nlohmann::json({{"camera_fused", 3}, {"camera_gated", 1},
                                     {"camera_stale", 0}, {"camera_duplicate", 0},
-                                    {"camera_no_clock", 1}}));
+                                    {"camera_no_clock", 1}, {"camera_gated_streak", 1}}));
+}
+
+TEST(RunCountsTest, TheLongestRunOfGatedRowsIsTheGatedStreak) {
+  const std::string path = WriteTemp("camera_streak.csv",
+                                     "t_s,seq,status\n1,1,gated\n2,2,gated\n3,3,fused\n"
+                                     "4,4,gated\n5,5,gated\n6,6,gated\n7,7,stale\n8,8,gated\n");
+  EXPECT_EQ(CountCameraStatuses(path)["camera_gated_streak"], 3);
 }
 
 TEST(RunCountsTest, ACameraFileWithoutRowsCountsZeroAndAMissingOneIsAnInputError) {
   const nlohmann::json counts =
       CountCameraStatuses(WriteTemp("camera_empty.csv", "t_s,seq,status\n"));
   EXPECT_EQ(counts["camera_fused"], 0);
-  EXPECT_EQ(counts.size(), 4u);
+  EXPECT_EQ(counts["camera_gated_streak"], 0);
+  EXPECT_EQ(counts.size(), 5u);
   try {
     CountCameraStatuses("/nonexistent/camera.csv");
     FAIL() << "expected an input error";
