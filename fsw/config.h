@@ -100,6 +100,14 @@ struct FlightConfig {
   /// slow or delayed camera can.
   double liftoff_accel_m_s2 = 0.5;
   int liftoff_accel_samples = 5;       ///< IMU samples averaged for liftoff_accel_m_s2
+  /// The takeoff's spool-up: until the liftoff the thrust command ramps from
+  /// takeoff_thrust_start x m g up by takeoff_thrust_ramp_per_s x m g each second, at
+  /// most takeoff_thrust_max x m g, level, and the trajectory waits; it starts, from
+  /// where the vehicle is, at the liftoff. A vehicle heavier or weaker than configured
+  /// lifts when the ramp reaches its weight instead of lagging its climb.
+  double takeoff_thrust_start = 0.7;
+  double takeoff_thrust_ramp_per_s = 0.5;
+  double takeoff_thrust_max = 1.8;
   /// During a landing (the land segment or a failsafe landing), the mean over
   /// touchdown_accel_samples IMU samples of the upward body-z specific force beyond the
   /// thrust per mass the motors give (s k_F sum omega^2 / m, with the estimator's thrust
@@ -237,6 +245,9 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Int("liftoff_fixes", x.liftoff_fixes, 1, 100);
   v.Num("liftoff_accel_m_s2", x.liftoff_accel_m_s2, 0.01, 20);
   v.Int("liftoff_accel_samples", x.liftoff_accel_samples, 1, 1000);
+  v.Num("takeoff_thrust_start", x.takeoff_thrust_start, 0, 2);
+  v.Num("takeoff_thrust_ramp_per_s", x.takeoff_thrust_ramp_per_s, 0.01, 10);
+  v.Num("takeoff_thrust_max", x.takeoff_thrust_max, 1, 5);
   v.Num("touchdown_accel_m_s2", x.touchdown_accel_m_s2, 0.01, 20);
   v.Int("touchdown_accel_samples", x.touchdown_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });

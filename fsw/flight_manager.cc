@@ -251,6 +251,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
         flight_ = MakeSequence(start, segments);
         controller_state_ = ControllerState{};
         awaiting_liftoff_ = true;
+        spool_start_s_ = t_s;
         Enter(Phase::kFlying, FlightMode::kTakeoff, t_s,
               "armed, takeoff from n=" + Format(start.p_ned_m[0]) + " e=" + Format(start.p_ned_m[1]) +
                   " d=" + Format(start.p_ned_m[2]),
@@ -303,6 +304,18 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   FlightStep out;
   switch (phase_) {
     case Phase::kFlying: {
+      // Spool-up: the trajectory waits at its start, the thrust ramps until the liftoff.
+      if (awaiting_liftoff_) {
+        phase_t0_s_ = t_s;
+        out = Fly(t_s, estimate, flight_->At(0.0), FlightMode::kTakeoff);
+        const FlightConfig& f = config_.flight;
+        const double weight_N = config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
+        out.command.thrust_N =
+            weight_N * std::min(f.takeoff_thrust_max,
+                                f.takeoff_thrust_start + f.takeoff_thrust_ramp_per_s * (t_s - spool_start_s_));
+        controller_state_ = ControllerState{};
+        break;
+      }
       const double t_rel = t_s - phase_t0_s_;
       const size_t part = flight_->PartAt(t_rel);
       const FlightMode mode = ModeOf(config_.flight.trajectory[part]);

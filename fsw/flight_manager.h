@@ -100,6 +100,7 @@ class FlightManager {
   double tilted_since_s_ = -1.0;  // start of the current over-tilt in the air, -1: none
   bool terminated_ = false;       // motors stopped in the air (attitude failure)
   bool awaiting_liftoff_ = false; // taking off, not yet seen above the floor
+  double spool_start_s_ = 0.0;     // start of the takeoff's thrust ramp
   double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d while waiting
   int rest_fixes_ = 0;
   int fixes_above_floor_ = 0;      // consecutive fixes above the floor during the takeoff

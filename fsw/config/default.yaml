@@ -48,7 +48,7 @@ serial:
 estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz s
                                # (s: thrust scale, thrust per omega^2 per mass = s k_F / m)
   P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01]   # SI^2
-  Q_diag_psd: [0.0, 0.0, 0.0, 0.001, 0.001, 0.001, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-06]   # SI^2 / s
+  Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-06]   # SI^2 / s
   G_diag_psd: [2e-05, 2e-05, 2e-05, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]   # p q r (rad/s)^2 s, m1..m6 unit^2 s
   R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: traditional only)
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
@@ -102,6 +102,9 @@ flight:
   liftoff_fixes: 2             # above the fixes at rest, or until the upward specific force is
   liftoff_accel_m_s2: 0.5      # this far beyond its value at rest over liftoff_accel_samples
   liftoff_accel_samples: 5     # IMU samples (docs/estimator.md, the floor)
+  takeoff_thrust_start: 0.7    # spool-up until the liftoff: thrust from this x m g, up by
+  takeoff_thrust_ramp_per_s: 0.5   # this x m g per second, at most takeoff_thrust_max x m g;
+  takeoff_thrust_max: 1.8      # the trajectory starts at the liftoff
   touchdown_accel_m_s2: 0.5    # landing: upward specific force this far beyond the motors'
   touchdown_accel_samples: 5   # thrust per mass over this many IMU samples: touchdown, motors to idle
   trajectory:                  # takeoff first, land last; each segment starts where the previous ended

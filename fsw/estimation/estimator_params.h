@@ -57,7 +57,7 @@ struct EstimatorParams {
   /// moved centre of mass, drag beyond eq. (3)), the thrust-scale entry lets s follow a
   /// battery's sag.
   Eigen::Matrix<double, 13, 1> Q_diag_psd =
-      (Eigen::Matrix<double, 13, 1>() << 0, 0, 0, 1e-3, 1e-3, 1e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
+      (Eigen::Matrix<double, 13, 1>() << 0, 0, 0, 3e-3, 3e-3, 3e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
        1e-6).finished();
   /// Input noise PSD diagonal G, order [p q r m1..m6]: (rad/s)^2 s and unit^2 s.
   Eigen::Matrix<double, 9, 1> G_diag_psd =

@@ -30,6 +30,16 @@ struct ScriptedVehicle {
     estimate.x.segment<3>(kN) = step.reference.p_ned_m;
     estimate.x.segment<3>(kU) = step.reference.v_ned_m_s;  // level, psi 0: body = NED
   }
+  // Tells `manager` the IMU's body-z specific force of a 2 kg vehicle commanded `step`:
+  // on the floor until the thrust exceeds its weight (the floor carries the rest), then
+  // in the air (the thrust per mass).
+  void Imu(double t_s, const FlightStep& step, FlightManager* manager) {
+    const double thrust_m_s2 = step.motors_on ? step.command.thrust_N / 2.0 : 0.0;
+    airborne = airborne || thrust_m_s2 > 9.81;
+    const double f_z = airborne ? -thrust_m_s2 : -9.81;
+    manager->NoteSpecificForce(t_s, f_z, -thrust_m_s2);
+  }
+  bool airborne = false;
 };
 
 // Flies the default flight from *t_s (armed, camera fixes 0.3 s old) until `end_s`;
@@ -39,6 +49,7 @@ FlightStep FlyUntil(double end_s, FlightManager* manager, ScriptedVehicle* vehic
   for (; *t_s < end_s; *t_s += kDt) {
     step = manager->Step(*t_s, vehicle->estimate, true, *t_s - 0.3);
     vehicle->Follow(step);
+    vehicle->Imu(*t_s, step, manager);
   }
   return step;
 }
@@ -76,6 +87,7 @@ TEST(FlightManagerTest, WaitTakeoffHoverLandIdle) {
     }
     max_height_m = std::max(max_height_m, -step.reference.p_ned_m[2]);
     vehicle.Follow(step);
+    vehicle.Imu(t, step, &manager);
   }
   // THEN the modes come in order, at the expected times
   ASSERT_TRUE(first_time.count("takeoff"));
@@ -130,6 +142,7 @@ TEST(FlightManagerTest, CameraLossHoldsThenLands) {
     }
     if (step.mode == FlightMode::kIdle && idle_s < 0) idle_s = t;
     vehicle.Follow(step);
+    vehicle.Imu(t, step, &manager);
   }
   // camera age = t - (5 - 0.3) exceeds 1 s at t = 5.7
   EXPECT_NEAR(hold_s, camera_stop_s - 0.3 + 1.0, 2 * kDt);
@@ -371,6 +384,48 @@ TEST_F(LiftoffTest, NoLiftoffWhileWaitingNorBeforeTheTakeoff) {
   }
   EXPECT_TRUE(manager.resting());
   EXPECT_FALSE(manager.airborne());
+}
+
+}  // namespace
+}  // namespace hexsim::fsw
+
+namespace hexsim::fsw {
+namespace {
+
+TEST(FlightManagerTest, TakeoffRampsTheThrustUntilTheLiftoffAndTheTrajectoryWaits) {
+  // GIVEN the default flight, armed from t = 0, and a vehicle the floor holds
+  const FswConfig config = ParseConfig("", "default");
+  FlightManager manager(config);
+  ScriptedVehicle vehicle;
+  const FlightConfig& f = config.flight;
+  const double weight_N = 2.0 * 9.81;
+  double t = 0.0, spool_start_s = -1.0;
+  FlightStep step;
+  // WHEN it waits on the floor through the spool-up (no specific force beyond the floor's)
+  for (; t < 3.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
+    if (step.mode != FlightMode::kTakeoff) continue;
+    if (spool_start_s < 0.0) spool_start_s = t;
+    // THEN the thrust ramps from takeoff_thrust_start x m g, capped at takeoff_thrust_max,
+    // and the reference stays at the takeoff point
+    const double ramp = std::min(f.takeoff_thrust_max,
+                                 f.takeoff_thrust_start + f.takeoff_thrust_ramp_per_s * (t - spool_start_s));
+    EXPECT_NEAR(step.command.thrust_N, weight_N * ramp, 1e-9) << t;
+    EXPECT_NEAR(step.reference.p_ned_m[2], -0.02, 1e-12) << t;
+    EXPECT_FALSE(manager.airborne());
+  }
+  ASSERT_GT(spool_start_s, 0.0);
+  // AND once the accelerometers show the liftoff, the climb starts from there
+  for (int i = 0; i < f.liftoff_accel_samples; ++i, t += kDt) manager.NoteSpecificForce(t, -11.0, -11.0);
+  EXPECT_TRUE(manager.airborne());
+  double highest_ref_m = 0.0;
+  for (const double t_end = t + 2.0; t < t_end; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    highest_ref_m = std::max(highest_ref_m, -0.02 - step.reference.p_ned_m[2]);
+    vehicle.Follow(step);
+  }
+  EXPECT_GT(highest_ref_m, 0.3);
 }
 
 }  // namespace

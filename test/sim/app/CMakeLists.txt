@@ -29,6 +29,15 @@ add_test(NAME regression_suite
           --jobs 2 --out ${HEXSIM_REGRESSION_OUT}/runs --junit ${HEXSIM_REGRESSION_OUT}/junit.xml)
 set_tests_properties(regression_suite PROPERTIES LABELS flight TIMEOUT 300)
 
+# The regression flights on vehicles that differ from hexfsw's configuration (mass,
+# thrust coefficient, drag, motor rate, centre of mass, a weak motor, the battery):
+# hexfsw's shipped tuning must fly every one of them (scenarios/robustness/).
+set(HEXSIM_ROBUSTNESS_OUT ${CMAKE_CURRENT_BINARY_DIR}/robustness_suite)
+add_test(NAME robustness_suite
+  COMMAND ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/hexsim test ${HEXSIM_SOURCE_DIR}/scenarios/robustness
+          --jobs 2 --out ${HEXSIM_ROBUSTNESS_OUT}/runs --junit ${HEXSIM_ROBUSTNESS_OUT}/junit.xml)
+set_tests_properties(robustness_suite PROPERTIES LABELS flight TIMEOUT 300)
+
 # Rewrites the golden metrics on purpose (after a deliberate tuning change):
 #   cmake --build BUILD --target regression_update_golden
 add_custom_target(regression_update_golden
