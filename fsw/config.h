@@ -152,6 +152,11 @@ struct FailsafeConfig {
   /// between body down and NED down) above this for tilt_failure_s in the air -> motors off.
   double tilt_failure_rad = 1.05;
   double tilt_failure_s = 0.3;        ///< ... for this long
+  /// The board's battery voltage (D frame Voltage) below this for low_battery_s in the
+  /// air -> descend and land where the vehicle is (a 4S pack at 3.3 V per cell, the
+  /// FlightCtrl's own low-voltage warning); 0 turns it off. A reading <= 0 is no reading.
+  double low_battery_V = 13.2;
+  double low_battery_s = 2.0;         ///< ... for this long (load spikes sag the voltage briefly)
 };
 
 /// Log files.
@@ -281,6 +286,8 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
   v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);
   v.Num("tilt_failure_s", x.tilt_failure_s, 0.0, 10);
+  v.Num("low_battery_V", x.low_battery_V, 0, 60);
+  v.Num("low_battery_s", x.low_battery_s, 0, 60);
 }
 
 template <class V>

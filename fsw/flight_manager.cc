@@ -81,6 +81,17 @@ FlightManager::FixNote FlightManager::NoteCameraFix(double t_img_s, double d_ned
   return note;
 }
 
+void FlightManager::NoteBatteryVoltage(double t_s, double voltage_V) {
+  if (!std::isfinite(t_s) || !std::isfinite(voltage_V) || voltage_V <= 0.0) return;
+  battery_V_ = voltage_V;
+  battery_t_s_ = t_s;
+  if (voltage_V >= config_.failsafe.low_battery_V) {
+    battery_low_since_s_ = -1.0;
+  } else if (battery_low_since_s_ < 0.0) {
+    battery_low_since_s_ = t_s;
+  }
+}
+
 FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2,
                                                         double f_z_thrust_m_s2) {
   FixNote note;
@@ -297,6 +308,27 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
             "camera lost for " + Format(camera_age_s) + " s, failsafe landing", &step);
     } else {
       Enter(Phase::kIdle, FlightMode::kIdle, t_s, "camera lost at the floor, motors to idle", &step);
+    }
+    event = step.event;
+  }
+
+  // Battery low in the air: descend and land where the vehicle is.
+  const bool battery_low = config_.failsafe.low_battery_V > 0.0 && battery_low_since_s_ >= 0.0 &&
+                           battery_t_s_ - battery_low_since_s_ >= fs.low_battery_s;
+  if (battery_low && estimate.initialized && (phase_ == Phase::kFlying || phase_ == Phase::kHold) &&
+      !(phase_ == Phase::kFlying && mode_ == FlightMode::kLand)) {
+    const TrajectoryStart start = StartAt(estimate);
+    LandingParams land;
+    land.touchdown_d_m = touchdown_d_m_;
+    land.descent_speed_m_s = fs.failsafe_descent_m_s;
+    land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
+    const std::string why = "battery low: " + Format(battery_V_) + " V for " +
+                            Format(battery_t_s_ - battery_low_since_s_) + " s";
+    if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
+      landing_ = std::make_unique<LandingTrajectory>(start, land);
+      Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", &step);
+    } else {
+      Enter(Phase::kIdle, FlightMode::kIdle, t_s, why + " at the floor, motors to idle", &step);
     }
     event = step.event;
   }

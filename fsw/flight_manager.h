@@ -60,6 +60,10 @@ class FlightManager {
            phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
   }
 
+  /// Tells the state machine the board's battery voltage at `t_s` [V]; below
+  /// failsafe.low_battery_V for low_battery_s in the air, the next Step() lands.
+  void NoteBatteryVoltage(double t_s, double voltage_V);
+
   /// What a camera fix told the state machine.
   struct FixNote {
     std::string event;          ///< the event to log ("liftoff ..."), empty when none
@@ -101,6 +105,9 @@ class FlightManager {
   bool terminated_ = false;       // motors stopped in the air (attitude failure)
   bool awaiting_liftoff_ = false; // taking off, not yet seen above the floor
   double spool_start_s_ = 0.0;     // start of the takeoff's thrust ramp
+  double battery_low_since_s_ = -1.0;  // start of the current low-voltage reading, -1: none
+  double battery_V_ = 0.0;              // the latest reading
+  double battery_t_s_ = 0.0;            // its time
   double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d while waiting
   int rest_fixes_ = 0;
   int fixes_above_floor_ = 0;      // consecutive fixes above the floor during the takeoff

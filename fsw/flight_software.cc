@@ -190,6 +190,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
   }
   const double last_fused_t_s = last_fix_t_img_s_;
   if (estimate.initialized) thrust_scale_ = estimate.x[kThrustScale];
+  flight_.NoteBatteryVoltage(t_s, board.voltage_V);
   const FlightStep step = flight_.Step(t_s, estimate, armed, last_fused_t_s);
   if (!step.event.empty()) Event(t_s, EventLevel::kInfo, "flight", step.event);
   const ExternControlFields fields =

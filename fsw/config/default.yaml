@@ -48,7 +48,7 @@ serial:
 estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz s
                                # (s: thrust scale, thrust per omega^2 per mass = s k_F / m)
   P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01]   # SI^2
-  Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-06]   # SI^2 / s
+  Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05]   # SI^2 / s
   G_diag_psd: [2e-05, 2e-05, 2e-05, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]   # p q r (rad/s)^2 s, m1..m6 unit^2 s
   R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: traditional only)
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
@@ -147,6 +147,8 @@ failsafe:
   blind_descent_max_s: 8.0     # ... for at most this long, then motors to idle
   tilt_failure_rad: 1.05       # estimated tilt above this (60 deg) in the air: a tumble...
   tilt_failure_s: 0.3          # ... for this long: motors off (flight termination)
+  low_battery_V: 13.2          # board voltage below this (4S at 3.3 V/cell, the FlightCtrl's
+  low_battery_s: 2.0           # warning) this long in the air: descend and land (0 V: off)
 
 log:
   flush_period_s: 0.5          # CSV files flushed at least this often (vehicle time)

@@ -58,7 +58,7 @@ struct EstimatorParams {
   /// battery's sag.
   Eigen::Matrix<double, 13, 1> Q_diag_psd =
       (Eigen::Matrix<double, 13, 1>() << 0, 0, 0, 3e-3, 3e-3, 3e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
-       1e-6).finished();
+       1e-5).finished();
   /// Input noise PSD diagonal G, order [p q r m1..m6]: (rad/s)^2 s and unit^2 s.
   Eigen::Matrix<double, 9, 1> G_diag_psd =
       (Eigen::Matrix<double, 9, 1>() << 2e-5, 2e-5, 2e-5, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1)

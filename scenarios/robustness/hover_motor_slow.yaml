@@ -32,7 +32,7 @@ expect:
   tracking.d.std: {max: 0.06}
   estimation.n.std: {max: 0.031}   # 1.5 x the matched vehicle's 0.0208
   estimation.e.std: {max: 0.038}   # 1.5 x the matched vehicle's 0.0255
-  estimation.d.std: {max: 0.025}   # 1.5 x the matched vehicle's 0.0169
+  estimation.d.std: {max: 0.028}   # 1.5 x the matched vehicle's 0.0184
   modes.failsafe: {max: 0}
   counts.camera_gated_streak: {max: 2}
   nees.position.in_95: {min: 0.8}

@@ -37,7 +37,7 @@ expect:
   tracking.n.samples: {min: 1100}
   estimation.n.std: {max: 0.035}   # 1.5 x the matched vehicle's 0.0232
   estimation.e.std: {max: 0.032}   # 1.5 x the matched vehicle's 0.0214
-  estimation.d.std: {max: 0.024}   # 1.5 x the matched vehicle's 0.0157
+  estimation.d.std: {max: 0.025}   # 1.5 x the matched vehicle's 0.0165
   modes.failsafe: {max: 0}
   counts.camera_gated_streak: {max: 2}
   nees.position.in_95: {min: 0.8}

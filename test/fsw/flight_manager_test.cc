@@ -430,3 +430,40 @@ TEST(FlightManagerTest, TakeoffRampsTheThrustUntilTheLiftoffAndTheTrajectoryWait
 
 }  // namespace
 }  // namespace hexsim::fsw
+
+namespace hexsim::fsw {
+namespace {
+
+TEST_F(HoveringTest, LowBatteryForLowBatterySecondsLandsAndABriefSagDoesNot) {
+  const FailsafeConfig& fs = config.failsafe;
+  // GIVEN the hover, WHEN the voltage sags below low_battery_V for less than low_battery_s
+  for (const double t_end = t + 0.5 * fs.low_battery_s; t < t_end; t += kDt) {
+    manager.NoteBatteryVoltage(t, fs.low_battery_V - 0.5);
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+  }
+  manager.NoteBatteryVoltage(t, fs.low_battery_V + 1.0);
+  // THEN it keeps hovering; a reading of 0 V (no reading) changes nothing either
+  for (const double t_end = t + 2.0 * fs.low_battery_s; t < t_end; t += kDt) {
+    manager.NoteBatteryVoltage(t, 0.0);
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+    ASSERT_EQ(step.mode, FlightMode::kHover) << t;
+  }
+  // WHEN it stays below for low_battery_s, THEN a failsafe landing starts, descending
+  std::string event;
+  const double low_since_s = t;
+  for (; t < low_since_s + fs.low_battery_s + 0.5; t += kDt) {
+    manager.NoteBatteryVoltage(t, fs.low_battery_V - 0.3);
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    if (!step.event.empty()) event = step.event;
+    vehicle.Follow(step);
+  }
+  EXPECT_EQ(step.mode, FlightMode::kFailsafe);
+  EXPECT_NE(event.find("battery low"), std::string::npos) << event;
+  EXPECT_NE(event.find("failsafe landing"), std::string::npos) << event;
+  EXPECT_GT(step.reference.v_ned_m_s[2], 0.0);
+}
+
+}  // namespace
+}  // namespace hexsim::fsw
