@@ -102,17 +102,23 @@ struct FlightConfig {
   int liftoff_accel_samples = 5;       ///< IMU samples averaged for liftoff_accel_m_s2
   /// The takeoff's spool-up: until the liftoff the thrust command ramps from
   /// takeoff_thrust_start x m g up by takeoff_thrust_ramp_per_s x m g each second, at
-  /// most takeoff_thrust_max x m g, level, and the trajectory waits; it starts, from
-  /// where the vehicle is, at the liftoff. A vehicle heavier or weaker than configured
-  /// lifts when the ramp reaches its weight instead of lagging its climb.
+  /// most takeoff_thrust_max x m g, with the LQR's attitude for the trajectory's first
+  /// point, which waits there; the trajectory's clock starts at the liftoff. A vehicle
+  /// heavier or weaker than configured lifts when the ramp reaches its weight instead of
+  /// lagging its climb.
   double takeoff_thrust_start = 0.7;
   double takeoff_thrust_ramp_per_s = 0.5;
   double takeoff_thrust_max = 1.8;
+  /// No liftoff this long after the ramp reached takeoff_thrust_max: motors to idle.
+  double liftoff_timeout_s = 3.0;
+  /// The touchdown detector is armed only when the estimate is within this height of
+  /// the takeoff point (a gust at height is not the floor).
+  double touchdown_arm_height_m = 0.3;
   /// During a landing (the land segment or a failsafe landing), the mean over
   /// touchdown_accel_samples IMU samples of the upward body-z specific force beyond the
   /// thrust per mass the motors give (s k_F sum omega^2 / m, with the estimator's thrust
   /// scale s) above this is the touchdown: the floor carries the vehicle, motors to idle.
-  double touchdown_accel_m_s2 = 0.5;
+  double touchdown_accel_m_s2 = 0.3;
   int touchdown_accel_samples = 5;     ///< IMU samples averaged for touchdown_accel_m_s2
   /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
   /// where the previous one ended, the takeoff where the vehicle stands when armed;
@@ -253,6 +259,8 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Num("takeoff_thrust_start", x.takeoff_thrust_start, 0, 2);
   v.Num("takeoff_thrust_ramp_per_s", x.takeoff_thrust_ramp_per_s, 0.01, 10);
   v.Num("takeoff_thrust_max", x.takeoff_thrust_max, 1, 5);
+  v.Num("liftoff_timeout_s", x.liftoff_timeout_s, 0, 60);
+  v.Num("touchdown_arm_height_m", x.touchdown_arm_height_m, 0.01, 10);
   v.Num("touchdown_accel_m_s2", x.touchdown_accel_m_s2, 0.01, 20);
   v.Int("touchdown_accel_samples", x.touchdown_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });

@@ -97,8 +97,9 @@ FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_b
   FixNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
-  const bool landing = (phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
-                       phase_ == Phase::kFailsafeLand;
+  const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
+                        phase_ == Phase::kFailsafeLand) &&
+                       last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m;
   if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
     const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
     recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
@@ -204,6 +205,7 @@ FlightStep FlightManager::Fly(double t_s, const EstimatorOutput& estimate,
 
 FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool armed,
                                double last_camera_fused_t_s) {
+  last_estimate_d_m_ = estimate.initialized ? estimate.x[kD] : -INFINITY;
   const double camera_age_s =
       last_camera_fused_t_s < 0.0 ? INFINITY : t_s - last_camera_fused_t_s;
   const FailsafeConfig& fs = config_.failsafe;
@@ -238,6 +240,29 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     }
   } else {
     tilted_since_s_ = -1.0;  // only a continuous tilt in the air counts
+  }
+
+  // Before the liftoff the vehicle is on the floor: a lost camera or estimator, or no
+  // liftoff liftoff_timeout_s after the ramp reached its top, ends the takeoff there.
+  if (awaiting_liftoff_) {
+    const FlightConfig& f = config_.flight;
+    const double ramp_top_s = spool_start_s_ + std::max(0.0, f.takeoff_thrust_max - f.takeoff_thrust_start) /
+                                                   f.takeoff_thrust_ramp_per_s;
+    std::string why;
+    if (!estimate.initialized) why = "estimator lost before the liftoff";
+    if (why.empty() && camera_age_s > fs.camera_lost_hold_s) {
+      why = "camera lost for " + Format(camera_age_s) + " s before the liftoff";
+    }
+    if (why.empty() && t_s - ramp_top_s > f.liftoff_timeout_s) {
+      why = "no liftoff " + Format(t_s - spool_start_s_) + " s after the spool-up began";
+    }
+    if (!why.empty()) {
+      Enter(Phase::kIdle, FlightMode::kIdle, t_s, why + ", motors to idle", &step);
+      step.reference = HoldSample(estimate);
+      step.mode = mode_;
+      last_step_t_s_ = t_s;
+      return step;
+    }
   }
 
   // The estimator lost in the air: level blind descent, whatever the phase.

@@ -1,11 +1,15 @@
 // The flight's state machine and failsafes: wait for the estimator and the board's
-// arming, take off, fly the configured trajectory, land, idle; camera loss -> hold
-// position on dead reckoning, then descend and land; estimator loss -> level blind
-// descent; a tumble (tilt beyond the limit in the air) -> motors off. Each IMU
-// frame it picks the reference and evaluates the flatness + LQR law
-// (fsw/control); it reads no clock and does no I/O.
+// arming, spool up until the liftoff (thrust ramp; the accelerometers or the camera
+// tell the liftoff), fly the configured trajectory, land until the floor takes the
+// weight (touchdown), idle; camera loss -> hold position on dead reckoning, then
+// descend and land; estimator loss -> level blind descent; battery low -> descend and
+// land; any of them, or no liftoff, before the liftoff -> idle on the floor; a tumble
+// (tilt beyond the limit in the air) -> motors off. Each IMU frame it picks the
+// reference and evaluates the flatness + LQR law (fsw/control); it reads no clock and
+// does no I/O.
 #pragma once
 
+#include <cmath>
 #include <deque>
 #include <memory>
 #include <utility>
@@ -52,7 +56,8 @@ class FlightManager {
   /// True while the vehicle rests on the floor with the motors off: waiting, or idle
   /// after a landing (not after motors were stopped in the air by the attitude failure).
   bool resting() const { return phase_ == Phase::kWait || (phase_ == Phase::kIdle && !terminated_); }
-  /// True while the vehicle is in the air, after the liftoff (NoteCameraFix) and before
+  /// True while the vehicle is in the air, after the liftoff (NoteCameraFix or
+  /// NoteSpecificForce) and before
   /// the motors go to idle: only then does its motion say what its thrust is, so only
   /// then may the estimator learn the thrust scale (Estimator::HoldOnFloor, ReleaseFloor).
   bool airborne() const {
@@ -105,6 +110,7 @@ class FlightManager {
   bool terminated_ = false;       // motors stopped in the air (attitude failure)
   bool awaiting_liftoff_ = false; // taking off, not yet seen above the floor
   double spool_start_s_ = 0.0;     // start of the takeoff's thrust ramp
+  double last_estimate_d_m_ = -INFINITY;  // the estimate's d at the last Step()
   double battery_low_since_s_ = -1.0;  // start of the current low-voltage reading, -1: none
   double battery_V_ = 0.0;              // the latest reading
   double battery_t_s_ = 0.0;            // its time

@@ -66,8 +66,9 @@ void VisitParams(V& v, BatteryParams& p) {
 
 /// Whether the flight has a battery, and the pack values its scenario gives.
 struct BatteryOptions {
-  /// False: an ideal supply at the model's nominal voltage (`battery: none`). The
-  /// default of every scenario that leaves `battery:` out.
+  /// False: an ideal supply at the model's nominal voltage (`battery: none`), the
+  /// World's default; a scenario that leaves `battery:` out has the pack
+  /// (app::DefaultScenarioWorld).
   bool enabled = false;
   BatteryParams given;  ///< values that replace the model's (only with enabled)
 };

@@ -50,7 +50,7 @@ estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi thet
   P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01]   # SI^2
   Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05]   # SI^2 / s
   G_diag_psd: [2e-05, 2e-05, 2e-05, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]   # p q r (rad/s)^2 s, m1..m6 unit^2 s
-  R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: traditional only)
+  R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: in the air, or traditional)
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
   alpha_x_m_s2: 0.0            # predetermined accelerometer bias, body x, eq. (21)
   alpha_y_m_s2: 0.0            # predetermined accelerometer bias, body y, eq. (21)
@@ -105,8 +105,10 @@ flight:
   takeoff_thrust_start: 0.7    # spool-up until the liftoff: thrust from this x m g, up by
   takeoff_thrust_ramp_per_s: 0.5   # this x m g per second, at most takeoff_thrust_max x m g;
   takeoff_thrust_max: 1.8      # the trajectory starts at the liftoff
-  touchdown_accel_m_s2: 0.5    # landing: upward specific force this far beyond the motors'
+  liftoff_timeout_s: 3.0       # no liftoff this long after the ramp's top: motors to idle
+  touchdown_accel_m_s2: 0.3    # landing: upward specific force this far beyond the motors'
   touchdown_accel_samples: 5   # thrust per mass over this many IMU samples: touchdown, motors to idle
+  touchdown_arm_height_m: 0.3  # the touchdown detector is armed this close above the takeoff point
   trajectory:                  # takeoff first, land last; each segment starts where the previous ended
     # types and fields: hover {duration_s}; smooth_line {end_ned_m, max_speed_m_s,
     # max_accel_m_s2, hover_before_s, hover_after_s}; takeoff {height_m,

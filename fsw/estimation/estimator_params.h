@@ -12,7 +12,8 @@ namespace hexsim::fsw {
 /// Which accelerometer measurement model the IMU update uses.
 enum class AccelModel {
   /// Eq. (21)-(22): body x/y specific force is the rotor drag -lambda_1/m (sum omega) u,v
-  /// plus the predetermined biases alpha_x, alpha_y; acc_z is not used.
+  /// plus the predetermined biases alpha_x, alpha_y; in the air (not held on the floor)
+  /// acc_z measures the thrust per mass, -s k_F (sum omega^2) / m (docs/estimator.md).
   kRotorDrag,
   /// The "traditional" model of the report's Section II-C2 and of Beard and McLain [4]:
   /// the vehicle's linear acceleration is taken as zero, so the three body accelerometers
@@ -63,7 +64,7 @@ struct EstimatorParams {
   Eigen::Matrix<double, 9, 1> G_diag_psd =
       (Eigen::Matrix<double, 9, 1>() << 2e-5, 2e-5, 2e-5, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
           .finished();
-  /// Accelerometer noise variances, body x, y, z [(m/s^2)^2] (z: kTraditional only).
+  /// Accelerometer noise variances, body x, y, z [(m/s^2)^2] (z: in the air, or kTraditional).
   Eigen::Vector3d R_acc_var_m2_s4 = Eigen::Vector3d(0.05, 0.05, 0.05);
   /// Camera noise variances for n, e, d [m^2] and psi [rad^2], eq. (23).
   Eigen::Vector4d R_cam_var = Eigen::Vector4d(4e-4, 4e-4, 4e-4, 2.89e-4);

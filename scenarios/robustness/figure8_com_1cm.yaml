@@ -32,9 +32,9 @@ expect:
   tracking.e.std: {max: 0.2}
   tracking.d.std: {max: 0.05}
   tracking.n.samples: {min: 1300}
-  estimation.n.std: {max: 0.049}   # 1.5 x the matched vehicle's 0.0326
-  estimation.e.std: {max: 0.056}   # 1.5 x the matched vehicle's 0.0376
-  estimation.d.std: {max: 0.027}   # 1.5 x the matched vehicle's 0.0181
+  estimation.n.std: {max: 0.048}   # 1.5 x the matched vehicle's 0.0322
+  estimation.e.std: {max: 0.057}   # 1.5 x the matched vehicle's 0.0382
+  estimation.d.std: {max: 0.027}   # 1.5 x the matched vehicle's 0.0178
   modes.failsafe: {max: 0}
   counts.camera_gated_streak: {max: 2}
   nees.position.in_95: {min: 0.8}

@@ -34,9 +34,9 @@ expect:
   tracking.e.std: {max: 0.08}
   tracking.d.std: {max: 0.04}
   tracking.n.samples: {min: 1100}
-  estimation.n.std: {max: 0.035}   # 1.5 x the matched vehicle's 0.0232
-  estimation.e.std: {max: 0.032}   # 1.5 x the matched vehicle's 0.0214
-  estimation.d.std: {max: 0.025}   # 1.5 x the matched vehicle's 0.0165
+  estimation.n.std: {max: 0.035}   # 1.5 x the matched vehicle's 0.0236
+  estimation.e.std: {max: 0.032}   # 1.5 x the matched vehicle's 0.0215
+  estimation.d.std: {max: 0.025}   # 1.5 x the matched vehicle's 0.0167
   modes.failsafe: {max: 0}
   counts.camera_gated_streak: {max: 2}
   nees.position.in_95: {min: 0.8}

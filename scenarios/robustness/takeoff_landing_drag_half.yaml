@@ -29,9 +29,9 @@ expect:
   tracking.e.std: {max: 0.06}
   tracking.d.std: {max: 0.04}
   tracking.n.samples: {min: 300, max: 500}
-  estimation.n.std: {max: 0.037}   # 1.5 x the matched vehicle's 0.0245
-  estimation.e.std: {max: 0.038}   # 1.5 x the matched vehicle's 0.0257
-  estimation.d.std: {max: 0.029}   # 1.5 x the matched vehicle's 0.0194
+  estimation.n.std: {max: 0.037}   # 1.5 x the matched vehicle's 0.0248
+  estimation.e.std: {max: 0.038}   # 1.5 x the matched vehicle's 0.0255
+  estimation.d.std: {max: 0.032}   # 1.5 x the matched vehicle's 0.0216
   modes.failsafe: {max: 0}
   counts.camera_gated_streak: {max: 2}
   nees.position.in_95: {min: 0.8}

@@ -43,6 +43,14 @@ struct InitialState {
 
 /// The transmitter script of a scenario that leaves `rc:` out: arm at 0.5 s, the
 /// rest RcScript's defaults.
+/// The world of a scenario that leaves `battery:` out: the vehicle flies the model's
+/// LiPo pack from full charge, as the real one does (`battery: none` for the ideal supply).
+inline sim::WorldOptions DefaultScenarioWorld() {
+  sim::WorldOptions world;
+  world.battery.enabled = true;
+  return world;
+}
+
 inline flightctrl::RcScript DefaultScenarioRc() {
   flightctrl::RcScript rc;
   rc.arm_time_s = 0.5;
@@ -56,7 +64,7 @@ struct Scenario {
   std::string description;
   double duration_s = 30.0;
   uint64_t seed = 1;
-  sim::WorldOptions world;                      ///< timestep, environment, battery, `vehicle:` overrides
+  sim::WorldOptions world = DefaultScenarioWorld();  ///< timestep, environment, battery, `vehicle:` overrides
   InitialState initial;
   flightctrl::RcScript rc = DefaultScenarioRc();
   flightctrl::FlightCtrlParams flightctrl;

@@ -467,3 +467,84 @@ TEST_F(HoveringTest, LowBatteryForLowBatterySecondsLandsAndABriefSagDoesNot) {
 
 }  // namespace
 }  // namespace hexsim::fsw
+
+namespace hexsim::fsw {
+namespace {
+
+TEST(FlightManagerTest, NoLiftoffAfterTheRampsTopAndTimeoutGoesIdleOnTheFloor) {
+  const FswConfig config = ParseConfig("", "default");
+  const FlightConfig& f = config.flight;
+  FlightManager manager(config);
+  ScriptedVehicle vehicle;
+  std::string event;
+  double spool_start_s = -1.0, idle_s = -1.0;
+  FlightStep step;
+  // WHEN the vehicle stays on the floor through the whole ramp and beyond
+  for (double t = 0.0; t < 10.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
+    if (!step.event.empty()) event = step.event;
+    if (step.mode == FlightMode::kTakeoff && spool_start_s < 0.0) spool_start_s = t;
+    if (step.mode == FlightMode::kIdle) {
+      idle_s = t;
+      break;
+    }
+  }
+  // THEN the motors go to idle liftoff_timeout_s after the ramp's top
+  ASSERT_GT(spool_start_s, 0.0);
+  const double top_s = spool_start_s + (f.takeoff_thrust_max - f.takeoff_thrust_start) / f.takeoff_thrust_ramp_per_s;
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_NEAR(idle_s, top_s + f.liftoff_timeout_s, 2 * kDt);
+  EXPECT_FALSE(step.motors_on);
+  EXPECT_NE(event.find("no liftoff"), std::string::npos) << event;
+  EXPECT_TRUE(manager.resting());
+}
+
+TEST(FlightManagerTest, CameraLostBeforeTheLiftoffGoesIdleNotToAHold) {
+  FlightManager manager(ParseConfig("", "default"));
+  ScriptedVehicle vehicle;
+  std::string event;
+  // Fixes stop arriving at 1 s: their age passes camera_lost_hold_s at about 2 s.
+  FlightStep step;
+  for (double t = 0.0; t < 3.0; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, std::min(t, 1.0) - 0.3);
+    manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
+    if (!step.event.empty()) event = step.event;
+    ASSERT_NE(step.mode, FlightMode::kFailsafe) << t;
+  }
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_NE(event.find("before the liftoff"), std::string::npos) << event;
+  EXPECT_TRUE(manager.resting());
+}
+
+TEST_F(HoveringTest, TheFloorsPushEndsALandingOnlyNearTheFloor) {
+  // GIVEN the hover at 1 m: a push of 1 m/s^2 beyond the thrust is not the floor
+  for (int i = 0; i < 20; ++i, t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    manager.NoteSpecificForce(t, -10.81, -9.81);
+    vehicle.Follow(step);
+  }
+  EXPECT_EQ(step.mode, FlightMode::kHover);
+  // WHEN the landing descends, the push goes on while the vehicle is higher than
+  // touchdown_arm_height_m, and stops before the floor
+  const double arm_m = config.flight.touchdown_arm_height_m;
+  for (; t < 40.0 && !(step.mode == FlightMode::kLand && vehicle.estimate.x[kD] > -0.02 - 0.5 * arm_m);
+       t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    const bool high = vehicle.estimate.x[kD] < -0.02 - 1.2 * arm_m;
+    manager.NoteSpecificForce(t, high ? -10.81 : -9.81, -9.81);  // at height: ignored
+    vehicle.Follow(step);
+    ASSERT_NE(step.mode, FlightMode::kIdle) << t;
+  }
+  ASSERT_EQ(step.mode, FlightMode::kLand);
+  // THEN touchdown_accel_samples samples of the push end it with the motors to idle
+  for (int i = 0; i < config.flight.touchdown_accel_samples; ++i) {
+    manager.NoteSpecificForce(t, -9.81 - 2 * config.flight.touchdown_accel_m_s2, -9.81);
+  }
+  step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
+}
+
+}  // namespace
+}  // namespace hexsim::fsw

@@ -161,15 +161,17 @@ TEST(ScenarioTest, DumpHoldsEveryDefault) {
   EXPECT_EQ(dump.find("disarm_s"), std::string::npos) << dump;
 }
 
-TEST(ScenarioTest, BatteryIsNoneByDefaultAndNoneOrAMapping) {
+TEST(ScenarioTest, BatteryIsThePackByDefaultAndNoneOrAMapping) {
   // GIVEN no battery key, `battery: none`, and a map of some pack values
   const Scenario absent = LoadScenario(WriteScenario("b0", "name: b\nduration_s: 3\n"));
   const Scenario none = LoadScenario(WriteScenario("b1", "name: b\nduration_s: 3\nbattery: none\n"));
   const Scenario pack = LoadScenario(WriteScenario(
       "b2", "name: b\nduration_s: 3\nbattery: {capacity_mAh: 2200, initial_soc: 0.6,\n"
             "  ocv_cell_V: [[0, 3.3], [1, 4.2]]}\n"));
-  // THEN the first two fly the ideal supply, the third the model's pack with those values
-  EXPECT_FALSE(absent.world.battery.enabled);
+  // THEN the first flies the model's pack from full charge, the second the ideal supply,
+  // the third the model's pack with those values
+  EXPECT_TRUE(absent.world.battery.enabled);
+  EXPECT_EQ(absent.world.battery.given.initial_soc, 1.0);
   EXPECT_FALSE(none.world.battery.enabled);
   EXPECT_TRUE(pack.world.battery.enabled);
   EXPECT_EQ(pack.world.battery.given.capacity_mAh, 2200);
@@ -178,7 +180,7 @@ TEST(ScenarioTest, BatteryIsNoneByDefaultAndNoneOrAMapping) {
   EXPECT_TRUE(std::isnan(pack.world.battery.given.internal_resistance_ohm));
   ASSERT_EQ(pack.world.battery.given.ocv_cell_V.size(), 2u);
   // AND each dump reads back to the same scenario, `none` included
-  for (const Scenario* s : {&absent, &pack}) {
+  for (const Scenario* s : {&absent, &none, &pack}) {
     // (A dump is compared with the dump of its reload: a scenario without `fsw:` is
     // written `fsw: {}` once read back.)
     const Scenario once = LoadScenario(WriteScenario("bdump", DumpScenario(*s)));
@@ -188,7 +190,8 @@ TEST(ScenarioTest, BatteryIsNoneByDefaultAndNoneOrAMapping) {
     EXPECT_EQ(again.world.battery.enabled, s->world.battery.enabled);
     EXPECT_EQ(again.world.battery.given.ocv_cell_V, s->world.battery.given.ocv_cell_V);
   }
-  EXPECT_NE(DumpScenario(absent).find("battery: none"), std::string::npos) << DumpScenario(absent);
+  EXPECT_NE(DumpScenario(none).find("battery: none"), std::string::npos) << DumpScenario(none);
+  EXPECT_EQ(DumpScenario(absent).find("battery: none"), std::string::npos) << DumpScenario(absent);
   EXPECT_EQ(DumpScenario(pack).find("internal_resistance_ohm"), std::string::npos) << DumpScenario(pack);
 }
 
