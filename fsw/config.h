@@ -163,6 +163,7 @@ struct FailsafeConfig {
   /// FlightCtrl's own low-voltage warning); 0 turns it off. A reading <= 0 is no reading.
   double low_battery_V = 13.2;
   double low_battery_s = 2.0;         ///< ... for this long (load spikes sag the voltage briefly)
+  double low_battery_filter_s = 1.0;  ///< time constant of the voltage's low-pass (0: none)
 };
 
 /// Log files.
@@ -296,6 +297,7 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("tilt_failure_s", x.tilt_failure_s, 0.0, 10);
   v.Num("low_battery_V", x.low_battery_V, 0, 60);
   v.Num("low_battery_s", x.low_battery_s, 0, 60);
+  v.Num("low_battery_filter_s", x.low_battery_filter_s, 0, 60);
 }
 
 template <class V>

@@ -83,9 +83,15 @@ FlightManager::FixNote FlightManager::NoteCameraFix(double t_img_s, double d_ned
 
 void FlightManager::NoteBatteryVoltage(double t_s, double voltage_V) {
   if (!std::isfinite(t_s) || !std::isfinite(voltage_V) || voltage_V <= 0.0) return;
-  battery_V_ = voltage_V;
+  // First-order low-pass over low_battery_filter_s: load swings and the 0.1 V steps of
+  // the reading do not reset the timer.
+  const double dt_s = battery_V_ > 0.0 ? std::max(0.0, t_s - battery_t_s_) : 0.0;
+  const double tau_s = config_.failsafe.low_battery_filter_s;
+  battery_V_ = battery_V_ > 0.0 && tau_s > 0.0
+                   ? battery_V_ + (1.0 - std::exp(-dt_s / tau_s)) * (voltage_V - battery_V_)
+                   : voltage_V;
   battery_t_s_ = t_s;
-  if (voltage_V >= config_.failsafe.low_battery_V) {
+  if (battery_V_ >= config_.failsafe.low_battery_V) {
     battery_low_since_s_ = -1.0;
   } else if (battery_low_since_s_ < 0.0) {
     battery_low_since_s_ = t_s;

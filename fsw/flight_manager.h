@@ -65,8 +65,9 @@ class FlightManager {
            phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
   }
 
-  /// Tells the state machine the board's battery voltage at `t_s` [V]; below
-  /// failsafe.low_battery_V for low_battery_s in the air, the next Step() lands.
+  /// Tells the state machine the board's battery voltage at `t_s` [V]; low-passed over
+  /// failsafe.low_battery_filter_s, below low_battery_V for low_battery_s in the air, the
+  /// next Step() lands. A reading <= 0 or not finite is ignored.
   void NoteBatteryVoltage(double t_s, double voltage_V);
 
   /// What a camera fix told the state machine.
@@ -112,7 +113,7 @@ class FlightManager {
   double spool_start_s_ = 0.0;     // start of the takeoff's thrust ramp
   double last_estimate_d_m_ = -INFINITY;  // the estimate's d at the last Step()
   double battery_low_since_s_ = -1.0;  // start of the current low-voltage reading, -1: none
-  double battery_V_ = 0.0;              // the latest reading
+  double battery_V_ = 0.0;              // the low-passed reading, 0 before any
   double battery_t_s_ = 0.0;            // its time
   double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d while waiting
   int rest_fixes_ = 0;

@@ -27,12 +27,14 @@ void AdvanceMotors(double decay, double supply_ratio, MotorState* state) {
 }
 
 double RotorMechanicalPower_W(const VehicleParams& params, const MotorState& state) {
-  // Torque k_M omega^2 [N m] times shaft speed [rad/s], per running rotor.
+  // Torque k_M omega^2 [N m] (scaled like the rotor's thrust) times shaft speed
+  // [rad/s], per running rotor.
   double power_W = 0.0;
   for (int i = 0; i < kNumRotors; ++i) {
     if (state.failed[i]) continue;
     const double omega = state.omega[i];
-    power_W += params.k_M * omega * omega * omega * params.omega_rad_s_per_unit;
+    power_W += params.motor_thrust_scale[i] * params.k_M * omega * omega * omega *
+               params.omega_rad_s_per_unit;
   }
   return power_W;
 }

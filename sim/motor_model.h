@@ -30,8 +30,8 @@ double MotorDecay(const VehicleParams& params, double dt_s);
 void AdvanceMotors(double decay, double supply_ratio, MotorState* state);
 
 /// The rotors' mechanical power [W]: sum over running rotors of the aerodynamic torque
-/// k_M omega_i^2 times the shaft speed omega_i * omega_rad_s_per_unit. A failed rotor
-/// gives no torque and draws nothing.
+/// motor_thrust_scale_i k_M omega_i^2 times the shaft speed omega_i *
+/// omega_rad_s_per_unit. A failed rotor gives no torque and draws nothing.
 double RotorMechanicalPower_W(const VehicleParams& params, const MotorState& state);
 
 }  // namespace hexsim::sim

@@ -150,7 +150,8 @@ failsafe:
   tilt_failure_rad: 1.05       # estimated tilt above this (60 deg) in the air: a tumble...
   tilt_failure_s: 0.3          # ... for this long: motors off (flight termination)
   low_battery_V: 13.2          # board voltage below this (4S at 3.3 V/cell, the FlightCtrl's
-  low_battery_s: 2.0           # warning) this long in the air: descend and land (0 V: off)
+  low_battery_s: 2.0           # warning) this long in the air: descend and land (0 V: off),
+  low_battery_filter_s: 1.0    # the voltage low-passed with this time constant
 
 log:
   flush_period_s: 0.5          # CSV files flushed at least this often (vehicle time)

@@ -306,7 +306,10 @@ nlohmann::json CountCameraStatuses(const std::string& camera_csv_path) {
   int streak = 0;
   for (const std::string& status : camera.TextColumn("status")) {
     counts["camera_" + status] = counts.value("camera_" + status, 0) + 1;
-    streak = status == "gated" ? streak + 1 : 0;
+    // Gated fixes since the last fused one (a stale or duplicate row between them does
+    // not end the run).
+    if (status == "gated") ++streak;
+    if (status == "fused") streak = 0;
     counts["camera_gated_streak"] = std::max(counts["camera_gated_streak"].get<int>(), streak);
   }
   return counts;

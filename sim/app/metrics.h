@@ -78,7 +78,7 @@ void AddExpectVerdict(const std::vector<ExpectBound>& bounds, nlohmann::json* me
 /// Counts the rows of hexfsw's camera.csv at `camera_csv_path` by status, as
 /// {"camera_STATUS": n}: camera_fused, camera_gated, camera_stale and camera_duplicate
 /// always (0 when none), any other status seen as well, and camera_gated_streak, the
-/// longest run of consecutive gated rows. Throws InputError naming the
+/// most gated rows between two fused ones. Throws InputError naming the
 /// file when it is missing or malformed, or has rows but no text column `status`.
 nlohmann::json CountCameraStatuses(const std::string& camera_csv_path);
 

@@ -436,9 +436,15 @@ namespace {
 
 TEST_F(HoveringTest, LowBatteryForLowBatterySecondsLandsAndABriefSagDoesNot) {
   const FailsafeConfig& fs = config.failsafe;
-  // GIVEN the hover, WHEN the voltage sags below low_battery_V for less than low_battery_s
-  for (const double t_end = t + 0.5 * fs.low_battery_s; t < t_end; t += kDt) {
-    manager.NoteBatteryVoltage(t, fs.low_battery_V - 0.5);
+  // GIVEN the hover on a good pack
+  for (const double t_end = t + 2.0; t < t_end; t += kDt) {
+    manager.NoteBatteryVoltage(t, fs.low_battery_V + 1.0);
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+  }
+  // WHEN the voltage sags far below low_battery_V for a fraction of a second
+  for (const double t_end = t + 0.3; t < t_end; t += kDt) {
+    manager.NoteBatteryVoltage(t, fs.low_battery_V - 1.0);
     step = manager.Step(t, vehicle.estimate, true, t - 0.3);
     vehicle.Follow(step);
   }
@@ -450,10 +456,11 @@ TEST_F(HoveringTest, LowBatteryForLowBatterySecondsLandsAndABriefSagDoesNot) {
     vehicle.Follow(step);
     ASSERT_EQ(step.mode, FlightMode::kHover) << t;
   }
-  // WHEN it stays below for low_battery_s, THEN a failsafe landing starts, descending
+  // WHEN it stays below, THEN a failsafe landing starts once the low-passed voltage has
+  // been below for low_battery_s, descending
   std::string event;
   const double low_since_s = t;
-  for (; t < low_since_s + fs.low_battery_s + 0.5; t += kDt) {
+  for (; t < low_since_s + fs.low_battery_s + 3.0 * fs.low_battery_filter_s; t += kDt) {
     manager.NoteBatteryVoltage(t, fs.low_battery_V - 0.3);
     step = manager.Step(t, vehicle.estimate, true, t - 0.3);
     if (!step.event.empty()) event = step.event;

@@ -66,5 +66,19 @@ TEST(AdvanceMotors, FailedMotorSpinsDownOthersUnaffected) {
   EXPECT_DOUBLE_EQ(s.omega[1], 150.0);
 }
 
+TEST(RotorMechanicalPower, TorqueTimesShaftSpeedPerRunningRotorScaledLikeItsThrust) {
+  // GIVEN six rotors at 140 units, motor 6 weak (0.85) and motor 3 failed
+  VehicleParams p = Params();
+  p.k_M = 2.72e-6;
+  p.omega_rad_s_per_unit = 4.0;
+  p.motor_thrust_scale[5] = 0.85;
+  MotorState s;
+  s.omega.fill(140.0);
+  s.failed[2] = true;
+  // THEN the power is k_M omega^3 x rad/s per unit for four full rotors and 0.85 of one
+  const double one_W = 2.72e-6 * 140.0 * 140.0 * 140.0 * 4.0;
+  EXPECT_NEAR(RotorMechanicalPower_W(p, s), (4.0 + 0.85) * one_W, 1e-9);
+}
+
 }  // namespace
 }  // namespace hexsim::sim

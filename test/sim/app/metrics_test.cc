@@ -239,11 +239,12 @@ TEST(RunCountsTest, CameraRowsAreCountedByStatusWithTheUsualOnesAlwaysThere) {
                                     {"camera_no_clock", 1}, {"camera_gated_streak", 1}}));
 }
 
-TEST(RunCountsTest, TheLongestRunOfGatedRowsIsTheGatedStreak) {
+TEST(RunCountsTest, TheMostGatedRowsBetweenFusedOnesIsTheGatedStreak) {
+  // Two gated, a fused one, then three gated, a stale one (not a fused one) and a gated.
   const std::string path = WriteTemp("camera_streak.csv",
                                      "t_s,seq,status\n1,1,gated\n2,2,gated\n3,3,fused\n"
                                      "4,4,gated\n5,5,gated\n6,6,gated\n7,7,stale\n8,8,gated\n");
-  EXPECT_EQ(CountCameraStatuses(path)["camera_gated_streak"], 3);
+  EXPECT_EQ(CountCameraStatuses(path)["camera_gated_streak"], 4);
 }
 
 TEST(RunCountsTest, ACameraFileWithoutRowsCountsZeroAndAMissingOneIsAnInputError) {
