@@ -151,6 +151,7 @@ struct FailsafeConfig {
   double camera_lost_hold_s = 1.0;    ///< no fused camera for this long -> hold on dead reckoning
   double camera_lost_land_s = 3.0;    ///< no fused camera for this long -> descend and land
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
+  double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
   double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
   double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
@@ -290,6 +291,7 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("camera_lost_hold_s", x.camera_lost_hold_s, 0.05, 600);
   v.Num("camera_lost_land_s", x.camera_lost_land_s, 0.05, 600);
   v.Num("failsafe_descent_m_s", x.failsafe_descent_m_s, 0.01, 2);
+  v.Num("failsafe_touchdown_m_s", x.failsafe_touchdown_m_s, 0.01, 2);
   v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
   v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
   v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);

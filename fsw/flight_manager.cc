@@ -145,6 +145,22 @@ FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_b
   return note;
 }
 
+bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std::string& why,
+                             FlightStep* step) {
+  const FailsafeConfig& fs = config_.failsafe;
+  LandingParams land;
+  land.touchdown_d_m = touchdown_d_m_;
+  land.descent_speed_m_s = fs.failsafe_descent_m_s;
+  land.touchdown_speed_m_s = std::min(fs.failsafe_touchdown_m_s, fs.failsafe_descent_m_s);
+  if (!(start.p_ned_m[2] < touchdown_d_m_ - land.sink_m)) {
+    Enter(Phase::kIdle, FlightMode::kIdle, t_s, why + " at the floor, motors to idle", step);
+    return false;
+  }
+  landing_ = std::make_unique<LandingTrajectory>(start, land);
+  Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", step);
+  return true;
+}
+
 void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::string& why,
                           FlightStep* step) {
   // Any phase but the takeoff's own flying phase ends the wait for the liftoff; waiting
@@ -328,18 +344,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   }
   // Still lost: descend and land where the vehicle is.
   if (phase_ == Phase::kHold && camera_age_s > fs.camera_lost_land_s) {
-    const TrajectoryStart start = EndOf(*hold_);
-    LandingParams land;
-    land.touchdown_d_m = touchdown_d_m_;
-    land.descent_speed_m_s = fs.failsafe_descent_m_s;
-    land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
-    if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
-      landing_ = std::make_unique<LandingTrajectory>(start, land);
-      Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
-            "camera lost for " + Format(camera_age_s) + " s, failsafe landing", &step);
-    } else {
-      Enter(Phase::kIdle, FlightMode::kIdle, t_s, "camera lost at the floor, motors to idle", &step);
-    }
+    LandFrom(EndOf(*hold_), t_s, "camera lost for " + Format(camera_age_s) + " s", &step);
     event = step.event;
   }
 
@@ -348,19 +353,10 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
                            battery_t_s_ - battery_low_since_s_ >= fs.low_battery_s;
   if (battery_low && estimate.initialized && (phase_ == Phase::kFlying || phase_ == Phase::kHold) &&
       !(phase_ == Phase::kFlying && mode_ == FlightMode::kLand)) {
-    const TrajectoryStart start = StartAt(estimate);
-    LandingParams land;
-    land.touchdown_d_m = touchdown_d_m_;
-    land.descent_speed_m_s = fs.failsafe_descent_m_s;
-    land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
-    const std::string why = "battery low: " + Format(battery_V_) + " V for " +
-                            Format(battery_t_s_ - battery_low_since_s_) + " s";
-    if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
-      landing_ = std::make_unique<LandingTrajectory>(start, land);
-      Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", &step);
-    } else {
-      Enter(Phase::kIdle, FlightMode::kIdle, t_s, why + " at the floor, motors to idle", &step);
-    }
+    LandFrom(StartAt(estimate), t_s,
+             "battery low: " + Format(battery_V_) + " V for " +
+                 Format(battery_t_s_ - battery_low_since_s_) + " s",
+             &step);
     event = step.event;
   }
 
@@ -421,19 +417,9 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     case Phase::kBlind: {
       if (estimate.initialized) {
         // The estimator is back: land properly from where it says the vehicle is.
-        LandingParams land;
-        land.touchdown_d_m = touchdown_d_m_;
-        land.descent_speed_m_s = fs.failsafe_descent_m_s;
-        land.touchdown_speed_m_s = std::min(0.1, fs.failsafe_descent_m_s);
-        const TrajectoryStart start = StartAt(estimate);
-        if (start.p_ned_m[2] < touchdown_d_m_ - land.sink_m) {
-          landing_ = std::make_unique<LandingTrajectory>(start, land);
-          Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
-                "estimator back, failsafe landing", &step);
+        if (LandFrom(StartAt(estimate), t_s, "estimator back", &step)) {
           out = Fly(t_s, estimate, landing_->At(0.0), FlightMode::kFailsafe);
         } else {
-          Enter(Phase::kIdle, FlightMode::kIdle, t_s, "estimator back at the floor, motors to idle",
-                &step);
           out.reference = HoldSample(estimate);
         }
         event = step.event;

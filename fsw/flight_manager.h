@@ -95,6 +95,9 @@ class FlightManager {
   FlightStep Fly(double t_s, const EstimatorOutput& estimate, const TrajectorySample& reference,
                  FlightMode mode);
   bool Landed(double t_s, const EstimatorOutput& estimate, bool past_touchdown);
+  // A failsafe landing from `start` ("WHY, failsafe landing"; true), or motors to idle
+  // when it is already at the floor ("WHY at the floor, motors to idle"; false).
+  bool LandFrom(const TrajectoryStart& start, double t_s, const std::string& why, FlightStep* step);
   void Enter(Phase phase, FlightMode mode, double t_s, const std::string& why, FlightStep* step);
 
   FswConfig config_;

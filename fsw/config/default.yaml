@@ -144,6 +144,7 @@ failsafe:
   camera_lost_hold_s: 1.0      # no fused camera this long: hold position on dead reckoning
   camera_lost_land_s: 3.0      # no fused camera this long: descend and land
   failsafe_descent_m_s: 0.3    # descent rate of a failsafe landing
+  failsafe_touchdown_m_s: 0.1  # its speed at the floor (at most the descent rate)
   d_frame_silence_s: 0.5       # no D frame this long: link lost, exit code 5
   blind_thrust_fraction: 0.9   # estimator lost in flight: level descent at this fraction of m g
   blind_descent_max_s: 8.0     # ... for at most this long, then motors to idle
