@@ -173,6 +173,10 @@ int RunSuite(const SuiteOptions& options) {
     while (running.size() < static_cast<size_t>(std::max(1, options.jobs)) && next < cases.size()) {
       Case& c = cases[next];
       fs::create_directories(c.run_dir);
+      // A metrics.json left by an earlier run in this folder must not be read as this
+      // run's verdict.
+      std::error_code ignored;
+      fs::remove(c.run_dir + "/metrics.json", ignored);
       std::vector<std::string> argv = {options.hexsim_path, "run", c.scenario, "--out", c.run_dir};
       if (!options.fsw_path.empty()) {
         argv.push_back("--fsw");
@@ -214,6 +218,15 @@ int RunSuite(const SuiteOptions& options) {
     }
     if (c.metrics.contains("failed")) {
       for (const auto& f : c.metrics["failed"]) c.failures.push_back(f.get<std::string>());
+    }
+    // The run's own verdict must agree: exit code 0 for a pass, 1 for failed bounds;
+    // anything else (hexfsw lost, bad input, a crash) fails the scenario.
+    if (!c.metrics.is_null()) {
+      const int expected_code = c.metrics.value("pass", false) ? 0 : 1;
+      if (!c.exit.exited || c.exit.code != expected_code) {
+        c.failures.push_back("hexsim run ended with " + c.exit.Describe() + ": " +
+                             TailOfFile(c.run_dir + "/hexsim.stderr", 3));
+      }
     }
     const std::string golden_path = GoldenPathFor(c.scenario);
     // A broken golden file fails its scenario, never the whole suite.

@@ -299,6 +299,21 @@ TEST(SuiteRunTest, TableJUnitAndExitCodeOfAPassingAndAFailingScenario) {
   EXPECT_NE(xml.find("</testsuite>"), std::string::npos);
 }
 
+TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder) {
+  // GIVEN a scenario that passes, run once into a folder
+  const std::string dir = Scratch() + "/stale";
+  WriteFile(dir + "/good.yaml", TinyScenario("good", "  estimation.n.std: {max: 0.5}\n"));
+  const std::string runs = Scratch() + "/stale_runs";
+  ASSERT_EQ(RunHexsimTest("stale_first", {dir, "--out", runs}).code, 0);
+  // WHEN it is run again into the same folder with a flight software that exits at once
+  const std::string fsw = WriteFile(Scratch() + "/exit_one.sh", "#!/bin/sh\nexit 1\n");
+  fs::permissions(fsw, fs::perms::owner_all);
+  const SuiteRun run = RunHexsimTest("stale_again", {dir, "--out", runs, "--fsw", fsw});
+  // THEN the scenario fails (the first run's metrics.json is not its verdict)
+  EXPECT_EQ(run.code, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("0 passed, 1 failed"), std::string::npos) << run.out;
+}
+
 TEST(SuiteRunTest, UpdateGoldenWritesPassingScenariosOnlyAndAMovedMetricFails) {
   const std::string dir = Scratch() + "/golden";
   const std::string good = WriteFile(dir + "/good.yaml", TinyScenario("good", "  estimation.n.std: {max: 0.5}\n"));
