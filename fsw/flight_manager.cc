@@ -54,8 +54,8 @@ const char* ToString(FlightMode mode) {
 FlightManager::FlightManager(const FswConfig& config)
     : config_(config), controller_(config.control) {}
 
-FlightManager::FixNote FlightManager::NoteCameraFix(double t_img_s, double d_ned_m) {
-  FixNote note;
+FlightManager::LiftoffNote FlightManager::NoteCameraFix(double t_img_s, double d_ned_m) {
+  LiftoffNote note;
   if (!std::isfinite(d_ned_m) || !std::isfinite(t_img_s)) return note;
   if (phase_ == Phase::kWait) {
     rest_fix_d_sum_m_ += d_ned_m;
@@ -98,9 +98,9 @@ void FlightManager::NoteBatteryVoltage(double t_s, double voltage_V) {
   }
 }
 
-FlightManager::FixNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2,
+FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f_z_body_m_s2,
                                                         double f_z_thrust_m_s2) {
-  FixNote note;
+  LiftoffNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
   const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
@@ -163,15 +163,9 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
 
 void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::string& why,
                           FlightStep* step) {
-  // Any phase but the takeoff's own flying phase ends the wait for the liftoff; waiting
-  // starts a new floor average.
+  // Any phase but the takeoff's own flying phase ends the wait for the liftoff. (The
+  // floor averages are taken once, in the one waiting phase a flight has.)
   if (phase != Phase::kFlying) awaiting_liftoff_ = false;
-  if (phase == Phase::kWait || phase == Phase::kIdle) {
-    rest_fix_d_sum_m_ = 0.0;
-    rest_fixes_ = 0;
-    rest_f_z_sum_m_s2_ = 0.0;
-    rest_f_z_samples_ = 0;
-  }
   recent_f_z_.clear();
   last_floor_imu_t_s_ = -1.0;
   recent_floor_push_m_s2_.clear();
@@ -238,9 +232,9 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   // controller can command brings the vehicle back, so stop the motors rather than drive
   // a vehicle on its side or back across the room (PX4's attitude failure detector does
   // the same). The tilt is the angle between body down and NED down.
-  const bool airborne_phase = phase_ == Phase::kFlying || phase_ == Phase::kHold ||
+  const bool motors_up_phase = phase_ == Phase::kFlying || phase_ == Phase::kHold ||
                               phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
-  if (airborne_phase && estimate.initialized) {
+  if (motors_up_phase && estimate.initialized) {
     const double cos_tilt = std::cos(estimate.x[kPhi]) * std::cos(estimate.x[kTheta]);
     const double tilt_rad = std::acos(std::clamp(cos_tilt, -1.0, 1.0));
     if (tilt_rad > fs.tilt_failure_rad) {

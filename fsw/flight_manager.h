@@ -70,8 +70,8 @@ class FlightManager {
   /// next Step() lands. A reading <= 0 or not finite is ignored.
   void NoteBatteryVoltage(double t_s, double voltage_V);
 
-  /// What a camera fix told the state machine.
-  struct FixNote {
+  /// What a camera fix or an IMU sample told the state machine about the liftoff.
+  struct LiftoffNote {
     std::string event;          ///< the event to log ("liftoff ..."), empty when none
     double liftoff_t_s = -1.0;  ///< when the vehicle left the floor (liftoff), else -1
   };
@@ -79,7 +79,7 @@ class FlightManager {
   /// waiting the fixes are averaged into the floor's height; during the takeoff,
   /// liftoff_fixes consecutive fixes liftoff_height_m above it are the liftoff, dated
   /// at the image time of the last fix before them (the vehicle was still on the floor).
-  FixNote NoteCameraFix(double t_img_s, double d_ned_m);
+  LiftoffNote NoteCameraFix(double t_img_s, double d_ned_m);
   /// Tells the state machine an IMU sample's time and body-z specific force [s, m/s^2,
   /// FRD: about -g at rest], and the one the motors' thrust alone gives
   /// (-s k_F sum omega^2 / m). While waiting the measured force is averaged; during the
@@ -87,7 +87,7 @@ class FlightManager {
   /// average are the liftoff, dated at the sample before them; during a landing,
   /// touchdown_accel_samples samples whose mean is touchdown_accel_m_s2 beyond the
   /// thrust's are the touchdown: the next Step() sets the motors to idle.
-  FixNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
+  LiftoffNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
 
  private:
   enum class Phase { kWait, kFlying, kHold, kFailsafeLand, kBlind, kIdle };

@@ -210,7 +210,7 @@ void App::AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Mes
 std::string App::UseCamera(double t_s, const CameraMeasurement& m) {
   if (m.duplicate) return "duplicate";
   if (!m.has_time) return "no_clock";
-  const FlightManager::FixNote note = flight_.NoteCameraFix(m.t_img_s, m.p_ned_m[2]);
+  const FlightManager::LiftoffNote note = flight_.NoteCameraFix(m.t_img_s, m.p_ned_m[2]);
   if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);
   if (note.liftoff_t_s >= 0.0) estimator_.ReleaseFloor(note.liftoff_t_s);
   // At rest on the floor each fix re-anchors the filter: a fresh start from the fix
@@ -239,7 +239,7 @@ void App::AfterAnswer(double t_s) {
   // The body-z specific force the motors' thrust alone gives, with the learned scale.
   const double f_z_thrust_m_s2 = -thrust_scale_ * config_.vehicle.k_F_N_per_unit2 /
                                  config_.vehicle.mass_kg * frame_imu_.motors.squaredNorm();
-  const FlightManager::FixNote note =
+  const FlightManager::LiftoffNote note =
       flight_.NoteSpecificForce(t_s, frame_imu_.f_body_m_s2[2], f_z_thrust_m_s2);
   if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);
   if (note.liftoff_t_s >= 0.0) estimator_.ReleaseFloor(note.liftoff_t_s);

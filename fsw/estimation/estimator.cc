@@ -209,10 +209,7 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
 }
 
 void Estimator::HoldOnFloor() {
-  if (hold_until_s_ == std::numeric_limits<double>::infinity() &&
-      hold_from_s_ != std::numeric_limits<double>::infinity()) {
-    return;
-  }
+  if (HoldingOnFloor()) return;
   hold_from_s_ = initialized_ ? t_now_s_ : -std::numeric_limits<double>::infinity();
   hold_until_s_ = std::numeric_limits<double>::infinity();
   if (!initialized_) return;
@@ -221,10 +218,7 @@ void Estimator::HoldOnFloor() {
 }
 
 void Estimator::ReleaseFloor(double t_liftoff_s) {
-  if (!(hold_until_s_ == std::numeric_limits<double>::infinity() &&
-        hold_from_s_ != std::numeric_limits<double>::infinity())) {
-    return;
-  }
+  if (!HoldingOnFloor()) return;
   if (!initialized_) {
     hold_from_s_ = hold_until_s_ = std::numeric_limits<double>::infinity();
     return;

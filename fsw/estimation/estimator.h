@@ -212,6 +212,11 @@ class Estimator {
   // The constraints on `x` at time `t_s`: the ground contact of SetFloor, the floor
   // hold's zero vertical velocity and the thrust-scale bounds.
   void Constrain(double t_s, StateVec* x) const;
+  // True when a hold begun by HoldOnFloor has no end yet.
+  bool HoldingOnFloor() const {
+    return hold_until_s_ == std::numeric_limits<double>::infinity() &&
+           hold_from_s_ != std::numeric_limits<double>::infinity();
+  }
   // True when the floor hold applies at `t_s`.
   bool HeldAt(double t_s) const { return t_s >= hold_from_s_ && t_s < hold_until_s_; }
   UpdateResult FuseCamera(CameraRecord* cam, StateVec* x, StateCov* P,

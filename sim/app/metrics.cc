@@ -146,6 +146,14 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> nees;
     int inside = 0;
     size_t hints[3] = {0, 0, 0};
+    const std::vector<double>* est[3];
+    const std::vector<double>* tru[3];
+    const std::vector<double>* var[3];
+    for (int k = 0; k < 3; ++k) {
+      est[k] = &estimate.Column(g.states[k].estimate);
+      tru[k] = &truth.Column(g.states[k].truth);
+      var[k] = &estimate.Column(g.variance[k]);
+    }
     for (size_t i = 0; i < t_est.size(); ++i) {
       if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
           t_est[i] > t_truth.back()) {
@@ -153,9 +161,8 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
       }
       double value = 0.0;
       for (int k = 0; k < 3; ++k) {
-        const double e = estimate.Column(g.states[k].estimate)[i] -
-                         Interpolate(t_truth, truth.Column(g.states[k].truth), t_est[i], &hints[k]);
-        value += e * e / estimate.Column(g.variance[k])[i];
+        const double e = (*est[k])[i] - Interpolate(t_truth, *tru[k], t_est[i], &hints[k]);
+        value += e * e / (*var[k])[i];
       }
       nees.push_back(value);
       if (value >= kChi2Dof3Lower95 && value <= kChi2Dof3Upper95) ++inside;

@@ -266,7 +266,7 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   EXPECT_TRUE(manager.resting());
   EXPECT_FALSE(manager.airborne());
   for (int i = 0; i < 10; ++i) {
-    const FlightManager::FixNote note = manager.NoteSpecificForce(t, i % 2 ? -10.11 : -9.51, -9.81);
+    const FlightManager::LiftoffNote note = manager.NoteSpecificForce(t, i % 2 ? -10.11 : -9.51, -9.81);
     EXPECT_TRUE(note.event.empty());
     EXPECT_EQ(note.liftoff_t_s, -1.0);
     manager.NoteSpecificForce(t, std::nan(""), -9.81);
@@ -283,7 +283,7 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   // then floor samples
   double t_f = t;
   for (int i = 0; i < 30; ++i, t_f += 0.001) {
-    const FlightManager::FixNote note = manager.NoteSpecificForce(t_f, -9.81 - 0.45, -9.81);
+    const FlightManager::LiftoffNote note = manager.NoteSpecificForce(t_f, -9.81 - 0.45, -9.81);
     // THEN there is no liftoff
     ASSERT_TRUE(note.event.empty());
     ASSERT_EQ(note.liftoff_t_s, -1.0);
@@ -293,7 +293,7 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   EXPECT_FALSE(manager.airborne());
   // WHEN samples come 0.6 m/s^2 beyond the rest mean (a NaN among them): the window's
   // mean excess is 0.12 per sample, 0.6 at the fifth
-  FlightManager::FixNote note;
+  FlightManager::LiftoffNote note;
   int high = 0;
   while (note.liftoff_t_s < 0.0 && high < 10) {
     note = manager.NoteSpecificForce(t_f, -9.81 - 0.6, -9.81);
@@ -333,7 +333,7 @@ TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheRestMeanAreTheLiftoff) {
   ASSERT_EQ(config.flight.liftoff_height_m, 0.05);
   ASSERT_EQ(config.flight.liftoff_fixes, 2);
   for (int i = 0; i < 10; ++i) {
-    const FlightManager::FixNote note = manager.NoteCameraFix(t - 0.29, i % 2 ? -0.06 : 0.02);
+    const FlightManager::LiftoffNote note = manager.NoteCameraFix(t - 0.29, i % 2 ? -0.06 : 0.02);
     EXPECT_TRUE(note.event.empty());
     EXPECT_EQ(note.liftoff_t_s, -1.0);
     manager.NoteCameraFix(t - 0.29, std::nan(""));
@@ -361,7 +361,7 @@ TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheRestMeanAreTheLiftoff) {
   EXPECT_EQ(manager.NoteCameraFix(t_img, std::nan("")).liftoff_t_s, -1.0);
   t_img += 0.1;
   // AND the second consecutive high fix is the liftoff, dated at the last fix at the floor
-  const FlightManager::FixNote note = manager.NoteCameraFix(t_img, -0.08);
+  const FlightManager::LiftoffNote note = manager.NoteCameraFix(t_img, -0.08);
   EXPECT_DOUBLE_EQ(note.liftoff_t_s, floor_fix_t_s);
   EXPECT_NE(note.event.find("liftoff: camera 0.060 m above the floor (mean of 10 fixes at rest)"),
             std::string::npos)
