@@ -102,6 +102,31 @@ std::vector<std::string> VehicleOverrideNames() {
   return names;
 }
 
+ModelNominals ReadModelNominals(const std::string& room_xml_path) {
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(room_xml_path.c_str(), nullptr, error, sizeof error);
+  if (m == nullptr) throw ModelError(Describe(room_xml_path, error[0] != '\0' ? error : "cannot load"));
+  ModelNominals nominals;
+  try {
+    const int body = mj_name2id(m, mjOBJ_BODY, kVehicleBodyName);
+    if (body < 0) throw ModelError(Describe(room_xml_path, std::string("no body \"") + kVehicleBodyName + "\""));
+    for (const ScalarSpec& spec : kScalars) {
+      const std::vector<double> data = NumericData(m, room_xml_path, spec.name);
+      if (data.size() != 1) {
+        throw ModelError(Describe(room_xml_path, NumericItem(spec.name) + " must have exactly one value"));
+      }
+      nominals.vehicle[spec.name] = data[0];
+    }
+    nominals.vehicle[kMassOverrideKey] = m->body_subtreemass[body];
+    nominals.battery = ReadBatteryParams(m, room_xml_path);
+  } catch (...) {
+    mj_deleteModel(m);
+    throw;
+  }
+  mj_deleteModel(m);
+  return nominals;
+}
+
 VehicleParams ReadVehicleParams(const mjModel* m, const std::string& source,
                                 const std::map<std::string, double>& overrides) {
   VehicleParams p;

@@ -97,6 +97,17 @@ void OffsetVehicleCom(mjModel* model, int body_id, const Eigen::Vector3d& offset
 /// vehicle model must have, then kMassOverrideKey.
 std::vector<std::string> VehicleOverrideNames();
 
+/// The values of the vehicle model that a scenario's `vehicle:` and `battery:` keys
+/// replace, as the model itself gives them.
+struct ModelNominals {
+  std::map<std::string, double> vehicle;  ///< every VehicleOverrideNames() entry; mass_kg: the vehicle's mass
+  BatteryParams battery;                  ///< the flight pack of the battery_* numerics
+};
+
+/// Compiles the room model at `room_xml_path` and reads its ModelNominals. Throws
+/// ModelError naming the file and the missing or malformed item.
+ModelNominals ReadModelNominals(const std::string& room_xml_path);
+
 /// Gives `to` the body masses, centres of mass and inertias (and the model statistics)
 /// of `from`, with the frame shortcuts that depend on them, and recomputes its derived
 /// constants. Precondition: the two models have the same bodies and joints (checked,

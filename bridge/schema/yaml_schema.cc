@@ -142,7 +142,7 @@ std::pair<std::string, std::string> ApplyOverrideUnchecked(YAML::Node& root,
   } else {
     throw InputError("--set " + text + ": '" + path + "' is inside a value that is not a mapping");
   }
-  return {path, value_text};
+  return {path, "--set " + path + "=" + value_text};
 }
 
 }  // namespace
@@ -437,7 +437,7 @@ InputError YamlReader::ErrorAt(const YAML::Node& node, const std::string& path,
   for (const auto& [override_path, text] : overrides_) {
     if (path == override_path || path.rfind(override_path + ".", 0) == 0 ||
         path.rfind(override_path + "[", 0) == 0) {
-      return InputError("--set " + override_path + "=" + text + ": key '" + path + "': " + problem);
+      return InputError(text + ": key '" + path + "': " + problem);
     }
   }
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();

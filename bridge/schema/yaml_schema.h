@@ -44,7 +44,8 @@ YAML::Node ParseYamlText(const std::string& text, const std::string& name);
 /// Applies one "a.b.c=value" override to `root` (a mapping, or null: it becomes one).
 /// The value is parsed as YAML (numbers, booleans, lists, mappings); maps are created
 /// along the path as needed and a numeric part indexes an existing list element.
-/// Returns {"a.b.c", "value"}. Throws InputError on a malformed assignment, a bad
+/// Returns {"a.b.c", "--set a.b.c=value"}: the key path and where its value came from,
+/// for YamlReader's `overrides`. Throws InputError on a malformed assignment, a bad
 /// index or a path through a value that is not a mapping.
 std::pair<std::string, std::string> ApplyOverride(YAML::Node& root, const std::string& assignment);
 
@@ -61,8 +62,9 @@ class YamlReader {
   static constexpr bool kReads = true;
 
   /// Reads from `root` (a mapping, or null/undefined for an empty file). `file` names
-  /// the source in messages; `overrides` maps each overridden key path to the text
-  /// that set it (the result of ApplyOverride), so errors name the override.
+  /// the source in messages; `overrides` maps each overridden key path to where its
+  /// value came from (ApplyOverride's "--set a.b=value", or any such origin text), so
+  /// that an error about it reads "ORIGIN: key 'a.b': problem".
   /// Throws InputError when `root` is neither a mapping nor empty.
   YamlReader(YAML::Node root, std::string file, std::map<std::string, std::string> overrides = {});
 

@@ -8,6 +8,7 @@ add_library(hexsim_app STATIC
   child_process.cc
   wall_clock.cc
   suite.cc
+  dispersion.cc
   scenario.cc
   runner.cc
   truth_log.cc

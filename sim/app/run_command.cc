@@ -45,9 +45,14 @@ int RunRun(const RunOptions& options) {
   Scenario scenario;
   std::vector<std::string> set = options.set;
   if (options.seed >= 0) set.push_back("seed=" + std::to_string(options.seed));
+  const std::string room_model_path =
+      options.model_path.empty() ? sim::DefaultRoomModelPath() : options.model_path;
   try {
-    scenario = LoadScenario(options.scenario_path, set);
+    scenario = LoadScenario(options.scenario_path, set, room_model_path);
   } catch (const InputError& e) {
+    std::cerr << "hexsim run: " << e.what() << "\n";
+    return kRunBadInput;
+  } catch (const sim::ModelError& e) {
     std::cerr << "hexsim run: " << e.what() << "\n";
     return kRunBadInput;
   }
@@ -56,7 +61,7 @@ int RunRun(const RunOptions& options) {
   config.fsw_path = options.fsw_path.empty() ? DefaultFswPath() : options.fsw_path;
   config.fsw_config_path =
       options.fsw_config_path.empty() ? DefaultFswConfigPath() : options.fsw_config_path;
-  config.room_model_path = options.model_path.empty() ? sim::DefaultRoomModelPath() : options.model_path;
+  config.room_model_path = room_model_path;
   config.realtime = options.realtime;
   config.answer_timeout_s = options.timeout_s;
   config.progress = !options.quiet && ::isatty(STDERR_FILENO);

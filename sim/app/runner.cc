@@ -423,6 +423,7 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
   counts["gs_poses_suppressed"] = gs.poses_suppressed;
   m["counts"] = counts;
+  if (!scenario_.dispersed.empty()) m["dispersed"] = DispersedMetrics(scenario_.dispersed);
 
   AddExpectVerdict(scenario_.expect, &m);
   std::ofstream(config_.out_dir + "/metrics.json") << std::setw(2) << m << "\n";

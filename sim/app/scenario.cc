@@ -5,6 +5,7 @@
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/constants.h"
 #include "sim/frames.h"
+#include "sim/model_params.h"
 
 namespace hexsim::app {
 namespace {
@@ -204,9 +205,47 @@ void DeriveSeeds(Scenario* s) {
   s->ground_station.ground_station.seed = s->seed * 4 + 2;
 }
 
+// The nominal value of every key a dispersion may scale: the effective scenario `first`
+// (defaults included), and the vehicle model's values for the `vehicle:` and `battery:`
+// keys the scenario leaves to it.
+YAML::Node NominalTree(const Scenario& first, const std::vector<Dispersion>& dispersions,
+                       const std::string& room_model_path) {
+  YAML::Node nominal = schema::ParseYamlText(DumpScenario(first), first.file);
+  bool needs_model = false;
+  for (const Dispersion& d : dispersions) {
+    needs_model = needs_model || d.key.rfind("vehicle.", 0) == 0 || d.key.rfind("battery.", 0) == 0;
+  }
+  if (!needs_model) return nominal;
+  const sim::ModelNominals model = sim::ReadModelNominals(room_model_path);
+  YAML::Node vehicle = nominal["vehicle"];
+  for (const auto& [name, value] : model.vehicle) {
+    if (!vehicle[name].IsDefined()) vehicle[name] = schema::FormatDouble(value);
+  }
+  if (first.world.battery.enabled) {
+    sim::BatteryParams pack = sim::MergeBatteryParams(model.battery, first.world.battery.given);
+    nominal["battery"] = schema::ParseYamlText(
+        schema::WriteParams(pack, [](schema::YamlWriter& v, sim::BatteryParams& p) { VisitParams(v, p); }),
+        room_model_path);
+  }
+  return nominal;
+}
+
+// The key path an error about a drawn value is reported under (a list element's
+// dispersion stands for its list).
+std::string DrawnKeyPath(const std::string& key) {
+  std::string path = key;
+  for (size_t dot = path.rfind('.'); dot != std::string::npos; dot = path.rfind('.')) {
+    const std::string last = path.substr(dot + 1);
+    if (last.empty() || last.find_first_not_of("0123456789") != std::string::npos) break;
+    path.erase(dot);
+  }
+  return path;
+}
+
 }  // namespace
 
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides) {
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides,
+                      const std::string& room_model_path) {
   YAML::Node root = schema::LoadYamlFile(path);
   if (root.IsNull()) throw InputError(path + ": scenario file is empty");
   std::map<std::string, std::string> applied;
@@ -215,18 +254,48 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& s
     applied.insert(schema::ApplyOverride(root, assignment));
   }
   BroadcastInertiaScale(root);
-  Scenario s;
-  s.file = path;
-  const YamlReader reader = schema::ReadParams(
-      root, path, applied, s, [](YamlReader& v, Scenario& x) { VisitScenario(v, x); });
-  Check(s, reader);
-  DeriveSeeds(&s);
+  // The dispersions leave the tree; the values they draw go into it.
+  std::vector<Dispersion> dispersions;
+  if (root.IsMap() && root["dispersions"].IsDefined()) {
+    dispersions = ReadDispersions(root["dispersions"], path);
+    root.remove("dispersions");
+  }
+  auto read = [&](const YAML::Node& tree) {
+    Scenario s;
+    s.file = path;
+    const YamlReader reader = schema::ReadParams(
+        tree, path, applied, s, [](YamlReader& v, Scenario& x) { VisitScenario(v, x); });
+    Check(s, reader);
+    DeriveSeeds(&s);
+    return s;
+  };
+  if (dispersions.empty()) return read(root);
+  const Scenario nominal_scenario = read(YAML::Clone(root));
+  const std::vector<DrawnValue> drawn = DrawDispersions(
+      dispersions, nominal_scenario.seed, NominalTree(nominal_scenario, dispersions, room_model_path), &root);
+  for (const DrawnValue& value : drawn) {
+    const std::string key = DrawnKeyPath(value.name);
+    for (const Dispersion& d : dispersions) {
+      if (DrawnKeyPath(d.key) == key) {
+        applied[key] = d.origin + ": dispersions." + d.key + " drew " + value.text + " for seed " +
+                       std::to_string(nominal_scenario.seed);
+      }
+    }
+  }
+  Scenario s = read(root);
+  s.dispersed = drawn;
   return s;
 }
 
 std::string DumpScenario(const Scenario& scenario) {
-  return schema::WriteParams(scenario,
-                             [](schema::YamlWriter& v, Scenario& x) { VisitScenario(v, x); });
+  std::string header;
+  if (!scenario.dispersed.empty()) {
+    header = "# The values drawn by the dispersions of " + scenario.file + " for seed " +
+             std::to_string(scenario.seed) + " (in place below):\n";
+    for (const DrawnValue& value : scenario.dispersed) header += "#   " + value.name + ": " + value.text + "\n";
+  }
+  return header + schema::WriteParams(scenario,
+                                      [](schema::YamlWriter& v, Scenario& x) { VisitScenario(v, x); });
 }
 
 }  // namespace hexsim::app

@@ -18,8 +18,10 @@
 #include "bridge/flightctrl/imu_model.h"
 #include "bridge/flightctrl/rc_transmitter.h"
 #include "bridge/groundstation/gs_emulator.h"
+#include "sim/app/dispersion.h"
 #include "sim/app/fault_schedule.h"
 #include "sim/app/metrics.h"
+#include "sim/model_params.h"
 #include "sim/world.h"
 
 namespace hexsim::app {
@@ -77,16 +79,23 @@ struct Scenario {
   std::vector<ExpectBound> expect;
   MetricsOptions metrics;
   RenderSettings render;
+  /// The values its `dispersions:` drew for its seed (in place in the fields above).
+  std::vector<DrawnValue> dispersed;
 };
 
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
-/// applied to the YAML tree before validation (`hexsim run --set`). Throws InputError
-/// naming the file, line and key (or the override) for any unknown key, wrong type or
-/// bad value.
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides = {});
+/// applied to the YAML tree before validation (`hexsim run --set`). Its `dispersions:`
+/// (sim/app/dispersion.h) are then drawn for its seed and put in place, scaling the
+/// vehicle model `room_model_path`'s values where the scenario leaves a `vehicle:` or
+/// `battery:` key to it. Throws InputError naming the file, line and key (or the override,
+/// or the dispersion that drew it) for any unknown key, wrong type or bad value, and
+/// sim::ModelError when the model a dispersion needs cannot be read.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides = {},
+                      const std::string& room_model_path = sim::DefaultRoomModelPath());
 
 /// Writes the effective scenario, every value (defaults included, non-finite "never"
-/// times left out), as YAML that LoadScenario reads back to the same scenario.
+/// times left out, dispersed values as drawn and listed in a leading comment, no
+/// `dispersions:`), as YAML that LoadScenario reads back to the same scenario.
 std::string DumpScenario(const Scenario& scenario);
 
 }  // namespace hexsim::app
