@@ -9,6 +9,7 @@ add_library(hexsim_app STATIC
   wall_clock.cc
   suite.cc
   dispersion.cc
+  statistics.cc
   scenario.cc
   runner.cc
   truth_log.cc
