@@ -57,6 +57,7 @@ add_subdirectory(fsw)
 add_subdirectory(sim/render)
 add_subdirectory(sim/app)
 add_subdirectory(hil)
+add_subdirectory(cluster)
 
 # The include graph of the tree against the table in docs/architecture.md.
 hexsim_gtest(include_graph_test SOURCES include_graph_test.cc LIBS)
