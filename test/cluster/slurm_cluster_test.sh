@@ -13,8 +13,9 @@ trap 'rm -rf "$tmp"' EXIT
 chmod 0755 "$tmp"  # munged runs as the munge user and must pass through it
 mkdir "$tmp/work"
 
+# timeout ends a hung run before ctest's TIMEOUT does, so that the cluster is stopped.
 set +e
-"$source_dir/tools/slurm_cluster" run "$tmp/cluster" -- \
+timeout 240 "$source_dir/tools/slurm_cluster" run "$tmp/cluster" -- \
   "$source_dir/test/cluster/array_test.sh" "$tmp/work"
 rc=$?
 set -e
