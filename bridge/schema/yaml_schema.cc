@@ -301,6 +301,20 @@ void YamlReader::Str(const char* key, std::string& value) {
   value = node.Scalar();
 }
 
+void YamlReader::Strs(const char* key, std::vector<std::string>& value) {
+  const YAML::Node node = Value(key);
+  if (!node) return;
+  if (!node.IsSequence()) throw ErrorAt(node, PathOf(key), "expected a list of strings, got " + Describe(node));
+  std::vector<std::string> strings;
+  for (size_t i = 0; i < node.size(); ++i) {
+    if (!node[i].IsScalar()) {
+      throw ErrorAt(node[i], PathOf(key) + "." + std::to_string(i), "expected a string, got " + Describe(node[i]));
+    }
+    strings.push_back(node[i].Scalar());
+  }
+  value = strings;
+}
+
 int YamlReader::ReadChoice(const char* key, const std::vector<const char*>& names) {
   const YAML::Node node = Value(key);
   if (!node) return -1;

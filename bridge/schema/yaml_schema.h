@@ -82,6 +82,8 @@ class YamlReader {
   }
   void Bool(const char* key, bool& value);
   void Str(const char* key, std::string& value);
+  /// Extension: a list of strings.
+  void Strs(const char* key, std::vector<std::string>& value);
   template <class E>
   void Choice(const char* key, E& value, const Choices<E>& choices) {
     std::vector<const char*> names;

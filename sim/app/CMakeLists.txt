@@ -7,7 +7,10 @@ add_library(hexsim_app STATIC
   progress.cc
   child_process.cc
   wall_clock.cc
+  process_pool.cc
   suite.cc
+  sweep.cc
+  sweep_command.cc
   dispersion.cc
   statistics.cc
   scenario.cc

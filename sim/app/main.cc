@@ -8,6 +8,7 @@
 #include "sim/app/render_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
+#include "sim/app/sweep_command.h"
 #include "sim/app/test_command.h"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   CLI::App* fc_emulator_cmd = SetupFcEmulator(app, &fc_emulator);
   GsEmulatorOptions gs_emulator;
   CLI::App* gs_emulator_cmd = SetupGsEmulator(app, &gs_emulator);
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = SetupSweep(app, &sweep);
 
   try {
     app.parse(argc, argv);
@@ -44,5 +47,6 @@ int main(int argc, char** argv) {
   if (*bench_cmd) return RunBench(bench);
   if (*fc_emulator_cmd) return RunFcEmulator(fc_emulator);
   if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
+  if (*sweep_cmd) return RunSweepCommand(sweep);
   return 2;
 }

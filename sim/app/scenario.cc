@@ -164,13 +164,7 @@ void VisitScenario(V& v, Scenario& s) {
   v.Section("ground_station", [&] { VisitParams(v, s.ground_station.ground_station); });
   v.Raw("fsw", s.fsw);
   v.List("faults", s.faults, [&](FaultSpec& f) { VisitFault(v, f); });
-  v.KeyedList("expect", s.expect, &ExpectBound::metric, [&](ExpectBound& b) {
-    if (V::kReads || b.min > -kBig) v.Num("min", b.min, -kBig, kBig);
-    if (V::kReads || b.max < kBig) v.Num("max", b.max, -kBig, kBig);
-    if constexpr (V::kReads) {
-      if (b.min == -kBig && b.max == kBig) throw v.Error("", "needs min or max");
-    }
-  });
+  VisitExpectBounds(v, s.expect);
   v.Section("metrics", [&] {
     v.Num("start_s", s.metrics.start_s, 0, kBig);
     v.Num("end_s", s.metrics.end_s, 0, kBig);
@@ -242,11 +236,9 @@ std::string DrawnKeyPath(const std::string& key) {
   return path;
 }
 
-}  // namespace
-
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides,
-                      const std::string& room_model_path) {
-  YAML::Node root = schema::LoadYamlFile(path);
+// LoadScenario and LoadScenarioText from the file's YAML tree.
+Scenario LoadScenarioTree(YAML::Node root, const std::string& path,
+                          const std::vector<std::string>& set_overrides, const std::string& room_model_path) {
   if (root.IsNull()) throw InputError(path + ": scenario file is empty");
   std::map<std::string, std::string> applied;
   for (const std::string& assignment : set_overrides) {
@@ -285,6 +277,18 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& s
   Scenario s = read(root);
   s.dispersed = drawn;
   return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides,
+                      const std::string& room_model_path) {
+  return LoadScenarioTree(schema::LoadYamlFile(path), path, set_overrides, room_model_path);
+}
+
+Scenario LoadScenarioText(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& set_overrides, const std::string& room_model_path) {
+  return LoadScenarioTree(schema::ParseYamlText(text, name), name, set_overrides, room_model_path);
 }
 
 std::string DumpScenario(const Scenario& scenario) {

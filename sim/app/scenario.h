@@ -83,6 +83,20 @@ struct Scenario {
   std::vector<DrawnValue> dispersed;
 };
 
+/// The `expect:` mapping (metric path -> {min, max}, at least one of them), as scenario
+/// and sweep files write it.
+template <class V>
+void VisitExpectBounds(V& v, std::vector<ExpectBound>& expect) {
+  constexpr double kBig = 1e300;
+  v.KeyedList("expect", expect, &ExpectBound::metric, [&](ExpectBound& b) {
+    if (V::kReads || b.min > -kBig) v.Num("min", b.min, -kBig, kBig);
+    if (V::kReads || b.max < kBig) v.Num("max", b.max, -kBig, kBig);
+    if constexpr (V::kReads) {
+      if (b.min == -kBig && b.max == kBig) throw v.Error("", "needs min or max");
+    }
+  });
+}
+
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
 /// applied to the YAML tree before validation (`hexsim run --set`). Its `dispersions:`
 /// (sim/app/dispersion.h) are then drawn for its seed and put in place, scaling the
@@ -92,6 +106,12 @@ struct Scenario {
 /// sim::ModelError when the model a dispersion needs cannot be read.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides = {},
                       const std::string& room_model_path = sim::DefaultRoomModelPath());
+
+/// LoadScenario for a scenario given as YAML `text`; `name` stands for the file in
+/// messages.
+Scenario LoadScenarioText(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& set_overrides = {},
+                          const std::string& room_model_path = sim::DefaultRoomModelPath());
 
 /// Writes the effective scenario, every value (defaults included, non-finite "never"
 /// times left out, dispersed values as drawn and listed in a leading comment, no
