@@ -97,6 +97,14 @@ void VisitExpectBounds(V& v, std::vector<ExpectBound>& expect) {
   });
 }
 
+/// True for the name of a sweep file (`*.sweep.yaml`, sim/app/sweep.h), which lives among
+/// scenarios but is not one: searches for scenario files skip it.
+inline bool IsSweepFile(const std::string& path) {
+  constexpr const char kSuffix[] = ".sweep.yaml";
+  constexpr size_t kLength = sizeof(kSuffix) - 1;
+  return path.size() >= kLength && path.compare(path.size() - kLength, kLength, kSuffix) == 0;
+}
+
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
 /// applied to the YAML tree before validation (`hexsim run --set`). Its `dispersions:`
 /// (sim/app/dispersion.h) are then drawn for its seed and put in place, scaling the

@@ -14,6 +14,7 @@
 
 #include "sim/app/child_process.h"
 #include "sim/app/metrics.h"
+#include "sim/app/scenario.h"
 #include "bridge/wire/check.h"
 #include "sim/app/wall_clock.h"
 
@@ -138,7 +139,7 @@ std::vector<std::string> FindScenarios(const std::vector<std::string>& paths) {
       found.push_back(p);
     } else if (fs::is_directory(p)) {
       for (const auto& entry : fs::recursive_directory_iterator(p)) {
-        if (entry.is_regular_file() && entry.path().extension() == ".yaml") {
+        if (entry.is_regular_file() && entry.path().extension() == ".yaml" && !IsSweepFile(entry.path().string())) {
           found.push_back(entry.path().string());
         }
       }

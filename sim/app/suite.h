@@ -45,7 +45,7 @@ struct SuiteOptions {
   std::string fsw_path;            ///< passed on as --fsw when not empty
 };
 
-/// Finds the scenario files (*.yaml) under `paths`, sorted. Throws InputError for a
+/// Finds the scenario files (*.yaml but not *.sweep.yaml) under `paths`, sorted. Throws InputError for a
 /// path that does not exist.
 std::vector<std::string> FindScenarios(const std::vector<std::string>& paths);
 
