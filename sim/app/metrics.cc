@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -81,6 +82,27 @@ ErrorStats ComputeStats(const std::vector<double>& errors) {
   return s;
 }
 
+void WriteFswClock(const std::string& run_dir, double fsw_time_at_sim_zero_s) {
+  const std::string path = run_dir + "/" + kFswClockFile;
+  const nlohmann::json clock = {{"fsw_clock", "monotonic"},
+                                {"fsw_time_at_sim_zero_s", fsw_time_at_sim_zero_s}};
+  std::ofstream out(path);
+  out << std::setw(2) << clock << "\n";
+  if (!out) throw InputError(path + ": cannot write");
+}
+
+double FswTimeAtSimZero_s(const std::string& run_dir) {
+  const std::string path = run_dir + "/" + kFswClockFile;
+  std::ifstream in(path);
+  // No file: hexfsw ran on the sim clock.
+  if (!in) return 0.0;
+  const nlohmann::json clock = nlohmann::json::parse(in, nullptr, false);
+  HEXSIM_REQUIRE(clock.is_object() && clock.contains("fsw_time_at_sim_zero_s") &&
+                     clock["fsw_time_at_sim_zero_s"].is_number(),
+                 path + ": not a JSON object with a number fsw_time_at_sim_zero_s");
+  return clock["fsw_time_at_sim_zero_s"].get<double>();
+}
+
 nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options) {
   const CsvTable truth = CsvTable::Read(run_dir + "/truth.csv");
   const CsvTable estimate = CsvTable::Read(run_dir + "/estimate.csv");
@@ -88,9 +110,16 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
   const std::vector<double>& t_truth = truth.Column("t_s");
   nlohmann::json out;
 
+  // hexfsw's log times on sim time, truth.csv's clock (unchanged when it ran on it).
+  const double fsw_time_at_sim_zero_s = FswTimeAtSimZero_s(run_dir);
+  auto on_sim_time = [fsw_time_at_sim_zero_s](std::vector<double> t_fsw_s) {
+    for (double& t : t_fsw_s) t -= fsw_time_at_sim_zero_s;
+    return t_fsw_s;
+  };
+  const std::vector<double> t_est = on_sim_time(estimate.Column("t_s"));
+  const std::vector<double> t_ctl = on_sim_time(control.Column("t_s"));
+
   // Which estimate rows fall in flight: the control mode in force at their time.
-  const std::vector<double>& t_est = estimate.Column("t_s");
-  const std::vector<double>& t_ctl = control.Column("t_s");
   const std::vector<std::string>& mode = control.TextColumn("mode");
   std::vector<bool> in_flight(t_est.size(), false);
   for (size_t i = 0, c = 0; i < t_est.size(); ++i) {

@@ -42,6 +42,22 @@ struct MetricsOptions {
   std::vector<std::string> flight_modes = {"takeoff", "hover", "track", "land", "failsafe"};
 };
 
+/// The run-directory file of a --realtime run that places hexfsw's log times on sim
+/// time: {"fsw_clock": "monotonic", "fsw_time_at_sim_zero_s": T} (docs/run_outputs.md).
+inline constexpr const char* kFswClockFile = "fsw_clock.json";
+
+/// Writes kFswClockFile into `run_dir`: hexfsw stamps its logs with CLOCK_MONOTONIC, and
+/// sim time 0 was its instant `fsw_time_at_sim_zero_s`. Throws InputError naming the file
+/// when it cannot be written.
+void WriteFswClock(const std::string& run_dir, double fsw_time_at_sim_zero_s);
+
+/// hexfsw's log time at sim time 0 in the run directory `run_dir`: the value in its
+/// kFswClockFile, or 0 when it has none (a lockstep run: hexfsw's logs are on sim time).
+/// Subtracting it from a time in hexfsw's logs (t_s of estimate.csv, control.csv,
+/// camera.csv and events.log, camera.csv's t_img_s) gives sim time. Throws InputError
+/// naming the file when it is not such a JSON object.
+double FswTimeAtSimZero_s(const std::string& run_dir);
+
 /// Reads truth.csv, estimate.csv and control.csv of `run_dir` and returns the
 /// "estimation", "nees", "modes", "touchdown" and "tracking" sections of metrics.json.
 /// "modes" holds the seconds spent in each control.csv mode (wait, takeoff, hover, track,
@@ -54,7 +70,8 @@ struct MetricsOptions {
 /// contact_s, the first contact; climb_after_contact_m, the most it rose again above its
 /// lowest point since the contact while the motors ran; idle_after_contact_s and height_at_idle_m, when every
 /// motor setpoint was below 20 units and how far above the floor the vehicle was then. Throws InputError naming the
-/// file when a CSV is missing or malformed.
+/// file when a CSV is missing or malformed. hexfsw's times are put on sim time first
+/// (FswTimeAtSimZero_s, which may throw too); `options` are in sim time.
 nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOptions& options);
 
 /// One expect bound evaluated on a run's metrics.

@@ -143,6 +143,7 @@ void LockstepRun::Start() {
   const std::string fsw_stderr = out + "/hexfsw.stderr";
   std::remove(fsw_stdout.c_str());
   std::remove(fsw_stderr.c_str());
+  std::remove((out + "/" + kFswClockFile).c_str());  // an earlier --realtime run's
   const std::string clock_spec =
       config_.realtime ? std::string("monotonic") : "sim:" + clock_->path();
   const std::vector<std::string> argv = {
@@ -444,16 +445,16 @@ RunOutcome LockstepRun::Run() {
     Start();
     WaitForAnswer(0.0, true);
     outcome.startup_wall_s = WallNow_s() - wall_start_s_;
+    // In real time sim time 0 is now, and each step waits for its instant; the run
+    // directory keeps that instant for mapping hexfsw's monotonic log times onto sim time.
+    const RealtimePacer pacer(WallNow_s());
+    if (config_.realtime) WriteFswClock(config_.out_dir, pacer.wall_at_sim_zero_s());
     const double dt = world_->timestep_s();
     const long steps = std::lround(scenario_.duration_s / dt);
     for (long i = 0; i < steps && g_stop_signal == 0; ++i) {
+      if (config_.realtime) pacer.WaitUntil(world_->time_s() + dt);
       StepOnce();
-      const double wall = WallNow_s();
-      if (config_.realtime) {
-        const double ahead = world_->time_s() - (wall - wall_start_s_);
-        if (ahead > 0.0) usleep(static_cast<useconds_t>(ahead * 1e6));
-      }
-      PrintProgress(world_->time_s(), wall, false);
+      PrintProgress(world_->time_s(), WallNow_s(), false);
     }
     outcome.flight_wall_s = WallNow_s() - wall_start_s_ - outcome.startup_wall_s;
     PrintProgress(world_->time_s(), WallNow_s(), true);

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include <unistd.h>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/constants.h"
 
 namespace hexsim::app {
@@ -23,6 +25,7 @@ class MetricsTest : public ::testing::Test {
     // One directory per test process: ctest runs the tests of this file in parallel.
     dir_ = std::string(::testing::TempDir()) + "metrics_run_" + std::to_string(::getpid());
     std::filesystem::create_directories(dir_);
+    std::filesystem::remove(dir_ + "/fsw_clock.json");  // hexfsw's logs are on sim time
     std::ofstream truth(dir_ + "/truth.csv");
     truth.precision(12);
     truth << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s\n";
@@ -164,6 +167,71 @@ TEST_F(MetricsTest, EndTimeExcludesWhatFollows) {
   EXPECT_GT(in_window, 0u);
   EXPECT_LT(in_window, a["estimation"]["n"]["samples"].get<size_t>() / 5);
   EXPECT_LT(w["tracking"]["n"]["samples"].get<size_t>(), a["tracking"]["n"]["samples"].get<size_t>() / 5);
+}
+
+// Adds `offset_s` to the first column (t_s) of every data row of the CSV at `path`.
+void ShiftTimes(const std::string& path, double offset_s) {
+  std::ifstream in(path);
+  std::string header, line;
+  std::getline(in, header);
+  std::ostringstream out;
+  out.precision(15);
+  out << header << "\n";
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    out << std::stod(line.substr(0, comma)) + offset_s << line.substr(comma) << "\n";
+  }
+  in.close();
+  std::ofstream(path) << out.str();
+}
+
+TEST_F(MetricsTest, FlightSoftwareTimesAreMappedOntoSimTimeByTheRunsFswClock) {
+  // GIVEN the metrics of the run with hexfsw's logs on sim time, over [2, 8] s
+  MetricsOptions options;
+  options.start_s = 2.0;
+  options.end_s = 8.0;
+  const nlohmann::json sim_clock = ComputeErrorMetrics(dir_, options);
+  ASSERT_GT(sim_clock["estimation"]["n"]["samples"].get<size_t>(), 200u);
+  // WHEN the same logs are stamped by a monotonic clock that read 19630.4567 s at sim
+  // time 0, and the run directory says so
+  const double fsw_time_at_sim_zero_s = 19630.4567;
+  ShiftTimes(dir_ + "/estimate.csv", fsw_time_at_sim_zero_s);
+  ShiftTimes(dir_ + "/control.csv", fsw_time_at_sim_zero_s);
+  const nlohmann::json unmapped = ComputeErrorMetrics(dir_, options);
+  WriteFswClock(dir_, fsw_time_at_sim_zero_s);
+  EXPECT_DOUBLE_EQ(FswTimeAtSimZero_s(dir_), fsw_time_at_sim_zero_s);
+  const nlohmann::json monotonic = ComputeErrorMetrics(dir_, options);
+  // THEN every statistic is that of the sim-clock logs, within the logs' rounding
+  const nlohmann::json expected = sim_clock.flatten();
+  const nlohmann::json got = monotonic.flatten();
+  for (auto it = expected.begin(); it != expected.end(); ++it) {
+    ASSERT_TRUE(got.contains(it.key())) << it.key();
+    if (it.value().is_number()) {
+      EXPECT_NEAR(got[it.key()].get<double>(), it.value().get<double>(), 1e-8) << it.key();
+    } else {
+      EXPECT_EQ(got[it.key()], it.value()) << it.key();
+    }
+  }
+  EXPECT_EQ(got.size(), expected.size());
+  // ... while without the run's record no row overlaps truth.csv's time: no statistic
+  EXPECT_EQ(unmapped["estimation"]["n"]["samples"].get<size_t>(), 0u);
+  EXPECT_EQ(unmapped["tracking"]["n"]["samples"].get<size_t>(), 0u);
+}
+
+TEST(FswClockTest, NoRecordIsTheSimClockAndABadOneIsAnInputErrorNamingTheFile) {
+  const std::string dir = std::string(::testing::TempDir()) + "fsw_clock_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  std::filesystem::remove(dir + "/fsw_clock.json");
+  EXPECT_EQ(FswTimeAtSimZero_s(dir), 0.0);
+  for (const char* text : {"", "{\"fsw_time_at_sim_zero_s\": \"soon\"}", "[1.5]", "{\"t\": 1}"}) {
+    std::ofstream(dir + "/fsw_clock.json") << text;
+    try {
+      FswTimeAtSimZero_s(dir);
+      ADD_FAILURE() << "no error for '" << text << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir + "/fsw_clock.json"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(MetricsExpectTest, EachBoundGetsItsValueAndVerdict) {
