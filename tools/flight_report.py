@@ -113,6 +113,8 @@ class Run:
         self.estimate = Table(os.path.join(run_dir, "estimate.csv"))
         self.control = Table(os.path.join(run_dir, "control.csv"))
         self.camera = Table(os.path.join(run_dir, "camera.csv"))
+        self.clock_problem = None
+        self.put_fsw_logs_on_sim_time()
         self.metrics = {}
         self.metrics_problem = None
         path = os.path.join(run_dir, "metrics.json")
@@ -126,11 +128,31 @@ class Run:
         self.video = os.path.join(run_dir, "video.mp4") if os.path.exists(
             os.path.join(run_dir, "video.mp4")) else None
 
+    def put_fsw_logs_on_sim_time(self):
+        """Shifts hexfsw's log times onto truth.csv's sim time by fsw_clock.json (written
+        by --realtime runs, where hexfsw stamps with CLOCK_MONOTONIC); none: already on it."""
+        path = os.path.join(self.dir, "fsw_clock.json")
+        if not os.path.exists(path):
+            return
+        try:
+            with open(path) as f:
+                at_zero_s = float(json.load(f)["fsw_time_at_sim_zero_s"])
+        except (ValueError, KeyError, TypeError, UnicodeDecodeError) as e:
+            self.clock_problem = "unreadable (%s); hexfsw's times left as logged" % e
+            return
+        for table, names in ((self.estimate, ("t_s",)), (self.control, ("t_s",)),
+                             (self.camera, ("t_s", "t_img_s"))):
+            for name in names:
+                if name in table.columns:
+                    table.columns[name] = table.columns[name] - at_zero_s
+
     def problems(self):
         out = []
         for table in (self.truth, self.estimate, self.control, self.camera):
             if table.problem:
                 out.append("%s: %s" % (os.path.basename(table.path), table.problem))
+        if self.clock_problem:
+            out.append("fsw_clock.json: %s" % self.clock_problem)
         if self.metrics_problem:
             out.append("metrics.json: %s" % self.metrics_problem)
         return out

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "bridge/wire/check.h"
+#include "sim/app/metrics.h"
 #include "sim/render/recording.h"
 #include "sim/render/render_error.h"
 
@@ -61,6 +62,7 @@ int RenderRunDirectory(const std::string& run_dir, const std::string& out_path,
     options.faults.push_back(interval);
   }
   try {
+    options.fsw_time_at_sim_zero_s = FswTimeAtSimZero_s(run_dir);
     options.recording.render.view = render::ParseView(settings.view);
     const render::RecordingResult result = render::RenderRun(options);
     for (const std::string& notice : result.notices) std::cerr << "hexsim: " << notice << "\n";
@@ -71,6 +73,8 @@ int RenderRunDirectory(const std::string& run_dir, const std::string& out_path,
     std::cerr << "hexsim: cannot render " << run_dir << ": " << e.what() << "\n";
   } catch (const render::VideoError& e) {
     std::cerr << "hexsim: cannot write the video: " << e.what() << "\n";
+  } catch (const InputError& e) {
+    std::cerr << "hexsim: cannot render " << run_dir << ": " << e.what() << "\n";
   }
   return 2;
 }

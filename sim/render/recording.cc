@@ -92,12 +92,16 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
                                 truth.values[4][r], truth.values[5][r], truth.values[6][r]);
   }
 
-  // Optional logs: the estimate (ghost) and the reference.
-  const auto estimate = ReadOptional(dir / "estimate.csv",
-                                     {"t_s", "n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad", "cam_age_s"},
-                                     "no estimate ghost", &result.notices);
-  const auto control = ReadOptional(dir / "control.csv", {"t_s", "ref_n_m", "ref_e_m", "ref_d_m"},
-                                    "no reference path", &result.notices);
+  // Optional logs: the estimate (ghost) and the reference, hexfsw's, put on sim time.
+  auto estimate = ReadOptional(dir / "estimate.csv",
+                               {"t_s", "n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad", "cam_age_s"},
+                               "no estimate ghost", &result.notices);
+  auto control = ReadOptional(dir / "control.csv", {"t_s", "ref_n_m", "ref_e_m", "ref_d_m"},
+                              "no reference path", &result.notices);
+  for (std::optional<CsvColumns>* log : {&estimate, &control}) {
+    if (!log->has_value()) continue;
+    for (double& t : (*log)->values[0]) t -= options.fsw_time_at_sim_zero_s;
+  }
   std::vector<Eigen::Vector3d> reference;
   if (control) {
     for (size_t r = 0; r < control->rows(); ++r) {
@@ -167,7 +171,8 @@ RecordingResult RenderRun(const RenderRunOptions& options) {
         const auto& v = estimate->values;
         in.estimate = PoseFromNed(v[1][r], v[2][r], v[3][r], v[4][r], v[5][r], v[6][r]);
         in.overlay.estimate_error_m = (in.estimate->p_world_m - in.vehicle.p_world_m).norm();
-        in.overlay.camera_age_s = v[7][r] >= 0.0 ? v[7][r] + (t - v[0][r]) : -1.0;
+        // The row may lie up to LatestRow's 1e-9 s after t: an age is never below 0.
+        in.overlay.camera_age_s = v[7][r] >= 0.0 ? std::max(0.0, v[7][r] + (t - v[0][r])) : -1.0;
       }
     }
 

@@ -50,6 +50,9 @@ struct RenderRunOptions {
   std::string model_path;   ///< room model to draw; empty: the shipped models/mocap_room.xml
   RecordingOptions recording;  ///< output_path empty: RUN_DIR/video.mp4
   std::vector<FaultInterval> faults;  ///< faults to show (from the run's scenario)
+  /// hexfsw's log time at sim time 0, subtracted from the times of estimate.csv and
+  /// control.csv (non-zero for a --realtime run, whose hexfsw logs on CLOCK_MONOTONIC).
+  double fsw_time_at_sim_zero_s = 0.0;
 };
 
 /// Re-renders a finished run without re-simulating: frames at t0 + k / fps for every
@@ -57,7 +60,8 @@ struct RenderRunOptions {
 /// interpolated from truth.csv (NED, converted back to MuJoCo's world and body FLU by
 /// sim/frames.h); the estimate (ghost, estimate error, camera age) from estimate.csv
 /// and the reference path, point and tracking error from control.csv, each holding
-/// its latest row at or before the frame time. A missing estimate.csv or control.csv
+/// its latest row at or before the frame time (their times less
+/// fsw_time_at_sim_zero_s). A missing estimate.csv or control.csv
 /// leaves that part out and says so in the notices.
 /// Throws RenderError naming the file (and line and column) for a missing truth.csv,
 /// a missing column or a malformed value, RenderError for an unloadable model or a bad

@@ -3,8 +3,10 @@
 
 Checks: report.html is produced, references only files that exist, its tables hold
 the numbers of metrics.json, every PNG is a valid non-blank image; a truncated or
-missing CSV is named on stderr, marked in the report, and the rest still renders.
+missing CSV is named on stderr, marked in the report, and the rest still renders; a
+--realtime run's hexfsw logs are read on sim time by its fsw_clock.json.
 """
+import importlib.util
 import json
 import os
 import re
@@ -126,6 +128,52 @@ with tempfile.TemporaryDirectory() as d:
                         os.path.join(d2, "cmp.html")], capture_output=True, text=True)
     check(r.returncode == 0, "compare exits 0: " + r.stderr)
     check(os.path.exists(os.path.join(d2, "cmp.html")), "comparison written")
+
+    # A --realtime run: hexfsw's logs on its monotonic clock, placed on sim time by
+    # fsw_clock.json. The tool reads them as the same run on sim time.
+    spec = importlib.util.spec_from_file_location("flight_report", TOOL)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    d3 = os.path.join(d, "realtime")
+    os.makedirs(d3)
+    make_run(d3)
+    at_zero_s = 19630.4567
+    for name, columns in (("estimate.csv", ("t_s",)), ("control.csv", ("t_s",)),
+                          ("camera.csv", ("t_s", "t_img_s"))):
+        path = os.path.join(d3, name)
+        with open(path) as f:
+            lines = f.read().splitlines()
+        header = lines[0].split(",")
+        shifted = [lines[0]]
+        for line in lines[1:]:
+            cells = line.split(",")
+            for column in columns:
+                i = header.index(column)
+                cells[i] = "%.6f" % (float(cells[i]) + at_zero_s)
+            shifted.append(",".join(cells))
+        with open(path, "w") as f:
+            f.write("\n".join(shifted) + "\n")
+    with open(os.path.join(d3, "fsw_clock.json"), "w") as f:
+        json.dump({"fsw_clock": "monotonic", "fsw_time_at_sim_zero_s": at_zero_s}, f)
+    d4 = os.path.join(d, "sim_clock")
+    os.makedirs(d4)
+    make_run(d4)
+    sim_clock, monotonic = tool.Run(d4), tool.Run(d3)
+    for table in ("estimate", "control", "camera"):
+        a, b = getattr(sim_clock, table), getattr(monotonic, table)
+        check(np.allclose(a["t_s"], b["t_s"], atol=2e-6, rtol=0), "%s t_s on sim time" % table)
+    check(np.allclose(sim_clock.camera["t_img_s"], monotonic.camera["t_img_s"], atol=2e-6, rtol=0),
+          "camera t_img_s on sim time")
+    check(monotonic.problems() == [], "no problem with fsw_clock.json: %s" % monotonic.problems())
+    r = subprocess.run(["/usr/bin/python3", TOOL, d3], capture_output=True, text=True)
+    check(r.returncode == 0 and r.stderr == "", "report of a realtime run: " + r.stderr)
+    with open(os.path.join(d3, "fsw_clock.json"), "w") as f:
+        f.write("{not json")
+    damaged = tool.Run(d3)
+    check(any(p.startswith("fsw_clock.json: unreadable") for p in damaged.problems()),
+          "unreadable fsw_clock.json named: %s" % damaged.problems())
+    check(np.allclose(damaged.estimate["t_s"][0], sim_clock.estimate["t_s"][0] + at_zero_s),
+          "times left as logged when fsw_clock.json is unreadable")
 
     r = subprocess.run(["/usr/bin/python3", TOOL, "/nonexistent/run"], capture_output=True, text=True)
     check(r.returncode == 2 and "/nonexistent/run" in r.stderr, "missing run dir is exit 2")

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,8 +54,10 @@ class RecordingTest : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   // A synthetic run: 2 s of flight north at 0.5 m/s, 1 m up, truth at 200 Hz,
-  // estimate at 40 Hz (0.3 m east of the truth), control at 40 Hz.
-  void WriteRun(bool with_estimate = true, bool with_control = true) {
+  // estimate at 40 Hz (0.3 m east of the truth), control at 40 Hz; the estimate and
+  // control times are `fsw_time_at_sim_zero_s` later, as hexfsw logs them in real time.
+  void WriteRun(bool with_estimate = true, bool with_control = true,
+                double fsw_time_at_sim_zero_s = 0.0) {
     std::ofstream truth(dir_ / "truth.csv");
     truth << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s,p_rad_s,q_rad_s,r_rad_s";
     for (int i = 1; i <= 6; ++i) truth << ",omega_" << i;
@@ -67,23 +71,25 @@ class RecordingTest : public ::testing::Test {
     }
     if (with_estimate) {
       std::ofstream est(dir_ / "estimate.csv");
+      est.precision(12);
       est << "t_s,n_m,e_m,d_m,u_m_s,v_m_s,w_m_s,phi_rad,theta_rad,psi_rad,bx_rad_s,by_rad_s,bz_rad_s";
       for (const char* s : {"n", "e", "d", "u", "v", "w", "phi", "theta", "psi", "bx", "by", "bz"}) est << ",P_" << s;
       est << ",innov_acc_x,innov_acc_y,cam_age_s\n";
       for (int k = 0; k <= 80; ++k) {
         const double t = k * 0.025;
-        est << t << "," << (-0.5 + 0.5 * t) << ",0.3,-1,0.5,0,0,0,-0.05,0.1,0,0,0";
+        est << fsw_time_at_sim_zero_s + t << "," << (-0.5 + 0.5 * t) << ",0.3,-1,0.5,0,0,0,-0.05,0.1,0,0,0";
         for (int i = 0; i < 12; ++i) est << ",0.01";
         est << ",0,0," << (k < 4 ? -1.0 : 0.025 * (k % 4)) << "\n";
       }
     }
     if (with_control) {
       std::ofstream ctl(dir_ / "control.csv");
+      ctl.precision(12);
       ctl << "t_s,ref_n_m,ref_e_m,ref_d_m,ref_vn_m_s,ref_ve_m_s,ref_vd_m_s,ref_psi_rad,thrust_N,"
              "phi_cmd_rad,theta_cmd_rad,r_cmd_rad_s,nick,roll,yaw,gas,frame,mode\n";
       for (int k = 0; k <= 80; ++k) {
         const double t = k * 0.025;
-        ctl << t << "," << (-0.5 + 0.5 * t) << ",0,-1.1,0.5,0,0,0.1,19.6,0,0,0,0,0,0,139," << k + 1 << ",track\n";
+        ctl << fsw_time_at_sim_zero_s + t << "," << (-0.5 + 0.5 * t) << ",0,-1.1,0.5,0,0,0.1,19.6,0,0,0,0,0,0,139," << k + 1 << ",track\n";
       }
     }
   }
@@ -133,6 +139,44 @@ TEST_F(RecordingTest, RenderRunFallsBackToPngsAndReportsMissingLogs) {
   EXPECT_NE(all.find("estimate.csv"), std::string::npos) << all;
   EXPECT_NE(all.find("control.csv"), std::string::npos) << all;
   EXPECT_NE(all.find("ffmpeg not found"), std::string::npos) << all;
+}
+
+// The bytes of every file in `dir`, by name.
+std::map<std::string, std::string> FileBytes(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    files[e.path().filename().string()] =
+        std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return files;
+}
+
+TEST_F(RecordingTest, RenderRunPutsTheFlightSoftwaresLogsOnSimTime) {
+  // GIVEN the frames of a run whose hexfsw logged on sim time
+  WriteRun();
+  RenderRunOptions o = Options(10);
+  o.recording.ffmpeg = "";  // PNG frames, compared byte by byte
+  o.recording.output_path = (dir_ / "sim_clock.mp4").string();
+  const RecordingResult sim_clock = RenderRun(o);
+  // WHEN the same run is logged 8123.25 s later on hexfsw's clock, and rendered with
+  // that offset
+  const double fsw_time_at_sim_zero_s = 8123.25;
+  WriteRun(true, true, fsw_time_at_sim_zero_s);
+  o.fsw_time_at_sim_zero_s = fsw_time_at_sim_zero_s;
+  o.recording.output_path = (dir_ / "monotonic.mp4").string();
+  const RecordingResult monotonic = RenderRun(o);
+  // THEN every frame (ghost, reference, errors and camera age in the overlay) is the same
+  ASSERT_EQ(sim_clock.frames, 21);
+  ASSERT_EQ(monotonic.frames, 21);
+  const auto expected = FileBytes(sim_clock.output_path);
+  EXPECT_EQ(expected.size(), 21u);
+  const auto got = FileBytes(monotonic.output_path);
+  for (const auto& [name, bytes] : expected) EXPECT_TRUE(got.at(name) == bytes) << name;
+  // ... and without the offset the estimate and reference are missing from the frames
+  o.fsw_time_at_sim_zero_s = 0.0;
+  o.recording.output_path = (dir_ / "unmapped.mp4").string();
+  EXPECT_FALSE(FileBytes(RenderRun(o).output_path) == expected);
 }
 
 TEST_F(RecordingTest, RenderRunErrorsNameTheFileAndLeaveNoVideo) {
