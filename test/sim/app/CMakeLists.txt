@@ -21,6 +21,17 @@ add_dependencies(app_runner_test hexsim hexfsw)
 hexsim_gtest(app_suite_test SOURCES suite_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_suite_test hexsim hexfsw)
 
+# An 8 s hover with --realtime against the same hover in lockstep. It flies on the wall
+# clock, so it runs alone (a machine busy with other flights would disturb the flight);
+# label `realtime`, which the default `tools/test` runs (it leaves out only `hil`).
+add_executable(app_runner_realtime_test runner_realtime_test.cc)
+target_link_libraries(app_runner_realtime_test PRIVATE hexsim_app GTest::gtest_main)
+target_include_directories(app_runner_realtime_test PRIVATE ${HEXSIM_SOURCE_DIR})
+target_compile_definitions(app_runner_realtime_test PRIVATE HEXSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(app_runner_realtime_test hexsim hexfsw)
+add_test(NAME runner_realtime COMMAND app_runner_realtime_test)
+set_tests_properties(runner_realtime PROPERTIES LABELS realtime RUN_SERIAL TRUE TIMEOUT 60)
+
 # The regression suite: every scenario of scenarios/regression against its expect
 # bounds and its golden metrics (NAME.golden.json).
 set(HEXSIM_REGRESSION_OUT ${CMAKE_CURRENT_BINARY_DIR}/regression_suite)
