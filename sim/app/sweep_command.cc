@@ -29,6 +29,35 @@ std::string ShellQuote(const std::string& text) {
   return out + "'";
 }
 
+// Throws InputError when `text` holds a character that an #SBATCH line cannot carry in
+// double quotes (sbatch splits such lines at spaces): a quote, a backslash, a newline, or
+// % (the start of Slurm's file name patterns).
+void RequireSbatchValue(const std::string& what, const std::string& text) {
+  HEXSIM_REQUIRE(text.find_first_of("\"\\%\n") == std::string::npos,
+                 what + " '" + text + "' holds \", \\, % or a newline, which an #SBATCH line cannot carry");
+}
+
+// The executable `name` in the first folder of PATH that holds one, or "" when none does.
+std::string FindOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream folders(path != nullptr ? path : "");
+  std::string folder;
+  while (std::getline(folders, folder, ':')) {
+    const std::string candidate = (folder.empty() ? std::string(".") : folder) + "/" + name;
+    std::error_code ignored;
+    if (fs::is_regular_file(candidate, ignored) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
+// The first line of a file ("" when there is none).
+std::string ReadFirstLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
 // Runs a program to its end with its output in files; returns how it ended.
 ChildExit RunToEnd(const std::vector<std::string>& argv, const std::string& stdout_path,
                    const std::string& stderr_path) {
@@ -112,17 +141,30 @@ int RunSlurm(const SweepOptions& options, const SweepPlan& plan) {
                 script_path.c_str());
     return kSweepPassed;
   }
+  const std::string sbatch = FindOnPath("sbatch");
+  if (sbatch.empty()) {
+    std::cerr << "hexsim sweep: cannot run sbatch: no sbatch on PATH (the script is " << script_path << ")\n";
+    return kSweepBadInput;
+  }
   // Results of an earlier submission stay (they are skipped), their shard marks go.
   std::error_code ignored;
   fs::remove_all(dir + "/shards", ignored);
+  fs::remove(dir + "/slurm/sbatch.out", ignored);
+  fs::remove(dir + "/slurm/sbatch.err", ignored);
   std::printf("%s: submitting %zu runs as %d array tasks (sbatch --wait %s)\n", plan.name.c_str(), plan.runs.size(),
               tasks, script_path.c_str());
   std::fflush(stdout);
   ChildExit exit;
   try {
-    exit = RunToEnd({"sbatch", "--wait", script_path}, dir + "/slurm/sbatch.out", dir + "/slurm/sbatch.err");
+    exit = RunToEnd({sbatch, "--wait", script_path}, dir + "/slurm/sbatch.out", dir + "/slurm/sbatch.err");
   } catch (const std::runtime_error& e) {
     std::cerr << "hexsim sweep: cannot run sbatch: " << e.what() << "\n";
+    return kSweepBadInput;
+  }
+  // A job Slurm refused (no such partition, a limit) has no task to wait for.
+  if (ReadFirstLine(dir + "/slurm/sbatch.out").rfind("Submitted batch job", 0) != 0) {
+    std::cerr << "hexsim sweep: sbatch did not submit " << script_path << " (" << exit.Describe()
+              << "): " << TailOfFile(dir + "/slurm/sbatch.err", 3) << "\n";
     return kSweepBadInput;
   }
   std::string failed;
@@ -178,6 +220,8 @@ void ParseShard(const std::string& text, int* shard, int* shards) {
 std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim_path,
                         const std::string& sweep_path, const std::string& out_dir, int tasks,
                         int max_parallel, const std::string& partition, const std::string& fsw_path) {
+  RequireSbatchValue("the sweep directory", out_dir);
+  RequireSbatchValue("--partition", partition);
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Sweep " << sweep_name << ": one array task per shard; written by hexsim sweep --slurm.\n"
@@ -186,8 +230,9 @@ std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim
     << "#SBATCH --array=0-" << (tasks - 1) << (max_parallel > 0 ? "%" + std::to_string(max_parallel) : "") << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=1\n"
-    << "#SBATCH --output=" << out_dir << "/slurm/task_%a.out\n";
-  if (!partition.empty()) s << "#SBATCH --partition=" << partition << "\n";
+    << "#SBATCH --chdir=\"" << out_dir << "\"\n"
+    << "#SBATCH --output=\"" << out_dir << "/slurm/task_%a.out\"\n";
+  if (!partition.empty()) s << "#SBATCH --partition=\"" << partition << "\"\n";
   s << "set -euo pipefail\n"
     << "exec " << ShellQuote(hexsim_path) << " sweep " << ShellQuote(sweep_path) << " --out " << ShellQuote(out_dir)
     << " --shard auto/" << tasks << " --jobs 1";

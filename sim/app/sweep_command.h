@@ -49,8 +49,10 @@ int RunSweepCommand(const SweepOptions& options);
 void ParseShard(const std::string& text, int* shard, int* shards);
 
 /// The sbatch array script of a sweep: `tasks` array tasks (at most `max_parallel` at
-/// once when > 0), each running `hexsim sweep SWEEP --out DIR --shard auto/TASKS`, with
-/// absolute paths; task output in DIR/slurm/task_INDEX.out.
+/// once when > 0), each running `hexsim sweep SWEEP --out DIR --shard auto/TASKS` in DIR
+/// (`--chdir`: the submitting folder may not exist on the nodes), with absolute paths;
+/// task output in DIR/slurm/task_INDEX.out. Throws InputError when `out_dir` or
+/// `partition` holds a character an #SBATCH line cannot carry (", \, %, a newline).
 std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim_path,
                         const std::string& sweep_path, const std::string& out_dir, int tasks,
                         int max_parallel, const std::string& partition, const std::string& fsw_path);

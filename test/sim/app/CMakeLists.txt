@@ -15,6 +15,7 @@ hexsim_gtest(app_scenario_test SOURCES scenario_test.cc LIBS hexsim_app)
 hexsim_gtest(app_dispersion_test SOURCES dispersion_test.cc LIBS hexsim_app)
 hexsim_gtest(app_statistics_test SOURCES statistics_test.cc LIBS hexsim_app)
 hexsim_gtest(app_fc_emulator_command_test SOURCES fc_emulator_command_test.cc LIBS hexsim_app)
+hexsim_gtest(app_sweep_command_test SOURCES sweep_command_test.cc LIBS hexsim_app)
 
 # Closed-loop runs through the real hexsim and hexfsw executables: run behaviour and
 # the suite runner.
