@@ -176,7 +176,8 @@ int RunSlurm(const SweepOptions& options, const SweepPlan& plan) {
     }
   }
   if (failed_count > 0 || !exit.exited || exit.code != 0) {
-    std::cerr << "hexsim sweep: sbatch " << exit.Describe() << ": " << TailOfFile(dir + "/slurm/sbatch.err", 3) << "\n";
+    const std::string err = TailOfFile(dir + "/slurm/sbatch.err", 3);
+    std::cerr << "hexsim sweep: sbatch --wait " << exit.Describe() << (err.empty() ? "" : ": " + err) << "\n";
     if (failed_count > 0) {
       std::cerr << "hexsim sweep: " << failed_count << " array tasks did not finish: " << failed
                 << " (their output: " << dir << "/slurm/task_INDEX.out)\n";
