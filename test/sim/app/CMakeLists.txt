@@ -9,6 +9,12 @@ add_test(NAME flight_report_tool
           ${HEXSIM_SOURCE_DIR}/tools/flight_report.py)
 set_tests_properties(flight_report_tool PROPERTIES LABELS unit)
 
+# The sweep summary page on synthetic sweep directories.
+add_test(NAME sweep_report_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.py
+          ${HEXSIM_SOURCE_DIR}/tools/sweep_report.py)
+set_tests_properties(sweep_report_tool PROPERTIES LABELS unit)
+
 hexsim_gtest(app_fault_schedule_test SOURCES fault_schedule_test.cc LIBS hexsim_app)
 hexsim_gtest(app_progress_test SOURCES progress_test.cc LIBS hexsim_app)
 hexsim_gtest(app_scenario_test SOURCES scenario_test.cc LIBS hexsim_app)
