@@ -33,6 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 FIXED_COLUMNS = ("run", "scenario", "point", "seed")
 DISPERSED_PREFIX = "dispersed."
@@ -42,10 +43,12 @@ SUMMARY_REQUIRED = ("sweep", "runs", "passed", "success_rate", "success_rate_wil
                     "acceptance", "pass", "metrics", "worst_by", "groups")
 STATS = ("n", "mean", "std", "p5", "p50", "p95", "p99", "max")
 # Scatter panels per metric figure (dispersed columns beyond are listed, not plotted),
-# panels per figure row, and categories of a text-valued dispersion plotted at most.
+# panels per figure row, categories of a text-valued dispersion plotted at most, and
+# the run count above which scatter dots are drawn small.
 MAX_SCATTER_PANELS = 48
 SCATTER_COLUMNS = 6
 MAX_CATEGORIES = 20
+MANY_RUNS = 300
 FAILED_COLOUR = "#d62728"
 DPI = 80
 
@@ -177,14 +180,31 @@ def group_colours(groups):
     return {(g["scenario"], g["point"]): cycle[i % len(cycle)] for i, g in enumerate(groups)}
 
 
+def histogram_range(finite):
+    """The range a histogram spans: all values, unless a tail lies more than four times
+    the 1st-99th percentile span beyond it; then that tail is cut at the percentile."""
+    lo, hi = float(finite.min()), float(finite.max())
+    p1, p99 = np.percentile(finite, [1, 99])
+    core = p99 - p1
+    if core > 0:
+        if p1 - lo > 4 * core:
+            lo = float(p1)
+        if hi - p99 > 4 * core:
+            hi = float(p99)
+    return lo, hi
+
+
 def plot_histogram(runs, groups, colours, metric):
-    """Histogram of one metric, stacked per group, the failed runs hatched; None when
-    no run has a value."""
+    """Histogram of one metric, stacked per group, the failed runs hatched, far tails
+    gathered into the outer bins; None when no run has a value."""
     values = runs.numeric[metric]
     finite = np.isfinite(values)
     if not finite.any():
         return None
-    edges = np.histogram_bin_edges(values[finite], bins=int(min(40, max(5, math.sqrt(finite.sum())))))
+    lo, hi = histogram_range(values[finite])
+    below, above = int((values[finite] < lo).sum()), int((values[finite] > hi).sum())
+    shown = np.clip(values, lo, hi)
+    edges = np.histogram_bin_edges(shown[finite], bins=int(min(40, max(5, math.sqrt(finite.sum())))))
     data, colour, hatch, labels = [], [], [], []
     several = len(groups) > 1
     for g in groups:
@@ -192,15 +212,13 @@ def plot_histogram(runs, groups, colours, metric):
         in_group = np.array([k == key for k in runs.group_keys], dtype=bool) & finite
         for failed in (False, True):
             chosen = in_group & (~runs.passed if failed else runs.passed)
-            data.append(values[chosen])
+            data.append(shown[chosen])
             colour.append(colours[key])
             hatch.append("////" if failed else "")
             labels.append(("%s, " % group_label(g) if several else "") + ("failed" if failed else "passed"))
     fig, ax = plt.subplots(figsize=(5.5, 3.2))
     _, _, containers = ax.hist(data, bins=edges, stacked=True, color=colour, edgecolor="white",
                                linewidth=0.5)
-    if len(data) == 1:
-        containers = [containers]
     handles = []
     for container, h, c, label, d in zip(containers, hatch, colour, labels, data):
         for patch in container:
@@ -213,9 +231,14 @@ def plot_histogram(runs, groups, colours, metric):
     ax.legend(handles=handles, fontsize=7, loc="best")
     ax.set_xlabel(metric)
     ax.set_ylabel("runs")
-    without = int((~finite).sum())
-    ax.set_title("%s: %d runs%s" % (metric, int(finite.sum()),
-                                   ", %d without a value" % without if without else ""), fontsize=9)
+    notes = ["%d runs" % int(finite.sum())]
+    if (~finite).any():
+        notes.append("%d without a value" % int((~finite).sum()))
+    if below:
+        notes.append("%d below %.3g in the first bin" % (below, lo))
+    if above:
+        notes.append("%d above %.3g in the last bin" % (above, hi))
+    ax.set_title("%s: %s" % (metric, ", ".join(notes)), fontsize=8)
     fig.tight_layout()
     return embed(fig)
 
@@ -272,8 +295,11 @@ def plot_scatters(runs, groups, colours, metric, columns):
     for ax, (name, x, categories) in zip(axes.flat, columns):
         ok = runs.passed & finite_y
         bad = ~runs.passed & finite_y
+        # Passed runs as dots drawn without antialiasing (a third of the PNG's size with
+        # a thousand runs), smaller past a few hundred runs.
         if ok.any():
-            ax.scatter(x[ok], y[ok], s=6, c=list(point_colour[ok]), alpha=0.6, linewidths=0)
+            ax.scatter(x[ok], y[ok], s=3 if runs.count > MANY_RUNS else 7, c=list(point_colour[ok]),
+                       linewidths=0, antialiased=False)
         if bad.any():
             ax.scatter(x[bad], y[bad], s=22, c=FAILED_COLOUR, marker="x", linewidths=1)
         no_value = ~finite_y
@@ -283,16 +309,22 @@ def plot_scatters(runs, groups, colours, metric, columns):
         if categories is not None:
             ax.set_xticks(range(len(categories)))
             ax.set_xticklabels([c[:10] for c in categories], fontsize=6)
+        else:
+            ax.xaxis.set_major_locator(MaxNLocator(4))
         ax.set_xlabel(name[len(DISPERSED_PREFIX):], fontsize=6)
         ax.tick_params(labelsize=6)
     for ax in axes.flat[len(columns):]:
         ax.set_visible(False)
-    handles = [Line2D([], [], ls="", marker="x", color=FAILED_COLOUR, label="failed"),
-               Line2D([], [], ls="", marker="^", color=FAILED_COLOUR, label="no value (top edge)")]
+    handles = []
+    if (~runs.passed & finite_y).any():
+        handles.append(Line2D([], [], ls="", marker="x", color=FAILED_COLOUR, label="failed"))
+    if (~finite_y).any():
+        handles.append(Line2D([], [], ls="", marker="^", color=FAILED_COLOUR, label="no value (top edge)"))
     if len(groups) > 1:
         handles = [Line2D([], [], ls="", marker="o", color=colours[(g["scenario"], g["point"])],
                           label=group_label(g)) for g in groups] + handles
-    fig.legend(handles=handles, loc="upper right", fontsize=7, ncol=min(len(handles), 4))
+    if handles:
+        fig.legend(handles=handles, loc="upper right", fontsize=7, ncol=min(len(handles), 4))
     fig.suptitle(metric, x=0.02, ha="left", fontsize=10)
     return embed(fig)
 
