@@ -73,6 +73,9 @@ def read_summary(path):
         raise InputProblem("%s: no %s" % (path, ", ".join("'%s'" % k for k in missing)))
     if not isinstance(summary["groups"], list) or not isinstance(summary["metrics"], list):
         raise InputProblem("%s: 'groups' and 'metrics' must be lists" % path)
+    if not isinstance(summary["acceptance"], dict):
+        raise InputProblem("%s: 'acceptance' must be an object" % path)
+    check_interval(path, "", summary)
     for i, group in enumerate(summary["groups"]):
         if not isinstance(group, dict):
             raise InputProblem("%s: groups[%d] is not an object" % (path, i))
@@ -80,7 +83,18 @@ def read_summary(path):
         if missing:
             raise InputProblem("%s: groups[%d] has no %s" % (
                 path, i, ", ".join("'%s'" % k for k in missing)))
+        if not isinstance(group["metrics"], dict) or not isinstance(group["worst"], list) or \
+                not all(isinstance(w, dict) for w in group["worst"]):
+            raise InputProblem("%s: groups[%d]: 'metrics' must be an object, 'worst' a list of "
+                               "objects" % (path, i))
+        check_interval(path, "groups[%d]: " % i, group)
     return summary
+
+
+def check_interval(path, where, node):
+    interval = node["success_rate_wilson_95"]
+    if not isinstance(interval, list) or len(interval) != 2:
+        raise InputProblem("%s: %s'success_rate_wilson_95' must be [lo, hi]" % (path, where))
 
 
 def number(text):
@@ -98,7 +112,6 @@ class Runs:
     text-valued ones as lists of strings."""
 
     def __init__(self, path, metric_names):
-        self.path = path
         self.problems = []
         try:
             with open(path, newline="") as f:
@@ -135,7 +148,7 @@ class Runs:
 
 
 def wilson_text(group):
-    interval = group.get("success_rate_wilson_95") or [None, None]
+    interval = group["success_rate_wilson_95"]
     return "%s [%s, %s]" % (percent(group.get("success_rate")), percent(interval[0]),
                             percent(interval[1]))
 
@@ -352,7 +365,8 @@ def plot_success_rates(summary):
     ax.set_xlim(-0.5, len(groups) - 0.5)
     ax.set_xticklabels([group_label(g) for g in groups], rotation=30, ha="right", fontsize=7)
     ax.set_ylabel("success rate [%] (95 % Wilson)")
-    ax.set_ylim(min(95.0, 100 * np.nanmin(lo)) - 5.0, 101.0)
+    lowest = np.nanmin(lo) if np.isfinite(lo).any() else 0.95
+    ax.set_ylim(min(95.0, 100 * lowest) - 5.0, 101.0)
     fig.tight_layout()
     return embed(fig)
 
@@ -406,7 +420,7 @@ def group_detail(summary, group):
     parts = ["<h3>%s</h3>" % html.escape(group_label(group)),
              "<table><tr><th>metric</th>%s</tr>" % "".join("<th>%s</th>" % s for s in STATS)]
     for m in summary["metrics"]:
-        stats = group["metrics"].get(m) if isinstance(group["metrics"], dict) else None
+        stats = group["metrics"].get(m)
         if not isinstance(stats, dict):
             parts.append("<tr><td class=text>%s</td><td colspan=%d class=missing>not in summary.json"
                          "</td></tr>" % (html.escape(m), len(STATS)))

@@ -207,6 +207,13 @@ with tempfile.TemporaryDirectory() as root:
     r = run_tool(d1)
     check(r.returncode == 2 and bad in r.stderr and "'groups'" in r.stderr,
           "summary.json without groups: exit 2 naming it and the key: %s" % r.stderr)
+    broken = json.load(open(os.path.join(d, "summary.json")))
+    broken["groups"][1]["worst"] = "seed 5"
+    with open(bad, "w") as f:
+        json.dump(broken, f)
+    r = run_tool(d1)
+    check(r.returncode == 2 and "groups[1]" in r.stderr and "'worst'" in r.stderr,
+          "summary.json with a malformed group: exit 2 naming the group: %s" % r.stderr)
     os.remove(os.path.join(d, "runs.csv"))
     r = run_tool(d)
     check(r.returncode == 2 and os.path.join(d, "runs.csv") in r.stderr, "missing runs.csv: exit 2 naming it")
