@@ -239,6 +239,11 @@ class YamlWriter {
   void Str(const char* key, const std::string& value) {
     out_ << YAML::Key << key << YAML::Value << value;
   }
+  void Strs(const char* key, const std::vector<std::string>& value) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& text : value) out_ << text;
+    out_ << YAML::EndSeq;
+  }
   template <class E>
   void Choice(const char* key, const E& value, const Choices<E>& choices) {
     for (const auto& [name, option] : choices) {
@@ -342,6 +347,11 @@ class ParamLister {
   }
   void Bool(const char* key, const bool& value) { Add(key, "bool", 0, 1, value ? "true" : "false"); }
   void Str(const char* key, const std::string& value) { Add(key, "string", 0, 0, value); }
+  void Strs(const char* key, const std::vector<std::string>& value) {
+    std::string text;
+    for (const std::string& s : value) text += (text.empty() ? "" : ", ") + s;
+    Add(key, "strings", 0, 0, "[" + text + "]");
+  }
   template <class E>
   void Choice(const char* key, const E& value, const Choices<E>& choices) {
     ParamInfo& info = Add(key, "choice", 0, 0, "");

@@ -170,11 +170,18 @@ void VisitScenario(V& v, Scenario& s) {
     v.Num("end_s", s.metrics.end_s, 0, kBig);
   });
   v.Section("render", [&] { VisitRender(v, s.render); });
+  v.Section("golden", [&] {
+    v.Int("seeds", s.golden.seeds, 0, 10000);
+    v.Int("first_seed", s.golden.first_seed, 0, 1LL << 62);
+    v.Num("false_alarm_rate", s.golden.false_alarm_rate, 1e-9, 0.5);
+    v.Strs("metrics", s.golden.metrics);
+  });
 }
 
 // Checks across keys and the components' own validation, reported against the file.
 void Check(const Scenario& s, const YamlReader& reader) {
   if (s.name.empty()) throw reader.ErrorFor("name", "is required");
+  if (s.golden.seeds == 1) throw reader.ErrorFor("golden.seeds", "must be 0 (one run) or at least 2 (a distribution)");
   if (s.metrics.end_s <= s.metrics.start_s) {
     throw reader.ErrorFor(reader.Given("metrics.end_s") ? "metrics.end_s" : "metrics.start_s",
                           "must be later than start_s");

@@ -59,6 +59,18 @@ inline flightctrl::RcScript DefaultScenarioRc() {
   return rc;
 }
 
+/// A statistical golden (`golden:` section; sim/app/suite.h): `hexsim test` flies the
+/// scenario for `seeds` seeds from `first_seed` and compares each metric's distribution
+/// with the golden file's, at a false-alarm rate of `false_alarm_rate` for the whole
+/// scenario (fewer metrics: a smaller change is seen). seeds = 0: one flight against
+/// one run's golden metrics.
+struct GoldenSettings {
+  int seeds = 0;
+  uint64_t first_seed = 1;
+  double false_alarm_rate = 0.01;
+  std::vector<std::string> metrics;  ///< the metrics compared (empty: GoldenMetricPaths, sim/app/suite.h)
+};
+
 /// Everything a run needs from its scenario file.
 struct Scenario {
   std::string file;         ///< path it was read from
@@ -79,6 +91,7 @@ struct Scenario {
   std::vector<ExpectBound> expect;
   MetricsOptions metrics;
   RenderSettings render;
+  GoldenSettings golden;
   /// The values its `dispersions:` drew for its seed (in place in the fields above).
   std::vector<DrawnValue> dispersed;
 };

@@ -1,7 +1,5 @@
 #include "sim/app/suite.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,10 +11,11 @@
 #include <sstream>
 
 #include "sim/app/child_process.h"
+#include "sim/app/process_pool.h"
 #include "sim/app/metrics.h"
 #include "sim/app/scenario.h"
+#include "sim/app/statistics.h"
 #include "bridge/wire/check.h"
-#include "sim/app/wall_clock.h"
 
 namespace hexsim::app {
 namespace fs = std::filesystem;
@@ -40,15 +39,15 @@ std::string XmlEscape(const std::string& text) {
   return out;
 }
 
-// One scenario's run and verdict.
+// One scenario's runs (one, or its golden's seeds) and verdict.
 struct Case {
   std::string scenario;
   std::string name;
   std::string run_dir;
-  std::unique_ptr<ChildProcess> process;
-  ChildExit exit;
-  nlohmann::json metrics;
+  GoldenSettings golden;  ///< from the scenario file
+  nlohmann::json metrics;  ///< of its one run (null for a statistical golden's seeds)
   std::vector<std::string> failures;
+  std::vector<std::string> notes;  ///< the statistical comparison, metric by metric
   double wall_s = 0.0;
 };
 
@@ -79,34 +78,74 @@ GoldenFile ReadGolden(const std::string& path) {
   GoldenFile golden;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    golden.abs_tolerance = j.at("tolerance").at("abs").get<double>();
-    golden.rel_tolerance = j.at("tolerance").at("rel").get<double>();
+    if (j.contains("statistical")) {
+      const nlohmann::json& st = j.at("statistical");
+      golden.seeds = st.at("seeds").get<int>();
+      golden.first_seed = st.at("first_seed").get<uint64_t>();
+      golden.false_alarm_rate = st.at("false_alarm_rate").get<double>();
+    } else {
+      golden.abs_tolerance = j.at("tolerance").at("abs").get<double>();
+      golden.rel_tolerance = j.at("tolerance").at("rel").get<double>();
+    }
     golden.metrics = j.at("metrics");
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed golden file: " + e.what());
   }
-  if (!golden.metrics.is_object()) {
-    throw InputError(path + ": 'metrics' must map metric paths to numbers");
-  }
+  if (!golden.metrics.is_object()) throw InputError(path + ": 'metrics' must map metric paths to values");
   for (const auto& [metric, value] : golden.metrics.items()) {
-    if (!value.is_number()) {
+    if (golden.seeds == 0 && !value.is_number()) {
       throw InputError(path + ": golden metric '" + metric + "' is not a number");
     }
+    if (golden.seeds > 0) {
+      const bool ok = value.is_object() && value.contains("mean") && value["mean"].is_number() &&
+                      value.contains("std") && value["std"].is_number() && value.contains("n") &&
+                      value["n"].is_number_integer() && value["n"].get<long long>() >= 2;
+      if (!ok) throw InputError(path + ": statistical golden metric '" + metric + "' needs n >= 2, mean and std");
+    }
+  }
+  if (golden.seeds > 0 && !(golden.false_alarm_rate > 0.0 && golden.false_alarm_rate < 1.0)) {
+    throw InputError(path + ": false_alarm_rate must be in (0, 1)");
   }
   return golden;
 }
 
 GoldenFile MakeGolden(const nlohmann::json& metrics, const GoldenFile& previous) {
   GoldenFile golden = previous;
+  golden.seeds = 0;
   golden.metrics = nlohmann::json::object();
   for (const std::string& p : GoldenMetricPaths(metrics)) golden.metrics[p] = MetricOr(metrics, p);
   return golden;
 }
 
+GoldenFile MakeStatisticalGolden(const std::vector<nlohmann::json>& runs, const GoldenSettings& settings,
+                                 const GoldenFile& previous) {
+  HEXSIM_CHECK(!runs.empty());
+  GoldenFile golden = previous;
+  golden.seeds = settings.seeds;
+  golden.first_seed = settings.first_seed;
+  golden.false_alarm_rate = settings.false_alarm_rate;
+  golden.metrics = nlohmann::json::object();
+  for (const std::string& p : settings.metrics.empty() ? GoldenMetricPaths(runs.front()) : settings.metrics) {
+    std::vector<double> values;
+    for (const nlohmann::json& m : runs) values.push_back(MetricOr(m, p));
+    const SampleSummary sum = Summarize(values);
+    if (sum.n < 2 && settings.metrics.empty()) continue;  // one most seeds lack cannot be compared
+    if (sum.n < 2) throw InputError("golden.metrics: " + p + " is missing from the runs' metrics");
+    golden.metrics[p] = {{"n", sum.n}, {"mean", sum.mean}, {"std", sum.std}, {"values", values}};
+  }
+  return golden;
+}
+
 void WriteGolden(const std::string& path, const GoldenFile& golden) {
-  const nlohmann::json j = {
-      {"tolerance", {{"abs", golden.abs_tolerance}, {"rel", golden.rel_tolerance}}},
-      {"metrics", golden.metrics}};
+  nlohmann::json j;
+  if (golden.seeds > 0) {
+    j["statistical"] = {{"seeds", golden.seeds},
+                        {"first_seed", golden.first_seed},
+                        {"false_alarm_rate", golden.false_alarm_rate}};
+  } else {
+    j["tolerance"] = {{"abs", golden.abs_tolerance}, {"rel", golden.rel_tolerance}};
+  }
+  j["metrics"] = golden.metrics;
   std::ofstream out(path);
   out << std::setw(2) << j << "\n";
   if (!out) throw std::runtime_error("cannot write golden file " + path);
@@ -132,6 +171,40 @@ std::vector<std::string> CompareWithGolden(const nlohmann::json& metrics,
   return failures;
 }
 
+std::vector<std::string> CompareWithStatisticalGolden(const std::vector<nlohmann::json>& runs,
+                                                      const GoldenFile& golden, std::vector<std::string>* report) {
+  HEXSIM_CHECK(report != nullptr && golden.seeds > 0);
+  std::vector<std::string> alarms;
+  const double alpha = golden.false_alarm_rate / static_cast<double>(std::max<size_t>(1, golden.metrics.size()));
+  for (const auto& [path, g] : golden.metrics.items()) {
+    std::vector<double> values;
+    for (const nlohmann::json& m : runs) values.push_back(MetricOr(m, path));
+    const SampleSummary now = Summarize(values);
+    std::ostringstream text;
+    text << "golden " << path << ": ";
+    if (now.n < 2) {
+      text << now.n << " of " << runs.size() << " seeds have it";
+      alarms.push_back(text.str());
+      report->push_back(text.str());
+      continue;
+    }
+    const double old_mean = g["mean"].get<double>(), old_std = g["std"].get<double>();
+    const size_t old_n = g["n"].get<size_t>();
+    const WelchResult w = WelchTTest(old_mean, old_std, old_n, now.mean, now.std, now.n, alpha);
+    text.precision(4);
+    text << "mean " << now.mean << " (std " << now.std << ", " << now.n << " seeds), golden " << old_mean << " (std "
+         << old_std << ", " << old_n << "): difference " << now.mean - old_mean << ", " << 100.0 * (1.0 - alpha)
+         << " % interval [" << w.diff_lo << ", " << w.diff_hi << "], p = " << w.p_value;
+    const bool alarm = w.p_value < alpha;
+    if (alarm) {
+      text << " < " << alpha;
+      alarms.push_back(text.str());
+    }
+    report->push_back(text.str());
+  }
+  return alarms;
+}
+
 std::vector<std::string> FindScenarios(const std::vector<std::string>& paths) {
   std::vector<std::string> found;
   for (const std::string& p : paths) {
@@ -151,6 +224,52 @@ std::vector<std::string> FindScenarios(const std::vector<std::string>& paths) {
   return found;
 }
 
+namespace {
+
+// One run's own verdict: its metrics (null when it wrote none) and its failures, which
+// include an exit code that disagrees with its metrics (0 for a pass, 1 for failed
+// bounds; anything else: hexfsw lost, bad input, a crash).
+std::vector<std::string> RunVerdict(const std::string& run_dir, const ChildExit& exit, nlohmann::json* metrics) {
+  std::vector<std::string> failures;
+  std::ifstream in(run_dir + "/metrics.json");
+  if (in) {
+    try {
+      *metrics = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      failures.push_back(std::string("metrics.json unreadable: ") + e.what());
+    }
+  } else {
+    failures.push_back("no metrics.json (hexsim run " + exit.Describe() + "): " +
+                       TailOfFile(run_dir + "/hexsim.stderr", 3));
+  }
+  if (metrics->contains("failed")) {
+    for (const auto& f : (*metrics)["failed"]) failures.push_back(f.get<std::string>());
+  }
+  if (!metrics->is_null()) {
+    const int expected_code = metrics->value("pass", false) ? 0 : 1;
+    if (!exit.exited || exit.code != expected_code) {
+      failures.push_back("hexsim run ended with " + exit.Describe() + ": " + TailOfFile(run_dir + "/hexsim.stderr", 3));
+    }
+  }
+  return failures;
+}
+
+// The mean over runs of a metric (NaN when none has it).
+double MeanOver(const std::vector<nlohmann::json>& runs, const std::string& path) {
+  double sum = 0.0;
+  int n = 0;
+  for (const nlohmann::json& m : runs) {
+    const double v = MetricOr(m, path);
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : NAN;
+}
+
+}  // namespace
+
 int RunSuite(const SuiteOptions& options) {
   const std::vector<std::string> scenarios = FindScenarios(options.paths);
   if (scenarios.empty()) {
@@ -159,86 +278,99 @@ int RunSuite(const SuiteOptions& options) {
   }
   fs::create_directories(options.out_dir);
   std::vector<Case> cases(scenarios.size());
+  struct Job {
+    size_t scenario;
+    long long seed;  // -1: the scenario's own
+    std::string run_dir;
+    ChildExit exit;
+  };
+  std::vector<Job> jobs;
   for (size_t i = 0; i < scenarios.size(); ++i) {
-    cases[i].scenario = scenarios[i];
-    cases[i].name = fs::path(scenarios[i]).stem().string();
+    Case& c = cases[i];
+    c.scenario = scenarios[i];
+    c.name = fs::path(scenarios[i]).stem().string();
     // Runs of same-named scenarios in different folders must not collide.
-    cases[i].run_dir = options.out_dir + "/" + std::to_string(i) + "_" + cases[i].name;
+    c.run_dir = options.out_dir + "/" + std::to_string(i) + "_" + c.name;
+    // A statistical golden flies its seeds; a scenario that does not load flies once
+    // and reports its error.
+    try {
+      c.golden = LoadScenario(c.scenario).golden;
+    } catch (const std::exception&) {
+    }
+    if (c.golden.seeds > 0) {
+      const uint64_t first = options.seed_base >= 0 ? static_cast<uint64_t>(options.seed_base) : c.golden.first_seed;
+      for (int k = 0; k < c.golden.seeds; ++k) {
+        const uint64_t seed = first + static_cast<uint64_t>(k);
+        jobs.push_back({i, static_cast<long long>(seed), c.run_dir + "/seed_" + std::to_string(seed), {}});
+      }
+    } else {
+      jobs.push_back({i, -1, c.run_dir, {}});
+    }
   }
 
-  // Run up to `jobs` scenarios at once, each as its own hexsim process.
-  size_t next = 0, done = 0;
-  std::vector<size_t> running;
-  std::vector<double> started(cases.size(), 0.0);
-  while (done < cases.size()) {
-    while (running.size() < static_cast<size_t>(std::max(1, options.jobs)) && next < cases.size()) {
-      Case& c = cases[next];
-      fs::create_directories(c.run_dir);
-      // A metrics.json left by an earlier run in this folder must not be read as this
-      // run's verdict.
-      std::error_code ignored;
-      fs::remove(c.run_dir + "/metrics.json", ignored);
-      std::vector<std::string> argv = {options.hexsim_path, "run", c.scenario, "--out", c.run_dir};
-      if (!options.fsw_path.empty()) {
-        argv.push_back("--fsw");
-        argv.push_back(options.fsw_path);
-      }
-      c.process = std::make_unique<ChildProcess>(argv, c.run_dir + "/hexsim.stdout",
-                                                 c.run_dir + "/hexsim.stderr");
-      started[next] = WallNow_s();
-      running.push_back(next++);
-    }
-    for (auto it = running.begin(); it != running.end();) {
-      Case& c = cases[*it];
-      if (c.process->Poll(&c.exit)) {
-        c.wall_s = WallNow_s() - started[*it];
-        ++done;
-        it = running.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    usleep(20000);
-  }
+  // Run up to `jobs` runs at once, each as its own hexsim process, each in an empty run
+  // directory (nothing an earlier run left can be read as this run's).
+  RunProcessPool(
+      jobs.size(), options.jobs, 0.0,
+      [&](size_t j) {
+        const Job& job = jobs[j];
+        std::error_code ignored;
+        fs::remove_all(job.run_dir, ignored);
+        fs::create_directories(job.run_dir);
+        std::vector<std::string> argv = {options.hexsim_path, "run", cases[job.scenario].scenario, "--out", job.run_dir};
+        if (job.seed >= 0) {
+          argv.push_back("--seed");
+          argv.push_back(std::to_string(job.seed));
+        }
+        if (!options.fsw_path.empty()) {
+          argv.push_back("--fsw");
+          argv.push_back(options.fsw_path);
+        }
+        return std::make_unique<ChildProcess>(argv, job.run_dir + "/hexsim.stdout", job.run_dir + "/hexsim.stderr");
+      },
+      [&](size_t j, const PoolJobEnd& end) {
+        jobs[j].exit = end.exit;
+        cases[jobs[j].scenario].wall_s += end.wall_s;
+      });
 
-  // Verdicts: run result, expect bounds (in metrics.json), golden bands.
+  // Verdicts: each run's result and expect bounds (in metrics.json), then the golden:
+  // bands around one run's metrics, or a two-sample test against a golden distribution.
   int failed = 0;
   std::printf("%-28s %-5s %9s %9s %9s %9s %8s\n", "scenario", "pass", "est_n_std", "est_u_std",
               "trk_n_std", "trk_d_std", "rtf");
-  for (Case& c : cases) {
-    std::ifstream in(c.run_dir + "/metrics.json");
-    if (in) {
-      try {
-        c.metrics = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception& e) {
-        c.failures.push_back(std::string("metrics.json unreadable: ") + e.what());
+  for (size_t i = 0; i < cases.size(); ++i) {
+    Case& c = cases[i];
+    std::vector<nlohmann::json> runs;
+    for (const Job& job : jobs) {
+      if (job.scenario != i) continue;
+      nlohmann::json metrics;
+      for (const std::string& f : RunVerdict(job.run_dir, job.exit, &metrics)) {
+        c.failures.push_back(job.seed >= 0 ? "seed " + std::to_string(job.seed) + ": " + f : f);
       }
-    } else {
-      c.failures.push_back("no metrics.json (hexsim run " + c.exit.Describe() + "): " +
-                           TailOfFile(c.run_dir + "/hexsim.stderr", 3));
+      runs.push_back(metrics);
     }
-    if (c.metrics.contains("failed")) {
-      for (const auto& f : c.metrics["failed"]) c.failures.push_back(f.get<std::string>());
-    }
-    // The run's own verdict must agree: exit code 0 for a pass, 1 for failed bounds;
-    // anything else (hexfsw lost, bad input, a crash) fails the scenario.
-    if (!c.metrics.is_null()) {
-      const int expected_code = c.metrics.value("pass", false) ? 0 : 1;
-      if (!c.exit.exited || c.exit.code != expected_code) {
-        c.failures.push_back("hexsim run ended with " + c.exit.Describe() + ": " +
-                             TailOfFile(c.run_dir + "/hexsim.stderr", 3));
-      }
-    }
+    c.metrics = runs.size() == 1 ? runs.front() : nlohmann::json();
+    const bool flew = std::all_of(runs.begin(), runs.end(), [](const nlohmann::json& m) { return !m.is_null(); });
     const std::string golden_path = GoldenPathFor(c.scenario);
     // A broken golden file fails its scenario, never the whole suite.
     try {
-      if (!c.metrics.is_null() && c.failures.empty() && options.update_golden) {
+      if (flew && c.failures.empty() && options.update_golden) {
         GoldenFile previous;
         if (fs::exists(golden_path)) previous = ReadGolden(golden_path);
-        WriteGolden(golden_path, MakeGolden(c.metrics, previous));
-      } else if (!c.metrics.is_null() && fs::exists(golden_path)) {
-        for (const auto& f : CompareWithGolden(c.metrics, ReadGolden(golden_path))) {
-          c.failures.push_back(f);
+        WriteGolden(golden_path, c.golden.seeds > 0 ? MakeStatisticalGolden(runs, c.golden, previous)
+                                                    : MakeGolden(runs.front(), previous));
+      } else if (flew && fs::exists(golden_path)) {
+        const GoldenFile golden = ReadGolden(golden_path);
+        if ((golden.seeds > 0) != (c.golden.seeds > 0)) {
+          c.failures.push_back(golden_path + (golden.seeds > 0 ? " is statistical but the scenario flies one seed"
+                                                               : " holds one run's metrics but the scenario has golden.seeds") +
+                               ": rewrite it with --update-golden");
+        } else {
+          std::vector<std::string> report;
+          const std::vector<std::string> alarms =
+              golden.seeds > 0 ? CompareWithStatisticalGolden(runs, golden, &report) : CompareWithGolden(runs.front(), golden);
+          c.failures.insert(c.failures.end(), alarms.begin(), alarms.end());
+          c.notes = report;
         }
       }
     } catch (const std::exception& e) {
@@ -246,11 +378,19 @@ int RunSuite(const SuiteOptions& options) {
     }
     const bool pass = c.failures.empty();
     failed += pass ? 0 : 1;
-    std::printf("%-28s %-5s %9.4f %9.4f %9.4f %9.4f %8.1f\n", c.name.c_str(),
-                pass ? "PASS" : "FAIL", MetricOr(c.metrics, "estimation.n.std"),
-                MetricOr(c.metrics, "estimation.u.std"), MetricOr(c.metrics, "tracking.n.std"),
-                MetricOr(c.metrics, "tracking.d.std"), MetricOr(c.metrics, "realtime_factor"));
-    for (const auto& f : c.failures) std::printf("    %s\n", f.c_str());
+    const std::string label = c.golden.seeds > 0 ? c.name + " (" + std::to_string(c.golden.seeds) + " seeds)" : c.name;
+    std::printf("%-28s %-5s %9.4f %9.4f %9.4f %9.4f %8.1f\n", label.c_str(), pass ? "PASS" : "FAIL",
+                MeanOver(runs, "estimation.n.std"), MeanOver(runs, "estimation.u.std"),
+                MeanOver(runs, "tracking.n.std"), MeanOver(runs, "tracking.d.std"),
+                MeanOver(runs, "realtime_factor"));
+    for (const auto& f : c.failures) {
+      if (!options.verbose || std::find(c.notes.begin(), c.notes.end(), f) == c.notes.end()) {
+        std::printf("    %s\n", f.c_str());
+      }
+    }
+    if (options.verbose) {
+      for (const auto& n : c.notes) std::printf("    %s\n", n.c_str());
+    }
   }
   std::printf("%zu passed, %d failed\n", cases.size() - failed, failed);
 

@@ -5,17 +5,27 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/app/scenario.h"
+
 #include <string>
 #include <vector>
 
 namespace hexsim::app {
 
-/// Golden metrics of one regression scenario, kept next to it as `NAME.golden.json`:
-/// `{"tolerance": {"abs": A, "rel": R}, "metrics": {"estimation.n.std": V, ...}}`.
-/// A metric passes when |value - golden| <= A + R |golden|.
+/// Golden metrics of one regression scenario, kept next to it as `NAME.golden.json`.
+/// One run's: `{"tolerance": {"abs": A, "rel": R}, "metrics": {"estimation.n.std": V,
+/// ...}}`; a metric passes when |value - golden| <= A + R |golden|. A statistical
+/// golden's (the scenario's `golden: {seeds: N}`): `{"statistical": {"seeds": N,
+/// "first_seed": S, "false_alarm_rate": F}, "metrics": {PATH: {"n": N, "mean": M,
+/// "std": SD, "values": [...]}}}`; a metric fails when Welch's t test of the new seeds'
+/// values against the golden's gives p < F / (number of metrics) (Bonferroni: the whole
+/// scenario raises a false alarm at most at rate F).
 struct GoldenFile {
   double abs_tolerance = 0.01;
   double rel_tolerance = 0.25;
+  int seeds = 0;  ///< > 0 for a statistical golden
+  uint64_t first_seed = 1;
+  double false_alarm_rate = 0.01;
   nlohmann::json metrics = nlohmann::json::object();
 };
 
@@ -34,6 +44,18 @@ void WriteGolden(const std::string& path, const GoldenFile& golden);
 std::vector<std::string> CompareWithGolden(const nlohmann::json& metrics,
                                            const GoldenFile& golden);
 
+/// Makes a statistical golden from the metrics of the seeds' runs (GoldenMetricPaths of
+/// the first), with `settings`' seeds and false-alarm rate.
+GoldenFile MakeStatisticalGolden(const std::vector<nlohmann::json>& runs, const GoldenSettings& settings,
+                                 const GoldenFile& previous);
+
+/// Compares the seeds' runs with a statistical golden, metric by metric (Welch's t test,
+/// GoldenFile). Returns one text per alarm: old and new mean, the difference's
+/// (1 - alpha) interval and the p-value; `report` (not null) receives the same line for
+/// every metric.
+std::vector<std::string> CompareWithStatisticalGolden(const std::vector<nlohmann::json>& runs,
+                                                      const GoldenFile& golden, std::vector<std::string>* report);
+
 /// Options of `hexsim test`.
 struct SuiteOptions {
   std::vector<std::string> paths;  ///< scenario files or folders (searched recursively)
@@ -43,6 +65,8 @@ struct SuiteOptions {
   int jobs = 1;
   std::string hexsim_path;         ///< this executable
   std::string fsw_path;            ///< passed on as --fsw when not empty
+  long long seed_base = -1;        ///< >= 0: statistical goldens fly seeds from this one
+  bool verbose = false;            ///< print every metric's statistical comparison
 };
 
 /// Finds the scenario files (*.yaml but not *.sweep.yaml) under `paths`, sorted. Throws InputError for a

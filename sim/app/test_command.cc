@@ -17,6 +17,10 @@ CLI::App* SetupTest(CLI::App& app, SuiteOptions* options) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--fsw", options->fsw_path, "hexfsw executable")->check(CLI::ExistingFile);
+  cmd->add_option("--seed-base", options->seed_base,
+                  "Statistical goldens fly their seeds from this one (a fresh block of seeds)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--verbose,-v", options->verbose, "Print every metric's comparison with a statistical golden");
   cmd->callback([options] { options->hexsim_path = SelfExecutablePath(); });
   return cmd;
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -222,7 +223,92 @@ TEST(FindScenariosTest, EveryRegressionScenarioHasAReadableGoldenFile) {
     const std::string golden = fs::path(scenario).replace_extension(".golden.json").string();
     ASSERT_TRUE(fs::exists(golden)) << "run hexsim test scenarios/regression --update-golden";
     const GoldenFile g = ReadGolden(golden);
-    EXPECT_GE(g.metrics.size(), 10u);
+    // A statistical golden compares the few metrics its scenario names.
+    EXPECT_GE(g.metrics.size(), g.seeds > 0 ? 3u : 10u);
+  }
+}
+
+// --- Statistical goldens -----------------------------------------------------
+
+// Runs whose tracking.n.std is `base` plus a fixed spread pattern (mean base, std
+// about 0.1 base).
+std::vector<json> SeedRuns(double base, int n) {
+  std::vector<json> runs;
+  for (int k = 0; k < n; ++k) {
+    json m = SampleMetrics();
+    m["tracking"]["n"]["std"] = base * (1.0 + 0.1 * std::sin(1.7 * k + 0.3));
+    runs.push_back(m);
+  }
+  return runs;
+}
+
+TEST(StatisticalGoldenTest, StoresEachMetricsDistributionOfTheSeeds) {
+  GoldenSettings settings;
+  settings.seeds = 16;
+  settings.first_seed = 5;
+  settings.metrics = {"tracking.n.std", "estimation.n.std"};
+  const GoldenFile g = MakeStatisticalGolden(SeedRuns(0.03, 16), settings, GoldenFile{});
+  EXPECT_EQ(g.seeds, 16);
+  EXPECT_EQ(g.first_seed, 5u);
+  ASSERT_EQ(g.metrics.size(), 2u);
+  EXPECT_EQ(g.metrics["tracking.n.std"]["n"].get<int>(), 16);
+  EXPECT_NEAR(g.metrics["tracking.n.std"]["mean"].get<double>(), 0.03, 0.002);
+  EXPECT_EQ(g.metrics["tracking.n.std"]["values"].size(), 16u);
+  // Written and read back.
+  const std::string path = Scratch() + "/statistical.golden.json";
+  WriteGolden(path, g);
+  const GoldenFile back = ReadGolden(path);
+  EXPECT_EQ(back.seeds, 16);
+  EXPECT_EQ(back.false_alarm_rate, 0.01);
+  EXPECT_EQ(back.metrics, g.metrics);
+}
+
+TEST(StatisticalGoldenTest, AShiftedMeanIsAnAlarmNamingOldAndNewMeanAndP) {
+  GoldenSettings settings;
+  settings.seeds = 16;
+  settings.metrics = {"tracking.n.std"};
+  const GoldenFile g = MakeStatisticalGolden(SeedRuns(0.03, 16), settings, GoldenFile{});
+  std::vector<std::string> report;
+  // 20 % worse: far outside the seeds' spread.
+  const std::vector<std::string> alarms = CompareWithStatisticalGolden(SeedRuns(0.036, 16), g, &report);
+  ASSERT_EQ(alarms.size(), 1u);
+  EXPECT_NE(alarms[0].find("golden tracking.n.std: mean 0.036"), std::string::npos) << alarms[0];
+  EXPECT_NE(alarms[0].find("golden 0.03"), std::string::npos) << alarms[0];
+  EXPECT_NE(alarms[0].find("p = "), std::string::npos) << alarms[0];
+  EXPECT_NE(alarms[0].find("interval ["), std::string::npos) << alarms[0];
+  // The same distribution (other seeds' pattern) raises none, and reports the metric.
+  report.clear();
+  std::vector<json> same = SeedRuns(0.03, 16);
+  std::reverse(same.begin(), same.end());
+  EXPECT_TRUE(CompareWithStatisticalGolden(same, g, &report).empty());
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_NE(report[0].find("p = 1"), std::string::npos) << report[0];
+}
+
+TEST(StatisticalGoldenTest, SeedsThatLackAMetricAreAnAlarm) {
+  GoldenSettings settings;
+  settings.seeds = 4;
+  settings.metrics = {"tracking.n.std"};
+  const GoldenFile g = MakeStatisticalGolden(SeedRuns(0.03, 4), settings, GoldenFile{});
+  std::vector<json> runs = SeedRuns(0.03, 4);
+  for (json& m : runs) m["tracking"].erase("n");
+  std::vector<std::string> report;
+  const std::vector<std::string> alarms = CompareWithStatisticalGolden(runs, g, &report);
+  ASSERT_EQ(alarms.size(), 1u);
+  EXPECT_NE(alarms[0].find("0 of 4 seeds have it"), std::string::npos) << alarms[0];
+}
+
+TEST(StatisticalGoldenTest, MalformedStatisticalGoldenNamesFileAndMetric) {
+  const std::string path = WriteFile(Scratch() + "/bad_statistical.golden.json",
+                                     R"({"statistical": {"seeds": 4, "first_seed": 1, "false_alarm_rate": 0.01},
+                                         "metrics": {"tracking.n.std": {"mean": 0.03, "std": 0.003, "n": 1}}})");
+  try {
+    ReadGolden(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": statistical golden metric 'tracking.n.std' needs n >= 2"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -308,10 +394,15 @@ TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder
   // WHEN it is run again into the same folder with a flight software that exits at once
   const std::string fsw = WriteFile(Scratch() + "/exit_one.sh", "#!/bin/sh\nexit 1\n");
   fs::permissions(fsw, fs::perms::owner_all);
-  const SuiteRun run = RunHexsimTest("stale_again", {dir, "--out", runs, "--fsw", fsw});
-  // THEN the scenario fails (the first run's metrics.json is not its verdict)
+  const std::string junit = Scratch() + "/stale.xml";
+  const SuiteRun run = RunHexsimTest("stale_again", {dir, "--out", runs, "--fsw", fsw, "--junit", junit});
+  // THEN the scenario fails in the table, in JUnit and in the exit code (the first run's
+  // files are gone: each run starts from an empty directory)
   EXPECT_EQ(run.code, 1) << run.out << run.err;
   EXPECT_NE(run.out.find("0 passed, 1 failed"), std::string::npos) << run.out;
+  EXPECT_NE(ReadBytes(junit).find("failures=\"1\""), std::string::npos) << ReadBytes(junit);
+  EXPECT_NE(ReadBytes(junit).find("<failure message=\"no metrics.json"), std::string::npos) << ReadBytes(junit);
+  EXPECT_FALSE(fs::exists(runs + "/0_good/truth.csv"));
 }
 
 TEST(SuiteRunTest, UpdateGoldenWritesPassingScenariosOnlyAndAMovedMetricFails) {
@@ -356,6 +447,78 @@ TEST(SuiteRunTest, MalformedGoldenFileFailsTheScenarioWithoutCrashingTheSuite) {
   EXPECT_NE((run.out + run.err).find(golden), std::string::npos) << run.out << run.err;
   EXPECT_NE(ReadBytes(junit).find("failures=\"1\""), std::string::npos)
       << "the JUnit file must still be written";
+}
+
+// --- Statistical goldens through the real executable ------------------------
+
+// scenarios/regression/hover_seeds.yaml and its golden copied to `dir`, with `fsw_extra`
+// (YAML lines) put at the top of its fsw: section.
+std::string HoverSeedsCopy(const std::string& dir, const std::string& fsw_extra) {
+  std::string text = ReadBytes(HEXSIM_SOURCE_DIR "/scenarios/regression/hover_seeds.yaml");
+  const size_t at = text.find("\nfsw:\n");
+  HEXSIM_CHECK(at != std::string::npos);
+  text.insert(at + 6, fsw_extra);
+  WriteFile(dir + "/hover_seeds.golden.json",
+            ReadBytes(HEXSIM_SOURCE_DIR "/scenarios/regression/hover_seeds.golden.json"));
+  return WriteFile(dir + "/hover_seeds.yaml", text);
+}
+
+// The mean of `metric` over the runs of a statistical scenario in `runs_dir`.
+double MeanOverSeeds(const std::string& runs_dir, const std::string& metric) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(runs_dir)) {
+    std::ifstream in(entry.path() / "metrics.json");
+    double v = NAN;
+    if (in && LookupMetric(json::parse(in), metric, &v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : NAN;
+}
+
+TEST(StatisticalGoldenRunTest, ATuningThatWorsensHoverTracking15PercentIsCaught) {
+  // GIVEN the hover's golden distribution (24 seeds of the shipped tuning)
+  // WHEN a stiffer position loop (LQR position weights x3) flies 24 fresh seeds
+  const std::string dir = Scratch() + "/stiff";
+  const std::string scenario = HoverSeedsCopy(dir, "  control: {lqr: {q_pos_per_m2: [12.0, 12.0, 18.0]}}\n");
+  const SuiteRun run =
+      RunHexsimTest("stiff", {scenario, "--jobs", "2", "--seed-base", "5001", "--out", Scratch() + "/stiff_runs"});
+  // THEN its horizontal tracking std is 10-22 % worse than the golden's (measured: n +23 %,
+  // e +13 %), and that fails
+  const json golden = json::parse(ReadBytes(dir + "/hover_seeds.golden.json"));
+  const std::string runs = Scratch() + "/stiff_runs/0_hover_seeds";
+  const double worse_n = MeanOverSeeds(runs, "tracking.n.std") / golden["metrics"]["tracking.n.std"]["mean"].get<double>();
+  const double worse_e = MeanOverSeeds(runs, "tracking.e.std") / golden["metrics"]["tracking.e.std"]["mean"].get<double>();
+  std::printf("stiffer tuning: tracking n std x%.3f, e std x%.3f\n", worse_n, worse_e);
+  EXPECT_GT(0.5 * (worse_n + worse_e), 1.10);
+  EXPECT_LT(0.5 * (worse_n + worse_e), 1.22);
+  EXPECT_EQ(run.code, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("golden tracking.n.std: mean "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("p = "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("0 passed, 1 failed"), std::string::npos) << run.out;
+}
+
+TEST(StatisticalGoldenRunTest, TheUnchangedTuningOnTwentyFreshSeedBlocksRaisesAtMostOneAlarm) {
+  const std::string dir = Scratch() + "/unchanged";
+  const std::string scenario = HoverSeedsCopy(dir, "");
+  int alarms = 0;
+  for (int block = 0; block < 20; ++block) {
+    const std::string seed_base = std::to_string(1001 + 24 * block);
+    const SuiteRun run = RunHexsimTest("unchanged" + std::to_string(block),
+                                       {scenario, "--jobs", "2", "--seed-base", seed_base, "--out",
+                                        Scratch() + "/unchanged_runs"});
+    ASSERT_TRUE(run.code == 0 || run.code == 1) << run.out << run.err;
+    ASSERT_EQ(run.out.find("seed "), std::string::npos) << "a run failed its own bounds: " << run.out;
+    if (run.code == 1) {
+      ++alarms;
+      std::printf("block from seed %s: %s\n", seed_base.c_str(), run.out.c_str());
+    }
+    fs::remove_all(Scratch() + "/unchanged_runs");
+  }
+  std::printf("20 fresh blocks of 24 seeds: %d alarms\n", alarms);
+  EXPECT_LE(alarms, 1);
 }
 
 }  // namespace
