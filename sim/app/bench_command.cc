@@ -4,18 +4,23 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <vector>
 
+#include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/pty_answerer.h"
 #include "sim/app/runner.h"
+#include "sim/app/sweep.h"
 #include "bridge/wire/check.h"
 #include "sim/app/wall_clock.h"
 #include "sim/render/render_error.h"
 #include "sim/render/video_bench.h"
 
 namespace hexsim::app {
+namespace fs = std::filesystem;
 namespace {
 
 // Bare physics: the same model, from the same initial state, stepped through the motor
@@ -77,13 +82,70 @@ CLI::App* SetupBench(CLI::App& app, BenchOptions* options) {
       ->capture_default_str();
   cmd->add_option("--out", options->out_dir, "Run directory")->capture_default_str();
   cmd->add_flag("--video", options->video, "Also render and encode a 640x480 30 fps video");
+  cmd->add_flag("--sweep", options->sweep, "Measure a sweep's throughput against one flight alone");
+  cmd->add_option("--sweep-runs", options->sweep_runs, "Flights of the --sweep measurement")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--jobs,-j", options->jobs, "Flights at once in the --sweep measurement")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   return cmd;
 }
+
+namespace {
+
+// Flies `runs` seeds of `scenario_path` for `duration_s` each as a sweep in `dir` with
+// `jobs` at once; returns the wall time (start-up and shutdown of every run included)
+// and counts the failed runs into `failed`.
+double TimeSweep(const std::string& scenario_path, double duration_s, int runs, int jobs, const std::string& dir,
+                 size_t* failed) {
+  std::error_code ignored;
+  fs::remove_all(dir, ignored);
+  fs::create_directories(dir);
+  const std::string sweep_path = dir + "/bench.sweep.yaml";
+  std::ofstream(sweep_path) << "name: bench_sweep\nscenarios: [" << fs::absolute(scenario_path).string()
+                            << "]\nruns: " << runs << "\npoints: {flight: {duration_s: "
+                            << schema::FormatDouble(duration_s) << "}}\n";
+  const SweepPlan plan = PlanSweep(ReadSweep(sweep_path));
+  WritePlan(plan, dir + "/sweep");
+  SweepExecution execution;
+  execution.jobs = jobs;
+  execution.hexsim_path = SelfExecutablePath();
+  execution.progress = false;
+  const double start_s = WallNow_s();
+  const SweepCounts counts = ExecuteSweep(plan, dir + "/sweep", execution);
+  const double wall_s = WallNow_s() - start_s;
+  *failed = counts.failed;
+  return wall_s;
+}
+
+int RunSweepBench(const BenchOptions& options, const std::string& path) {
+  try {
+    size_t failed_single = 0, failed_sweep = 0;
+    const double single_wall_s = TimeSweep(path, options.duration_s, 1, 1, options.out_dir + "/single", &failed_single);
+    const double sweep_wall_s = TimeSweep(path, options.duration_s, options.sweep_runs, options.jobs,
+                                          options.out_dir + "/sweep", &failed_sweep);
+    const double single_factor = options.duration_s / single_wall_s;
+    const double sweep_factor = options.duration_s * options.sweep_runs / sweep_wall_s;
+    std::printf("sweep_runs=%d jobs=%d duration_s=%.1f sweep_wall_s=%.2f single_wall_s=%.3f failed=%zu\n",
+                options.sweep_runs, options.jobs, options.duration_s, sweep_wall_s, single_wall_s,
+                failed_single + failed_sweep);
+    std::printf("sweep_factor=%.1f single_factor=%.1f scaling=%.3f\n", sweep_factor, single_factor,
+                sweep_factor / single_factor);
+    return failed_single + failed_sweep == 0 ? 0 : kRunExpectFailed;
+  } catch (const InputError& e) {
+    std::cerr << "hexsim bench: " << e.what() << "\n";
+    return kRunBadInput;
+  }
+}
+
+}  // namespace
 
 int RunBench(const BenchOptions& options) {
   const std::string path = options.scenario_path.empty()
                                ? std::string(HEXSIM_SOURCE_DIR "/scenarios/bench/hover.yaml")
                                : options.scenario_path;
+  if (options.sweep) return RunSweepBench(options, path);
   Scenario scenario;
   try {
     scenario = LoadScenario(path, {"duration_s=" + std::to_string(options.duration_s)});

@@ -5,6 +5,9 @@
 // motor setpoints from the same initial state and their ratio, a bare pty round trip
 // and the lockstep ceiling it sets with the bare physics, the peak resident memory
 // and CPU time of hexsim and of hexfsw. Figures are printed, never asserted.
+// `hexsim bench --sweep` instead flies the hover as a sweep (sim/app/sweep.h) of
+// --sweep-runs seeds with --jobs at once and as a one-run sweep, and prints both in
+// simulated seconds per wall second (start-up included) and their ratio.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,6 +21,9 @@ struct BenchOptions {
   double duration_s = 60.0;
   std::string out_dir = "runs/bench";
   bool video = false;         ///< also measure rendering + encoding (640x480, 30 fps)
+  bool sweep = false;         ///< instead: a sweep's throughput against one flight alone
+  int sweep_runs = 32;
+  int jobs = 2;
 };
 
 /// Adds the `bench` subcommand to `app`; it fills `options` when parsed.

@@ -20,6 +20,8 @@ hexsim_gtest(app_progress_test SOURCES progress_test.cc LIBS hexsim_app)
 hexsim_gtest(app_scenario_test SOURCES scenario_test.cc LIBS hexsim_app)
 hexsim_gtest(app_dispersion_test SOURCES dispersion_test.cc LIBS hexsim_app)
 hexsim_gtest(app_statistics_test SOURCES statistics_test.cc LIBS hexsim_app)
+hexsim_gtest(app_sweep_test SOURCES sweep_test.cc LIBS hexsim_app LABELS flight)
+add_dependencies(app_sweep_test hexsim hexfsw)
 hexsim_gtest(app_fc_emulator_command_test SOURCES fc_emulator_command_test.cc LIBS hexsim_app)
 hexsim_gtest(app_sweep_command_test SOURCES sweep_command_test.cc LIBS hexsim_app)
 
