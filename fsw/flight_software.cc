@@ -106,7 +106,7 @@ class App {
   Estimator estimator_;
   const GroundAnchor anchor_;         // the estimator's policy while resting on the floor
   GroundAnchorState anchor_state_;
-  double last_fix_t_img_s_ = -1.0;    // image time of the newest camera fix in use, -1: none
+  double last_fix_t_img_s_ = -1.0;    // image time of the newest fix in time (CameraInTime), -1: none
   double thrust_scale_ = 1.0;         // the estimator's latest thrust scale (kept when it is lost)
   FlightManager flight_;
   std::vector<uint8_t> tx_;
@@ -221,9 +221,9 @@ std::string App::UseCamera(double t_s, const CameraMeasurement& m) {
   }
   if (!flight_.airborne()) estimator_.HoldOnFloor();
   const CameraStatus status = estimator_.AddCamera(CameraFix{m.t_img_s, m.p_ned_m, m.psi_rad});
-  if (status == CameraStatus::kFused || status == CameraStatus::kUsedForInit) {
-    last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
-  }
+  // A fix the camera delivered in time keeps the camera alive, also when the filter's
+  // own restart kept it from being fused.
+  if (CameraInTime(status)) last_fix_t_img_s_ = std::max(last_fix_t_img_s_, m.t_img_s);
   return ToString(status);
 }
 

@@ -54,6 +54,7 @@ const char* ToString(CameraStatus status) {
     case CameraStatus::kGated: return "gated";
     case CameraStatus::kPending: return "pending";
     case CameraStatus::kStale: return "stale";
+    case CameraStatus::kBeforeStart: return "before_start";
     case CameraStatus::kDuplicate: return "duplicate";
     case CameraStatus::kFuture: return "future";
     case CameraStatus::kBufferFull: return "buffer_full";
@@ -63,6 +64,11 @@ const char* ToString(CameraStatus status) {
     case CameraStatus::kSingular: return "singular";
   }
   return "unknown";
+}
+
+bool CameraInTime(CameraStatus status) {
+  return status == CameraStatus::kFused || status == CameraStatus::kUsedForInit ||
+         status == CameraStatus::kBeforeStart;
 }
 
 Estimator::Estimator(const EstimatorParams& params)
@@ -146,10 +152,21 @@ CameraStatus Estimator::AddCamera(const CameraFix& fix) {
     ++counters_.camera_future;
     return CameraStatus::kFuture;
   }
+  const double t_oldest_s = history_.at(0).t_s;
   if (t_now_s_ - record.t_img_s > params_.max_delay_s ||
-      record.t_img_s < history_.at(0).t_s) {
+      (record.t_img_s < t_oldest_s && t_oldest_s > t_start_s_)) {
     ++counters_.camera_stale;
     return CameraStatus::kStale;
+  }
+  // Imaged before the filter's start (the oldest record is the start's): fused at the
+  // start when the vehicle was held on the floor all along, else dropped.
+  if (record.t_img_s < t_oldest_s) {
+    if (!HeldAt(record.t_img_s) || !HeldAt(t_oldest_s)) {
+      ++counters_.camera_before_start;
+      return CameraStatus::kBeforeStart;
+    }
+    ++counters_.camera_at_start;
+    record.t_img_s = t_oldest_s;
   }
   if (history_.HasCameraStamped(record.stamp_s)) {
     ++counters_.camera_duplicate;
@@ -203,6 +220,7 @@ void Estimator::InitializeAt(const ImuSample& sample, const StateVec& x, const S
   x_ = record.x;
   P_ = record.P;
   t_now_s_ = sample.t_s;
+  t_start_s_ = sample.t_s;
   last_imu_ = sample;
   have_last_imu_ = true;
   initialized_ = true;
@@ -407,9 +425,13 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
       Eigen::Vector4d innovation;
       cam.result = FuseCamera(&cam, &x, &P, &innovation);
       if (!cam.evaluated) NoteFirstCameraResult(&cam, innovation);
+      // The camera's age counts from the image time as received (a fix fused at the
+      // filter's start keeps its own); without compensation, from the arrival the fix
+      // is taken at.
+      const double t_image_s = params_.delay_compensation ? cam.stamp_s : cam.t_img_s;
       if (cam.result == UpdateResult::kFused &&
-          (!any_camera_fused_ || cam.t_img_s > last_fused_t_img_s_)) {
-        last_fused_t_img_s_ = cam.t_img_s;
+          (!any_camera_fused_ || t_image_s > last_fused_t_img_s_)) {
+        last_fused_t_img_s_ = t_image_s;
         any_camera_fused_ = true;
       }
       ++ci;

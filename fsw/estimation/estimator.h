@@ -21,6 +21,13 @@
 // sub-steps; an interval longer than imu_gap_max_s returns the filter to
 // uninitialised. Samples with non-increasing or non-finite values are rejected.
 //
+// Fresh starts: InitializeAt discards the history, so a fix imaged before the start has
+// no record to be fused at. When the vehicle was held on the floor (HoldOnFloor) from
+// before the fix's image time through the start, it stood where it stood at the image
+// time, and the fix is fused at the start (a vehicle at rest is restarted often, and
+// every fix in flight when it takes off is older than its last restart); otherwise the
+// fix is dropped as kBeforeStart.
+//
 // Initialisation: after at least one IMU sample, the first init_camera_fixes camera
 // fixes give position and heading; velocities start at zero; roll and pitch come from
 // the mean of the latest accelerometer samples (vehicle at rest); gyro biases from the
@@ -72,6 +79,9 @@ enum class CameraStatus {
   kGated,         ///< rejected by the chi-square gate
   kPending,       ///< stamped after the newest IMU sample: fused when the IMU passes it
   kStale,         ///< older than the horizon (max_delay_s or the buffer): dropped
+  kBeforeStart,   ///< inside max_delay_s but imaged before the filter's latest start,
+                  ///< while the vehicle was not held on the floor: dropped (the camera
+                  ///< delivered it in time; the filter cannot go back before its start)
   kDuplicate,     ///< a fix with the same image time is already held
   kFuture,        ///< stamped more than camera_future_tolerance_s after now
   kBufferFull,    ///< max_cameras_in_horizon reached
@@ -84,6 +94,12 @@ enum class CameraStatus {
 
 /// Short lower-case name of a camera status, as written to camera.csv.
 const char* ToString(CameraStatus status);
+
+/// True when a fix with `status` shows the camera working and in time: fused, used for
+/// the initialisation, or imaged before the filter's latest start (kBeforeStart: the
+/// filter, not the camera, could not use it). A gated, stale, future or invalid fix, or
+/// one still pending, does not count.
+bool CameraInTime(CameraStatus status);
 
 /// Event counters, monotonic over the estimator's life.
 struct EstimatorCounters {
@@ -103,6 +119,8 @@ struct EstimatorCounters {
   uint64_t camera_gate_overrides = 0;  ///< fused ungated after cam_gate_max_consecutive
   uint64_t camera_pending = 0;       ///< arrived before the IMU reached their time
   uint64_t camera_stale = 0;         ///< dropped: older than the horizon
+  uint64_t camera_before_start = 0;  ///< dropped: imaged before the filter's start
+  uint64_t camera_at_start = 0;      ///< imaged before the start on the floor: fused at it
   uint64_t camera_duplicate = 0;     ///< dropped: same image time already held
   uint64_t camera_future = 0;        ///< dropped: too far in the future
   uint64_t camera_buffer_full = 0;   ///< dropped: camera buffer full
@@ -238,6 +256,7 @@ class Estimator {
   StateCov P_ = StateCov::Zero();
   Eigen::Vector3d innov_acc_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d innov_cam_ = Eigen::Vector4d::Zero();
+  double t_start_s_ = 0.0;  // time of the latest InitializeAt (the first record's)
   double last_fused_t_img_s_ = 0.0;
   bool any_camera_fused_ = false;
   int consecutive_cam_gated_ = 0;

@@ -13,6 +13,9 @@
 //   3. each camera fix re-anchors: before the fix is fused the filter starts afresh
 //      (same parameters, the floor kept) from the latest IMU samples, so that the fix
 //      initialises it with attitude and gyro bias from the samples at rest.
+// Each restart discards the filter's history; the fixes still in flight when the vehicle
+// stops resting (imaged before the last restart) are fused at the restart, as the
+// Estimator does for a vehicle held on the floor (estimator.h, fresh starts).
 // Whether the vehicle rests at a frame is the flight state machine's word before its
 // step at that frame (FlightManager::resting()), and holds for the whole frame.
 //

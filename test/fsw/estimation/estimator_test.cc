@@ -842,8 +842,10 @@ TEST(EstimatorThrustScale, HeldOnTheFloorSIsAConstantAndTheVehicleDoesNotMoveVer
     ASSERT_TRUE(ThrustScaleRowIs(est.covariance(), 0.0)) << "t " << s.t_s;
     ASSERT_NEAR(DownVelocity(est.state()), 0.0, 1e-12) << "t " << s.t_s;
   }
-  // AND every fix but the first (older than the filter) was fused through a replay
-  EXPECT_EQ(est.counters().camera_stale, 1u);
+  // AND every fix but the first (imaged before the filter's start, and before the hold
+  // began) was fused through a replay
+  EXPECT_EQ(est.counters().camera_before_start, 1u);
+  EXPECT_EQ(est.counters().camera_stale, 0u);
   EXPECT_EQ(est.counters().camera_fused, 29u);
   EXPECT_EQ(est.counters().replays, replays_before + 29);
   // AND HoldOnFloor while held changes nothing
@@ -878,6 +880,62 @@ TEST(EstimatorThrustScale, HoldSurvivesInitializeAt) {
   Estimator free(params);
   free.InitializeAt(HoverSample(0.0), ConfiguredVehicleAtRest(), params.P0_diag.asDiagonal());
   EXPECT_TRUE(ThrustScaleRowIs(free.covariance(), params.P0_diag[kThrustScale]));
+}
+
+TEST(EstimatorFreshStart, FixesImagedBeforeARestartOnTheFloorAreFusedAtTheStart) {
+  // GIVEN a filter held on the floor since before it started, restarted at t = 1 s 0.05 m
+  // north of where the vehicle rests (as the ground anchor restarts it at every IMU step
+  // while the vehicle rests), then spooling up on the floor until t = 1.3 s
+  EstimatorParams params;
+  const Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+  StateVec x = ConfiguredVehicleAtRest();
+  x[kN] = 0.05;
+  x[kD] = -0.22;
+  auto restarted = [&](bool held_before_start) {
+    Estimator est(params);
+    if (held_before_start) est.HoldOnFloor();
+    est.InitializeAt(RestingSample(1.0, 0, 0, gyro), x, params.P0_diag.asDiagonal());
+    est.HoldOnFloor();
+    for (int i = 1; i <= 12; ++i) est.AddImu(RestingSample(1.0 + 0.025 * i, 0, 0, gyro));
+    return est;
+  };
+  Estimator est = restarted(true);
+  ASSERT_EQ(est.history_size(), 13u);
+  // WHEN fixes of the resting vehicle imaged at 0.8 s and 0.9 s, before the restart but
+  // inside max_delay_s (0.6 s), arrive
+  CameraFix fix;
+  fix.p_ned_m << 0.0, 0.0, -0.22;
+  fix.t_img_s = 0.8;
+  const CameraStatus first = est.AddCamera(fix);
+  fix.t_img_s = 0.9;
+  const CameraStatus second = est.AddCamera(fix);
+  // THEN both are fused (at the start: the vehicle stood there all along), pull the
+  // estimate toward the vehicle, and the camera's age counts from the newer image time
+  EXPECT_EQ(first, CameraStatus::kFused);
+  EXPECT_EQ(second, CameraStatus::kFused);
+  EXPECT_EQ(est.counters().camera_at_start, 2u);
+  EXPECT_EQ(est.counters().camera_stale, 0u);
+  EXPECT_LT(std::abs(est.state()[kN]), 0.02);
+  EXPECT_NEAR(est.Output().cam_age_s, 1.3 - 0.9, 1e-9);
+  // AND a fix imaged more than max_delay_s ago is still stale
+  fix.t_img_s = 1.3 - 0.6 - 1e-6;
+  EXPECT_EQ(est.AddCamera(fix), CameraStatus::kStale);
+
+  // WHEN the filter was held only from its start (the vehicle may have moved before)
+  Estimator moving = restarted(false);
+  fix.t_img_s = 0.9;
+  // THEN the fix is dropped as imaged before the start, which still shows the camera in
+  // time, as a stale fix does not
+  EXPECT_EQ(moving.AddCamera(fix), CameraStatus::kBeforeStart);
+  EXPECT_EQ(moving.counters().camera_before_start, 1u);
+  EXPECT_NEAR(moving.state()[kN], 0.05, 1e-3);
+  EXPECT_TRUE(CameraInTime(CameraStatus::kBeforeStart));
+  EXPECT_TRUE(CameraInTime(CameraStatus::kFused));
+  EXPECT_TRUE(CameraInTime(CameraStatus::kUsedForInit));
+  EXPECT_FALSE(CameraInTime(CameraStatus::kStale));
+  EXPECT_FALSE(CameraInTime(CameraStatus::kGated));
+  EXPECT_FALSE(CameraInTime(CameraStatus::kPending));
+  EXPECT_STREQ(ToString(CameraStatus::kBeforeStart), "before_start");
 }
 
 TEST(EstimatorThrustScale, ReleasedAfterTheLiftoffSIsLearnedFromTheLastInstantOnTheFloor) {
