@@ -89,11 +89,11 @@ struct FlightConfig {
   double landed_speed_m_s = 0.1;       ///< |vertical speed| below this near the floor -> landed
   double landed_hold_s = 1.0;          ///< landed for this long -> motors to idle
   /// During the takeoff the vehicle counts as on the floor until liftoff_fixes
-  /// consecutive camera fixes put it this far above the mean of the fixes taken while it
-  /// waited: on the floor the filter's thrust model does not hold (the floor carries
+  /// consecutive camera fixes put it this far above the mean of the fixes taken at the
+  /// floor (while it waited, and since, below this height): on the floor the filter's thrust model does not hold (the floor carries
   /// what the rotors do not), so the thrust scale is learned only after the liftoff.
   double liftoff_height_m = 0.05;
-  int liftoff_fixes = 2;               ///< consecutive fixes above liftoff_height_m -> liftoff
+  int liftoff_fixes = 3;               ///< consecutive fixes above liftoff_height_m -> liftoff
   /// ... or until the mean body-z specific force of the last liftoff_accel_samples IMU
   /// samples is this much beyond its mean while the vehicle waited (the floor can only
   /// push: a vehicle accelerating upward has left it). Detects a liftoff long before a

@@ -69,14 +69,18 @@ FlightManager::LiftoffNote FlightManager::NoteCameraFix(double t_img_s, double d
   if (height_m > config_.flight.liftoff_height_m) {
     ++fixes_above_floor_;
   } else {
+    // Still at the floor: the fix joins the floor's mean, which a few fixes taken while
+    // waiting (the camera's clock found late) leave uncertain by their noise.
     fixes_above_floor_ = 0;
     last_floor_fix_t_s_ = std::max(last_floor_fix_t_s_, t_img_s);
+    rest_fix_d_sum_m_ += d_ned_m;
+    ++rest_fixes_;
   }
   if (fixes_above_floor_ < config_.flight.liftoff_fixes) return note;
   awaiting_liftoff_ = false;
   note.liftoff_t_s = last_floor_fix_t_s_;
   note.event = "liftoff: camera " + Format(height_m) + " m above the floor (mean of " +
-               std::to_string(rest_fixes_) + " fixes at rest), left it after t=" +
+               std::to_string(rest_fixes_) + " fixes at the floor), left it after t=" +
                Format(note.liftoff_t_s);
   return note;
 }

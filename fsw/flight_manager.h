@@ -76,9 +76,10 @@ class FlightManager {
     double liftoff_t_s = -1.0;  ///< when the vehicle left the floor (liftoff), else -1
   };
   /// Tells the state machine the image time and d of a camera fix [s, m NED]. While
-  /// waiting the fixes are averaged into the floor's height; during the takeoff,
-  /// liftoff_fixes consecutive fixes liftoff_height_m above it are the liftoff, dated
-  /// at the image time of the last fix before them (the vehicle was still on the floor).
+  /// waiting, and during the takeoff those not liftoff_height_m above it, the fixes are
+  /// averaged into the floor's height; during the takeoff, liftoff_fixes consecutive
+  /// fixes liftoff_height_m above it are the liftoff, dated at the image time of the
+  /// last fix before them (the vehicle was still on the floor).
   LiftoffNote NoteCameraFix(double t_img_s, double d_ned_m);
   /// Tells the state machine an IMU sample's time and body-z specific force [s, m/s^2,
   /// FRD: about -g at rest], and the one the motors' thrust alone gives
@@ -118,7 +119,7 @@ class FlightManager {
   double battery_low_since_s_ = -1.0;  // start of the current low-voltage reading, -1: none
   double battery_V_ = 0.0;              // the low-passed reading, 0 before any
   double battery_t_s_ = 0.0;            // its time
-  double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d while waiting
+  double rest_fix_d_sum_m_ = 0.0;  // sum and count of the fixes' d at the floor
   int rest_fixes_ = 0;
   int fixes_above_floor_ = 0;      // consecutive fixes above the floor during the takeoff
   double last_floor_fix_t_s_ = -1.0;  // image time of the last fix at the floor

@@ -99,7 +99,7 @@ flight:
   landed_speed_m_s: 0.1        # vertical speed below this at the floor: touched down
   landed_hold_s: 1.0           # touched down this long: motors to idle
   liftoff_height_m: 0.05       # takeoff: on the floor until liftoff_fixes camera fixes this far
-  liftoff_fixes: 2             # above the fixes at rest, or until the upward specific force is
+  liftoff_fixes: 3             # above the fixes at the floor, or until the upward specific force is
   liftoff_accel_m_s2: 0.5      # this far beyond its value at rest over liftoff_accel_samples
   liftoff_accel_samples: 5     # IMU samples (docs/estimator.md, the floor)
   takeoff_thrust_start: 0.7    # spool-up until the liftoff: thrust from this x m g, up by

@@ -125,7 +125,7 @@ flight: {liftoff_height_m: 0.08, liftoff_fixes: 3, liftoff_accel_m_s2: 0.7,
   EXPECT_DOUBLE_EQ(defaults.estimator.thrust_scale_min, 0.5);
   EXPECT_DOUBLE_EQ(defaults.estimator.thrust_scale_max, 2.0);
   EXPECT_DOUBLE_EQ(defaults.flight.liftoff_height_m, 0.05);
-  EXPECT_EQ(defaults.flight.liftoff_fixes, 2);
+  EXPECT_EQ(defaults.flight.liftoff_fixes, 3);
 }
 
 TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {

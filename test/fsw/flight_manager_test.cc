@@ -327,11 +327,11 @@ TEST_F(LiftoffTest, UpwardSpecificForceBeyondTheRestMeanIsTheLiftoff) {
   EXPECT_FALSE(manager.airborne());
 }
 
-TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheRestMeanAreTheLiftoff) {
-  // GIVEN a wait with camera fixes alternating d = +0.02 and -0.06 m (mean -0.02, the
-  // first +0.02, the last -0.06) and non-finite ones among them
+TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheFloorMeanAreTheLiftoff) {
+  // GIVEN a wait with camera fixes alternating d = +0.02 and -0.06 m (mean -0.02 over 10,
+  // the first +0.02, the last -0.06) and non-finite ones among them
   ASSERT_EQ(config.flight.liftoff_height_m, 0.05);
-  ASSERT_EQ(config.flight.liftoff_fixes, 2);
+  ASSERT_EQ(config.flight.liftoff_fixes, 3);
   for (int i = 0; i < 10; ++i) {
     const FlightManager::LiftoffNote note = manager.NoteCameraFix(t - 0.29, i % 2 ? -0.06 : 0.02);
     EXPECT_TRUE(note.event.empty());
@@ -342,28 +342,43 @@ TEST_F(LiftoffTest, ConsecutiveCameraFixesAboveTheRestMeanAreTheLiftoff) {
   }
   WaitForTakeoff();
   EXPECT_FALSE(manager.airborne());
-  // WHEN fixes come 0.045 m above the rest mean (above the first fix by 0.085), one
-  // 0.055 m above it (above the last by only 0.015) followed by one at the floor, and
-  // a NaN between two high ones
+  // WHEN during the takeoff a fix comes 0.045 m above the mean (above the first fix by
+  // 0.085) and four 0.025 m above it: at the floor, they join its mean (-0.0297 over 15)
   double t_img = t;
-  for (int i = 0; i < 5; ++i, t_img += 0.1) {
-    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.065).liftoff_t_s, -1.0);
+  ASSERT_EQ(manager.NoteCameraFix(t_img, -0.065).liftoff_t_s, -1.0);
+  for (int i = 0; i < 4; ++i) {
+    t_img += 0.1;
+    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.045).liftoff_t_s, -1.0);
   }
-  EXPECT_EQ(manager.NoteCameraFix(t_img, -0.075).liftoff_t_s, -1.0);
+  // AND three fixes at -0.075, 0.055 m above the waiting mean but at most 0.046 above the
+  // floor's (each joins it: -0.0372 over 18 at the end)
+  for (int i = 0; i < 3; ++i) {
+    t_img += 0.1;
+    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.075).liftoff_t_s, -1.0);
+  }
+  // THEN there is no liftoff
+  EXPECT_FALSE(manager.airborne());
+  // WHEN two fixes come 0.053 m above the floor's mean, then one at the floor
+  for (int i = 0; i < 2; ++i) {
+    t_img += 0.1;
+    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.0903).liftoff_t_s, -1.0);
+  }
   t_img += 0.1;
   const double floor_fix_t_s = t_img;
-  EXPECT_EQ(manager.NoteCameraFix(floor_fix_t_s, -0.02).liftoff_t_s, -1.0);
-  t_img += 0.1;
-  // THEN the floor fix reset the count: the next high fix is the first again
-  EXPECT_EQ(manager.NoteCameraFix(t_img, -0.075).liftoff_t_s, -1.0);
+  EXPECT_EQ(manager.NoteCameraFix(floor_fix_t_s, -0.0353).liftoff_t_s, -1.0);
+  // THEN the floor fix reset the count: two more high fixes (a NaN between them) are not
+  // the liftoff yet
+  for (int i = 0; i < 2; ++i) {
+    t_img += 0.1;
+    ASSERT_EQ(manager.NoteCameraFix(t_img, -0.0903).liftoff_t_s, -1.0);
+    EXPECT_EQ(manager.NoteCameraFix(t_img + 0.05, std::nan("")).liftoff_t_s, -1.0);
+  }
   EXPECT_FALSE(manager.airborne());
+  // AND the third consecutive high fix is the liftoff, dated at the last fix at the floor
   t_img += 0.1;
-  EXPECT_EQ(manager.NoteCameraFix(t_img, std::nan("")).liftoff_t_s, -1.0);
-  t_img += 0.1;
-  // AND the second consecutive high fix is the liftoff, dated at the last fix at the floor
-  const FlightManager::LiftoffNote note = manager.NoteCameraFix(t_img, -0.08);
+  const FlightManager::LiftoffNote note = manager.NoteCameraFix(t_img, -0.0903);
   EXPECT_DOUBLE_EQ(note.liftoff_t_s, floor_fix_t_s);
-  EXPECT_NE(note.event.find("liftoff: camera 0.060 m above the floor (mean of 10 fixes at rest)"),
+  EXPECT_NE(note.event.find("liftoff: camera 0.053 m above the floor (mean of 19 fixes at the floor)"),
             std::string::npos)
       << note.event;
   EXPECT_TRUE(manager.airborne());
