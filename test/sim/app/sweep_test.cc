@@ -17,6 +17,7 @@
 
 #include "bridge/wire/check.h"
 #include "sim/app/child_process.h"
+#include "sim/app/scenario.h"
 
 namespace hexsim::app {
 namespace {
@@ -339,7 +340,7 @@ acceptance: {min_success_rate: 0.5}
 
 TEST(SweepRunTest, CrashingAndHangingRunsAreFailedRunsThatNeverStopTheSweep) {
   const std::string dir = Scratch() + "/crash";
-  const std::string sweep = SweepFile(dir, "runs: 3\nrun_timeout_s: 2\n");
+  const std::string sweep = SweepFile(dir, "runs: 3\nrun_timeout_s: 2\nmetrics: [tracking.n.std]\n");
   // hexfsw exits at once: every run fails with hexsim run's exit code 3 and its log tail.
   const std::string crash = WriteFile(dir + "/crash.sh", "#!/bin/sh\necho boom >&2\nexit 1\n");
   fs::permissions(crash, fs::perms::owner_all);
