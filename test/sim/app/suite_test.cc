@@ -394,6 +394,7 @@ TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder
   // WHEN it is run again into the same folder with a flight software that exits at once
   const std::string fsw = WriteFile(Scratch() + "/exit_one.sh", "#!/bin/sh\nexit 1\n");
   fs::permissions(fsw, fs::perms::owner_all);
+  WriteFile(runs + "/0_good/left_by_hand.txt", "an earlier run's file\n");
   const std::string junit = Scratch() + "/stale.xml";
   const SuiteRun run = RunHexsimTest("stale_again", {dir, "--out", runs, "--fsw", fsw, "--junit", junit});
   // THEN the scenario fails in the table, in JUnit and in the exit code (the first run's
@@ -402,7 +403,7 @@ TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder
   EXPECT_NE(run.out.find("0 passed, 1 failed"), std::string::npos) << run.out;
   EXPECT_NE(ReadBytes(junit).find("failures=\"1\""), std::string::npos) << ReadBytes(junit);
   EXPECT_NE(ReadBytes(junit).find("<failure message=\"no metrics.json"), std::string::npos) << ReadBytes(junit);
-  EXPECT_FALSE(fs::exists(runs + "/0_good/truth.csv"));
+  EXPECT_FALSE(fs::exists(runs + "/0_good/left_by_hand.txt"));
 }
 
 TEST(SuiteRunTest, UpdateGoldenWritesPassingScenariosOnlyAndAMovedMetricFails) {
