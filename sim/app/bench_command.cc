@@ -103,9 +103,13 @@ double TimeSweep(const std::string& scenario_path, double duration_s, int runs, 
   fs::remove_all(dir, ignored);
   fs::create_directories(dir);
   const std::string sweep_path = dir + "/bench.sweep.yaml";
-  std::ofstream(sweep_path) << "name: bench_sweep\nscenarios: [" << fs::absolute(scenario_path).string()
-                            << "]\nruns: " << runs << "\npoints: {flight: {duration_s: "
-                            << schema::FormatDouble(duration_s) << "}}\n";
+  YAML::Emitter sweep;
+  sweep << YAML::BeginMap << YAML::Key << "name" << YAML::Value << "bench_sweep" << YAML::Key << "scenarios"
+        << YAML::Value << YAML::BeginSeq << fs::absolute(scenario_path).string() << YAML::EndSeq << YAML::Key
+        << "runs" << YAML::Value << runs << YAML::Key << "points" << YAML::Value << YAML::BeginMap << YAML::Key
+        << "flight" << YAML::Value << YAML::BeginMap << YAML::Key << "duration_s" << YAML::Value
+        << schema::FormatDouble(duration_s) << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  std::ofstream(sweep_path) << sweep.c_str() << "\n";
   const SweepPlan plan = PlanSweep(ReadSweep(sweep_path));
   WritePlan(plan, dir + "/sweep");
   SweepExecution execution;
@@ -133,7 +137,7 @@ int RunSweepBench(const BenchOptions& options, const std::string& path) {
     std::printf("sweep_factor=%.1f single_factor=%.1f scaling=%.3f\n", sweep_factor, single_factor,
                 sweep_factor / single_factor);
     return failed_single + failed_sweep == 0 ? 0 : kRunExpectFailed;
-  } catch (const InputError& e) {
+  } catch (const std::exception& e) {
     std::cerr << "hexsim bench: " << e.what() << "\n";
     return kRunBadInput;
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/app/child_process.h"
 #include "sim/app/scenario.h"
 #include "sim/world.h"
 
@@ -21,6 +22,13 @@ enum RunExitCode : int {
   kRunFswFailed = 3,     ///< hexfsw exited, crashed or stopped answering
   kRunInterrupted = 130, ///< Ctrl-C (SIGINT) or SIGTERM
 };
+
+/// True when a `hexsim run` child that wrote metrics saying `pass` ended as such a run
+/// must: exit code 0 for a pass, 1 for failed bounds (anything else: hexfsw lost, bad
+/// input, a crash, a signal).
+inline bool ExitMatchesVerdict(const ChildExit& exit, bool pass) {
+  return exit.exited && exit.code == (pass ? kRunPassed : kRunExpectFailed);
+}
 
 /// The motor setpoints in effect from physics step `step` (0 = the first) on.
 struct SetpointChange {

@@ -272,14 +272,18 @@ Scenario LoadScenarioTree(YAML::Node root, const std::string& path,
   const Scenario nominal_scenario = read(YAML::Clone(root));
   const std::vector<DrawnValue> drawn = DrawDispersions(
       dispersions, nominal_scenario.seed, NominalTree(nominal_scenario, dispersions, room_model_path), &root);
-  for (const DrawnValue& value : drawn) {
-    const std::string key = DrawnKeyPath(value.name);
-    for (const Dispersion& d : dispersions) {
-      if (DrawnKeyPath(d.key) == key) {
-        applied[key] = d.origin + ": dispersions." + d.key + " drew " + value.text + " for seed " +
-                       std::to_string(nominal_scenario.seed);
-      }
+  // An error about a drawn value names the dispersion and what it drew (every element,
+  // for a list).
+  for (const Dispersion& d : dispersions) {
+    std::vector<std::string> texts;
+    for (const DrawnValue& value : drawn) {
+      if (value.name == d.key || DrawnKeyPath(value.name) == d.key) texts.push_back(value.text);
     }
+    std::string text = texts.size() == 1 ? texts.front() : "[";
+    for (size_t i = 0; texts.size() != 1 && i < texts.size(); ++i) text += (i ? ", " : "") + texts[i];
+    if (texts.size() != 1) text += "]";
+    applied[DrawnKeyPath(d.key)] = d.origin + ": dispersions." + d.key + " drew " + text + " for seed " +
+                                   std::to_string(nominal_scenario.seed);
   }
   Scenario s = read(root);
   s.dispersed = drawn;

@@ -8,10 +8,12 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "sim/app/child_process.h"
 #include "sim/app/process_pool.h"
+#include "sim/app/runner.h"
 #include "sim/app/metrics.h"
 #include "sim/app/scenario.h"
 #include "sim/app/statistics.h"
@@ -129,7 +131,7 @@ GoldenFile MakeStatisticalGolden(const std::vector<nlohmann::json>& runs, const 
     std::vector<double> values;
     for (const nlohmann::json& m : runs) values.push_back(MetricOr(m, p));
     const SampleSummary sum = Summarize(values);
-    if (sum.n < 2 && settings.metrics.empty()) continue;  // one most seeds lack cannot be compared
+    if (sum.n < 2 && settings.metrics.empty()) continue;  // a metric most seeds lack cannot be compared
     if (sum.n < 2) throw InputError("golden.metrics: " + p + " is missing from the runs' metrics");
     golden.metrics[p] = {{"n", sum.n}, {"mean", sum.mean}, {"std", sum.std}, {"values", values}};
   }
@@ -245,27 +247,17 @@ std::vector<std::string> RunVerdict(const std::string& run_dir, const ChildExit&
   if (metrics->contains("failed")) {
     for (const auto& f : (*metrics)["failed"]) failures.push_back(f.get<std::string>());
   }
-  if (!metrics->is_null()) {
-    const int expected_code = metrics->value("pass", false) ? 0 : 1;
-    if (!exit.exited || exit.code != expected_code) {
-      failures.push_back("hexsim run ended with " + exit.Describe() + ": " + TailOfFile(run_dir + "/hexsim.stderr", 3));
-    }
+  if (!metrics->is_null() && !ExitMatchesVerdict(exit, metrics->value("pass", false))) {
+    failures.push_back("hexsim run ended with " + exit.Describe() + ": " + TailOfFile(run_dir + "/hexsim.stderr", 3));
   }
   return failures;
 }
 
 // The mean over runs of a metric (NaN when none has it).
 double MeanOver(const std::vector<nlohmann::json>& runs, const std::string& path) {
-  double sum = 0.0;
-  int n = 0;
-  for (const nlohmann::json& m : runs) {
-    const double v = MetricOr(m, path);
-    if (std::isfinite(v)) {
-      sum += v;
-      ++n;
-    }
-  }
-  return n > 0 ? sum / n : NAN;
+  std::vector<double> values;
+  for (const nlohmann::json& m : runs) values.push_back(MetricOr(m, path));
+  return Summarize(values).mean;
 }
 
 }  // namespace
@@ -361,7 +353,16 @@ int RunSuite(const SuiteOptions& options) {
                                                     : MakeGolden(runs.front(), previous));
       } else if (flew && fs::exists(golden_path)) {
         const GoldenFile golden = ReadGolden(golden_path);
-        if ((golden.seeds > 0) != (c.golden.seeds > 0)) {
+        std::set<std::string> golden_metrics, scenario_metrics(c.golden.metrics.begin(), c.golden.metrics.end());
+        for (const auto& [path, value] : golden.metrics.items()) golden_metrics.insert(path);
+        const bool settings_differ = golden.seeds > 0 && c.golden.seeds > 0 &&
+                                     (golden.seeds != c.golden.seeds || golden.first_seed != c.golden.first_seed ||
+                                      golden.false_alarm_rate != c.golden.false_alarm_rate ||
+                                      (!scenario_metrics.empty() && scenario_metrics != golden_metrics));
+        if (settings_differ) {
+          c.failures.push_back(golden_path + " was recorded with other golden: settings (seeds, first_seed, "
+                               "false_alarm_rate or metrics) than the scenario's: rewrite it with --update-golden");
+        } else if ((golden.seeds > 0) != (c.golden.seeds > 0)) {
           c.failures.push_back(golden_path + (golden.seeds > 0 ? " is statistical but the scenario flies one seed"
                                                                : " holds one run's metrics but the scenario has golden.seeds") +
                                ": rewrite it with --update-golden");

@@ -1,5 +1,6 @@
 #include "sim/app/sweep.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/dispersion.h"
 #include "sim/app/process_pool.h"
+#include "sim/app/runner.h"
 #include "sim/app/scenario.h"
 #include "sim/app/statistics.h"
 #include "sim/app/wall_clock.h"
@@ -82,15 +84,25 @@ std::string FlowText(const YAML::Node& node) {
   return out.c_str();
 }
 
-// Writes `text` to `path` through a temporary file and a rename.
+// Writes `text` to `path` through a temporary file of a unique name in its folder
+// and a rename, so that readers see the old or the new file, never a part, and shards
+// on other machines (whose process ids may be the same) never share a temporary.
 void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+  std::string tmp = path + ".tmpXXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) throw std::runtime_error("cannot create a temporary file beside " + path);
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n <= 0) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp);
+    }
+    written += static_cast<size_t>(n);
   }
+  ::fchmod(fd, 0644);
+  ::close(fd);
   fs::rename(tmp, path);
 }
 
@@ -119,9 +131,12 @@ std::vector<SweepPoint> MakePoints(const SweepFields& spec, const YamlReader& re
       for (const auto& value : axis.second) values.push_back(FlowText(value));
       axes.emplace_back(key, values);
     }
+    constexpr size_t kMaxPoints = 100000;
     size_t total = 1;
-    for (const auto& axis : axes) total *= axis.second.size();
-    if (total > 100000) throw reader.ErrorFor("grid", "has more than 100000 points");
+    for (const auto& axis : axes) {
+      if (axis.second.size() > kMaxPoints / total) throw reader.ErrorFor("grid", "has more than 100000 points");
+      total *= axis.second.size();
+    }
     for (size_t p = 0; p < total; ++p) {
       SweepPoint point;
       point.name = "p" + std::to_string(p);
@@ -138,8 +153,8 @@ std::vector<SweepPoint> MakePoints(const SweepFields& spec, const YamlReader& re
     for (const auto& entry : spec.points) {
       SweepPoint point;
       point.name = entry.first.as<std::string>("");
-      if (!IsSafeName(point.name)) {
-        throw reader.ErrorFor("points", "'" + point.name + "' is not a point name (letters, digits, _ - .)");
+      if (!IsSafeName(point.name) || point.name.find('.') != std::string::npos) {
+        throw reader.ErrorFor("points", "'" + point.name + "' is not a point name (letters, digits, _ -)");
       }
       if (!entry.second.IsMap()) throw reader.ErrorFor("points", "'" + point.name + "' must map key paths to values");
       for (const auto& kv : entry.second) point.set.emplace_back(kv.first.as<std::string>(""), FlowText(kv.second));
@@ -165,11 +180,14 @@ std::string CaseText(const SweepSpec& spec, const std::string& scenario_path, co
   if (!spec.expect.empty()) {
     if (!root["expect"].IsDefined() || root["expect"].IsNull()) root["expect"] = YAML::Node(YAML::NodeType::Map);
     YAML::Node expect = root["expect"];
+    // A metric both bound keeps both bounds: the larger min and the smaller max.
     for (const ExpectBound& b : spec.expect) {
-      YAML::Node bound(YAML::NodeType::Map);
-      if (b.min > -1e300) bound["min"] = schema::FormatDouble(b.min);
-      if (b.max < 1e300) bound["max"] = schema::FormatDouble(b.max);
-      expect[b.metric] = bound;
+      if (!expect[b.metric].IsMap()) expect[b.metric] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node bound = expect[b.metric];
+      const double min = std::max(b.min, bound["min"].IsScalar() ? bound["min"].as<double>(-1e300) : -1e300);
+      const double max = std::min(b.max, bound["max"].IsScalar() ? bound["max"].as<double>(1e300) : 1e300);
+      if (min > -1e300) bound["min"] = schema::FormatDouble(min);
+      if (max < 1e300) bound["max"] = schema::FormatDouble(max);
     }
   }
   YAML::Emitter out;
@@ -370,7 +388,8 @@ SweepPlan PlanSweep(const SweepSpec& spec) {
     }
   }
   const uint64_t seeds = spec.last_seed - spec.first_seed + 1;
-  if (seeds * plan.case_files.size() > 10000000ULL) throw InputError(spec.file + ": more than 10 million runs");
+  constexpr uint64_t kMaxRuns = 10000000ULL;
+  if (seeds > kMaxRuns / plan.case_files.size()) throw InputError(spec.file + ": more than 10 million runs");
   for (size_t s = 0; s < spec.scenarios.size(); ++s) {
     for (size_t p = 0; p < plan.points.size(); ++p) {
       for (uint64_t seed = spec.first_seed; seed <= spec.last_seed; ++seed) {
@@ -497,11 +516,9 @@ nlohmann::json MakeRunRecord(const SweepPlan& plan, const SweepRun& run, const s
   if (metrics.is_object() && metrics.contains("failed")) {
     for (const auto& f : metrics["failed"]) failures.push_back(f.get<std::string>());
   }
-  const bool metrics_pass = metrics.is_object() && metrics.value("pass", false);
-  const int expected_code = metrics_pass ? 0 : 1;
   if (timed_out) {
-    failures.push_back("timed out: killed (" + exit.Describe() + ")");
-  } else if (!metrics.is_object() || !exit.exited || exit.code != expected_code) {
+    failures.push_back("timed out: killed after run_timeout_s");
+  } else if (!metrics.is_object() || !ExitMatchesVerdict(exit, metrics.value("pass", false))) {
     failures.push_back("hexsim run ended with " + exit.Describe() + (metrics.is_object() ? "" : ", no metrics.json"));
   }
   record["pass"] = failures.empty();
@@ -521,15 +538,41 @@ nlohmann::json MakeRunRecord(const SweepPlan& plan, const SweepRun& run, const s
 
 namespace {
 
+// What is wrong with `r` as the record of `run` ("" when nothing): every field the
+// merge reads, with its type.
+std::string RecordProblem(const nlohmann::json& r, const SweepRun& run) {
+  if (!r.is_object()) return "not an object";
+  if (!r.contains("run") || !r["run"].is_number_unsigned() || r["run"].get<size_t>() != run.index) {
+    return "not the record of run " + std::to_string(run.index);
+  }
+  if (!r.contains("seed") || !r["seed"].is_number_unsigned() || r["seed"].get<uint64_t>() != run.seed) {
+    return "not the record of seed " + std::to_string(run.seed);
+  }
+  if (!r.contains("pass") || !r["pass"].is_boolean()) return "no pass";
+  if (!r.contains("timed_out") || !r["timed_out"].is_boolean()) return "no timed_out";
+  if (!(r.contains("exit_code") && r["exit_code"].is_number_integer()) &&
+      !(r.contains("signal") && r["signal"].is_number_integer())) {
+    return "no exit_code or signal";
+  }
+  if (!r.contains("failures") || !r["failures"].is_array()) return "no failures";
+  for (const auto& f : r["failures"]) {
+    if (!f.is_string()) return "a failure that is not text";
+  }
+  if (!r.contains("metrics") || !r["metrics"].is_object()) return "no metrics";
+  for (const auto& [name, value] : r["metrics"].items()) {
+    if (!value.is_null() && !value.is_number()) return "metric " + name + " is not a number";
+  }
+  if (!r.contains("dispersed") || !r["dispersed"].is_object()) return "no dispersed";
+  return "";
+}
+
 // The record of a finished run in `path`, or null when there is none (or it is not
 // this run's).
 nlohmann::json FinishedRecord(const std::string& path, const SweepRun& run) {
   if (!fs::is_regular_file(path)) return nullptr;
   try {
     nlohmann::json record = ReadJsonFile(path);
-    if (record.value("run", static_cast<size_t>(-1)) == run.index && record.value("seed", uint64_t{0}) == run.seed) {
-      return record;
-    }
+    if (RecordProblem(record, run).empty()) return record;
   } catch (const InputError&) {
   }
   return nullptr;
@@ -603,8 +646,9 @@ SweepVerdict MergeSweep(const std::string& dir) {
       continue;
     }
     records[run.index] = ReadJsonFile(path);
-    if (records[run.index].value("run", static_cast<size_t>(-1)) != run.index) {
-      throw InputError(path + ": the record of another run");
+    const std::string problem = RecordProblem(records[run.index], run);
+    if (!problem.empty()) {
+      throw InputError(path + ": malformed run record (" + problem + "): remove it and run the sweep again");
     }
   }
   if (!verdict.missing.empty()) return verdict;

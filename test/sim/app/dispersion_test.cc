@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -232,6 +233,23 @@ dispersions:
     EXPECT_NE(what.find(path + ":4: dispersions.ground_station.link.drop_probability drew "), std::string::npos)
         << what;
     EXPECT_NE(what.find("key 'ground_station.link.drop_probability'"), std::string::npos) << what;
+  }
+}
+
+TEST(DispersionScenarioTest, ABadDrawnListNamesEveryElementItDrew) {
+  const std::string path = WriteScenario("badlist", R"(name: d
+duration_s: 5
+dispersions:
+  vehicle.motor_thrust_scale: {uniform: [2.5, 3]}
+)");
+  try {
+    LoadScenario(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ":4: dispersions.vehicle.motor_thrust_scale drew [2."), std::string::npos) << what;
+    const std::string list = what.substr(what.find("drew ["), what.find(']') - what.find("drew ["));
+    EXPECT_EQ(std::count(list.begin(), list.end(), ','), 5) << what;  // six elements
   }
 }
 

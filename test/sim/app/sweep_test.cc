@@ -90,6 +90,10 @@ TEST(SweepFileTest, BadSweepFilesNameFileLineAndKey) {
                 .find("'tracking.e.std' must be one of metrics"),
             std::string::npos);
   EXPECT_NE(ReadError(dir, "runs: 3\nrunz: 4\n").find("runz"), std::string::npos);
+  EXPECT_NE(ReadError(dir, "runs: 3\npoints: {a.b: {}}\n").find("'a.b' is not a point name"), std::string::npos);
+  std::string wide = "runs: 3\ngrid:\n";
+  for (int k = 0; k < 64; ++k) wide += "  k" + std::to_string(k) + ": [1, 2]\n";  // 2^64 points
+  EXPECT_NE(ReadError(dir, wide).find("more than 100000 points"), std::string::npos);
   const std::string law = ReadError(dir, "runs: 3\ndispersions:\n  vehicle.k_F: {normal: {mean: 1}}\n");
   EXPECT_NE(law.find("s.sweep.yaml:5: dispersions.vehicle.k_F: normal needs std"), std::string::npos) << law;
   WriteFile(dir + "/s2.sweep.yaml", "name: t\nscenarios: [nowhere.yaml]\nruns: 2\n");
@@ -111,6 +115,7 @@ dispersions:
   vehicle.mass_kg: {normal: {scale: 1.0, std: 0.05}}
 expect:
   modes.failsafe: {max: 0}
+  tracking.n.std: {min: 0.001, max: 0.5}
 )"));
   const SweepPlan plan = PlanSweep(spec);
   ASSERT_EQ(plan.points.size(), 6u);
@@ -132,7 +137,8 @@ expect:
   bool has_failsafe_bound = false, has_own_bound = false;
   for (const ExpectBound& b : flown.expect) {
     has_failsafe_bound = has_failsafe_bound || (b.metric == "modes.failsafe" && b.max == 0.0);
-    has_own_bound = has_own_bound || b.metric == "tracking.n.std";
+    // The scenario's max 0.2 and the sweep's min 0.001 both hold (its max 0.5 is looser).
+    has_own_bound = has_own_bound || (b.metric == "tracking.n.std" && b.min == 0.001 && b.max == 0.2);
   }
   EXPECT_TRUE(has_failsafe_bound);
   EXPECT_TRUE(has_own_bound);
@@ -254,6 +260,15 @@ TEST(SweepMergeTest, RunsCsvAndSummaryFromTheRecords) {
   EXPECT_EQ(g["worst"][1]["command"].get<std::string>(),
             "hexsim run scenarios/short_hover.nominal.yaml --seed 5 --out repro/short_hover_nominal_seed_5");
   EXPECT_EQ(ReadBytes(out + "/summary.json"), v.summary.dump(2) + "\n");
+  // A malformed record is an error naming it.
+  const std::string record = out + "/" + plan.RunDir(plan.runs[3]) + "/record.json";
+  std::ofstream(record) << R"({"run": 3, "seed": 4})";
+  try {
+    MergeSweep(out);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(record + ": malformed run record (no pass)"), std::string::npos) << e.what();
+  }
 }
 
 // --- Real sweeps -------------------------------------------------------------------
