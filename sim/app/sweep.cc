@@ -180,14 +180,13 @@ std::string CaseText(const SweepSpec& spec, const std::string& scenario_path, co
   if (!spec.expect.empty()) {
     if (!root["expect"].IsDefined() || root["expect"].IsNull()) root["expect"] = YAML::Node(YAML::NodeType::Map);
     YAML::Node expect = root["expect"];
-    // A metric both bound keeps both bounds: the larger min and the smaller max.
+    // A metric both bound takes the sweep's bound (as a dispersion both give takes the
+    // sweep's law): a sweep of shorter flights may need fewer samples than the scenario.
     for (const ExpectBound& b : spec.expect) {
-      if (!expect[b.metric].IsMap()) expect[b.metric] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node bound = expect[b.metric];
-      const double min = std::max(b.min, bound["min"].IsScalar() ? bound["min"].as<double>(-1e300) : -1e300);
-      const double max = std::min(b.max, bound["max"].IsScalar() ? bound["max"].as<double>(1e300) : 1e300);
-      if (min > -1e300) bound["min"] = schema::FormatDouble(min);
-      if (max < 1e300) bound["max"] = schema::FormatDouble(max);
+      YAML::Node bound(YAML::NodeType::Map);
+      if (b.min > -1e300) bound["min"] = schema::FormatDouble(b.min);
+      if (b.max < 1e300) bound["max"] = schema::FormatDouble(b.max);
+      expect[b.metric] = bound;
     }
   }
   YAML::Emitter out;

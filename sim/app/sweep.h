@@ -44,7 +44,7 @@ struct SweepSpec {
   /// first key varying slowest) or `points:` (name -> {key path: value}); without
   /// either, the one point "nominal".
   std::vector<SweepPoint> points;
-  std::vector<ExpectBound> expect;   ///< added to each scenario's
+  std::vector<ExpectBound> expect;   ///< added to each scenario's (a metric both bound: the sweep's bound)
   std::vector<std::string> metrics;  ///< metrics.json paths aggregated
   double min_success_rate = -1.0;    ///< acceptance; < 0: every run must pass
   int worst_count = 3;               ///< worst runs listed per group

@@ -137,8 +137,8 @@ expect:
   bool has_failsafe_bound = false, has_own_bound = false;
   for (const ExpectBound& b : flown.expect) {
     has_failsafe_bound = has_failsafe_bound || (b.metric == "modes.failsafe" && b.max == 0.0);
-    // The scenario's max 0.2 and the sweep's min 0.001 both hold (its max 0.5 is looser).
-    has_own_bound = has_own_bound || (b.metric == "tracking.n.std" && b.min == 0.001 && b.max == 0.2);
+    // The sweep's bound replaces the scenario's max 0.2.
+    has_own_bound = has_own_bound || (b.metric == "tracking.n.std" && b.min == 0.001 && b.max == 0.5);
   }
   EXPECT_TRUE(has_failsafe_bound);
   EXPECT_TRUE(has_own_bound);
