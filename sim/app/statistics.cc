@@ -126,10 +126,10 @@ double StudentCritical(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
-WelchResult WelchTTest(double mean_a, double std_a, size_t n_a, double mean_b, double std_b, size_t n_b,
+TTestResult WelchTTest(double mean_a, double std_a, size_t n_a, double mean_b, double std_b, size_t n_b,
                        double alpha) {
   HEXSIM_CHECK(n_a >= 2 && n_b >= 2 && alpha > 0.0 && alpha < 1.0);
-  WelchResult r;
+  TTestResult r;
   const double va = std_a * std_a / static_cast<double>(n_a);
   const double vb = std_b * std_b / static_cast<double>(n_b);
   const double diff = mean_b - mean_a;
@@ -148,6 +148,27 @@ WelchResult WelchTTest(double mean_a, double std_a, size_t n_a, double mean_b, d
   const double critical = StudentCritical(alpha, r.dof);
   r.diff_lo = diff - critical * se;
   r.diff_hi = diff + critical * se;
+  return r;
+}
+
+TTestResult PairedTTest(const std::vector<double>& differences, double alpha) {
+  HEXSIM_CHECK(differences.size() >= 2 && alpha > 0.0 && alpha < 1.0);
+  const SampleSummary d = Summarize(differences);
+  HEXSIM_CHECK(d.n == differences.size());
+  TTestResult r;
+  r.dof = static_cast<double>(d.n - 1);
+  const double se = d.std / std::sqrt(static_cast<double>(d.n));
+  if (se == 0.0) {
+    r.t = d.mean == 0.0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), d.mean);
+    r.p_value = d.mean == 0.0 ? 1.0 : 0.0;
+    r.diff_lo = r.diff_hi = d.mean;
+    return r;
+  }
+  r.t = d.mean / se;
+  r.p_value = StudentTwoSidedP(r.t, r.dof);
+  const double critical = StudentCritical(alpha, r.dof);
+  r.diff_lo = d.mean - critical * se;
+  r.diff_hi = d.mean + critical * se;
   return r;
 }
 

@@ -39,10 +39,10 @@ struct RateInterval {
 /// Precondition: successes <= trials.
 RateInterval WilsonInterval95(size_t successes, size_t trials);
 
-/// Result of Welch's unequal-variance t test of two samples' means.
-struct WelchResult {
+/// Result of a t test of a difference of means (Welch's, or the paired test).
+struct TTestResult {
   double t = 0.0;         ///< (mean_b - mean_a) / standard error of the difference
-  double dof = 0.0;       ///< Welch-Satterthwaite degrees of freedom
+  double dof = 0.0;       ///< degrees of freedom (Welch-Satterthwaite, or n - 1 paired)
   double p_value = 1.0;   ///< two-sided
   double diff_lo = 0.0;   ///< the (1 - alpha) confidence interval of mean_b - mean_a
   double diff_hi = 0.0;
@@ -52,8 +52,14 @@ struct WelchResult {
 /// the two-sided (1 - alpha) interval of the difference. Two samples of zero spread give
 /// p = 1 when their means are equal, else p = 0. Preconditions: n_a, n_b >= 2,
 /// 0 < alpha < 1.
-WelchResult WelchTTest(double mean_a, double std_a, size_t n_a, double mean_b, double std_b, size_t n_b,
+TTestResult WelchTTest(double mean_a, double std_a, size_t n_a, double mean_b, double std_b, size_t n_b,
                        double alpha);
+
+/// The paired t test of the mean of `differences` (b_i - a_i of the same seeds) against
+/// 0, with the two-sided (1 - alpha) interval of that mean. Differences that are all
+/// zero give p = 1; exactly equal nonzero ones (no spread), p = 0. Preconditions: at
+/// least 2 differences, all finite; 0 < alpha < 1.
+TTestResult PairedTTest(const std::vector<double>& differences, double alpha);
 
 /// Student's t distribution with `dof` degrees of freedom: P(|T| >= |t|).
 /// Precondition: dof > 0.

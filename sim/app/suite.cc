@@ -174,7 +174,8 @@ std::vector<std::string> CompareWithGolden(const nlohmann::json& metrics,
 }
 
 std::vector<std::string> CompareWithStatisticalGolden(const std::vector<nlohmann::json>& runs,
-                                                      const GoldenFile& golden, std::vector<std::string>* report) {
+                                                      const GoldenFile& golden, bool same_seeds,
+                                                      std::vector<std::string>* report) {
   HEXSIM_CHECK(report != nullptr && golden.seeds > 0);
   std::vector<std::string> alarms;
   const double alpha = golden.false_alarm_rate / static_cast<double>(std::max<size_t>(1, golden.metrics.size()));
@@ -192,11 +193,24 @@ std::vector<std::string> CompareWithStatisticalGolden(const std::vector<nlohmann
     }
     const double old_mean = g["mean"].get<double>(), old_std = g["std"].get<double>();
     const size_t old_n = g["n"].get<size_t>();
-    const WelchResult w = WelchTTest(old_mean, old_std, old_n, now.mean, now.std, now.n, alpha);
+    // The golden's own seeds again: the paired test of the per-seed differences (the
+    // seeds' common noise cancels); other seeds: Welch's test of two samples.
+    std::vector<double> differences;
+    const nlohmann::json& old_values = g.contains("values") ? g["values"] : nlohmann::json();
+    const bool paired = same_seeds && now.n == values.size() && old_values.is_array() &&
+                        old_values.size() == values.size() &&
+                        std::all_of(old_values.begin(), old_values.end(),
+                                    [](const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); });
+    if (paired) {
+      for (size_t k = 0; k < values.size(); ++k) differences.push_back(values[k] - old_values[k].get<double>());
+    }
+    const TTestResult w = paired ? PairedTTest(differences, alpha)
+                                 : WelchTTest(old_mean, old_std, old_n, now.mean, now.std, now.n, alpha);
     text.precision(4);
     text << "mean " << now.mean << " (std " << now.std << ", " << now.n << " seeds), golden " << old_mean << " (std "
          << old_std << ", " << old_n << "): difference " << now.mean - old_mean << ", " << 100.0 * (1.0 - alpha)
-         << " % interval [" << w.diff_lo << ", " << w.diff_hi << "], p = " << w.p_value;
+         << " % interval [" << w.diff_lo << ", " << w.diff_hi << "], " << (paired ? "paired, " : "Welch, ")
+         << "p = " << w.p_value;
     const bool alarm = w.p_value < alpha;
     if (alarm) {
       text << " < " << alpha;
@@ -369,7 +383,9 @@ int RunSuite(const SuiteOptions& options) {
         } else {
           std::vector<std::string> report;
           const std::vector<std::string> alarms =
-              golden.seeds > 0 ? CompareWithStatisticalGolden(runs, golden, &report) : CompareWithGolden(runs.front(), golden);
+              golden.seeds > 0
+                  ? CompareWithStatisticalGolden(runs, golden, options.seed_base < 0, &report)
+                  : CompareWithGolden(runs.front(), golden);
           c.failures.insert(c.failures.end(), alarms.begin(), alarms.end());
           c.notes = report;
         }

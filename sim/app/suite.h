@@ -17,9 +17,10 @@ namespace hexsim::app {
 /// ...}}`; a metric passes when |value - golden| <= A + R |golden|. A statistical
 /// golden's (the scenario's `golden: {seeds: N}`): `{"statistical": {"seeds": N,
 /// "first_seed": S, "false_alarm_rate": F}, "metrics": {PATH: {"n": N, "mean": M,
-/// "std": SD, "values": [...]}}}`; a metric fails when Welch's t test of the new seeds'
-/// values against the golden's gives p < F / (number of metrics) (Bonferroni: the whole
-/// scenario raises a false alarm at most at rate F).
+/// "std": SD, "values": [...]}}}`; a metric fails when the t test of the new seeds'
+/// values against the golden's (paired on the golden's own seeds, Welch's on others)
+/// gives p < F / (number of metrics) (Bonferroni: the whole scenario raises a false
+/// alarm at most at rate F).
 struct GoldenFile {
   double abs_tolerance = 0.01;
   double rel_tolerance = 0.25;
@@ -49,12 +50,15 @@ std::vector<std::string> CompareWithGolden(const nlohmann::json& metrics,
 GoldenFile MakeStatisticalGolden(const std::vector<nlohmann::json>& runs, const GoldenSettings& settings,
                                  const GoldenFile& previous);
 
-/// Compares the seeds' runs with a statistical golden, metric by metric (Welch's t test,
-/// GoldenFile). Returns one text per alarm: old and new mean, the difference's
-/// (1 - alpha) interval and the p-value; `report` (not null) receives the same line for
-/// every metric.
+/// Compares the seeds' runs with a statistical golden, metric by metric. `same_seeds`:
+/// the runs are the golden's own seeds, in its order, so each metric is tested by the
+/// paired t test of the per-seed differences (when every seed has it); else by Welch's
+/// t test of the two samples. Returns one text per alarm: old and new mean, the
+/// difference's (1 - alpha) interval, the test and the p-value; `report` (not null)
+/// receives the same line for every metric.
 std::vector<std::string> CompareWithStatisticalGolden(const std::vector<nlohmann::json>& runs,
-                                                      const GoldenFile& golden, std::vector<std::string>* report);
+                                                      const GoldenFile& golden, bool same_seeds,
+                                                      std::vector<std::string>* report);
 
 /// Options of `hexsim test`.
 struct SuiteOptions {

@@ -62,15 +62,28 @@ TEST(StatisticsTest, IncompleteBetaAndStudentTMatchScipy) {
 }
 
 TEST(StatisticsTest, WelchTestOfTwoSamples) {
-  const WelchResult r = WelchTTest(0.0, 1.0, 10, 1.0, 2.0, 20, 0.01);
+  const TTestResult r = WelchTTest(0.0, 1.0, 10, 1.0, 2.0, 20, 0.01);
   EXPECT_NEAR(r.t, 1.8257418583505538, 1e-12);
   EXPECT_NEAR(r.dof, 27.981818181818184, 1e-9);
   EXPECT_NEAR(r.p_value, 0.07857958786913383, 1e-10);
   EXPECT_NEAR(r.diff_lo, 1.0 - 2.763392330555403 * std::sqrt(0.3), 1e-8);
   EXPECT_NEAR(r.diff_hi, 1.0 + 2.763392330555403 * std::sqrt(0.3), 1e-8);
-  const WelchResult same = WelchTTest(1.0, 0.0, 5, 1.0, 0.0, 5, 0.05);
+  const TTestResult same = WelchTTest(1.0, 0.0, 5, 1.0, 0.0, 5, 0.05);
   EXPECT_EQ(same.p_value, 1.0);
   EXPECT_EQ(WelchTTest(1.0, 0.0, 5, 2.0, 0.0, 5, 0.05).p_value, 0.0);
+}
+
+TEST(StatisticsTest, PairedTestOfTheSameSeeds) {
+  // SciPy: ttest_1samp([0.1, 0.3, -0.1, 0.5, 0.2], 0): t = 2.0, p = 0.1161165235168155;
+  // t.ppf(0.975, 4) = 2.7764451051977987.
+  const TTestResult r = PairedTTest({0.1, 0.3, -0.1, 0.5, 0.2}, 0.05);
+  EXPECT_NEAR(r.t, 2.0, 1e-12);
+  EXPECT_EQ(r.dof, 4.0);
+  EXPECT_NEAR(r.p_value, 0.1161165235168155, 1e-10);
+  const double se = std::sqrt(0.05 / 5.0);  // sample variance of the differences is 0.05
+  EXPECT_NEAR(r.diff_lo, 0.2 - 2.7764451051977987 * se, 1e-9);
+  EXPECT_EQ(PairedTTest({0.0, 0.0, 0.0}, 0.01).p_value, 1.0);
+  EXPECT_LT(PairedTTest({0.2, 0.2, 0.2}, 0.01).p_value, 1e-12);  // 0 up to rounding
 }
 
 }  // namespace

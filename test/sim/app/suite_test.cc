@@ -270,7 +270,7 @@ TEST(StatisticalGoldenTest, AShiftedMeanIsAnAlarmNamingOldAndNewMeanAndP) {
   const GoldenFile g = MakeStatisticalGolden(SeedRuns(0.03, 16), settings, GoldenFile{});
   std::vector<std::string> report;
   // 20 % worse: far outside the seeds' spread.
-  const std::vector<std::string> alarms = CompareWithStatisticalGolden(SeedRuns(0.036, 16), g, &report);
+  const std::vector<std::string> alarms = CompareWithStatisticalGolden(SeedRuns(0.036, 16), g, false, &report);
   ASSERT_EQ(alarms.size(), 1u);
   EXPECT_NE(alarms[0].find("golden tracking.n.std: mean 0.036"), std::string::npos) << alarms[0];
   EXPECT_NE(alarms[0].find("golden 0.03"), std::string::npos) << alarms[0];
@@ -280,9 +280,29 @@ TEST(StatisticalGoldenTest, AShiftedMeanIsAnAlarmNamingOldAndNewMeanAndP) {
   report.clear();
   std::vector<json> same = SeedRuns(0.03, 16);
   std::reverse(same.begin(), same.end());
-  EXPECT_TRUE(CompareWithStatisticalGolden(same, g, &report).empty());
+  EXPECT_TRUE(CompareWithStatisticalGolden(same, g, false, &report).empty());
   ASSERT_EQ(report.size(), 1u);
   EXPECT_NE(report[0].find("p = 1"), std::string::npos) << report[0];
+}
+
+TEST(StatisticalGoldenTest, TheGoldensOwnSeedsArePairedSoASmallChangeIsSeen) {
+  GoldenSettings settings;
+  settings.seeds = 16;
+  settings.metrics = {"tracking.n.std"};
+  const GoldenFile g = MakeStatisticalGolden(SeedRuns(0.03, 16), settings, GoldenFile{});
+  // 2 % worse on every seed: lost in the seeds' 10 % spread for Welch's test, plain in
+  // the per-seed differences.
+  std::vector<std::string> report;
+  EXPECT_TRUE(CompareWithStatisticalGolden(SeedRuns(0.0306, 16), g, false, &report).empty());
+  EXPECT_NE(report[0].find("Welch, p = "), std::string::npos) << report[0];
+  report.clear();
+  const std::vector<std::string> alarms = CompareWithStatisticalGolden(SeedRuns(0.0306, 16), g, true, &report);
+  ASSERT_EQ(alarms.size(), 1u);
+  EXPECT_NE(alarms[0].find("paired, p = "), std::string::npos) << alarms[0];
+  // The same runs again: no difference at all.
+  report.clear();
+  EXPECT_TRUE(CompareWithStatisticalGolden(SeedRuns(0.03, 16), g, true, &report).empty());
+  EXPECT_NE(report[0].find("paired, p = 1"), std::string::npos) << report[0];
 }
 
 TEST(StatisticalGoldenTest, SeedsThatLackAMetricAreAnAlarm) {
@@ -293,7 +313,7 @@ TEST(StatisticalGoldenTest, SeedsThatLackAMetricAreAnAlarm) {
   std::vector<json> runs = SeedRuns(0.03, 4);
   for (json& m : runs) m["tracking"].erase("n");
   std::vector<std::string> report;
-  const std::vector<std::string> alarms = CompareWithStatisticalGolden(runs, g, &report);
+  const std::vector<std::string> alarms = CompareWithStatisticalGolden(runs, g, false, &report);
   ASSERT_EQ(alarms.size(), 1u);
   EXPECT_NE(alarms[0].find("0 of 4 seeds have it"), std::string::npos) << alarms[0];
 }
