@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "sim/app/child_process.h"
+#include "test/sim/app/scratch_files.h"
 #include "bridge/wire/check.h"
 
 namespace hexsim::app {
@@ -26,25 +27,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using testing::ReadBytes;
+using testing::WriteFile;
+
 std::string Scratch() {
-  static const std::string dir = [] {
-    const std::string d =
-        std::string(::testing::TempDir()) + "hexsim_suite_test_" + std::to_string(::getpid());
-    fs::create_directories(d);
-    return d;
-  }();
+  static const std::string dir = testing::ScratchDir("hexsim_suite_test");
   return dir;
-}
-
-std::string WriteFile(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // A metrics.json as a run writes it (only the parts the golden logic reads).

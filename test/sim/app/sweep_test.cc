@@ -17,6 +17,7 @@
 
 #include "bridge/wire/check.h"
 #include "sim/app/child_process.h"
+#include "test/sim/app/scratch_files.h"
 #include "sim/app/scenario.h"
 
 namespace hexsim::app {
@@ -24,24 +25,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using testing::ReadBytes;
+using testing::WriteFile;
+
 std::string Scratch() {
-  static const std::string dir = [] {
-    const std::string d = std::string(::testing::TempDir()) + "hexsim_sweep_test_" + std::to_string(::getpid());
-    fs::create_directories(d);
-    return d;
-  }();
+  static const std::string dir = testing::ScratchDir("hexsim_sweep_test");
   return dir;
-}
-
-std::string WriteFile(const std::string& path, const std::string& text) {
-  fs::create_directories(fs::path(path).parent_path());
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 // A short takeoff and hover (9 s).
