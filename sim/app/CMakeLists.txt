@@ -2,6 +2,7 @@
 # and the subcommands of the hexsim CLI.
 add_library(hexsim_app STATIC
   csv_table.cc
+  mcap_writer.cc
   metrics.cc
   fault_schedule.cc
   progress.cc
@@ -29,7 +30,8 @@ hexsim_headers(hexsim_app ${app_headers})
 target_link_libraries(hexsim_app PUBLIC
   hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_schema
   hexsim_wire
-  yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11 Threads::Threads)
+  yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11 Threads::Threads
+  PkgConfig::ZSTD)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 
 # The one user-facing command line tool.

@@ -1,4 +1,5 @@
 hexsim_gtest(app_metrics_test SOURCES metrics_test.cc csv_table_test.cc LIBS hexsim_app)
+hexsim_gtest(app_mcap_writer_test SOURCES mcap_writer_test.cc LIBS hexsim_app)
 hexsim_gtest(app_truth_log_test SOURCES truth_log_test.cc LIBS hexsim_app)
 hexsim_gtest(app_child_process_test SOURCES child_process_test.cc LIBS hexsim_app)
 hexsim_gtest(app_wall_clock_test SOURCES wall_clock_test.cc LIBS hexsim_app)
