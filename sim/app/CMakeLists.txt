@@ -3,6 +3,8 @@
 add_library(hexsim_app STATIC
   csv_table.cc
   mcap_writer.cc
+  mcap_export.cc
+  export_command.cc
   metrics.cc
   fault_schedule.cc
   progress.cc

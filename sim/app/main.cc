@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "sim/app/bench_command.h"
+#include "sim/app/export_command.h"
 #include "sim/app/fc_emulator_command.h"
 #include "sim/app/gs_emulator_command.h"
 #include "sim/app/render_command.h"
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
   CLI::App* gs_emulator_cmd = SetupGsEmulator(app, &gs_emulator);
   SweepOptions sweep;
   CLI::App* sweep_cmd = SetupSweep(app, &sweep);
+  ExportOptions export_options;
+  CLI::App* export_cmd = SetupExport(app, &export_options);
 
   try {
     app.parse(argc, argv);
@@ -48,5 +51,6 @@ int main(int argc, char** argv) {
   if (*fc_emulator_cmd) return RunFcEmulator(fc_emulator);
   if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
   if (*sweep_cmd) return RunSweepCommand(sweep);
+  if (*export_cmd) return RunExport(export_options);
   return 2;
 }

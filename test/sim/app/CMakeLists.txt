@@ -100,7 +100,7 @@ file(MAKE_DIRECTORY ${cli_out})
 
 hexsim_cli_test(cli_help COMMAND ${hexsim_exe} --help
   OUTPUT "Usage: .*hexsim \\[OPTIONS\\] SUBCOMMAND" "  run  " "  test  " "  report  " "  render  "
-         "  bench  " "  fc-emulator  " "  gs-emulator  ")
+         "  bench  " "  fc-emulator  " "  gs-emulator  " "  export  ")
 hexsim_cli_test(cli_no_subcommand COMMAND ${hexsim_exe} EXIT_CODE 2
   OUTPUT "A subcommand is required")
 
@@ -148,6 +148,20 @@ hexsim_cli_test(cli_report COMMAND ${hexsim_exe} report ${cli_run_dir}
   OUTPUT "${cli_run_dir}/report.html" FILES ${cli_run_dir}/report.html ${cli_run_dir}/path.png
   LABELS flight FIXTURES_REQUIRED cli_run_dir)
 
+hexsim_cli_test(cli_export_help COMMAND ${hexsim_exe} export --help
+  OUTPUT "Usage: .*hexsim export \\[OPTIONS\\] run_dir" "--out " "--model " "--allow-truncated "
+         "--zstd-level ")
+hexsim_cli_test(cli_export_bad_flag
+  COMMAND ${hexsim_exe} export ${CMAKE_CURRENT_BINARY_DIR} --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+file(MAKE_DIRECTORY ${cli_out}/no_logs)
+hexsim_cli_test(cli_export_no_logs COMMAND ${hexsim_exe} export ${cli_out}/no_logs
+  EXIT_CODE 2 OUTPUT "hexsim export: .*/no_logs: no logs to export")
+hexsim_cli_test(cli_export COMMAND ${hexsim_exe} export ${cli_run_dir} --out ${cli_out}/flight.mcap
+  OUTPUT "mcap: ${cli_out}/flight.mcap \\(20 channels, [0-9]+ messages, [0-9]+ chunks, [0-9.]+ MB, 4.0 s of log time\\)"
+  FILES ${cli_out}/flight.mcap
+  LABELS flight FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP cli_mcap)
+
 hexsim_cli_test(cli_bench_help COMMAND ${hexsim_exe} bench --help
   OUTPUT "Usage: .*hexsim bench \\[OPTIONS\\]" "--scenario " "--duration " "--out " "--video ")
 hexsim_cli_test(cli_bench_bad_flag
@@ -184,3 +198,12 @@ hexsim_cli_test(cli_gs_emulator COMMAND ${hexsim_exe} gs-emulator --pty --durati
   OUTPUT "pty: /dev/pts/[0-9]+" "mocap: udp://127.0.0.1:9" "t=0.3 s armed=0 .* mocap=[0-9]+ "
   FILES ${cli_out}/gs_emulator_poses.csv)
 # --- end hexsim command line ---
+
+# ExportRunToMcap on the CLI's run, a real-time run and a real flight's hexfsw logs.
+add_executable(app_mcap_export_test mcap_export_test.cc)
+target_link_libraries(app_mcap_export_test PRIVATE hexsim_app GTest::gtest_main)
+target_include_directories(app_mcap_export_test PRIVATE ${HEXSIM_SOURCE_DIR})
+target_compile_definitions(app_mcap_export_test PRIVATE HEXSIM_CLI_RUN_DIR="${cli_run_dir}"
+                           HEXSIM_MCAP_EXPORT_DIRS="${cli_out}/mcap_export")
+gtest_discover_tests(app_mcap_export_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight
+                     FIXTURES_REQUIRED cli_run_dir)
