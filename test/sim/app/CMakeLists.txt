@@ -199,11 +199,39 @@ hexsim_cli_test(cli_gs_emulator COMMAND ${hexsim_exe} gs-emulator --pty --durati
   FILES ${cli_out}/gs_emulator_poses.csv)
 # --- end hexsim command line ---
 
-# ExportRunToMcap on the CLI's run, a real-time run and a real flight's hexfsw logs.
+# --- MCAP exports read back by an independent reader ---
+# tools/mcap_check/check_mcap.js with the @mcap/core npm package under node, installed
+# from the pinned package-lock.json into the build tree (tools/mcap_check/install; npm
+# must reach its registry the first time, or this fails). The checked files: the export
+# of the CLI's run and those app_mcap_export_test
+# writes of a real-time run and of a real flight's hexfsw logs.
+find_program(HEXSIM_NODE node)
+if(NOT HEXSIM_NODE)
+  set(HEXSIM_NODE node)
+endif()
+set(mcap_check_modules ${CMAKE_BINARY_DIR}/mcap_check)
+add_test(NAME mcap_check_install
+  COMMAND ${HEXSIM_SOURCE_DIR}/tools/mcap_check/install ${mcap_check_modules})
+set_tests_properties(mcap_check_install PROPERTIES LABELS unit FIXTURES_SETUP mcap_check_modules)
+function(hexsim_mcap_check name run_dir mcap fixture)
+  add_test(NAME ${name}
+    COMMAND ${HEXSIM_NODE} ${HEXSIM_SOURCE_DIR}/tools/mcap_check/check_mcap.js ${run_dir} ${mcap})
+  set_tests_properties(${name} PROPERTIES LABELS flight
+    ENVIRONMENT NODE_PATH=${mcap_check_modules}/node_modules
+    FIXTURES_REQUIRED "mcap_check_modules;${fixture}"
+    PASS_REGULAR_EXPRESSION "mcap check: OK" FAIL_REGULAR_EXPRESSION "FAILED")
+endfunction()
+# ExportRunToMcap on the CLI's run; it also writes the real-time and real-flight run
+# directories checked below.
 add_executable(app_mcap_export_test mcap_export_test.cc)
 target_link_libraries(app_mcap_export_test PRIVATE hexsim_app GTest::gtest_main)
 target_include_directories(app_mcap_export_test PRIVATE ${HEXSIM_SOURCE_DIR})
 target_compile_definitions(app_mcap_export_test PRIVATE HEXSIM_CLI_RUN_DIR="${cli_run_dir}"
                            HEXSIM_MCAP_EXPORT_DIRS="${cli_out}/mcap_export")
 gtest_discover_tests(app_mcap_export_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight
-                     FIXTURES_REQUIRED cli_run_dir)
+                     FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP mcap_export_dirs)
+hexsim_mcap_check(mcap_check_cli_export ${cli_run_dir} ${cli_out}/flight.mcap cli_mcap)
+hexsim_mcap_check(mcap_check_realtime ${cli_out}/mcap_export/realtime
+  ${cli_out}/mcap_export/realtime/flight.mcap mcap_export_dirs)
+hexsim_mcap_check(mcap_check_real_flight ${cli_out}/mcap_export/real_flight
+  ${cli_out}/mcap_export/real_flight/flight.mcap mcap_export_dirs)
