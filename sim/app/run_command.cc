@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "sim/app/export_command.h"
 #include "sim/app/metrics.h"
 #include "sim/app/report_command.h"
 #include "sim/app/runner.h"
@@ -37,6 +38,8 @@ CLI::App* SetupRun(CLI::App& app, RunOptions* options) {
   cmd->add_flag("--video", options->video, "Render video.mp4 of the flight");
   AddVideoFlags(cmd, &options->video_flags);
   cmd->add_flag("--report", options->report, "Write report.html after the flight");
+  cmd->add_flag("--mcap", options->mcap,
+                "Write flight.mcap (Foxglove, PlotJuggler) after the flight");
   cmd->add_flag("--quiet", options->quiet, "No progress line");
   return cmd;
 }
@@ -106,6 +109,15 @@ int RunRun(const RunOptions& options) {
         RenderRunDirectory(options.out_dir, "", scenario.render, options.video_flags,
                            scenario.faults, config.room_model_path);
     if (render_code != 0 && outcome.exit_code == kRunPassed) return render_code;
+  }
+  // The MCAP file, from the run's logs like the video; a run that ended early may have
+  // left a cut-short last line, which is dropped with a notice.
+  if (options.mcap && outcome.exit_code != kRunBadInput) {
+    McapExportParams params;
+    params.room_model_path = config.room_model_path;
+    params.allow_truncated = true;
+    const int export_code = ExportRunDirectory(options.out_dir, "", params);
+    if (export_code != 0 && outcome.exit_code == kRunPassed) return export_code;
   }
   if (options.report && outcome.exit_code != kRunBadInput) {
     ReportOptions report;

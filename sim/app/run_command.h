@@ -24,6 +24,7 @@ struct RunOptions {
   bool video = false;                 ///< render video.mp4 (also when render.enabled)
   VideoFlags video_flags;             ///< override the scenario's render settings
   bool report = false;
+  bool mcap = false;                  ///< write RUN_DIR/flight.mcap after the flight
   bool quiet = false;
 };
 

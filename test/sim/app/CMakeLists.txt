@@ -107,7 +107,7 @@ hexsim_cli_test(cli_no_subcommand COMMAND ${hexsim_exe} EXIT_CODE 2
 hexsim_cli_test(cli_run_help COMMAND ${hexsim_exe} run --help
   OUTPUT "Usage: .*hexsim run \\[OPTIONS\\] scenario" "--out TEXT REQUIRED" "--realtime " "--seed "
          "--set " "--fsw TEXT" "--fsw-config " "--model " "--timeout " "--video " "--fps " "--size "
-         "--view " "--report " "--quiet ")
+         "--view " "--report " "--mcap " "--quiet ")
 hexsim_cli_test(cli_run_bad_flag
   COMMAND ${hexsim_exe} run ${cli_scenario} --out ${cli_out}/unused --no-such-flag
   EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
@@ -161,6 +161,11 @@ hexsim_cli_test(cli_export COMMAND ${hexsim_exe} export ${cli_run_dir} --out ${c
   OUTPUT "mcap: ${cli_out}/flight.mcap \\(20 channels, [0-9]+ messages, [0-9]+ chunks, [0-9.]+ MB, 4.0 s of log time\\)"
   FILES ${cli_out}/flight.mcap
   LABELS flight FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP cli_mcap)
+hexsim_cli_test(cli_run_mcap
+  COMMAND ${hexsim_exe} run ${cli_scenario} --out ${cli_out}/run_mcap --quiet --mcap
+  OUTPUT "hover_short: PASS" "mcap: ${cli_out}/run_mcap/flight.mcap \\(20 channels, "
+  FILES ${cli_out}/run_mcap/flight.mcap
+  LABELS flight FIXTURES_SETUP cli_mcap)
 
 hexsim_cli_test(cli_bench_help COMMAND ${hexsim_exe} bench --help
   OUTPUT "Usage: .*hexsim bench \\[OPTIONS\\]" "--scenario " "--duration " "--out " "--video ")
@@ -203,7 +208,7 @@ hexsim_cli_test(cli_gs_emulator COMMAND ${hexsim_exe} gs-emulator --pty --durati
 # tools/mcap_check/check_mcap.js with the @mcap/core npm package under node, installed
 # from the pinned package-lock.json into the build tree (tools/mcap_check/install; npm
 # must reach its registry the first time, or this fails). The checked files: the export
-# of the CLI's run and those app_mcap_export_test
+# of the CLI's run, the one `hexsim run --mcap` writes, and those app_mcap_export_test
 # writes of a real-time run and of a real flight's hexfsw logs.
 find_program(HEXSIM_NODE node)
 if(NOT HEXSIM_NODE)
@@ -231,6 +236,7 @@ target_compile_definitions(app_mcap_export_test PRIVATE HEXSIM_CLI_RUN_DIR="${cl
 gtest_discover_tests(app_mcap_export_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight
                      FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP mcap_export_dirs)
 hexsim_mcap_check(mcap_check_cli_export ${cli_run_dir} ${cli_out}/flight.mcap cli_mcap)
+hexsim_mcap_check(mcap_check_run_mcap ${cli_out}/run_mcap ${cli_out}/run_mcap/flight.mcap cli_mcap)
 hexsim_mcap_check(mcap_check_realtime ${cli_out}/mcap_export/realtime
   ${cli_out}/mcap_export/realtime/flight.mcap mcap_export_dirs)
 hexsim_mcap_check(mcap_check_real_flight ${cli_out}/mcap_export/real_flight
