@@ -13,8 +13,10 @@
 //   - log times never go back, and a CSV channel's log times are its rows' times on
 //     sim time (fsw_clock.json applied) in ns;
 //   - the statistics count what was read.
-// Usage: node check_mcap.js RUN_DIR FILE.mcap  (NODE_PATH: the node_modules of
-// package.json here, installed by tools/setup). Prints the figures; exit 0 when every
+// With --layout FILE (a Foxglove layout, tools/foxglove_layout.json) it also checks that
+// every topic, message path and frame the layout names is in the file.
+// Usage: node check_mcap.js RUN_DIR FILE.mcap [--layout FILE]  (NODE_PATH: the
+// node_modules of package.json here, installed by tools/setup). Prints the figures; exit 0 when every
 // check holds, 1 otherwise (each failure listed), 2 for bad usage.
 "use strict";
 
@@ -88,11 +90,14 @@ function u32(bytes, at) { return new DataView(bytes.buffer, bytes.byteOffset + a
 function u16(bytes, at) { return new DataView(bytes.buffer, bytes.byteOffset + at, 2).getUint16(0, true); }
 
 async function main() {
-  if (process.argv.length !== 4) {
-    process.stderr.write("usage: node check_mcap.js RUN_DIR FILE.mcap\n");
+  const args = process.argv.slice(2);
+  let layoutPath;
+  if (args.length === 4 && args[2] === "--layout") layoutPath = args.splice(2, 2)[1];
+  if (args.length !== 2) {
+    process.stderr.write("usage: node check_mcap.js RUN_DIR FILE.mcap [--layout FILE]\n");
     process.exit(2);
   }
-  const [runDir, mcapPath] = process.argv.slice(2);
+  const [runDir, mcapPath] = args;
   const bytes = new Uint8Array(fs.readFileSync(mcapPath));
   const decompressHandlers = { zstd: (buffer, size) => fzstd.decompress(buffer, new Uint8Array(Number(size))) };
 
@@ -221,6 +226,7 @@ async function main() {
 
   // Every message through the indexes: counts, order, payloads.
   const times = new Map();
+  const frames = new Set();
   let lastTime = -1n;
   let messages = 0;
   for await (const message of reader.readMessages({ validateCrcs: true })) {
@@ -234,6 +240,10 @@ async function main() {
     const schema = schemaNames.get(channel.schemaId);
     for (const key of Object.keys(payload)) {
       check(schema.properties.includes(key), `${channel.topic}: field ${key} not in its schema`);
+    }
+    if (schema.name === "foxglove.FrameTransform") {
+      frames.add(payload.parent_frame_id);
+      frames.add(payload.child_frame_id);
     }
     if (payload.timestamp) {
       const t = BigInt(payload.timestamp.sec) * 1000000000n + BigInt(payload.timestamp.nsec);
@@ -271,6 +281,34 @@ async function main() {
   check(stats.messageCount === BigInt(messages), `statistics message count ${stats.messageCount}, read ${messages}`);
   check(stats.chunkCount === reader.chunkIndexes.length, "statistics chunk count differs from the chunk indexes");
   check(stats.channelCount === reader.channelsById.size, "statistics channel count differs");
+
+  // The layout's topics, message paths ("/topic.field") and frames.
+  if (layoutPath) {
+    const layout = JSON.parse(fs.readFileSync(layoutPath, "utf8"));
+    let named = 0;
+    for (const [panel, config] of Object.entries(layout.configById)) {
+      const topics = Object.keys(config.topics ?? {});
+      if (config.topicToRender) topics.push(config.topicToRender);
+      for (const topic of topics) {
+        ++named;
+        check(channelByTopic.has(topic), `layout ${panel}: no channel ${topic}`);
+      }
+      for (const { value } of config.paths ?? []) {
+        ++named;
+        const dot = value.indexOf(".");
+        const channel = channelByTopic.get(value.slice(0, dot));
+        const fields = channel ? schemaNames.get(channel.schemaId).properties : [];
+        check(fields.includes(value.slice(dot + 1)), `layout ${panel}: no message path ${value}`);
+      }
+      const frameNames = Object.keys(config.transforms ?? {}).map((k) => k.replace(/^frame:/, ""));
+      if (config.followTf) frameNames.push(config.followTf);
+      for (const frame of frameNames) {
+        ++named;
+        check(frames.has(frame), `layout ${panel}: no frame ${frame}`);
+      }
+    }
+    process.stdout.write(`layout ${layoutPath}: ${named} topics, paths and frames, all in the file\n`);
+  }
 
   process.stdout.write(`${mcapPath}: ${reader.channelsById.size} channels, ${messages} messages, ` +
                        `${reader.chunkIndexes.length} chunks, ${reader.schemasById.size} schemas, ` +

@@ -220,7 +220,8 @@ add_test(NAME mcap_check_install
 set_tests_properties(mcap_check_install PROPERTIES LABELS unit FIXTURES_SETUP mcap_check_modules)
 function(hexsim_mcap_check name run_dir mcap fixture)
   add_test(NAME ${name}
-    COMMAND ${HEXSIM_NODE} ${HEXSIM_SOURCE_DIR}/tools/mcap_check/check_mcap.js ${run_dir} ${mcap})
+    COMMAND ${HEXSIM_NODE} ${HEXSIM_SOURCE_DIR}/tools/mcap_check/check_mcap.js ${run_dir} ${mcap}
+            ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS flight
     ENVIRONMENT NODE_PATH=${mcap_check_modules}/node_modules
     FIXTURES_REQUIRED "mcap_check_modules;${fixture}"
@@ -235,7 +236,9 @@ target_compile_definitions(app_mcap_export_test PRIVATE HEXSIM_CLI_RUN_DIR="${cl
                            HEXSIM_MCAP_EXPORT_DIRS="${cli_out}/mcap_export")
 gtest_discover_tests(app_mcap_export_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight
                      FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP mcap_export_dirs)
-hexsim_mcap_check(mcap_check_cli_export ${cli_run_dir} ${cli_out}/flight.mcap cli_mcap)
+# The simulated run's file holds everything tools/foxglove_layout.json shows.
+hexsim_mcap_check(mcap_check_cli_export ${cli_run_dir} ${cli_out}/flight.mcap cli_mcap
+  --layout ${HEXSIM_SOURCE_DIR}/tools/foxglove_layout.json)
 hexsim_mcap_check(mcap_check_run_mcap ${cli_out}/run_mcap ${cli_out}/run_mcap/flight.mcap cli_mcap)
 hexsim_mcap_check(mcap_check_realtime ${cli_out}/mcap_export/realtime
   ${cli_out}/mcap_export/realtime/flight.mcap mcap_export_dirs)
