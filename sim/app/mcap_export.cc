@@ -93,13 +93,26 @@ class Json {
     Number("z", v.z());
     Close();
   }
+  // A computed unit quaternion, to 9 significant digits (1e-9 rad, far below what
+  // the logs resolve): the full 17 would be most of a transform's bytes.
   void Quaternion(const char* key, const Eigen::Quaterniond& q) {
     OpenObject(key);
-    Number("x", q.x());
-    Number("y", q.y());
-    Number("z", q.z());
-    Number("w", q.w());
+    Rounded("x", q.x());
+    Rounded("y", q.y());
+    Rounded("z", q.z());
+    Rounded("w", q.w());
     Close();
+  }
+  void Rounded(const char* key, double v) {
+    Key(key);
+    if (!std::isfinite(v)) {
+      text_.append("null");
+      return;
+    }
+    char buffer[32];
+    const auto result =
+        std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::general, 9);
+    text_.append(buffer, result.ptr);
   }
   void Pose(const char* key, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
     OpenObject(key);
@@ -240,12 +253,11 @@ std::vector<ColumnGroup> ColumnGroups() {
   for (const std::string& c : Numbered("omega_des_", 6)) motors.push_back(c);
   return {
       {"/truth/state", "truth.csv", "hexsim.TruthState",
-       "True position (NED), attitude (ZYX Euler), body velocity and rates (FRD)",
-       {"n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad", "u_m_s", "v_m_s", "w_m_s",
-        "p_rad_s", "q_rad_s", "r_rad_s"}},
+       "True position (NED), attitude (ZYX Euler) and body velocity (FRD)",
+       {"n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad", "u_m_s", "v_m_s", "w_m_s"}},
       {"/truth/imu", "truth.csv", "hexsim.TruthImu",
-       "True specific force at the IMU and body rates (FRD)",
-       {"acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2", "p_rad_s", "q_rad_s", "r_rad_s"}},
+       "True body rates and specific force at the IMU (FRD)",
+       {"p_rad_s", "q_rad_s", "r_rad_s", "acc_x_m_s2", "acc_y_m_s2", "acc_z_m_s2"}},
       {"/truth/motors", "truth.csv", "hexsim.TruthMotors",
        "Rotor speeds and their setpoints (motor units)", motors},
       {"/truth/battery", "truth.csv", "hexsim.TruthBattery",

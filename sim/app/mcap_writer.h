@@ -27,7 +27,7 @@ namespace hexsim::app {
 /// Parameters of an McapWriter.
 struct McapWriterParams {
   /// A chunk is closed once its uncompressed records reach this size [bytes].
-  uint64_t chunk_size_bytes = 1u << 20;
+  uint64_t chunk_size_bytes = 4u << 20;
   /// "zstd" or "" (uncompressed chunks).
   std::string compression = "zstd";
   /// zstd compression level (1 fastest .. 19 smallest).

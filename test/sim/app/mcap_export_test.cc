@@ -136,7 +136,7 @@ TEST(McapExport, CountsEveryRowAndLine) {
   for (const auto& [topic, n] : r.messages_by_topic) total += n;
   EXPECT_EQ(r.written.message_count, total);
   EXPECT_EQ(r.written.message_start_time_ns, 0u);
-  EXPECT_GT(r.written.chunk_count, 1u);
+  EXPECT_GE(r.written.chunk_count, 1u);
   EXPECT_EQ(r.written.file_size_bytes, fs::file_size(out));
   EXPECT_TRUE(r.notices.empty());
   // JSON with a schema per field repeats every name and carries truth in six channels;
@@ -231,8 +231,12 @@ TEST(McapExport, RealTimeRunMapsFswTimesToSimTime) {
                 "{\"fsw_clock\": \"monotonic\", \"fsw_time_at_sim_zero_s\": %.9f}\n",
                 kFswTimeAtSimZero_s);
   WriteFile(dir + "/fsw_clock.json", clock);
-  // WHEN exported THEN the same messages over the same span of sim time
-  const McapExportResult r = ExportRunToMcap(dir, dir + "/flight.mcap", McapExportParams{});
+  // WHEN exported (in small chunks, so that the reader checks many) THEN the same
+  // messages over the same span of sim time
+  McapExportParams params;
+  params.writer.chunk_size_bytes = 128u << 10;
+  const McapExportResult r = ExportRunToMcap(dir, dir + "/flight.mcap", params);
+  EXPECT_GT(r.written.chunk_count, 5u);
   EXPECT_EQ(r.messages_by_topic, lockstep.messages_by_topic);
   EXPECT_EQ(r.written.message_start_time_ns, lockstep.written.message_start_time_ns);
   EXPECT_NEAR(static_cast<double>(r.written.message_end_time_ns),
@@ -245,7 +249,10 @@ TEST(McapExport, RealFlightExportsWhatExists) {
   for (const char* f : {"estimate.csv", "control.csv", "camera.csv", "events.log"}) {
     ShiftTimes(dir + "/" + f, kFswTimeAtSimZero_s);
   }
-  const McapExportResult r = ExportRunToMcap(dir, dir + "/flight.mcap", McapExportParams{});
+  McapExportParams params;
+  params.writer.chunk_size_bytes = 64u << 10;
+  const McapExportResult r = ExportRunToMcap(dir, dir + "/flight.mcap", params);
+  EXPECT_GT(r.written.chunk_count, 3u);
   EXPECT_EQ(r.messages_by_topic.count("/tf/truth"), 0u);
   EXPECT_EQ(r.messages_by_topic.count("/trail"), 0u);
   EXPECT_EQ(r.messages_by_topic.count("/log/sim"), 0u);
