@@ -802,7 +802,7 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   // The output: a temporary file beside it, renamed once complete.
   const fs::path out_dir = fs::path(out_path).parent_path();
   if (!out_dir.empty() && !fs::is_directory(out_dir)) {
-    throw std::runtime_error("cannot write " + out_path + ": no folder " + out_dir.string());
+    throw InputError("cannot write " + out_path + ": no folder " + out_dir.string());
   }
   std::string tmp = out_path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmp.data());
@@ -988,22 +988,22 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
         const uint64_t from = now > before_ns ? now - before_ns : 0;
         auto first = std::lower_bound(rows->begin(), rows->end(), from,
                                       [table](size_t r, uint64_t v) { return table->t_ns[r] < v; });
-        Json k;
-        k.Open();
-        k.Timestamp(now);
-        k.String("frame_id", "room_ned");
-        k.OpenArray("poses");
+        Json j;
+        j.Open();
+        j.Timestamp(now);
+        j.String("frame_id", "room_ned");
+        j.OpenArray("poses");
         for (auto it = first; it != rows->end() && table->t_ns[*it] <= now + after_ns; ++it) {
           const size_t r = *it;
-          k.Element();
-          k.Open();
-          k.Vector3("position", {(*c.n)[r], (*c.e)[r], (*c.d)[r]});
-          k.Quaternion("orientation", FromEuler(0.0, 0.0, (*c.psi)[r]));
-          k.Close();
+          j.Element();
+          j.Open();
+          j.Vector3("position", {(*c.n)[r], (*c.e)[r], (*c.d)[r]});
+          j.Quaternion("orientation", FromEuler(0.0, 0.0, (*c.psi)[r]));
+          j.Close();
         }
-        k.CloseArray();
-        k.Close();
-        return k.Take();
+        j.CloseArray();
+        j.Close();
+        return j.Take();
       };
     };
     if (control) {
@@ -1018,7 +1018,9 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
 
     // The run's metadata.
     std::string files;
-    for (const std::string& s : result.sources) files += (files.empty() ? "" : " ") + fs::path(s).filename().string();
+    for (const std::string& source : result.sources) {
+      files += (files.empty() ? "" : " ") + fs::path(source).filename().string();
+    }
     run_info["sources"] = files;
     run_info["room_model"] = fs::path(room_path).filename().string();
     writer.AddMetadata("hexsim.run", run_info);

@@ -67,8 +67,9 @@ std::string DefaultMcapPath(const std::string& run_dir);
 /// events.log, sim_events.log, fsw_clock.json, scenario.yaml: those that exist, at
 /// least one log) and writes `out_path` through a temporary file beside it, renamed on
 /// success, so that a failure never leaves a partial MCAP. Throws InputError naming the
-/// file and line of a corrupted or cut-short log, a missing column or a bad room model;
-/// std::runtime_error when the output cannot be written.
+/// file and line of a corrupted or cut-short log, a missing column, a bad room model or
+/// an output folder that does not exist; std::runtime_error when the output cannot be
+/// written.
 McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& out_path,
                                  const McapExportParams& params);
 

@@ -157,6 +157,10 @@ hexsim_cli_test(cli_export_bad_flag
 file(MAKE_DIRECTORY ${cli_out}/no_logs)
 hexsim_cli_test(cli_export_no_logs COMMAND ${hexsim_exe} export ${cli_out}/no_logs
   EXIT_CODE 2 OUTPUT "hexsim export: .*/no_logs: no logs to export")
+hexsim_cli_test(cli_export_no_folder
+  COMMAND ${hexsim_exe} export ${cli_run_dir} --out ${cli_out}/no_such_folder/flight.mcap
+  EXIT_CODE 2 OUTPUT "hexsim export: cannot write .*/no_such_folder/flight.mcap: no folder "
+  LABELS flight FIXTURES_REQUIRED cli_run_dir)
 hexsim_cli_test(cli_export COMMAND ${hexsim_exe} export ${cli_run_dir} --out ${cli_out}/flight.mcap
   OUTPUT "mcap: ${cli_out}/flight.mcap \\(20 channels, [0-9]+ messages, [0-9]+ chunks, [0-9.]+ MB, 4.0 s of log time\\)"
   FILES ${cli_out}/flight.mcap
