@@ -282,6 +282,9 @@ std::vector<ColumnGroup> ColumnGroups() {
        "The controller's thrust and attitude commands, the ExternControl frame and the mode",
        {"thrust_N", "phi_cmd_rad", "theta_cmd_rad", "r_cmd_rad_s", "nick", "roll", "yaw", "gas",
         "frame", "mode"}},
+      {"/mocap", "mocap.csv", "hexsim.Mocap",
+       "The MoCap poses of hexgs's ground log (mocap.csv), on hexfsw's clock",
+       {"seq", "n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad"}},
       {"/camera", "camera.csv", "hexsim.Camera",
        "Camera (MoCap) packets as received, and what became of each fix",
        {"seq", "stamp_gs_s", "t_img_s", "delay_s", "n_m", "e_m", "d_m", "psi_rad", "status"}},
@@ -290,15 +293,36 @@ std::vector<ColumnGroup> ColumnGroups() {
 
 // --- reading the logs ---
 
-// A CSV file read for the export, its times on sim time in ns.
-struct Table {
-  CsvTable csv;
-  std::vector<uint64_t> t_ns;
-};
-
 // Sim time [s] as an MCAP log time [ns]; negative times (hexfsw's start-up lines of a
 // real-time run) become 0.
 uint64_t ToNs(double t_s) { return t_s <= 0.0 ? 0u : static_cast<uint64_t>(std::llround(t_s * 1e9)); }
+
+// A CSV file read for the export, its times on sim time in ns.
+struct Table {
+  CsvTable csv;
+  std::vector<double> t_s;    ///< each row's time on the export's clock [s]
+  std::vector<uint64_t> t_ns; ///< the same as log times (negative ones at 0) [ns]
+};
+
+// Sets the times of `table`'s rows, `t_s` one per row; names the file and line of a
+// non-finite one.
+void SetTimes(Table* table, std::vector<double> t_s, McapExportResult* result) {
+  size_t negative = 0;
+  table->t_ns.clear();
+  table->t_ns.reserve(t_s.size());
+  for (size_t row = 0; row < t_s.size(); ++row) {
+    if (!std::isfinite(t_s[row])) {
+      throw InputError(table->csv.path() + ":" + std::to_string(row + 2) + ": t_s is not finite");
+    }
+    if (t_s[row] < 0.0) ++negative;
+    table->t_ns.push_back(ToNs(t_s[row]));
+  }
+  if (negative > 0) {
+    result->notices.push_back(table->csv.path() + ": " + std::to_string(negative) +
+                              " rows before sim time 0 logged at 0");
+  }
+  table->t_s = std::move(t_s);
+}
 
 std::string CutShortMessage(const std::string& path, size_t line) {
   return path + ":" + std::to_string(line) +
@@ -336,27 +360,15 @@ const std::vector<double>& NumericColumn(const CsvTable& table, const std::strin
 
 Table ReadTable(const std::string& path, double time_offset_s, const McapExportParams& params,
                 McapExportResult* result) {
-  Table table{CsvTable::Read(path), {}};
+  Table table{CsvTable::Read(path), {}, {}};
   if (table.csv.truncated_last_line()) {
     if (!params.allow_truncated) throw InputError(CutShortMessage(path, table.csv.rows() + 2));
     result->notices.push_back(path + ": dropped the cut-short last line " +
                               std::to_string(table.csv.rows() + 2));
   }
-  const std::vector<double>& t_s = NumericColumn(table.csv, "t_s");
-  table.t_ns.reserve(t_s.size());
-  size_t negative = 0;
-  for (size_t row = 0; row < t_s.size(); ++row) {
-    const double t = t_s[row] - time_offset_s;
-    if (!std::isfinite(t)) {
-      throw InputError(path + ":" + std::to_string(row + 2) + ": t_s is not finite");
-    }
-    if (t < 0.0) ++negative;
-    table.t_ns.push_back(ToNs(t));
-  }
-  if (negative > 0) {
-    result->notices.push_back(path + ": " + std::to_string(negative) +
-                              " rows before sim time 0 logged at 0");
-  }
+  std::vector<double> t_s = NumericColumn(table.csv, "t_s");
+  for (double& t : t_s) t -= time_offset_s;
+  SetTimes(&table, std::move(t_s), result);
   result->sources.push_back(path);
   return table;
 }
@@ -754,12 +766,42 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
     const double offset = std::string(file) == "truth.csv" ? 0.0 : fsw_offset_s;
     tables.emplace(file, ReadTable(path(file), offset, params, &result));
   }
+  // hexgs's mocap.csv (a real flight's ground log, copied beside hexfsw's): Ground
+  // Station time, put on hexfsw's clock by the offset hexfsw had estimated at the
+  // nearest camera fix (stamp_gs_s -> t_img_s), then on sim time like hexfsw's files.
+  if (has("mocap.csv")) {
+    Table mocap = ReadTable(path("mocap.csv"), 0.0, params, &result);
+    std::vector<std::pair<double, double>> offsets;  // (stamp_gs_s, t_img_s - stamp_gs_s)
+    if (tables.count("camera.csv")) {
+      const CsvTable& camera = tables.at("camera.csv").csv;
+      const std::vector<double>& stamp = NumericColumn(camera, "stamp_gs_s");
+      const std::vector<double>& t_img = NumericColumn(camera, "t_img_s");
+      const std::vector<std::string>& status = TextCells(camera, "status");
+      for (size_t i = 0; i < stamp.size(); ++i) {
+        if (status[i] != "no_clock") offsets.emplace_back(stamp[i], t_img[i] - stamp[i]);
+      }
+      std::sort(offsets.begin(), offsets.end());
+    }
+    if (offsets.empty()) {
+      result.notices.push_back(path("mocap.csv") +
+                               ": no camera fix with a clock offset: left on the Ground Station clock");
+    } else {
+      std::vector<double> t_s = mocap.t_s;
+      for (double& t : t_s) {
+        auto it = std::lower_bound(offsets.begin(), offsets.end(), std::make_pair(t, -HUGE_VAL));
+        if (it == offsets.end() || (it != offsets.begin() && t - std::prev(it)->first < it->first - t)) --it;
+        t += it->second - fsw_offset_s;
+      }
+      SetTimes(&mocap, std::move(t_s), &result);
+    }
+    tables.emplace("mocap.csv", std::move(mocap));
+  }
   std::vector<LogLine> fsw_log, sim_log;
   if (has("events.log")) fsw_log = ReadLog(path("events.log"), fsw_offset_s, params, &result);
   if (has("sim_events.log")) sim_log = ReadLog(path("sim_events.log"), 0.0, params, &result);
   if (tables.empty() && !has("events.log") && !has("sim_events.log")) {
     throw InputError(run_dir + ": no logs to export (truth.csv, estimate.csv, control.csv, "
-                     "camera.csv, events.log, sim_events.log)");
+                     "camera.csv, mocap.csv, events.log, sim_events.log)");
   }
   const std::string room_path =
       params.room_model_path.empty() ? sim::DefaultRoomModelPath() : params.room_model_path;
@@ -865,6 +907,11 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
                     pose_columns(estimate->csv, "n_m", "e_m", "d_m", "phi_rad", "theta_rad",
                                  "psi_rad"));
     }
+    if (tables.count("mocap.csv")) {
+      const Table* mocap = &tables.at("mocap.csv");
+      add_transform(mocap, "/tf/mocap", "mocap.csv", "body_mocap",
+                    pose_columns(mocap->csv, "n_m", "e_m", "d_m", "phi_rad", "theta_rad", "psi_rad"));
+    }
     if (control) {
       add_transform(control, "/tf/reference", "control.csv", "reference",
                     pose_columns(control->csv, "ref_n_m", "ref_e_m", "ref_d_m", nullptr, nullptr,
@@ -905,12 +952,11 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
       const uint16_t id = writer.AddSchema(group.schema, "jsonschema", schema.Take());
       Stream* s = add(id, group.topic, {{"source", group.file}});
       s->t_ns = it->second.t_ns;
-      const std::vector<double>* t_s = &it->second.csv.Column("t_s");
-      const double offset = std::string(group.file) == "truth.csv" ? 0.0 : fsw_offset_s;
-      s->message = [group = &groups[g], num = &numeric[g], txt = &text[g], t_s, offset](size_t i) {
+      const std::vector<double>* t_s = &it->second.t_s;
+      s->message = [group = &groups[g], num = &numeric[g], txt = &text[g], t_s](size_t i) {
         Json j;
         j.Open();
-        j.Number("t_s", (*t_s)[i] - offset);
+        j.Number("t_s", (*t_s)[i]);
         for (size_t c = 0; c < group->columns.size(); ++c) {
           if ((*txt)[c] != nullptr) {
             j.String(group->columns[c].c_str(), (*(*txt)[c])[i]);

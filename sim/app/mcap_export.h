@@ -16,7 +16,10 @@
 //   /log/fsw, /log/sim foxglove.Log: events.log, sim_events.log, one per line
 //   /truth/state, /truth/imu, /truth/motors, /truth/battery, /estimate/state,
 //   /estimate/covariance, /estimate/innovation, /control/reference, /control/command,
-//   /camera           plain JSON, one per CSV row, the CSV's columns as fields
+//   /camera, /mocap   plain JSON, one per CSV row, the CSV's columns as fields
+//   /tf/mocap         foxglove.FrameTransform room_ned -> body_mocap per mocap.csv row
+//                     (a real flight's hexgs ground log, put on hexfsw's clock by the
+//                     clock offset of the nearest camera fix)
 // The periodic channels (/tf/room, /scene/*, /reference/path, /trail) repeat from the
 // first to the last message time so that a viewer that seeks finds them; each channel's
 // metadata names its source file or its period.
@@ -64,8 +67,8 @@ struct McapExportResult {
 std::string DefaultMcapPath(const std::string& run_dir);
 
 /// Reads the logs of `run_dir` (truth.csv, estimate.csv, control.csv, camera.csv,
-/// events.log, sim_events.log, fsw_clock.json, scenario.yaml: those that exist, at
-/// least one log) and writes `out_path` through a temporary file beside it, renamed on
+/// mocap.csv, events.log, sim_events.log, fsw_clock.json, scenario.yaml: those that
+/// exist, at least one log) and writes `out_path` through a temporary file beside it, renamed on
 /// success, so that a failure never leaves a partial MCAP. Throws InputError naming the
 /// file and line of a corrupted or cut-short log, a missing column, a bad room model or
 /// an output folder that does not exist; std::runtime_error when the output cannot be

@@ -11,7 +11,8 @@
 //   - the channels are those the run's files call for, each message count equals its
 //     file's complete rows (or lines), the periodic channels repeat over the span;
 //   - log times never go back, and a CSV channel's log times are its rows' times on
-//     sim time (fsw_clock.json applied) in ns;
+//     sim time (fsw_clock.json applied) in ns; hexgs's mocap.csv (Ground Station clock)
+//     at the hexfsw time of the camera fix with the same stamp;
 //   - the statistics count what was read.
 // With --layout FILE (a Foxglove layout, tools/foxglove_layout.json) it also checks that
 // every topic, message path and frame the layout names is in the file.
@@ -49,6 +50,7 @@ const kChannelsByFile = {
     "/control/command": "hexsim.ControlCommand",
   },
   "camera.csv": { "/camera": "hexsim.Camera" },
+  "mocap.csv": { "/tf/mocap": "foxglove.FrameTransform", "/mocap": "hexsim.Mocap" },
   "events.log": { "/log/fsw": "foxglove.Log" },
   "sim_events.log": { "/log/sim": "foxglove.Log" },
 };
@@ -227,6 +229,7 @@ async function main() {
   // Every message through the indexes: counts, order, payloads.
   const times = new Map();
   const frames = new Set();
+  const mocapTimes = new Map();  // seq -> log time
   let lastTime = -1n;
   let messages = 0;
   for await (const message of reader.readMessages({ validateCrcs: true })) {
@@ -241,6 +244,7 @@ async function main() {
     for (const key of Object.keys(payload)) {
       check(schema.properties.includes(key), `${channel.topic}: field ${key} not in its schema`);
     }
+    if (channel.topic === "/mocap") mocapTimes.set(payload.seq, message.logTime);
     if (schema.name === "foxglove.FrameTransform") {
       frames.add(payload.parent_frame_id);
       frames.add(payload.child_frame_id);
@@ -263,6 +267,8 @@ async function main() {
       const period = Number(channelByTopic.get(topic)?.metadata.get("period_s"));
       const step = BigInt(Math.round(period * 1e9));
       count = Number((stats.messageEndTime - stats.messageStartTime) / step) + 1;
+    } else if (want.file === "mocap.csv") {
+      count = dataLines(path.join(runDir, want.file)).length;
     } else {
       const lines = dataLines(path.join(runDir, want.file));
       count = lines.length;
@@ -277,6 +283,19 @@ async function main() {
     const statsCount = stats.channelMessageCounts.get(channelByTopic.get(topic)?.id);
     check(statsCount === BigInt(got.length), `${topic}: statistics count ${statsCount}, read ${got.length}`);
     rows.push(`  ${topic.padEnd(22)} ${String(got.length).padStart(8)}  ${want.file ?? "period " + channelByTopic.get(topic)?.metadata.get("period_s") + " s"}`);
+  }
+  // mocap.csv's poses at the hexfsw time of the camera fix they became.
+  if (present("mocap.csv") && present("camera.csv")) {
+    const camera = dataLines(path.join(runDir, "camera.csv")).map((l) => l.split(","));
+    let compared = 0;
+    for (const cells of camera) {
+      if (cells[9] === "no_clock" || !mocapTimes.has(Number(cells[1]))) continue;
+      const want = Math.max(0, Math.round((Number(cells[3]) - fswOffset) * 1e9));
+      ++compared;
+      if (!check(Math.abs(Number(mocapTimes.get(Number(cells[1]))) - want) <= 1000,
+                 `/mocap: seq ${cells[1]} at ${mocapTimes.get(Number(cells[1]))} ns, its camera fix at ${want} ns`)) break;
+    }
+    check(compared > 0, "/mocap: no pose matched a camera fix with a clock");
   }
   check(stats.messageCount === BigInt(messages), `statistics message count ${stats.messageCount}, read ${messages}`);
   check(stats.chunkCount === reader.chunkIndexes.length, "statistics chunk count differs from the chunk indexes");

@@ -3,7 +3,7 @@
 // file and line, no file left behind), and the run directories the independent reader
 // checks next (mcap_check_realtime, mcap_check_real_flight): the run as a real-time run
 // would have logged it (hexfsw's times on its monotonic clock, fsw_clock.json) and as a
-// real flight (hexfsw's logs only).
+// real flight (hexfsw's logs and hexgs's mocap.csv).
 #include "sim/app/mcap_export.h"
 
 #include <gtest/gtest.h>
@@ -244,8 +244,19 @@ TEST(McapExport, RealTimeRunMapsFswTimesToSimTime) {
 }
 
 TEST(McapExport, RealFlightExportsWhatExists) {
-  // GIVEN a real flight's hexfsw logs: no truth, hexfsw's own clock
+  // GIVEN a real flight's hexfsw logs (no truth, hexfsw's own clock) and the ground's
+  // mocap.csv of hexgs on the Ground Station clock: one pose per camera packet here
   const std::string dir = CopyRun(kExportDirs + "/real_flight", kFswFiles);
+  const CsvTable camera = CsvTable::Read(dir + "/camera.csv");
+  std::string mocap = "t_s,seq,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad\n";
+  for (size_t i = 0; i < camera.rows(); ++i) {
+    char row[256];
+    std::snprintf(row, sizeof(row), "%.6f,%.0f,%.9g,%.9g,%.9g,0,0,%.9g\n",
+                  camera.Column("stamp_gs_s")[i], camera.Column("seq")[i], camera.Column("n_m")[i],
+                  camera.Column("e_m")[i], camera.Column("d_m")[i], camera.Column("psi_rad")[i]);
+    mocap += row;
+  }
+  WriteFile(dir + "/mocap.csv", mocap);
   for (const char* f : {"estimate.csv", "control.csv", "camera.csv", "events.log"}) {
     ShiftTimes(dir + "/" + f, kFswTimeAtSimZero_s);
   }
@@ -257,7 +268,9 @@ TEST(McapExport, RealFlightExportsWhatExists) {
   EXPECT_EQ(r.messages_by_topic.count("/trail"), 0u);
   EXPECT_EQ(r.messages_by_topic.count("/log/sim"), 0u);
   EXPECT_EQ(r.messages_by_topic.at("/tf/estimate"), CsvTable::Read(dir + "/estimate.csv").rows());
-  EXPECT_EQ(r.messages_by_topic.size(), 13u);
+  EXPECT_EQ(r.messages_by_topic.at("/mocap"), camera.rows());
+  EXPECT_EQ(r.messages_by_topic.at("/tf/mocap"), camera.rows());
+  EXPECT_EQ(r.messages_by_topic.size(), 15u);
   // hexfsw's clock kept: the first message at its first log time.
   EXPECT_GT(r.written.message_start_time_ns, static_cast<uint64_t>(kFswTimeAtSimZero_s * 1e9) - 1000000000u);
 }
