@@ -612,9 +612,10 @@ std::string RoomScene(uint64_t t_ns, const RoomGeometry& room) {
   return j.Take();
 }
 
-// The vehicle: arms, rotor discs and a nose arrow, solid in body_truth and as a
-// translucent ghost in body_estimate.
-std::string VehicleScene(uint64_t t_ns, const RoomGeometry& room, bool truth, bool estimate) {
+// The vehicle: arms, rotor discs and a nose arrow, solid in body_truth (a real flight:
+// body_mocap) and as a translucent ghost in body_estimate.
+std::string VehicleScene(uint64_t t_ns, const RoomGeometry& room, bool truth, bool estimate,
+                         bool mocap) {
   const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
   Json j;
   j.Open();
@@ -628,6 +629,7 @@ std::string VehicleScene(uint64_t t_ns, const RoomGeometry& room, bool truth, bo
   };
   std::vector<Look> looks;
   if (truth) looks.push_back({"body_truth", "vehicle_truth", 0.2, 0.45, 0.9, 1.0});
+  if (mocap) looks.push_back({"body_mocap", "vehicle_mocap", 0.2, 0.75, 0.35, 1.0});
   if (estimate) looks.push_back({"body_estimate", "vehicle_estimate", 1.0, 0.55, 0.1, 0.45});
   for (const Look& look : looks) {
     BeginEntity(&j, t_ns, look.frame, look.id, true);
@@ -1010,12 +1012,13 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
         add(scene_schema, "/scene/room", {{"period_s", Period(params.static_period_s)}});
     room_scene->t_ns = Periodic(start_ns, end_ns, params.static_period_s);
     room_scene->message = [t = &room_scene->t_ns, &room](size_t i) { return RoomScene((*t)[i], room); };
-    if (truth || estimate) {
+    const bool mocap = tables.count("mocap.csv") != 0;
+    if (truth || estimate || mocap) {
       Stream* vehicle =
           add(scene_schema, "/scene/vehicle", {{"period_s", Period(params.static_period_s)}});
       vehicle->t_ns = Periodic(start_ns, end_ns, params.static_period_s);
-      vehicle->message = [t = &vehicle->t_ns, &room, truth, estimate](size_t i) {
-        return VehicleScene((*t)[i], room, truth != nullptr, estimate != nullptr);
+      vehicle->message = [t = &vehicle->t_ns, &room, truth, estimate, mocap](size_t i) {
+        return VehicleScene((*t)[i], room, truth != nullptr, estimate != nullptr, mocap);
       };
     }
 

@@ -58,7 +58,7 @@ const kChannelsByFile = {
 const kPeriodic = {
   "/tf/room": ["foxglove.FrameTransform", ""],
   "/scene/room": ["foxglove.SceneUpdate", ""],
-  "/scene/vehicle": ["foxglove.SceneUpdate", "truth.csv|estimate.csv"],
+  "/scene/vehicle": ["foxglove.SceneUpdate", "truth.csv|estimate.csv|mocap.csv"],
   "/reference/path": ["foxglove.PosesInFrame", "control.csv"],
   "/trail": ["foxglove.PosesInFrame", "truth.csv"],
 };
