@@ -146,6 +146,10 @@ TEST(McapExport, CountsEveryRowAndLine) {
     csv_bytes += fs::file_size(kRunDir + "/" + f);
   }
   EXPECT_LT(r.written.file_size_bytes, 2 * csv_bytes);
+  // The same logs give the same bytes.
+  const std::string again = ScratchDir("mcap_export") + "/counts_again.mcap";
+  ExportRunToMcap(kRunDir, again, McapExportParams{});
+  EXPECT_EQ(ReadBytes(again), ReadBytes(out));
 }
 
 TEST(McapExport, CorruptedCsvNamesFileAndLine) {
