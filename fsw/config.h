@@ -148,8 +148,34 @@ struct CameraConfig {
 
 /// Failsafe timings.
 struct FailsafeConfig {
+  /// What a camera-lost hold does once fixes have been fused again for
+  /// camera_regained_s: rejoin the plan where it was left (its clock paused during the
+  /// hold), land where the vehicle is, or go on holding (on the camera now) until
+  /// hold_max_s.
+  enum class OnCameraRegained { kResume, kLand, kHold };
   double camera_lost_hold_s = 1.0;    ///< no fused camera for this long -> hold on dead reckoning
   double camera_lost_land_s = 3.0;    ///< no fused camera for this long -> descend and land
+  /// During a camera-lost hold, fixes fused over this span of image time, none more
+  /// than camera_regained_max_gap_s after the one before, are the camera regained.
+  double camera_regained_s = 1.0;
+  /// The longest gap between two fused fixes that still counts as a camera fusing
+  /// without interruption (more than the camera's period: 0.5 s at the report's 2 Hz).
+  double camera_regained_max_gap_s = 0.6;
+  OnCameraRegained on_camera_regained = OnCameraRegained::kResume;  ///< see OnCameraRegained
+  /// A failsafe hold (camera lost, camera inconsistent) that lasts this long lands,
+  /// whatever the camera does meanwhile.
+  double hold_max_s = 15.0;
+  /// The camera regained after this many resumes in one flight lands instead: a camera
+  /// that keeps dropping out is not one to fly a plan on.
+  int max_resumes = 3;
+  /// The rejoin after a hold: a minimum-jerk transition from the hold point to the
+  /// plan's state where the hold paused it, at this peak speed ...
+  double rejoin_speed_m_s = 0.3;
+  double rejoin_min_s = 2.0;          ///< ... taking at least this long
+  /// A failsafe landing whose point is this far (horizontally) from the estimate once
+  /// the camera is back (fixes fused within camera_lost_hold_s after dead reckoning)
+  /// starts again where the vehicle is, once per landing.
+  double land_rebase_m = 0.5;
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
   double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
@@ -290,6 +316,18 @@ template <class V>
 void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("camera_lost_hold_s", x.camera_lost_hold_s, 0.05, 600);
   v.Num("camera_lost_land_s", x.camera_lost_land_s, 0.05, 600);
+  v.Num("camera_regained_s", x.camera_regained_s, 0.0, 600);
+  v.Num("camera_regained_max_gap_s", x.camera_regained_max_gap_s, 0.01, 10);
+  using F = FailsafeConfig;
+  v.Choice("on_camera_regained", x.on_camera_regained,
+           schema::Choices<F::OnCameraRegained>{{"resume", F::OnCameraRegained::kResume},
+                                                {"land", F::OnCameraRegained::kLand},
+                                                {"hold", F::OnCameraRegained::kHold}});
+  v.Num("hold_max_s", x.hold_max_s, 0.1, 3600);
+  v.Int("max_resumes", x.max_resumes, 0, 1000);
+  v.Num("rejoin_speed_m_s", x.rejoin_speed_m_s, 0.01, 5);
+  v.Num("rejoin_min_s", x.rejoin_min_s, 0.1, 60);
+  v.Num("land_rebase_m", x.land_rebase_m, 0.05, 100);
   v.Num("failsafe_descent_m_s", x.failsafe_descent_m_s, 0.01, 2);
   v.Num("failsafe_touchdown_m_s", x.failsafe_touchdown_m_s, 0.01, 2);
   v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);

@@ -152,6 +152,7 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
 bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std::string& why,
                              FlightStep* step) {
   const FailsafeConfig& fs = config_.failsafe;
+  landing_rebased_ = false;
   LandingParams land;
   land.touchdown_d_m = touchdown_d_m_;
   land.descent_speed_m_s = fs.failsafe_descent_m_s;
@@ -163,6 +164,77 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
   landing_ = std::make_unique<LandingTrajectory>(start, land);
   Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", step);
   return true;
+}
+
+void FlightManager::EnterHold(double t_s, const EstimatorOutput& estimate, const std::string& why,
+                              FlightStep* step) {
+  // The plan's clock stops where the hold takes over (a hold from a rejoin keeps the
+  // pause the rejoin was heading for).
+  if (phase_ == Phase::kFlying) plan_pause_s_ = t_s - phase_t0_s_;
+  hold_ = std::make_unique<HoverTrajectory>(StartAt(estimate), HoverParams{1e6});
+  prev_fused_t_s_ = -1.0;
+  fix_run_start_s_ = -1.0;
+  regained_noted_ = false;
+  Enter(Phase::kHold, FlightMode::kFailsafe, t_s, why, step);
+}
+
+void FlightManager::StepHold(double t_s, const EstimatorOutput& estimate, double camera_age_s,
+                             double last_camera_fused_t_s, FlightStep* step) {
+  const FailsafeConfig& fs = config_.failsafe;
+  // The run of fused fixes: it starts again at a fix more than the allowed gap after
+  // the one before (the first fix after the loss always is).
+  if (last_camera_fused_t_s > prev_fused_t_s_) {
+    if (prev_fused_t_s_ < 0.0 || last_camera_fused_t_s - prev_fused_t_s_ > fs.camera_regained_max_gap_s) {
+      fix_run_start_s_ = last_camera_fused_t_s;
+    }
+    prev_fused_t_s_ = last_camera_fused_t_s;
+  }
+  const double held_s = t_s - phase_t0_s_;
+  if (held_s > fs.hold_max_s) {
+    LandFrom(EndOf(*hold_), t_s, "failsafe hold for " + Format(held_s) + " s", step);
+    return;
+  }
+  // Still lost: descend and land where the vehicle is.
+  if (camera_age_s > fs.camera_lost_land_s) {
+    LandFrom(EndOf(*hold_), t_s, "camera lost for " + Format(camera_age_s) + " s", step);
+    return;
+  }
+  const bool regained = !regained_noted_ && fix_run_start_s_ >= 0.0 &&
+                        camera_age_s <= fs.camera_lost_hold_s &&
+                        prev_fused_t_s_ - fix_run_start_s_ >= fs.camera_regained_s;
+  if (!regained) return;
+  regained_noted_ = true;
+  const std::string back = "camera back, fixes fused for " +
+                           Format(prev_fused_t_s_ - fix_run_start_s_) + " s";
+  using Regained = FailsafeConfig::OnCameraRegained;
+  if (fs.on_camera_regained == Regained::kHold) {
+    step->event = "camera: " + back + ", holding until the hold's " + Format(fs.hold_max_s) +
+                  " s are over";
+    return;
+  }
+  if (fs.on_camera_regained == Regained::kLand) {
+    LandFrom(EndOf(*hold_), t_s, back, step);
+    return;
+  }
+  if (resumes_ >= fs.max_resumes) {
+    LandFrom(EndOf(*hold_), t_s, back + " after " + std::to_string(resumes_) + " resumes", step);
+    return;
+  }
+  // Resume: the plan's clock restarts where the hold paused it, the offset of where the
+  // vehicle is from the plan fading out (RejoinTrajectory). From the estimate, not the
+  // hold point: after dead reckoning the returning fixes may put the vehicle metres from
+  // the point it held, and the rejoin then starts where it is, at rejoin_speed_m_s.
+  const TrajectoryStart from = StartAt(estimate);
+  const double duration_s =
+      RejoinDuration(*flight_, plan_pause_s_, from, fs.rejoin_speed_m_s, fs.rejoin_min_s);
+  rejoin_ = std::make_unique<RejoinTrajectory>(*flight_, plan_pause_s_, from, duration_s);
+  ++resumes_;
+  const Eigen::Vector3d to = flight_->At(plan_pause_s_).p_ned_m;
+  Enter(Phase::kRejoin, FlightMode::kFailsafe, t_s,
+        back + ", rejoining the plan at its t=" + Format(plan_pause_s_) + " s (n=" + Format(to[0]) +
+            " e=" + Format(to[1]) + " d=" + Format(to[2]) + ", " + Format((to - from.p_ned_m).norm()) +
+            " m from the vehicle) over " + Format(duration_s) + " s",
+        step);
 }
 
 void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::string& why,
@@ -237,7 +309,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   // a vehicle on its side or back across the room (PX4's attitude failure detector does
   // the same). The tilt is the angle between body down and NED down.
   const bool motors_up_phase = phase_ == Phase::kFlying || phase_ == Phase::kHold ||
-                              phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
+                              phase_ == Phase::kRejoin || phase_ == Phase::kFailsafeLand ||
+                              phase_ == Phase::kBlind;
   if (motors_up_phase && estimate.initialized) {
     const double cos_tilt = std::cos(estimate.x[kPhi]) * std::cos(estimate.x[kTheta]);
     const double tilt_rad = std::acos(std::clamp(cos_tilt, -1.0, 1.0));
@@ -286,8 +359,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   }
 
   // The estimator lost in the air: level blind descent, whatever the phase.
-  if (!estimate.initialized &&
-      (phase_ == Phase::kFlying || phase_ == Phase::kHold || phase_ == Phase::kFailsafeLand)) {
+  if (!estimate.initialized && (phase_ == Phase::kFlying || phase_ == Phase::kHold ||
+                                phase_ == Phase::kRejoin || phase_ == Phase::kFailsafeLand)) {
     Enter(Phase::kBlind, FlightMode::kFailsafe, t_s, "estimator lost, level blind descent", &step);
     event = step.event;
   }
@@ -330,26 +403,36 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       break;
   }
 
-  // Camera loss during takeoff, hover or tracking: hold on dead reckoning.
-  if (phase_ == Phase::kFlying && camera_age_s > fs.camera_lost_hold_s) {
-    const size_t part = flight_->PartAt(t_s - phase_t0_s_);
-    if (part + 1 < flight_->size()) {
-      hold_ = std::make_unique<HoverTrajectory>(StartAt(estimate), HoverParams{1e6});
-      Enter(Phase::kHold, FlightMode::kFailsafe, t_s,
-            "camera lost for " + Format(camera_age_s) + " s, holding on dead reckoning", &step);
+  // Camera loss during takeoff, hover, tracking or a rejoin: hold on dead reckoning.
+  if ((phase_ == Phase::kFlying || phase_ == Phase::kRejoin) && camera_age_s > fs.camera_lost_hold_s) {
+    const bool landing = phase_ == Phase::kFlying &&
+                         flight_->PartAt(t_s - phase_t0_s_) + 1 >= flight_->size();
+    if (!landing) {
+      EnterHold(t_s, estimate,
+                "camera lost for " + Format(camera_age_s) + " s, holding on dead reckoning", &step);
       event = step.event;
     }
   }
-  // Still lost: descend and land where the vehicle is.
-  if (phase_ == Phase::kHold && camera_age_s > fs.camera_lost_land_s) {
-    LandFrom(EndOf(*hold_), t_s, "camera lost for " + Format(camera_age_s) + " s", &step);
+  // In the hold: the camera back (resume, land or hold on), still lost (land), or a
+  // hold too long (land).
+  if (phase_ == Phase::kHold) {
+    StepHold(t_s, estimate, camera_age_s, last_camera_fused_t_s, &step);
+    if (!step.event.empty()) event = step.event;
+  }
+  // The rejoin done: the plan's clock runs again from where the hold paused it.
+  if (phase_ == Phase::kRejoin && t_s - phase_t0_s_ >= rejoin_->duration_s()) {
+    const double plan_s = rejoin_->end_plan_s() + (t_s - phase_t0_s_ - rejoin_->duration_s());
+    const FlightMode mode = ModeOf(config_.flight.trajectory[flight_->PartAt(plan_s)]);
+    Enter(Phase::kFlying, mode, t_s - plan_s, "rejoined the plan at its t=" + Format(plan_s) + " s",
+          &step);
     event = step.event;
   }
 
   // Battery low in the air: descend and land where the vehicle is.
   const bool battery_low = config_.failsafe.low_battery_V > 0.0 && battery_low_since_s_ >= 0.0 &&
                            battery_t_s_ - battery_low_since_s_ >= fs.low_battery_s;
-  if (battery_low && estimate.initialized && (phase_ == Phase::kFlying || phase_ == Phase::kHold) &&
+  if (battery_low && estimate.initialized &&
+      (phase_ == Phase::kFlying || phase_ == Phase::kHold || phase_ == Phase::kRejoin) &&
       !(phase_ == Phase::kFlying && mode_ == FlightMode::kLand)) {
     LandFrom(StartAt(estimate), t_s,
              "battery low: " + Format(battery_V_) + " V for " +
@@ -398,7 +481,27 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     case Phase::kHold:
       out = Fly(t_s, estimate, hold_->At(t_s - phase_t0_s_), FlightMode::kFailsafe);
       break;
+    case Phase::kRejoin:
+      out = Fly(t_s, estimate, rejoin_->At(t_s - phase_t0_s_), FlightMode::kFailsafe);
+      break;
     case Phase::kFailsafeLand: {
+      // The camera back during a landing on dead reckoning can move the estimate metres
+      // from the landing's point: once the fixes are fused again, land where the vehicle
+      // is instead of flying back there near the floor (once per landing; on dead
+      // reckoning the landing keeps its point).
+      const double off_m = (estimate.x.segment<2>(kN) - landing_->At(t_s - phase_t0_s_).p_ned_m.head<2>()).norm();
+      if (!landing_rebased_ && estimate.initialized && camera_age_s <= fs.camera_lost_hold_s &&
+          off_m > fs.land_rebase_m) {
+        LandFrom(StartAt(estimate), t_s,
+                 "camera back " + Format(off_m) + " m from the landing's point, landing where the vehicle is",
+                 &step);
+        landing_rebased_ = true;
+        event = step.event;
+        if (phase_ != Phase::kFailsafeLand) {
+          out.reference = HoldSample(estimate);
+          break;
+        }
+      }
       const double t_rel = t_s - phase_t0_s_;
       out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
       if (!touchdown_.empty() || Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||

@@ -1,8 +1,11 @@
 // The flight's state machine and failsafes: wait for the estimator and the board's
 // arming, spool up until the liftoff (thrust ramp; the accelerometers or the camera
 // tell the liftoff), fly the configured trajectory, land until the floor takes the
-// weight (touchdown), idle; camera loss -> hold position on dead reckoning, then
-// descend and land; estimator loss -> level blind descent; battery low -> descend and
+// weight (touchdown), idle; camera loss -> hold position on dead reckoning (the plan's
+// clock paused), then descend and land, or, when the fixes are fused again for
+// failsafe.camera_regained_s, what failsafe.on_camera_regained says: rejoin the plan
+// where it was paused (a minimum-jerk transition to its state there), land, or hold
+// until failsafe.hold_max_s; estimator loss -> level blind descent; battery low -> descend and
 // land; any of them, or no liftoff, before the liftoff -> idle on the floor; a tumble
 // (tilt beyond the limit in the air) -> motors off. Each IMU frame it picks the
 // reference and evaluates the flatness + LQR law (fsw/control); it reads no clock and
@@ -62,7 +65,7 @@ class FlightManager {
   /// then may the estimator learn the thrust scale (Estimator::HoldOnFloor, ReleaseFloor).
   bool airborne() const {
     return (phase_ == Phase::kFlying && !awaiting_liftoff_) || phase_ == Phase::kHold ||
-           phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
+           phase_ == Phase::kRejoin || phase_ == Phase::kFailsafeLand || phase_ == Phase::kBlind;
   }
 
   /// Tells the state machine the board's battery voltage at `t_s` [V]; low-passed over
@@ -91,7 +94,8 @@ class FlightManager {
   LiftoffNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
 
  private:
-  enum class Phase { kWait, kFlying, kHold, kFailsafeLand, kBlind, kIdle };
+  // kHold: a failsafe hold; kRejoin: the way back from it onto the paused plan.
+  enum class Phase { kWait, kFlying, kHold, kRejoin, kFailsafeLand, kBlind, kIdle };
 
   FlightStep Fly(double t_s, const EstimatorOutput& estimate, const TrajectorySample& reference,
                  FlightMode mode);
@@ -99,6 +103,11 @@ class FlightManager {
   // A failsafe landing from `start` ("WHY, failsafe landing"; true), or motors to idle
   // when it is already at the floor ("WHY at the floor, motors to idle"; false).
   bool LandFrom(const TrajectoryStart& start, double t_s, const std::string& why, FlightStep* step);
+  // A failsafe hold at the estimate; from the plan (kFlying) it pauses the plan's clock.
+  void EnterHold(double t_s, const EstimatorOutput& estimate, const std::string& why, FlightStep* step);
+  // In a hold: follows the run of fused fixes, and returns what ends the hold, if anything.
+  void StepHold(double t_s, const EstimatorOutput& estimate, double camera_age_s,
+                double last_camera_fused_t_s, FlightStep* step);
   void Enter(Phase phase, FlightMode mode, double t_s, const std::string& why, FlightStep* step);
 
   FswConfig config_;
@@ -132,6 +141,13 @@ class FlightManager {
   std::unique_ptr<SequenceTrajectory> flight_;   // the configured trajectory
   std::unique_ptr<Trajectory> hold_;             // failsafe hold
   std::unique_ptr<LandingTrajectory> landing_;   // failsafe landing
+  std::unique_ptr<RejoinTrajectory> rejoin_;     // from the hold point back onto the plan
+  double plan_pause_s_ = 0.0;      // the plan's time where the current hold paused it
+  double prev_fused_t_s_ = -1.0;   // image time of the newest fused fix seen in the hold
+  double fix_run_start_s_ = -1.0;  // ... and of the first of its uninterrupted run, -1: none
+  bool regained_noted_ = false;    // the camera's return in this hold was acted on
+  int resumes_ = 0;                // rejoins in this flight
+  bool landing_rebased_ = false;   // the failsafe landing started again where the vehicle is
 };
 
 }  // namespace hexsim::fsw

@@ -143,6 +143,14 @@ camera:
 failsafe:
   camera_lost_hold_s: 1.0      # no fused camera this long: hold position on dead reckoning
   camera_lost_land_s: 3.0      # no fused camera this long: descend and land
+  camera_regained_s: 1.0       # in a camera-lost hold, fixes fused again over this long
+  camera_regained_max_gap_s: 0.6   # (no gap between two above this) are the camera back:
+  on_camera_regained: resume   # resume (rejoin the plan where the hold paused it) | land | hold
+  hold_max_s: 15.0             # a failsafe hold this long lands, whatever the camera does
+  max_resumes: 3               # the camera back after this many resumes in a flight: land
+  rejoin_speed_m_s: 0.3        # the rejoin: minimum jerk from the hold point to the paused
+  rejoin_min_s: 2.0            # plan's state at this peak speed, at least this long
+  land_rebase_m: 0.5           # a failsafe landing this far from the estimate: land where it is
   failsafe_descent_m_s: 0.3    # descent rate of a failsafe landing
   failsafe_touchdown_m_s: 0.1  # its speed at the floor (at most the descent rate)
   d_frame_silence_s: 0.5       # no D frame this long: link lost, exit code 5

@@ -256,6 +256,63 @@ TrajectorySample SmoothLineTrajectory::At(double t_s) const {
 }
 
 // -----------------------------------------------------------------------------------
+// Rejoin: the plan's clock restarted smoothly, the offset to the hold point faded out.
+
+namespace {
+Quintic FadeOut(double offset, double duration_s) {
+  return Quintic(offset, 0.0, 0.0, 0.0, 0.0, 0.0, duration_s);
+}
+}  // namespace
+
+RejoinTrajectory::RejoinTrajectory(const Trajectory& plan, double plan_pause_s,
+                                   const TrajectoryStart& from, double duration_s)
+    : plan_(plan),
+      plan_pause_s_(plan_pause_s),
+      duration_s_(duration_s),
+      offset_{FadeOut(from.p_ned_m.x() - plan.At(plan_pause_s).p_ned_m.x(), duration_s),
+              FadeOut(from.p_ned_m.y() - plan.At(plan_pause_s).p_ned_m.y(), duration_s),
+              FadeOut(from.p_ned_m.z() - plan.At(plan_pause_s).p_ned_m.z(), duration_s)},
+      // The heading's offset the shorter way round.
+      psi_offset_(FadeOut(WrapHeading(from.psi_rad - plan.At(plan_pause_s).psi_rad), duration_s)) {
+  if (!std::isfinite(plan_pause_s)) throw InputError("RejoinTrajectory: plan_pause_s must be finite");
+}
+
+TrajectorySample RejoinTrajectory::At(double t_s) const {
+  if (t_s >= duration_s_) return plan_.At(end_plan_s() + (t_s - duration_s_));
+  // The plan's time tau(t) and its derivatives: tau' = 3 x^2 - 2 x^3, x = t / T.
+  const double T = duration_s_;
+  const double x = std::clamp(t_s / T, 0.0, 1.0);
+  const double tau = plan_pause_s_ + T * (x * x * x - 0.5 * x * x * x * x);
+  const double tau_1 = 3.0 * x * x - 2.0 * x * x * x;
+  const double tau_2 = 6.0 * x * (1.0 - x) / T;
+  const double tau_3 = t_s > 0.0 ? (6.0 - 12.0 * x) / (T * T) : 0.0;  // at rest before the start
+  const TrajectorySample p = plan_.At(tau);
+  TrajectorySample out;
+  out.v_ned_m_s = p.v_ned_m_s * tau_1;
+  out.a_ned_m_s2 = p.a_ned_m_s2 * tau_1 * tau_1 + p.v_ned_m_s * tau_2;
+  out.j_ned_m_s3 = p.j_ned_m_s3 * tau_1 * tau_1 * tau_1 + 3.0 * p.a_ned_m_s2 * tau_1 * tau_2 +
+                   p.v_ned_m_s * tau_3;
+  for (int i = 0; i < 3; ++i) {
+    const ScalarSample o = offset_[i].At(t_s);
+    out.p_ned_m[i] = p.p_ned_m[i] + o.x;
+    out.v_ned_m_s[i] += o.dx;
+    out.a_ned_m_s2[i] += o.ddx;
+    out.j_ned_m_s3[i] += o.dddx;
+  }
+  const ScalarSample psi = psi_offset_.At(t_s);
+  out.psi_rad = WrapHeading(p.psi_rad + psi.x);
+  out.psi_rate_rad_s = p.psi_rate_rad_s * tau_1 + psi.dx;
+  return out;
+}
+
+double RejoinDuration(const Trajectory& plan, double plan_pause_s, const TrajectoryStart& from,
+                      double max_speed_m_s, double min_s) {
+  HEXSIM_CHECK(max_speed_m_s > 0.0);
+  const double offset_m = (from.p_ned_m - plan.At(plan_pause_s).p_ned_m).norm();
+  return std::max(min_s, RestToRestDuration(offset_m, max_speed_m_s));
+}
+
+// -----------------------------------------------------------------------------------
 // Takeoff: d(t) minimum jerk from the start to height_m above it.
 
 namespace {

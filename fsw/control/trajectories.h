@@ -9,6 +9,7 @@
 // with a message naming the struct and field ("CircleParams.radius_m must be > 0 ...").
 #pragma once
 
+#include <array>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -247,6 +248,42 @@ class FigureEightTrajectory final : public Trajectory {
   double lap_length_m_;
   SpeedProfile profile_;
 };
+
+/// The way back onto a plan after a failsafe hold paused its clock at `plan_pause_s`:
+/// the plan's clock restarts smoothly, its rate rising from 0 to 1 as 3 x^2 - 2 x^3
+/// (x = t / duration_s), so the reference moves off along the plan's own path without
+/// a step in velocity or acceleration; and the offset from the plan's paused point to
+/// the hold point `from` (tracking error and drift at the hold) fades out on a
+/// minimum-jerk quintic over the same time, as does the heading's. At duration_s the
+/// reference is the plan's at plan_pause_s + duration_s / 2 (end_plan_s()), in p, v, a
+/// and psi, so the plan continues from there. Unlike the shapes above it ends in motion.
+class RejoinTrajectory final : public Trajectory {
+ public:
+  /// Keeps a reference to `plan`, which must outlive this. Throws hexsim::InputError
+  /// when a value is not finite or duration_s is not > 0.
+  RejoinTrajectory(const Trajectory& plan, double plan_pause_s, const TrajectoryStart& from,
+                   double duration_s);
+  /// Returns the reference at `t_s` since the start (see Trajectory::At); after
+  /// duration_s() the plan's at end_plan_s() + (t_s - duration_s()).
+  TrajectorySample At(double t_s) const override;
+  /// Returns the total duration (see Trajectory::duration_s).
+  double duration_s() const override { return duration_s_; }
+  /// Returns the plan's time reached at duration_s(): plan_pause_s + duration_s / 2.
+  double end_plan_s() const { return plan_pause_s_ + 0.5 * duration_s_; }
+
+ private:
+  const Trajectory& plan_;
+  double plan_pause_s_;
+  double duration_s_;
+  std::array<Quintic, 3> offset_;  // n, e, d: from - plan(pause) down to 0
+  Quintic psi_offset_;             // heading: the same
+};
+
+/// Returns how long a RejoinTrajectory onto `plan` paused at `plan_pause_s` from `from`
+/// takes: the rest-to-rest time of the offset at `max_speed_m_s` (RestToRestDuration),
+/// at least `min_s`. Precondition (checked, aborts): max_speed_m_s > 0.
+double RejoinDuration(const Trajectory& plan, double plan_pause_s, const TrajectoryStart& from,
+                      double max_speed_m_s, double min_s);
 
 // ----------------------------------------------------------------------------------
 // Chaining.

@@ -221,5 +221,38 @@ TEST(ConfigTest, FileErrors) {
   EXPECT_THAT(ErrorOf("vehicle: [1, 2\n"), HasSubstr("YAML syntax error"));
 }
 
+TEST(ConfigTest, FailsafeRegainKeysLoadAndAreDumped) {
+  // GIVEN the camera-regained policy, the hold limit and the rejoin keys
+  const std::string text = R"(
+failsafe: {camera_regained_s: 1.5, camera_regained_max_gap_s: 0.4, on_camera_regained: land,
+           hold_max_s: 20, max_resumes: 1, rejoin_speed_m_s: 0.4, rejoin_min_s: 3,
+           land_rebase_m: 0.8}
+)";
+  const FswConfig config = ParseConfig(text, "t.yaml");
+  // THEN they load, and the dump gives them back
+  EXPECT_EQ(config.failsafe.on_camera_regained, FailsafeConfig::OnCameraRegained::kLand);
+  EXPECT_DOUBLE_EQ(config.failsafe.camera_regained_s, 1.5);
+  EXPECT_DOUBLE_EQ(config.failsafe.camera_regained_max_gap_s, 0.4);
+  EXPECT_DOUBLE_EQ(config.failsafe.hold_max_s, 20.0);
+  EXPECT_EQ(config.failsafe.max_resumes, 1);
+  EXPECT_DOUBLE_EQ(config.failsafe.rejoin_speed_m_s, 0.4);
+  EXPECT_DOUBLE_EQ(config.failsafe.rejoin_min_s, 3.0);
+  EXPECT_DOUBLE_EQ(config.failsafe.land_rebase_m, 0.8);
+  const std::string dump = DumpConfig(config);
+  EXPECT_NE(dump.find("on_camera_regained: land"), std::string::npos) << dump;
+  EXPECT_EQ(DumpConfig(ParseConfig(dump, "dump.yaml")), dump);
+  // AND the default policy is resume
+  EXPECT_EQ(ParseConfig("", "default").failsafe.on_camera_regained,
+            FailsafeConfig::OnCameraRegained::kResume);
+  // AND an unknown policy names the key and the line
+  try {
+    ParseConfig("failsafe:\n  on_camera_regained: retry\n", "bad.yaml");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("failsafe.on_camera_regained"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

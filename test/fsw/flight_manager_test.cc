@@ -568,5 +568,159 @@ TEST_F(HoveringTest, TheFloorsPushEndsALandingOnlyNearTheFloor) {
   EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
 }
 
+// --- The camera regained after a camera-lost hold -------------------------------
+
+// A flight of the line north and back as a trajectory override.
+FswConfig LineFlight(const std::string& extra = "") {
+  return ParseConfig(
+      "flight:\n"
+      "  trajectory:\n"
+      "    - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}\n"
+      "    - {type: smooth_line, end_ned_m: [3.5, -0.5, -1.02], max_speed_m_s: 0.5,\n"
+      "       max_accel_m_s2: 0.5, hover_before_s: 1.0, hover_after_s: 1.0}\n"
+      "    - {type: land}\n" + extra,
+      "line");
+}
+
+// One flight of `config` to 60 s with the camera's newest fused fix given by
+// `last_fused(t)`; records each step's reference and mode and the events.
+struct Flown {
+  std::vector<double> t_s;
+  std::vector<FlightStep> steps;
+  std::vector<std::string> events;
+  std::vector<std::string> modes;  // in order, repeats removed
+};
+template <class LastFused>
+Flown Fly(const FswConfig& config, LastFused last_fused) {
+  FlightManager manager(config);
+  ScriptedVehicle vehicle;
+  Flown flown;
+  for (double t = 0.0; t < 60.0; t += kDt) {
+    vehicle.estimate.t_s = t;
+    const FlightStep step = manager.Step(t, vehicle.estimate, t >= 1.0, last_fused(t));
+    if (!step.event.empty()) flown.events.push_back(step.event);
+    const std::string mode = ToString(step.mode);
+    if (flown.modes.empty() || flown.modes.back() != mode) flown.modes.push_back(mode);
+    flown.t_s.push_back(t);
+    flown.steps.push_back(step);
+    vehicle.Follow(step);
+    vehicle.Imu(t, step, &manager);
+  }
+  return flown;
+}
+
+std::string Joined(const std::vector<std::string>& parts) {
+  std::string text;
+  for (const std::string& p : parts) text += (text.empty() ? "" : " ") + p;
+  return text;
+}
+
+bool AnyEventHas(const Flown& flown, const std::string& text) {
+  for (const std::string& e : flown.events) {
+    if (e.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// Fixes 0.3 s old every frame except from `from_s` for `outage_s`.
+auto OutageAt(double from_s, double outage_s) {
+  return [=](double t) { return (t >= from_s && t < from_s + outage_s ? from_s : t) - 0.3; };
+}
+
+TEST(FlightManagerRegainTest, ResumeRejoinsThePausedPlanSmoothlyAndFliesTheRestOfIt) {
+  // GIVEN the line flight, once without an outage and once with 1.5 s of camera lost
+  // during the line (which moves from about 6.5 s to 14.5 s)
+  const FswConfig config = LineFlight();
+  const Flown nominal = Fly(config, [](double t) { return t - 0.3; });
+  const Flown flown = Fly(config, OutageAt(9.0, 1.5));
+  // THEN it holds, rejoins and finishes the plan: the line, then the land, then idle
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe track land idle");
+  EXPECT_TRUE(AnyEventHas(flown, "holding on dead reckoning"));
+  EXPECT_TRUE(AnyEventHas(flown, "camera back, fixes fused for 1.0"));
+  EXPECT_TRUE(AnyEventHas(flown, "rejoined the plan at its t="));
+  EXPECT_FALSE(AnyEventHas(flown, "failsafe landing"));
+  // AND the reference never jumps: at most the rejoin's or the line's speed per frame
+  for (size_t i = 1; i < flown.steps.size(); ++i) {
+    const double step_m =
+        (flown.steps[i].reference.p_ned_m - flown.steps[i - 1].reference.p_ned_m).norm();
+    EXPECT_LT(step_m, 0.7 * kDt) << "t=" << flown.t_s[i];
+  }
+  // AND after the rejoin the reference is the nominal flight's, delayed by the pause
+  size_t rejoined = 0;
+  while (rejoined + 1 < flown.steps.size() &&
+         !(flown.steps[rejoined].mode == FlightMode::kFailsafe &&
+           flown.steps[rejoined + 1].mode == FlightMode::kTrack)) {
+    ++rejoined;
+  }
+  ASSERT_LT(rejoined + 1, flown.steps.size());
+  const Eigen::Vector3d rejoin_point = flown.steps[rejoined + 1].reference.p_ned_m;
+  size_t match = 0;
+  double best_m = INFINITY;
+  for (size_t i = 0; i < nominal.steps.size(); ++i) {
+    if (nominal.steps[i].mode != FlightMode::kTrack) continue;
+    const double d = (nominal.steps[i].reference.p_ned_m - rejoin_point).norm();
+    if (d < best_m) best_m = d, match = i;
+  }
+  EXPECT_LT(best_m, 0.5 * kDt);  // within a frame at the line's 0.5 m/s
+  const long shift = static_cast<long>(rejoined + 1) - static_cast<long>(match);
+  // The hold (1.8 s: noticed 1 s after the last fix, the camera back 0.8 s later and
+  // fused for 1 s) and the 2 s rejoin, in which the plan's clock gains 1 s.
+  EXPECT_NEAR(shift * kDt, 1.8 + 2.0 - 1.0, 2 * kDt);
+  for (size_t i = rejoined + 1; i < flown.steps.size() && i - shift < nominal.steps.size(); ++i) {
+    if (flown.steps[i].mode != FlightMode::kTrack) break;
+    EXPECT_NEAR((flown.steps[i].reference.p_ned_m - nominal.steps[i - shift].reference.p_ned_m).norm(),
+                0.0, 0.5 * kDt)
+        << "t=" << flown.t_s[i];
+  }
+}
+
+TEST(FlightManagerRegainTest, LandOnRegainLandsWhereItHeld) {
+  const Flown flown = Fly(LineFlight("failsafe: {on_camera_regained: land}\n"), OutageAt(9.0, 1.5));
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe idle");
+  EXPECT_TRUE(AnyEventHas(flown, "camera back, fixes fused for 1.0"));
+  EXPECT_TRUE(AnyEventHas(flown, "failsafe landing done"));
+}
+
+TEST(FlightManagerRegainTest, HoldOnRegainHoldsUntilTheHoldsLimitThenLands) {
+  const Flown flown = Fly(LineFlight("failsafe: {on_camera_regained: hold, hold_max_s: 8.0}\n"),
+                          OutageAt(9.0, 1.5));
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe idle");
+  EXPECT_TRUE(AnyEventHas(flown, "holding until the hold's 8.000 s are over"));
+  EXPECT_TRUE(AnyEventHas(flown, "failsafe hold for 8.0"));
+}
+
+TEST(FlightManagerRegainTest, ACameraThatFlickersNeverCountsAsBackAndTheHoldsLimitLands) {
+  // GIVEN fixes in bursts: 0.4 s of fixes, then 0.8 s without (never 1 s lost, never
+  // an uninterrupted second of fixes) from t = 9 s on
+  const Flown flown = Fly(LineFlight("failsafe: {hold_max_s: 6.0, camera_lost_hold_s: 0.7}\n"),
+                          [](double t) {
+                            if (t < 9.0) return t - 0.3;
+                            const double phase = std::fmod(t - 9.0, 1.2);
+                            return (phase < 0.8 ? t - phase : t) - 0.3;
+                          });
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe idle");
+  EXPECT_FALSE(AnyEventHas(flown, "camera back"));
+  EXPECT_TRUE(AnyEventHas(flown, "failsafe hold for 6.0"));
+}
+
+TEST(FlightManagerRegainTest, AfterMaxResumesTheCameraBackLands) {
+  // GIVEN three outages and max_resumes 2
+  const Flown flown = Fly(LineFlight("failsafe: {max_resumes: 2}\n"), [](double t) {
+    for (double from : {8.0, 13.0, 18.0}) {
+      if (t >= from && t < from + 1.5) return from - 0.3;
+    }
+    return t - 0.3;
+  });
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe track failsafe track failsafe idle");
+  EXPECT_TRUE(AnyEventHas(flown, "after 2 resumes, failsafe landing"));
+}
+
+TEST(FlightManagerRegainTest, LostLongerThanTheLandTimeLandsEvenIfTheCameraComesBack) {
+  const Flown flown = Fly(LineFlight(), OutageAt(9.0, 4.0));
+  EXPECT_EQ(Joined(flown.modes), "wait takeoff track failsafe idle");
+  EXPECT_TRUE(AnyEventHas(flown, "camera lost for 3.0"));
+  EXPECT_FALSE(AnyEventHas(flown, "camera back"));
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

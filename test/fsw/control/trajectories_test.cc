@@ -318,5 +318,40 @@ TEST(TrajectoryParamsTest, ValidationNamesTheField) {
   EXPECT_STREQ(SegmentTypeName(TrajectorySegment(land)), "land");
 }
 
+TEST(RejoinTrajectoryTest, FromRestAtTheHoldPointOntoTheMovingPlanWithoutASteps) {
+  // GIVEN a circle paused mid-turn (at cruise speed) and a hold point 0.3 m off it,
+  // turned 0.2 rad from the plan's heading
+  CircleParams p;
+  p.radius_m = 1.0;
+  p.speed_m_s = 0.5;
+  p.revolutions = 2.0;
+  const CircleTrajectory plan(kStart, p);
+  const double pause_s = 6.0;
+  const TrajectorySample paused = plan.At(pause_s);
+  ASSERT_NEAR(paused.v_ned_m_s.norm(), 0.5, 1e-9);
+  const TrajectoryStart hold{paused.p_ned_m + Eigen::Vector3d(0.2, -0.2, 0.1), paused.psi_rad + 0.2};
+  const double T = RejoinDuration(plan, pause_s, hold, 0.3, 2.0);
+  EXPECT_NEAR(T, std::max(2.0, 1.875 * std::sqrt(0.09) / 0.3), 1e-12);
+  const RejoinTrajectory rejoin(plan, pause_s, hold, T);
+  // THEN it starts at rest at the hold point ...
+  const TrajectorySample s0 = rejoin.At(0.0);
+  EXPECT_TRUE(s0.p_ned_m.isApprox(hold.p_ned_m, 1e-12));
+  EXPECT_LT(s0.v_ned_m_s.norm(), 1e-12);
+  EXPECT_LT(s0.a_ned_m_s2.norm(), 1e-12);
+  EXPECT_NEAR(s0.psi_rad, WrapHeading(hold.psi_rad), 1e-12);
+  // ... ends on the plan at pause + T / 2 in p, v, a and psi ...
+  EXPECT_DOUBLE_EQ(rejoin.end_plan_s(), pause_s + 0.5 * T);
+  const TrajectorySample end = rejoin.At(T - 1e-9), on_plan = plan.At(pause_s + 0.5 * T);
+  EXPECT_LT((end.p_ned_m - on_plan.p_ned_m).norm(), 1e-8);
+  EXPECT_LT((end.v_ned_m_s - on_plan.v_ned_m_s).norm(), 1e-7);
+  EXPECT_LT((end.a_ned_m_s2 - on_plan.a_ned_m_s2).norm(), 1e-6);
+  EXPECT_NEAR(WrapHeading(end.psi_rad - on_plan.psi_rad), 0.0, 1e-9);
+  // ... and continues as the plan after T
+  EXPECT_TRUE(rejoin.At(T + 1.0).p_ned_m.isApprox(plan.At(pause_s + 0.5 * T + 1.0).p_ned_m, 1e-12));
+  // AND it is C2 throughout, its speed never above the plan's plus the offset's
+  ExpectConsistentDerivatives(rejoin, 4);
+  EXPECT_LT(MaxSpeed(rejoin), 0.5 + 0.3 + 1e-9);
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

@@ -31,6 +31,9 @@ hexsim_gtest(app_runner_test SOURCES runner_test.cc LIBS hexsim_app LABELS fligh
 add_dependencies(app_runner_test hexsim hexfsw)
 hexsim_gtest(app_suite_test SOURCES suite_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_suite_test hexsim hexfsw)
+# Flights through MoCap outages (scenarios/failsafe/): a completed plan or a landing.
+hexsim_gtest(app_failsafe_flight_test SOURCES failsafe_flight_test.cc LIBS hexsim_app LABELS flight)
+add_dependencies(app_failsafe_flight_test hexsim hexfsw)
 
 # An 8 s hover with --realtime against the same hover in lockstep. It flies on the wall
 # clock, so it runs alone (a machine busy with other flights would disturb the flight);
