@@ -352,7 +352,7 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
     return LinkLost(t_start_s, "cannot write to " + port_->path());
   }
   while (true) {
-    // Stop on SIGINT/SIGTERM: give control back, flush, exit 0.
+    // Stop on SIGINT, SIGTERM, SIGHUP or SIGQUIT: give control back, flush, exit 0.
     if (*stop_signal != 0) {
       // First what the board sent before the stop (a last `B`), so that the final
       // counters do not depend on when the signal came.
@@ -361,9 +361,13 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
       }
       const double t_s = Now();
       SendRelease();
-      Event(t_s, EventLevel::kInfo, "hexfsw",
-            std::string("stopped by signal ") + strsignal(static_cast<int>(*stop_signal)));
+      // The final counters, then the last line: which signal ended the run.
       LogStats(t_s);
+      const int signal_number = static_cast<int>(*stop_signal);
+      const char* abbrev = sigabbrev_np(signal_number);
+      Event(t_s, EventLevel::kInfo, "hexfsw",
+            std::string("stopped by signal ") + strsignal(signal_number) + " (SIG" +
+                (abbrev ? abbrev : std::to_string(signal_number).c_str()) + "), control released");
       log_->Flush();
       return kExitOk;
     }

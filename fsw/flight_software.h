@@ -16,7 +16,7 @@ namespace hexsim::fsw {
 
 /// hexfsw's process exit codes.
 enum ExitCode : int {
-  kExitOk = 0,        ///< stopped by SIGINT/SIGTERM (or --help)
+  kExitOk = 0,        ///< stopped by SIGINT, SIGTERM, SIGHUP or SIGQUIT (or --help)
   kExitInternal = 1,  ///< unexpected internal error
   kExitBadInput = 2,  ///< bad configuration file, --set override or command-line value
   kExitStartup = 3,   ///< cannot start: serial device, socket, clock file, log directory, handshake timeout

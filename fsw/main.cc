@@ -15,14 +15,16 @@ volatile std::sig_atomic_t g_stop_signal = 0;
 
 void OnStopSignal(int signal_number) { g_stop_signal = signal_number; }
 
-// SIGINT/SIGTERM end the run cleanly; no SA_RESTART, so a blocking wait returns at once.
+// SIGINT, SIGTERM, SIGHUP (the SSH session or terminal gone) and SIGQUIT end the run
+// cleanly: control released, logs flushed and fsync'd, a last events.log line naming the
+// signal. No SA_RESTART, so a blocking wait returns at once. (SIGQUIT would otherwise
+// dump core with the board still under the computer's control.)
 void InstallSignalHandlers() {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = 0;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaction(signal_number, &action, nullptr);
   // A Ground Station that goes away must not kill the flight software.
   std::signal(SIGPIPE, SIG_IGN);
 }

@@ -25,6 +25,11 @@ hexsim_gtest(fsw_hexfsw_flight_test SOURCES hexfsw_flight_test.cc
   LIBS hexsim_app hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire LABELS flight)
 add_dependencies(fsw_hexfsw_flight_test hexfsw)
 
+# How the real hexfsw ends mid-flight: SIGHUP, SIGQUIT, SIGTERM, SIGINT.
+hexsim_gtest(fsw_hexfsw_stop_test SOURCES hexfsw_stop_test.cc
+  LIBS hexsim_app hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire LABELS flight)
+add_dependencies(fsw_hexfsw_stop_test hexfsw)
+
 # The hexfsw command line: --help names every option, an unknown flag is exit code 2.
 hexsim_cli_test(cli_hexfsw_help COMMAND $<TARGET_FILE:hexfsw> --help
   OUTPUT "Usage: .*hexfsw \\[OPTIONS\\]" "--serial TEXT REQUIRED" "--baud " "--gs TEXT REQUIRED"

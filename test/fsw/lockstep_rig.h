@@ -80,7 +80,7 @@ class LockstepRig {
     std::vector<std::string> argv = {
         std::string(HEXSIM_BIN_DIR) + "/hexfsw", "--serial", pty_.slave_path(), "--gs",
         "tcp://127.0.0.1:0", "--config", std::string(HEXSIM_SOURCE_DIR) + "/fsw/config/default.yaml",
-        "--log", dir_ + "/log", "--clock", "sim:" + dir_ + "/clock"};
+        "--log", log_dir(), "--clock", "sim:" + dir_ + "/clock"};
     for (const std::string& o : overrides) {
       argv.push_back("--set");
       argv.push_back(o);
@@ -122,6 +122,36 @@ class LockstepRig {
   /// Sends hexfsw SIGTERM and returns its ExitStatus (SIGKILL ends it after
   /// kAnswerTimeoutMs, and the status then says so).
   int StopHexfsw() { return ExitStatus(child_->Terminate(SIGTERM, kAnswerTimeoutMs * 1e-3)); }
+
+  /// Sends hexfsw `signal_number` (it keeps running or ends as that signal makes it).
+  void SignalHexfsw(int signal_number) { ::kill(child_->pid(), signal_number); }
+
+  /// Hands the board what hexfsw wrote after the last step (a release frame on its way
+  /// out), waiting up to `timeout_ms` for the first bytes, then steps physics for
+  /// 0.05 s (sending hexfsw nothing) so that the board takes them.
+  void DeliverRemainingBytes(int timeout_ms) {
+    uint8_t buffer[1024];
+    while (pty_.WaitMasterReadable(timeout_ms)) {
+      const wire::IoResult r = pty_.ReadMaster(buffer, sizeof(buffer));
+      if (r.status != wire::IoStatus::kOk || r.bytes == 0) break;
+      emulator_->OnRxBytes(buffer, r.bytes, world_->time_s());
+      timeout_ms = 0;
+    }
+    const double t_end_s = world_->time_s() + 0.05;
+    while (world_->time_s() < t_end_s) {
+      emulator_->BeforePhysicsStep(*world_);
+      world_->Step();
+      emulator_->AfterPhysicsStep(*world_);
+    }
+  }
+
+  /// The directory hexfsw logs to (--log): DIR/log unless set before StartHexfsw().
+  std::string log_dir() const { return log_dir_.empty() ? dir_ + "/log" : log_dir_; }
+  /// Makes hexfsw log to `path` (for example a small file system of the test's own).
+  void SetLogDir(const std::string& path) { log_dir_ = path; }
+
+  /// The sim time of the last step.
+  double time_s() const { return world_->time_s(); }
 
   /// What hexfsw printed so far.
   std::string FswStdout() const { return ReadFile(dir_ + "/hexfsw.stdout"); }
@@ -228,6 +258,7 @@ class LockstepRig {
   }
 
   std::string dir_;
+  std::string log_dir_;  // --log when set
   wire::SimClockWriter clock_;
   wire::PtyPair pty_;
   std::unique_ptr<sim::World> world_;
