@@ -18,6 +18,7 @@
 #include "fsw/control/controller.h"
 #include "fsw/control/trajectories.h"
 #include "fsw/estimation/estimator_params.h"
+#include "fsw/logging.h"
 
 namespace hexsim::fsw {
 
@@ -193,10 +194,9 @@ struct FailsafeConfig {
   double low_battery_filter_s = 1.0;  ///< time constant of the voltage's low-pass (0: none)
 };
 
-/// Log files.
-struct LogConfig {
-  double flush_period_s = 0.5;        ///< flush the CSV files at least this often (vehicle time)
-};
+/// Log files: how often they are flushed and fsync'd, events.log's reserve
+/// (fsw/logging.h).
+using LogConfig = RunLogParams;
 
 /// hexfsw's built-in controller parameters: ControllerParams' own defaults with the
 /// position-error integrator on, which removes the steady hover offset that the board's
@@ -343,6 +343,8 @@ void VisitParams(V& v, FailsafeConfig& x) {
 template <class V>
 void VisitParams(V& v, LogConfig& x) {
   v.Num("flush_period_s", x.flush_period_s, 0.01, 1.0);
+  v.Num("fsync_period_s", x.fsync_period_s, 0.01, 60.0);
+  v.Int("events_reserve_bytes", x.events_reserve_bytes, 0, 64 << 20);
 }
 
 /// The whole configuration file: one section per component.

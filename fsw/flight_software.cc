@@ -64,17 +64,23 @@ class App {
         flight_(config) {}
 
   /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
+  /// The logs are closed (fsync'd) on the way out; a clean stop that lost log rows is
+  /// exit code 6.
   int Run(const volatile std::sig_atomic_t* stop_signal) {
+    int code = kExitInternal;
     try {
-      return Loop(stop_signal);
+      code = Loop(stop_signal);
     } catch (const std::exception& e) {
       const double t_s = Now();
       SendRelease();
       Event(t_s, EventLevel::kError, "hexfsw", std::string("internal error: ") + e.what());
-      log_->Flush();
       std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
-      return kExitInternal;
     }
+    if (!log_->Close(Now()) && code == kExitOk) {
+      std::fprintf(stderr, "hexfsw: log rows were lost (see events.log), exit code %d\n", kExitLogsLost);
+      code = kExitLogsLost;
+    }
+    return code;
   }
 
  private:
@@ -435,7 +441,7 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
   // Devices and files: failures are exit code 3.
   std::unique_ptr<RunLog> log;
   try {
-    log = std::make_unique<RunLog>(options.log_dir, config.log.flush_period_s);
+    log = std::make_unique<RunLog>(options.log_dir, config.log);
     log->SetEcho(stderr, EventLevel::kWarn);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexfsw: cannot open the logs: %s\n", e.what());

@@ -22,6 +22,10 @@ enum ExitCode : int {
   kExitStartup = 3,   ///< cannot start: serial device, socket, clock file, log directory, handshake timeout
   kExitRefused = 4,   ///< refused to fly: unknown board version or debug label layout
   kExitLinkLost = 5,  ///< serial link lost (read/write error, device gone, `D` silence)
+  /// Stopped as for kExitOk, but log rows were lost: a write, flush or fsync of a log
+  /// file failed (a full disk, an I/O error; events.log or stderr says which and when).
+  /// The flight itself went on. (Another failure's code takes precedence.)
+  kExitLogsLost = 6,
 };
 
 /// The command line of hexfsw.

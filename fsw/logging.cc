@@ -1,9 +1,13 @@
 #include "fsw/logging.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
-#include <sys/stat.h>
+#include <utility>
 
 #include "bridge/wire/check.h"
 
@@ -54,31 +58,47 @@ const char* RunLog::CameraHeader() {
   return "t_s,seq,stamp_gs_s,t_img_s,delay_s,n_m,e_m,d_m,psi_rad,status";
 }
 
-RunLog::RunLog(const std::string& dir, double flush_period_s)
-    : dir_(dir), flush_period_s_(flush_period_s) {
-  HEXSIM_CHECK(flush_period_s > 0.0);
+RunLog::RunLog(const std::string& dir, const RunLogParams& params) : dir_(dir), params_(params) {
+  HEXSIM_CHECK(params.flush_period_s > 0.0 && params.fsync_period_s > 0.0);
   MakeDirectories(dir_);
-  estimate_ = Open("estimate.csv");
-  control_ = Open("control.csv");
-  camera_ = Open("camera.csv");
-  events_ = Open("events.log");
-  std::fprintf(estimate_, "%s\n", EstimateHeader());
-  std::fprintf(control_, "%s\n", ControlHeader());
-  std::fprintf(camera_, "%s\n", CameraHeader());
-  Flush();
-}
-
-RunLog::~RunLog() {
-  for (std::FILE* file : {estimate_, control_, camera_, events_}) {
-    if (file) std::fclose(file);
+  Open(&estimate_, "estimate.csv");
+  Open(&control_, "control.csv");
+  Open(&camera_, "camera.csv");
+  Open(&events_, "events.log");
+  // Room for events.log's lines when the disk fills: blocks taken beyond its end
+  // (its size stays 0). A file system that cannot do it just has no reserve.
+  if (params_.events_reserve_bytes > 0) {
+    ::fallocate(::fileno(events_.fp), FALLOC_FL_KEEP_SIZE, 0, params_.events_reserve_bytes);
+  }
+  bool ok = true;
+  for (auto [file, header] : {std::pair{&estimate_, EstimateHeader()}, std::pair{&control_, ControlHeader()},
+                              std::pair{&camera_, CameraHeader()}}) {
+    ok = ok && std::fprintf(file->fp, "%s\n", header) > 0 && std::fflush(file->fp) == 0;
+  }
+  if (!ok) {
+    const std::string why = std::strerror(errno);
+    for (File* file : {&estimate_, &control_, &camera_, &events_}) std::fclose(file->fp);
+    closed_ = true;
+    throw std::runtime_error("log directory " + dir_ + ": cannot write the CSV headers: " + why);
   }
 }
 
-std::FILE* RunLog::Open(const std::string& name) {
+RunLog::~RunLog() {
+  if (!closed_) Close(last_t_s_);
+}
+
+void RunLog::Open(File* file, const std::string& name) {
   const std::string path = dir_ + "/" + name;
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (!file) throw std::runtime_error("log file " + path + ": " + std::strerror(errno));
-  return file;
+  file->name = name;
+  file->fp = std::fopen(path.c_str(), "w");
+  if (!file->fp) {
+    const std::string why = std::strerror(errno);
+    for (File* other : {&estimate_, &control_, &camera_, &events_}) {
+      if (other != file && other->fp) std::fclose(other->fp);
+    }
+    closed_ = true;
+    throw std::runtime_error("log file " + path + ": " + why);
+  }
 }
 
 void RunLog::SetEcho(std::FILE* echo, EventLevel min_level) {
@@ -86,35 +106,123 @@ void RunLog::SetEcho(std::FILE* echo, EventLevel min_level) {
   echo_level_ = min_level;
 }
 
-// Flushes the CSV files when a flush period of vehicle time has passed.
+void RunLog::EventToStderr(const std::string& line) const {
+  std::fprintf(stderr, "hexfsw: %s", line.c_str());
+  std::fflush(stderr);
+}
+
+// The first failure of a file: it is written no more, and one line says so.
+void RunLog::Check(File* file, bool ok, double t_s, const char* what) {
+  if (ok || file->failed) return;
+  const std::string why = std::strerror(errno);
+  file->failed = true;
+  char stamp[32];
+  std::snprintf(stamp, sizeof(stamp), "%.6f", t_s);
+  const std::string text = std::string("cannot ") + what + " " + file->name + ": " + why +
+                           "; its rows from t=" + stamp + " on are lost (the flight goes on)";
+  if (file == &events_) {
+    EventToStderr(std::string(stamp) + " ERROR log: " + text + "\n");
+  } else {
+    Event(t_s, EventLevel::kError, "log", text);
+  }
+}
+
+// Flushes the CSV files when a flush period of vehicle time has passed, and fsyncs
+// every file when an fsync period has.
 void RunLog::MaybeFlush(double t_s) {
+  last_t_s_ = t_s;
   if (!flushed_once_) {
     flushed_once_ = true;
-    last_flush_t_s_ = t_s;
+    last_flush_t_s_ = last_sync_t_s_ = t_s;
     return;
   }
-  if (t_s - last_flush_t_s_ >= flush_period_s_ || t_s < last_flush_t_s_) {
+  if (t_s - last_flush_t_s_ >= params_.flush_period_s || t_s < last_flush_t_s_) {
     Flush();
     last_flush_t_s_ = t_s;
+  }
+  if (t_s - last_sync_t_s_ >= params_.fsync_period_s || t_s < last_sync_t_s_) {
+    Sync(t_s);
+    last_sync_t_s_ = t_s;
   }
 }
 
 void RunLog::Flush() {
-  for (std::FILE* file : {estimate_, control_, camera_, events_}) {
-    if (file) std::fflush(file);
+  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+    if (file->fp && !file->failed) Check(file, std::fflush(file->fp) == 0, last_t_s_, "flush");
   }
 }
 
+void RunLog::Sync(double t_s) {
+  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+    if (!file->fp || file->failed) continue;
+    Check(file, std::fflush(file->fp) == 0 && ::fsync(::fileno(file->fp)) == 0, t_s, "fsync");
+  }
+}
+
+bool RunLog::Close(double t_s) {
+  if (closed_) return !lost();
+  Sync(t_s);
+  if (lost()) {
+    std::string counts;
+    for (const File* file : {&estimate_, &control_, &camera_, &events_}) {
+      if (!file->failed) continue;
+      counts += (counts.empty() ? "" : ", ") + file->name + " " + std::to_string(file->rows_lost);
+    }
+    Event(t_s, EventLevel::kError, "log", "rows lost since the write errors: " + counts);
+    if (!events_.failed) Check(&events_, std::fflush(events_.fp) == 0 && ::fsync(::fileno(events_.fp)) == 0,
+                               t_s, "fsync");
+  }
+  // The CSV files first, events.log last (a failure to close is still reported there).
+  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+    const bool was_failed = file->failed;
+    const bool ok = std::fclose(file->fp) == 0;
+    file->fp = nullptr;
+    if (!was_failed && !ok) {
+      file->failed = true;
+      EventToStderr("ERROR log: cannot close " + file->name + ": " + std::strerror(errno) + "\n");
+    }
+  }
+  closed_ = true;
+  return !lost();
+}
+
+bool RunLog::lost() const {
+  return estimate_.failed || control_.failed || camera_.failed || events_.failed;
+}
+
+uint64_t RunLog::rows_lost(const std::string& name) const {
+  for (const File* file : {&estimate_, &control_, &camera_, &events_}) {
+    if (file->name == name) return file->rows_lost;
+  }
+  return 0;
+}
+
+// True when the file takes no more rows (it failed, or the log is closed): the row is
+// counted lost instead of formatted.
+bool RunLog::Skip(File* file) {
+  if (!closed_ && !file->failed) return false;
+  ++file->rows_lost;
+  return true;
+}
+
+// Writes the formatted row to its file, checked.
+void RunLog::WriteLine(File* file, double t_s) {
+  Check(file, line_.WriteTo(file->fp), t_s, "write");
+  if (file->failed) ++file->rows_lost;
+}
+
 void RunLog::Estimate(const EstimateRow& row) {
+  if (Skip(&estimate_)) return;
   line_.Fixed(row.t_s, 6);
   for (double value : row.x) line_.General(value, 9);
   for (double value : row.P_diag) line_.General(value, 9);
   line_.General(row.innov_acc_x, 9).General(row.innov_acc_y, 9).Fixed(row.cam_age_s, 6);
-  line_.WriteTo(estimate_);
+  WriteLine(&estimate_, row.t_s);
   MaybeFlush(row.t_s);
 }
 
 void RunLog::Control(const ControlRow& row) {
+  if (Skip(&control_)) return;
   line_.Fixed(row.t_s, 6);
   for (double value : row.ref_p_ned_m) line_.General(value, 9);
   for (double value : row.ref_v_ned_m_s) line_.General(value, 9);
@@ -124,26 +232,40 @@ void RunLog::Control(const ControlRow& row) {
   }
   for (int value : {row.nick, row.roll, row.yaw, row.gas, row.frame}) line_.Int(value);
   line_.Text(row.mode);
-  line_.WriteTo(control_);
+  WriteLine(&control_, row.t_s);
   MaybeFlush(row.t_s);
 }
 
 void RunLog::Camera(const CameraRow& row) {
+  if (Skip(&camera_)) return;
   line_.Fixed(row.t_s, 6).Int(row.seq);
   for (double value : {row.stamp_gs_s, row.t_img_s, row.delay_s}) line_.Fixed(value, 6);
   for (double value : {row.n_m, row.e_m, row.d_m, row.psi_rad}) line_.General(value, 9);
   line_.Text(row.status);
-  line_.WriteTo(camera_);
+  WriteLine(&camera_, row.t_s);
   MaybeFlush(row.t_s);
 }
 
 void RunLog::Event(double t_s, EventLevel level, const std::string& source,
                    const std::string& message) {
-  std::fprintf(events_, "%.6f %s %s: %s\n", t_s, LevelName(level), source.c_str(), message.c_str());
-  std::fflush(events_);
-  if (echo_ && static_cast<int>(level) >= static_cast<int>(echo_level_)) {
-    std::fprintf(echo_, "hexfsw: %.6f %s %s: %s\n", t_s, LevelName(level), source.c_str(),
-                 message.c_str());
+  char stamp[32];
+  std::snprintf(stamp, sizeof(stamp), "%.6f", t_s);
+  const std::string line = std::string(stamp) + " " + LevelName(level) + " " + source + ": " + message + "\n";
+  const bool echo = echo_ && static_cast<int>(level) >= static_cast<int>(echo_level_);
+  if (!Skip(&events_)) {
+    Check(&events_,
+          std::fwrite(line.data(), 1, line.size(), events_.fp) == line.size() && std::fflush(events_.fp) == 0,
+          t_s, "write");
+    // A line events.log did not take goes to stderr, unless it is echoed there anyway.
+    if (events_.failed) {
+      ++events_.rows_lost;
+      if (!echo) EventToStderr(line);
+    }
+  } else if (!echo && level != EventLevel::kInfo) {
+    EventToStderr(line);
+  }
+  if (echo) {
+    std::fprintf(echo_, "hexfsw: %s", line.c_str());
     std::fflush(echo_);
   }
 }
@@ -153,7 +275,8 @@ void RunLog::WriteFile(const std::string& name, const std::string& text) const {
   std::FILE* file = std::fopen(path.c_str(), "w");
   if (!file) throw std::runtime_error("log file " + path + ": " + std::strerror(errno));
   const size_t written = std::fwrite(text.data(), 1, text.size(), file);
-  const bool ok = written == text.size() && std::fclose(file) == 0;
+  const bool ok = (written == text.size()) & (std::fflush(file) == 0) & (::fsync(::fileno(file)) == 0) &
+                  (std::fclose(file) == 0);
   if (!ok) throw std::runtime_error("log file " + path + ": write failed");
 }
 

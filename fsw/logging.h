@@ -4,8 +4,19 @@
 //
 // Flushing: events.log is flushed after every line; the CSV files whenever
 // `flush_period_s` of vehicle time has passed since their last flush (checked on every
-// row), and by Flush() and the destructor, so that every exit path leaves complete
-// files and a crash loses at most the last period.
+// row), and by Flush() and Close(), so that every exit path leaves complete files and a
+// crash of hexfsw (even SIGKILL) loses at most the last period: every row up to the
+// last flush is in the files, and at most the last line is cut short (readers drop a
+// last line without its newline). Every fsync_period_s, and at Close(), the files are
+// also fsync'd, so that a power cut loses at most that much more.
+//
+// Write errors: every write, flush and fsync is checked. The first failure of a file
+// (a full disk, an I/O error) gives one events.log line naming the file, the error
+// and the time from which its rows are lost; that file is not written again (its last
+// line may be cut short), the others and the flight go on. events.log reserves
+// `events_reserve_bytes` on the file system at the start, so that its lines can still
+// be written when the disk fills; a line it cannot take goes to stderr instead.
+// lost() tells the caller that rows were lost (hexfsw's exit code then says so).
 #pragma once
 
 #include <array>
@@ -57,6 +68,15 @@ struct CameraRow {
   std::string status;       ///< what became of it: fused, gated, stale, duplicate, ...
 };
 
+/// How the logs are written (the `log` section of hexfsw's configuration).
+struct RunLogParams {
+  double flush_period_s = 0.5;   ///< flush the CSV files at least this often (vehicle time)
+  double fsync_period_s = 1.0;   ///< fsync every log file at least this often (vehicle time)
+  /// Bytes of the file system taken for events.log at the start (fallocate, the file's
+  /// size unchanged) so that its lines still fit when the disk fills; 0: none.
+  int events_reserve_bytes = 65536;
+};
+
 /// Severity of an events.log line.
 enum class EventLevel { kInfo, kWarn, kError };
 
@@ -64,11 +84,12 @@ enum class EventLevel { kInfo, kWarn, kError };
 class RunLog {
  public:
   /// Creates `dir` (and its parents) when missing, creates the four files (truncating
-  /// old ones) and writes the CSV headers. Throws std::runtime_error naming the
-  /// directory or file and the system error on failure. Precondition (checked, aborts):
-  /// flush_period_s > 0.
-  RunLog(const std::string& dir, double flush_period_s);
-  /// Flushes and closes every file.
+  /// old ones), reserves events.log's space and writes the CSV headers. Throws
+  /// std::runtime_error naming the directory or file and the system error on failure
+  /// (also when the headers cannot be written). Precondition (checked, aborts):
+  /// flush_period_s > 0 and fsync_period_s > 0.
+  RunLog(const std::string& dir, const RunLogParams& params);
+  /// Closes the files as Close() does, when it was not called.
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
@@ -87,6 +108,16 @@ class RunLog {
   void WriteFile(const std::string& name, const std::string& text) const;
   /// Flushes every file now.
   void Flush();
+  /// Flushes, fsyncs and closes every file, the CSV files first and events.log last;
+  /// when rows were lost it first writes an events.log line (stderr when events.log
+  /// failed) with the count per file. `t_s` stamps it. Returns !lost(). Nothing may be
+  /// written after it.
+  bool Close(double t_s);
+  /// True when a write, flush or fsync of any log file failed: rows were lost.
+  bool lost() const;
+  /// Rows (lines) not written to `name` (estimate.csv, control.csv, camera.csv,
+  /// events.log) since its first write error; 0 for another name.
+  uint64_t rows_lost(const std::string& name) const;
 
   /// Where Event() echoes lines of `min_level` and above (nullptr: nowhere).
   void SetEcho(std::FILE* echo, EventLevel min_level);
@@ -100,17 +131,29 @@ class RunLog {
   static const char* CameraHeader();
 
  private:
-  std::FILE* Open(const std::string& name);
+  // One open file and what became of its writes.
+  struct File {
+    std::string name;
+    std::FILE* fp = nullptr;
+    bool failed = false;      // a write, flush or fsync failed; not written since
+    uint64_t rows_lost = 0;   // lines not written since
+  };
+  void Open(File* file, const std::string& name);
   void MaybeFlush(double t_s);
+  bool Skip(File* file);                    // true: the file takes no more rows
+  void WriteLine(File* file, double t_s);   // line_ to the file, checked
+  void Check(File* file, bool ok, double t_s, const char* what);
+  void Sync(double t_s);                    // flush and fsync every file
+  void EventToStderr(const std::string& line) const;
 
   std::string dir_;
-  double flush_period_s_;
+  RunLogParams params_;
   double last_flush_t_s_ = 0.0;
+  double last_sync_t_s_ = 0.0;
+  double last_t_s_ = 0.0;  // the newest time written
   bool flushed_once_ = false;
-  std::FILE* estimate_ = nullptr;
-  std::FILE* control_ = nullptr;
-  std::FILE* camera_ = nullptr;
-  std::FILE* events_ = nullptr;
+  bool closed_ = false;
+  File estimate_, control_, camera_, events_;
   std::FILE* echo_ = nullptr;
   EventLevel echo_level_ = EventLevel::kWarn;
   wire::CsvLine line_;  // the row being formatted

@@ -53,12 +53,15 @@ class CsvLine {
   }
 
   /// Ends the line with '\n', writes it to `out` (buffered stdio) and starts a new one.
-  void WriteTo(std::FILE* out) {
+  /// Returns false when stdio did not take the whole line (a write error; errno says
+  /// which).
+  bool WriteTo(std::FILE* out) {
     buffer_[size_++] = '\n';  // Put always leaves room for it
-    std::fwrite(buffer_, 1, size_, out);
+    const bool ok = std::fwrite(buffer_, 1, size_, out) == size_;
     size_ = 0;
     fields_ = 0;
     overflowed_ = false;
+    return ok;
   }
 
   /// The line so far, without the newline.

@@ -164,3 +164,5 @@ failsafe:
 
 log:
   flush_period_s: 0.5          # CSV files flushed at least this often (vehicle time)
+  fsync_period_s: 1.0          # every log file fsync'd at least this often, and at the end
+  events_reserve_bytes: 65536  # taken for events.log at the start: its lines still fit on a full disk

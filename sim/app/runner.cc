@@ -474,6 +474,15 @@ RunOutcome LockstepRun::Run() {
     outcome.fsw_peak_rss_mb = fsw_->PeakRssMb();
     const ChildExit exit = fsw_->Terminate(SIGTERM, 5.0);
     if (events_) events_->Write(world_->time_s(), "INFO", "hexfsw ended: " + exit.Describe());
+    // hexfsw's exit code 6 (fsw/flight_software.h kExitLogsLost): it flew on but lost
+    // log rows, so metrics from its logs would judge an incomplete flight.
+    constexpr int kFswLogsLost = 6;
+    if (exit.exited && exit.code == kFswLogsLost && outcome.exit_code == kRunPassed) {
+      outcome.exit_code = kRunFswFailed;
+      outcome.message = "hexfsw lost log rows (exit code 6: a log write failed, see its events.log); "
+                        "no verdict on incomplete logs";
+      if (events_) events_->Write(world_->time_s(), "ERROR", outcome.message);
+    }
   }
   if (truth_) truth_->Close();  // Finish() reads it
   sigaction(SIGINT, &old_int, nullptr);

@@ -25,7 +25,7 @@ hexsim_gtest(fsw_hexfsw_flight_test SOURCES hexfsw_flight_test.cc
   LIBS hexsim_app hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire LABELS flight)
 add_dependencies(fsw_hexfsw_flight_test hexfsw)
 
-# How the real hexfsw ends mid-flight: SIGHUP, SIGQUIT, SIGTERM, SIGINT.
+# How the real hexfsw ends mid-flight: SIGHUP/SIGQUIT/SIGTERM/SIGINT, SIGKILL, a full disk.
 hexsim_gtest(fsw_hexfsw_stop_test SOURCES hexfsw_stop_test.cc
   LIBS hexsim_app hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_wire LABELS flight)
 add_dependencies(fsw_hexfsw_stop_test hexfsw)

@@ -254,5 +254,17 @@ failsafe: {camera_regained_s: 1.5, camera_regained_max_gap_s: 0.4, on_camera_reg
   }
 }
 
+TEST(ConfigTest, LogSyncKeysLoadAndAreDumped) {
+  const FswConfig config =
+      ParseConfig("log: {flush_period_s: 0.25, fsync_period_s: 2.0, events_reserve_bytes: 4096}\n", "t.yaml");
+  EXPECT_DOUBLE_EQ(config.log.flush_period_s, 0.25);
+  EXPECT_DOUBLE_EQ(config.log.fsync_period_s, 2.0);
+  EXPECT_EQ(config.log.events_reserve_bytes, 4096);
+  const std::string dump = DumpConfig(config);
+  EXPECT_NE(dump.find("fsync_period_s: 2"), std::string::npos) << dump;
+  EXPECT_EQ(DumpConfig(ParseConfig(dump, "dump.yaml")), dump);
+  EXPECT_DOUBLE_EQ(ParseConfig("", "default").log.fsync_period_s, 1.0);
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

@@ -60,7 +60,7 @@ TEST(LoggingTest, HeadersAreTheDocumentedColumns) {
 TEST(LoggingTest, RowsHaveOneValuePerColumn) {
   const std::string dir = MakeTempDir() + "/nested/run";
   {
-    RunLog log(dir, 0.5);
+    RunLog log(dir, RunLogParams{});
     EstimateRow e;
     e.t_s = 1.25;
     e.x[0] = 1.5;
@@ -104,7 +104,7 @@ TEST(LoggingTest, RowsHaveOneValuePerColumn) {
 TEST(LoggingTest, FlushedWithinOnePeriodOfVehicleTime) {
   // GIVEN a log flushed every 0.5 s of vehicle time
   const std::string dir = MakeTempDir();
-  RunLog log(dir, 0.5);
+  RunLog log(dir, RunLogParams{});
   EstimateRow row;
   // WHEN rows arrive at 40 Hz for 0.4 s, the file may still lag
   for (int i = 0; i < 16; ++i) {
@@ -127,7 +127,7 @@ TEST(LoggingTest, FlushedWithinOnePeriodOfVehicleTime) {
 
 TEST(LoggingTest, UnwritableDirectoryIsAClearError) {
   try {
-    RunLog log("/proc/hexfsw_cannot_be_here", 0.5);
+    RunLog log("/proc/hexfsw_cannot_be_here", RunLogParams{});
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/proc/hexfsw_cannot_be_here"), std::string::npos) << e.what();

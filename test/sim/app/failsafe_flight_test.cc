@@ -6,8 +6,12 @@
 // (The circle's 4 s and 6 s outages are in scenarios/faults/: dead reckoning from the
 // turn does not yet hold the vehicle well enough for its landing.)
 #include <gtest/gtest.h>
+#include <sys/mount.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -104,6 +108,32 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"circle_outage_1_5s", kCircleResumed, true},
                       Case{"circle_outage_2_5s", kCircleResumed, true}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scenario); });
+
+// hexfsw's exit code 6 (log rows lost) at the end of a run: hexsim gives no verdict on
+// the incomplete logs (exit 3, saying why). The run directory is a 512 kB tmpfs, which
+// the flight's logs fill (root needed: the test fails, saying so, when the mount is
+// refused).
+TEST(HexsimVerdictTest, AFlightWhoseLogsFilledTheDiskIsExitCode3NotAVerdict) {
+  const std::string dir = ScratchDir("hexsim_failsafe_flight_test") + "/full_disk";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=512k"), 0)
+      << "cannot mount a tmpfs at " << dir << ": " << std::strerror(errno) << " (the test needs root)";
+  ChildExit exit;
+  {
+    ChildProcess run({kHexsim, "run", HEXSIM_SOURCE_DIR "/scenarios/failsafe/hover_outage_1_5s.yaml",
+                      "--out", dir + "/run", "--quiet"},
+                     dir + ".stdout", dir + ".stderr");
+    EXPECT_TRUE(run.Wait(240.0, &exit)) << "still runs";
+  }
+  const std::string events = ReadBytes(dir + "/run/events.log");
+  const std::string sim_events = ReadBytes(dir + "/run/sim_events.log");
+  ::umount2(dir.c_str(), MNT_DETACH);
+  EXPECT_TRUE(exit.exited && exit.code == 3) << exit.Describe();
+  EXPECT_NE(ReadBytes(dir + ".stderr").find("hexfsw lost log rows (exit code 6"), std::string::npos)
+      << ReadBytes(dir + ".stderr");
+  EXPECT_NE(events.find("No space left on device; its rows from t="), std::string::npos) << events;
+  EXPECT_NE(sim_events.find("hexfsw ended: exit code 6"), std::string::npos) << sim_events;
+}
 
 }  // namespace
 }  // namespace hexsim::app
