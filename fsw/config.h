@@ -169,6 +169,12 @@ struct FailsafeConfig {
   /// The camera regained after this many resumes in one flight lands instead: a camera
   /// that keeps dropping out is not one to fly a plan on.
   int max_resumes = 3;
+  /// This many consecutive camera fixes rejected by the estimator's chi-square gate
+  /// are a camera inconsistent with the estimate: hold on dead reckoning, then land
+  /// after camera_lost_land_s - camera_lost_hold_s of hold, whatever the camera does
+  /// meanwhile (which of the two is wrong is not known, so never resume, and never
+  /// fuse a fix the gate refused). 0: off.
+  int camera_inconsistent_fixes = 10;
   /// The rejoin after a hold: a minimum-jerk transition from the hold point to the
   /// plan's state where the hold paused it, at this peak speed ...
   double rejoin_speed_m_s = 0.3;
@@ -325,6 +331,7 @@ void VisitParams(V& v, FailsafeConfig& x) {
                                                 {"hold", F::OnCameraRegained::kHold}});
   v.Num("hold_max_s", x.hold_max_s, 0.1, 3600);
   v.Int("max_resumes", x.max_resumes, 0, 1000);
+  v.Int("camera_inconsistent_fixes", x.camera_inconsistent_fixes, 0, 100000);
   v.Num("rejoin_speed_m_s", x.rejoin_speed_m_s, 0.01, 5);
   v.Num("rejoin_min_s", x.rejoin_min_s, 0.1, 60);
   v.Num("land_rebase_m", x.land_rebase_m, 0.05, 100);

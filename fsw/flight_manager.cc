@@ -166,6 +166,18 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
   return true;
 }
 
+bool FlightManager::CameraInconsistent(const EstimatorOutput& estimate) const {
+  const int limit = config_.failsafe.camera_inconsistent_fixes;
+  return limit > 0 && estimate.initialized && estimate.cam_gated_streak >= limit;
+}
+
+std::string FlightManager::InconsistentWhy(const EstimatorOutput& estimate) const {
+  const Eigen::Vector4d& nu = estimate.innov_cam;
+  return std::to_string(estimate.cam_gated_streak) + " fixes gated in a row (the last " +
+         Format(nu.head<3>().norm()) + " m from the estimate: n=" + Format(nu[0]) + " e=" +
+         Format(nu[1]) + " d=" + Format(nu[2]) + ")";
+}
+
 void FlightManager::EnterHold(double t_s, const EstimatorOutput& estimate, const std::string& why,
                               FlightStep* step) {
   // The plan's clock stops where the hold takes over (a hold from a rejoin keeps the
@@ -175,12 +187,20 @@ void FlightManager::EnterHold(double t_s, const EstimatorOutput& estimate, const
   prev_fused_t_s_ = -1.0;
   fix_run_start_s_ = -1.0;
   regained_noted_ = false;
+  inconsistent_ = false;
   Enter(Phase::kHold, FlightMode::kFailsafe, t_s, why, step);
 }
 
 void FlightManager::StepHold(double t_s, const EstimatorOutput& estimate, double camera_age_s,
                              double last_camera_fused_t_s, FlightStep* step) {
   const FailsafeConfig& fs = config_.failsafe;
+  // A streak of gated fixes during a camera-lost hold: the hold is for an inconsistent
+  // camera from now on.
+  if (!inconsistent_ && CameraInconsistent(estimate)) {
+    inconsistent_ = true;
+    step->event = "camera inconsistent: " + InconsistentWhy(estimate) +
+                  ", no resume: holding on dead reckoning, then landing";
+  }
   // The run of fused fixes: it starts again at a fix more than the allowed gap after
   // the one before (the first fix after the loss always is).
   if (last_camera_fused_t_s > prev_fused_t_s_) {
@@ -197,6 +217,13 @@ void FlightManager::StepHold(double t_s, const EstimatorOutput& estimate, double
   // Still lost: descend and land where the vehicle is.
   if (camera_age_s > fs.camera_lost_land_s) {
     LandFrom(EndOf(*hold_), t_s, "camera lost for " + Format(camera_age_s) + " s", step);
+    return;
+  }
+  // Inconsistent: land after the hold a lost camera gets, whatever the camera does.
+  if (inconsistent_) {
+    if (held_s > fs.camera_lost_land_s - fs.camera_lost_hold_s) {
+      LandFrom(EndOf(*hold_), t_s, "camera inconsistent, held " + Format(held_s) + " s", step);
+    }
     return;
   }
   const bool regained = !regained_noted_ && fix_run_start_s_ >= 0.0 &&
@@ -403,6 +430,19 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       break;
   }
 
+  // A camera inconsistent with the estimate (a streak of gated fixes) during takeoff,
+  // hover, tracking or a rejoin: hold on dead reckoning (then land, StepHold).
+  if ((phase_ == Phase::kFlying || phase_ == Phase::kRejoin) && !awaiting_liftoff_ &&
+      CameraInconsistent(estimate)) {
+    const bool landing = phase_ == Phase::kFlying &&
+                         flight_->PartAt(t_s - phase_t0_s_) + 1 >= flight_->size();
+    if (!landing) {
+      EnterHold(t_s, estimate, "camera inconsistent: " + InconsistentWhy(estimate) +
+                                   ", holding on dead reckoning", &step);
+      inconsistent_ = true;
+      event = step.event;
+    }
+  }
   // Camera loss during takeoff, hover, tracking or a rejoin: hold on dead reckoning.
   if ((phase_ == Phase::kFlying || phase_ == Phase::kRejoin) && camera_age_s > fs.camera_lost_hold_s) {
     const bool landing = phase_ == Phase::kFlying &&

@@ -4,8 +4,9 @@
 // weight (touchdown), idle; camera loss -> hold position on dead reckoning (the plan's
 // clock paused), then descend and land, or, when the fixes are fused again for
 // failsafe.camera_regained_s, what failsafe.on_camera_regained says: rejoin the plan
-// where it was paused (a minimum-jerk transition to its state there), land, or hold
-// until failsafe.hold_max_s; estimator loss -> level blind descent; battery low -> descend and
+// where it was paused (its clock restarted smoothly), land, or hold until
+// failsafe.hold_max_s; a camera inconsistent with the estimate (a streak of gated
+// fixes) -> hold on dead reckoning, then land; estimator loss -> level blind descent; battery low -> descend and
 // land; any of them, or no liftoff, before the liftoff -> idle on the floor; a tumble
 // (tilt beyond the limit in the air) -> motors off. Each IMU frame it picks the
 // reference and evaluates the flatness + LQR law (fsw/control); it reads no clock and
@@ -103,6 +104,9 @@ class FlightManager {
   // A failsafe landing from `start` ("WHY, failsafe landing"; true), or motors to idle
   // when it is already at the floor ("WHY at the floor, motors to idle"; false).
   bool LandFrom(const TrajectoryStart& start, double t_s, const std::string& why, FlightStep* step);
+  // A streak of failsafe.camera_inconsistent_fixes gated fixes, and its words for events.log.
+  bool CameraInconsistent(const EstimatorOutput& estimate) const;
+  std::string InconsistentWhy(const EstimatorOutput& estimate) const;
   // A failsafe hold at the estimate; from the plan (kFlying) it pauses the plan's clock.
   void EnterHold(double t_s, const EstimatorOutput& estimate, const std::string& why, FlightStep* step);
   // In a hold: follows the run of fused fixes, and returns what ends the hold, if anything.
@@ -146,6 +150,7 @@ class FlightManager {
   double prev_fused_t_s_ = -1.0;   // image time of the newest fused fix seen in the hold
   double fix_run_start_s_ = -1.0;  // ... and of the first of its uninterrupted run, -1: none
   bool regained_noted_ = false;    // the camera's return in this hold was acted on
+  bool inconsistent_ = false;      // this hold is for a camera inconsistent with the estimate
   int resumes_ = 0;                // rejoins in this flight
   bool landing_rebased_ = false;   // the failsafe landing started again where the vehicle is
 };

@@ -67,7 +67,6 @@ estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi thet
   imu_gap_max_s: 1.0           # IMU interval above this resets the filter
   acc_gate_chi2: 21.1          # chi-square gate, accelerometer update (0: off)
   cam_gate_chi2: 23.5          # chi-square gate, camera update (0: off)
-  cam_gate_max_consecutive: 10 # after this many gated fixes the next is fused ungated
   thrust_scale_min: 0.5        # the thrust-scale state is kept inside [min, max]
   thrust_scale_max: 2.0
   init_camera_fixes: 1         # camera fixes averaged for initialisation
@@ -143,6 +142,8 @@ camera:
 failsafe:
   camera_lost_hold_s: 1.0      # no fused camera this long: hold position on dead reckoning
   camera_lost_land_s: 3.0      # no fused camera this long: descend and land
+  camera_inconsistent_fixes: 10   # this many fixes gated in a row: camera inconsistent with the
+                               # estimate, hold on dead reckoning, then land (0: off)
   camera_regained_s: 1.0       # in a camera-lost hold, fixes fused again over this long
   camera_regained_max_gap_s: 0.6   # (no gap between two above this) are the camera back:
   on_camera_regained: resume   # resume (rejoin the plan where the hold paused it) | land | hold

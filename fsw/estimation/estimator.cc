@@ -177,14 +177,7 @@ CameraStatus Estimator::AddCamera(const CameraFix& fix) {
     return CameraStatus::kBufferFull;
   }
 
-  // Gate override after too many consecutive rejections (diverged estimate).
   record.arrival = next_arrival_++;
-  if (params_.cam_gate_max_consecutive > 0 &&
-      consecutive_cam_gated_ >= params_.cam_gate_max_consecutive) {
-    record.ungated = true;
-    ++counters_.camera_gate_overrides;
-    consecutive_cam_gated_ = 0;
-  }
   const std::size_t index = history_.InsertCamera(record);
 
   // Stamped after the newest IMU sample: fused when the IMU stream gets there.
@@ -268,6 +261,7 @@ EstimatorOutput Estimator::Output() const {
   out.innov_acc_m_s2 = innov_acc_;
   out.innov_cam = innov_cam_;
   out.cam_age_s = any_camera_fused_ ? t_now_s_ - last_fused_t_img_s_ : -1.0;
+  out.cam_gated_streak = consecutive_cam_gated_;
   return out;
 }
 
@@ -377,8 +371,7 @@ UpdateResult Estimator::FuseCamera(CameraRecord* cam, StateVec* x, StateCov* P,
   // Eq. (23).
   const Linearized<4> m = LinearizeCamera(*x, cam->p_ned_m, cam->psi_rad, params_.R_cam_var);
   *innovation = m.innovation;
-  const double gate = cam->ungated ? 0.0 : params_.cam_gate_chi2;
-  return KalmanUpdate(m, gate, x, P, nullptr);
+  return KalmanUpdate(m, params_.cam_gate_chi2, x, P, nullptr);
 }
 
 void Estimator::NoteFirstCameraResult(CameraRecord* cam, const Eigen::Vector4d& innovation) {

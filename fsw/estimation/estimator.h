@@ -116,7 +116,6 @@ struct EstimatorCounters {
   uint64_t camera_fused = 0;         ///< fused at their first evaluation
   uint64_t camera_gated = 0;         ///< gated at their first evaluation
   uint64_t camera_singular = 0;      ///< singular at their first evaluation
-  uint64_t camera_gate_overrides = 0;  ///< fused ungated after cam_gate_max_consecutive
   uint64_t camera_pending = 0;       ///< arrived before the IMU reached their time
   uint64_t camera_stale = 0;         ///< dropped: older than the horizon
   uint64_t camera_before_start = 0;  ///< dropped: imaged before the filter's start
@@ -144,6 +143,10 @@ struct EstimatorOutput {
   Eigen::Vector4d innov_cam = Eigen::Vector4d::Zero();
   /// t_s minus the image time of the newest fused camera fix; -1 before any.
   double cam_age_s = -1.0;
+  /// Camera fixes gated in a row at their first evaluation since the last fused one:
+  /// a camera inconsistent with the estimate (never a reason to open the gate; the
+  /// flight manager's failsafe.camera_inconsistent_fixes decides).
+  int cam_gated_streak = 0;
   EstimatorCounters counters;                  ///< event counters
 };
 

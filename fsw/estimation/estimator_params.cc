@@ -44,9 +44,6 @@ void ValidateEstimatorParams(const EstimatorParams& p) {
   }
   RequireFiniteNonNegative(p.acc_gate_chi2, "EstimatorParams.acc_gate_chi2");
   RequireFiniteNonNegative(p.cam_gate_chi2, "EstimatorParams.cam_gate_chi2");
-  if (p.cam_gate_max_consecutive < 0) {
-    ThrowFieldError("EstimatorParams.cam_gate_max_consecutive", ">= 0", p.cam_gate_max_consecutive);
-  }
 
   RequireWithin(p.thrust_scale_min, 0.1, 1.0, "EstimatorParams.thrust_scale_min");
   RequireWithin(p.thrust_scale_max, 1.0, 10.0, "EstimatorParams.thrust_scale_max");

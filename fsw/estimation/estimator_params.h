@@ -99,9 +99,6 @@ struct EstimatorParams {
   double acc_gate_chi2 = 21.1;
   /// Chi-square gate on the 4-dof camera innovation; 0 disables. Default: p = 1e-4.
   double cam_gate_chi2 = 23.5;
-  /// After this many consecutive gated camera fixes the next one is fused ungated
-  /// (recovery from a diverged estimate); 0 never overrides.
-  int cam_gate_max_consecutive = 10;
 
   /// The thrust-scale state is kept inside [thrust_scale_min, thrust_scale_max]: a
   /// vehicle outside it is not one this configuration can fly.
@@ -152,7 +149,6 @@ void VisitParams(V& v, EstimatorParams& x) {
   v.Num("imu_gap_max_s", x.imu_gap_max_s, 0.001, 100);
   v.Num("acc_gate_chi2", x.acc_gate_chi2, 0, 1e9);
   v.Num("cam_gate_chi2", x.cam_gate_chi2, 0, 1e9);
-  v.Int("cam_gate_max_consecutive", x.cam_gate_max_consecutive, 0, 100000);
   v.Num("thrust_scale_min", x.thrust_scale_min, 0.1, 1);
   v.Num("thrust_scale_max", x.thrust_scale_max, 1, 10);
   v.Int("init_camera_fixes", x.init_camera_fixes, 1, 1000);

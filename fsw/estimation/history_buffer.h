@@ -32,7 +32,6 @@ struct CameraRecord {
   double stamp_s = 0.0;                        ///< image time as received
   Eigen::Vector3d p_ned_m = Eigen::Vector3d::Zero();  ///< measured position
   double psi_rad = 0.0;                        ///< measured heading
-  bool ungated = false;                        ///< fused without the gate (override)
   uint64_t arrival = 0;                        ///< arrival order, breaks ties in t_img_s
   UpdateResult result = UpdateResult::kGated;  ///< outcome of its latest fusion
   bool evaluated = false;                      ///< fused at least once (not pending)

@@ -722,5 +722,34 @@ TEST(FlightManagerRegainTest, LostLongerThanTheLandTimeLandsEvenIfTheCameraComes
   EXPECT_FALSE(AnyEventHas(flown, "camera back"));
 }
 
+TEST(FlightManagerRegainTest, AStreakOfGatedFixesHoldsThenLandsAndNeverResumes) {
+  // GIVEN the line flight whose estimator reports 10 fixes gated in a row from t = 9 s
+  // to 10 s (fixes 3 m off), after which the camera agrees again
+  FlightManager manager(LineFlight());
+  ScriptedVehicle vehicle;
+  std::vector<std::string> events, modes;
+  for (double t = 0.0; t < 60.0; t += kDt) {
+    vehicle.estimate.t_s = t;
+    const bool gating = t >= 9.0 && t < 10.0;
+    vehicle.estimate.cam_gated_streak = gating ? static_cast<int>((t - 9.0) / 0.1) + 1 : 0;
+    vehicle.estimate.innov_cam = gating ? Eigen::Vector4d(3.0, 0.0, 0.0, 0.0) : Eigen::Vector4d::Zero();
+    const double last_fused = (gating ? 9.0 : t) - 0.3;
+    const FlightStep step = manager.Step(t, vehicle.estimate, t >= 1.0, last_fused);
+    if (!step.event.empty()) events.push_back(step.event);
+    if (modes.empty() || modes.back() != ToString(step.mode)) modes.push_back(ToString(step.mode));
+    vehicle.Follow(step);
+    vehicle.Imu(t, step, &manager);
+  }
+  // THEN it held on dead reckoning for the inconsistent camera and landed; no resume
+  EXPECT_EQ(Joined(modes), "wait takeoff track failsafe idle");
+  const std::string all = Joined(events);
+  EXPECT_NE(all.find("camera inconsistent: 10 fixes gated in a row (the last 3.000 m from the "
+                     "estimate: n=3.000"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("camera inconsistent, held 2.0"), std::string::npos) << all;
+  EXPECT_EQ(all.find("camera back"), std::string::npos) << all;
+}
+
 }  // namespace
 }  // namespace hexsim::fsw

@@ -363,34 +363,29 @@ TEST(EstimatorRobustness, FloorStopsAVehicleOnTheGroundFromFallingThrough) {
   EXPECT_NEAR(on_floor.state()[kW], 0.0, 1e-9);
 }
 
-TEST(EstimatorRobustness, CameraOutlierIsGatedThenOverriddenAfterConsecutiveRejections) {
-  // GIVEN a settled filter with a 2-fix override limit
-  EstimatorParams params;
-  params.cam_gate_max_consecutive = 2;
-  Estimator est = RestingFilter(params);
+TEST(EstimatorRobustness, ARunOfOutliersIsNeverFusedAndIsReportedAsAStreak) {
+  // GIVEN a settled filter
+  Estimator est = RestingFilter(EstimatorParams{});
   for (int i = 1; i <= 40; ++i) est.AddImu(HoverSample(0.025 * i));
+  const StateVec before = est.state();
   CameraFix fix;
   fix.p_ned_m = Eigen::Vector3d(3.0, 0, 0);  // 3 m jump
-  // WHEN outliers arrive
+  // WHEN twelve outliers arrive in a row
+  for (int i = 0; i < 12; ++i) {
+    fix.t_img_s = 0.5 + 0.025 * i;
+    // THEN every one is gated, however long the run: the gate never opens
+    EXPECT_EQ(est.AddCamera(fix), CameraStatus::kGated) << i;
+  }
+  EXPECT_LT((est.state() - before).norm(), 1e-12);
+  EXPECT_EQ(est.counters().camera_gated, 12u);
+  // AND the run is reported, with the last fix's innovation
+  EXPECT_EQ(est.Output().cam_gated_streak, 12);
+  EXPECT_NEAR(est.Output().innov_cam[0], 3.0, 0.05);
+  // AND a fix that agrees with the estimate is fused and ends the run
   fix.t_img_s = 0.9;
-  const StateVec before = est.state();
-  // THEN the first two are gated and leave the state alone...
-  EXPECT_EQ(est.AddCamera(fix), CameraStatus::kGated);
-  EXPECT_LT((est.state() - before).norm(), 1e-15);
-  fix.t_img_s = 0.95;
-  EXPECT_EQ(est.AddCamera(fix), CameraStatus::kGated);
-  EXPECT_EQ(est.counters().camera_gated, 2u);
-  // ...and the third is fused ungated, counted as an override
-  fix.t_img_s = 0.975;
+  fix.p_ned_m = est.state().segment<3>(kN);
   EXPECT_EQ(est.AddCamera(fix), CameraStatus::kFused);
-  EXPECT_EQ(est.counters().camera_gate_overrides, 1u);
-  EXPECT_GT(est.state()[kN], 1.0);
-  // AND a replay (a fix older than the override) keeps the override's decision
-  fix.t_img_s = 0.925;
-  fix.p_ned_m = Eigen::Vector3d(3.0, 0, 0);
-  const CameraStatus replayed = est.AddCamera(fix);
-  EXPECT_TRUE(replayed == CameraStatus::kFused || replayed == CameraStatus::kGated);
-  EXPECT_GT(est.state()[kN], 1.0);
+  EXPECT_EQ(est.Output().cam_gated_streak, 0);
 }
 
 // The output predictor (PredictOutput): the prior mean of the next AddImu.
