@@ -235,8 +235,7 @@ void FlightManager::StepHold(double t_s, const EstimatorOutput& estimate, double
                            Format(prev_fused_t_s_ - fix_run_start_s_) + " s";
   using Regained = FailsafeConfig::OnCameraRegained;
   if (fs.on_camera_regained == Regained::kHold) {
-    step->event = "camera: " + back + ", holding until the hold's " + Format(fs.hold_max_s) +
-                  " s are over";
+    step->event = back + ", holding until the hold's " + Format(fs.hold_max_s) + " s are over";
     return;
   }
   if (fs.on_camera_regained == Regained::kLand) {
