@@ -3,9 +3,10 @@ description: >
   Two turns of a 1 m circle at 0.5 m/s at 1 m height; at t = 15 s, in the first
   turn, the MoCap loses the vehicle for 6.0 s: hold on dead reckoning 1 s after the
   last fix, failsafe landing at 3 s. Not yet flown well: dead reckoning from the turn
-  drifts about 0.5 m/s^2 off (an attitude error of about 3 deg the fixes had hidden),
-  the vehicle is metres from its estimate when the fixes return or the landing ends,
-  and it lands moving sideways (or, with 6.0 s, the landing's time runs out in the air).
+  drifts about 0.5 m/s^2 off (an attitude error of about 3 deg the fixes had hidden);
+  by the time the fixes return the vehicle is 12 m east and still 0.9 m up while its
+  estimate is at the floor, the landing's time runs out and the motors go to idle in
+  the air.
 duration_s: 60
 seed: 22
 initial:
