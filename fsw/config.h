@@ -18,6 +18,7 @@
 #include "fsw/control/controller.h"
 #include "fsw/control/trajectories.h"
 #include "fsw/estimation/estimator_params.h"
+#include "fsw/logging.h"
 
 namespace hexsim::fsw {
 
@@ -148,8 +149,40 @@ struct CameraConfig {
 
 /// Failsafe timings.
 struct FailsafeConfig {
+  /// What a camera-lost hold does once fixes have been fused again for
+  /// camera_regained_s: rejoin the plan where it was left (its clock paused during the
+  /// hold), land where the vehicle is, or go on holding (on the camera now) until
+  /// hold_max_s.
+  enum class OnCameraRegained { kResume, kLand, kHold };
   double camera_lost_hold_s = 1.0;    ///< no fused camera for this long -> hold on dead reckoning
   double camera_lost_land_s = 3.0;    ///< no fused camera for this long -> descend and land
+  /// During a camera-lost hold, fixes fused over this span of image time, none more
+  /// than camera_regained_max_gap_s after the one before, are the camera regained.
+  double camera_regained_s = 1.0;
+  /// The longest gap between two fused fixes that still counts as a camera fusing
+  /// without interruption (more than the camera's period: 0.5 s at the report's 2 Hz).
+  double camera_regained_max_gap_s = 0.6;
+  OnCameraRegained on_camera_regained = OnCameraRegained::kResume;  ///< see OnCameraRegained
+  /// A failsafe hold (camera lost, camera inconsistent) that lasts this long lands,
+  /// whatever the camera does meanwhile.
+  double hold_max_s = 15.0;
+  /// The camera regained after this many resumes in one flight lands instead: a camera
+  /// that keeps dropping out is not one to fly a plan on.
+  int max_resumes = 3;
+  /// This many consecutive camera fixes rejected by the estimator's chi-square gate
+  /// are a camera inconsistent with the estimate: hold on dead reckoning, then land
+  /// after camera_lost_land_s - camera_lost_hold_s of hold, whatever the camera does
+  /// meanwhile (which of the two is wrong is not known, so never resume, and never
+  /// fuse a fix the gate refused). 0: off.
+  int camera_inconsistent_fixes = 10;
+  /// The rejoin after a hold: a minimum-jerk transition from the hold point to the
+  /// plan's state where the hold paused it, at this peak speed ...
+  double rejoin_speed_m_s = 0.3;
+  double rejoin_min_s = 2.0;          ///< ... taking at least this long
+  /// A failsafe landing whose point is this far (horizontally) from the estimate once
+  /// the camera is back (fixes fused within camera_lost_hold_s after dead reckoning)
+  /// starts again where the vehicle is, once per landing.
+  double land_rebase_m = 0.5;
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
   double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
@@ -167,10 +200,9 @@ struct FailsafeConfig {
   double low_battery_filter_s = 1.0;  ///< time constant of the voltage's low-pass (0: none)
 };
 
-/// Log files.
-struct LogConfig {
-  double flush_period_s = 0.5;        ///< flush the CSV files at least this often (vehicle time)
-};
+/// Log files: how often they are flushed and fsync'd, events.log's reserve
+/// (fsw/logging.h).
+using LogConfig = RunLogParams;
 
 /// hexfsw's built-in controller parameters: ControllerParams' own defaults with the
 /// position-error integrator on, which removes the steady hover offset that the board's
@@ -290,6 +322,19 @@ template <class V>
 void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("camera_lost_hold_s", x.camera_lost_hold_s, 0.05, 600);
   v.Num("camera_lost_land_s", x.camera_lost_land_s, 0.05, 600);
+  v.Num("camera_regained_s", x.camera_regained_s, 0.0, 600);
+  v.Num("camera_regained_max_gap_s", x.camera_regained_max_gap_s, 0.01, 10);
+  using F = FailsafeConfig;
+  v.Choice("on_camera_regained", x.on_camera_regained,
+           schema::Choices<F::OnCameraRegained>{{"resume", F::OnCameraRegained::kResume},
+                                                {"land", F::OnCameraRegained::kLand},
+                                                {"hold", F::OnCameraRegained::kHold}});
+  v.Num("hold_max_s", x.hold_max_s, 0.1, 3600);
+  v.Int("max_resumes", x.max_resumes, 0, 1000);
+  v.Int("camera_inconsistent_fixes", x.camera_inconsistent_fixes, 0, 100000);
+  v.Num("rejoin_speed_m_s", x.rejoin_speed_m_s, 0.01, 5);
+  v.Num("rejoin_min_s", x.rejoin_min_s, 0.1, 60);
+  v.Num("land_rebase_m", x.land_rebase_m, 0.05, 100);
   v.Num("failsafe_descent_m_s", x.failsafe_descent_m_s, 0.01, 2);
   v.Num("failsafe_touchdown_m_s", x.failsafe_touchdown_m_s, 0.01, 2);
   v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
@@ -305,6 +350,8 @@ void VisitParams(V& v, FailsafeConfig& x) {
 template <class V>
 void VisitParams(V& v, LogConfig& x) {
   v.Num("flush_period_s", x.flush_period_s, 0.01, 1.0);
+  v.Num("fsync_period_s", x.fsync_period_s, 0.01, 60.0);
+  v.Int("events_reserve_bytes", x.events_reserve_bytes, 0, 64 << 20);
 }
 
 /// The whole configuration file: one section per component.

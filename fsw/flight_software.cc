@@ -64,17 +64,23 @@ class App {
         flight_(config) {}
 
   /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
+  /// The logs are closed (fsync'd) on the way out; a clean stop that lost log rows is
+  /// exit code 6.
   int Run(const volatile std::sig_atomic_t* stop_signal) {
+    int code = kExitInternal;
     try {
-      return Loop(stop_signal);
+      code = Loop(stop_signal);
     } catch (const std::exception& e) {
       const double t_s = Now();
       SendRelease();
       Event(t_s, EventLevel::kError, "hexfsw", std::string("internal error: ") + e.what());
-      log_->Flush();
       std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
-      return kExitInternal;
     }
+    if (!log_->Close(Now()) && code == kExitOk) {
+      std::fprintf(stderr, "hexfsw: log rows were lost (see events.log), exit code %d\n", kExitLogsLost);
+      code = kExitLogsLost;
+    }
+    return code;
   }
 
  private:
@@ -352,7 +358,7 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
     return LinkLost(t_start_s, "cannot write to " + port_->path());
   }
   while (true) {
-    // Stop on SIGINT/SIGTERM: give control back, flush, exit 0.
+    // Stop on SIGINT, SIGTERM, SIGHUP or SIGQUIT: give control back, flush, exit 0.
     if (*stop_signal != 0) {
       // First what the board sent before the stop (a last `B`), so that the final
       // counters do not depend on when the signal came.
@@ -361,9 +367,13 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
       }
       const double t_s = Now();
       SendRelease();
-      Event(t_s, EventLevel::kInfo, "hexfsw",
-            std::string("stopped by signal ") + strsignal(static_cast<int>(*stop_signal)));
+      // The final counters, then the last line: which signal ended the run.
       LogStats(t_s);
+      const int signal_number = static_cast<int>(*stop_signal);
+      const char* abbrev = sigabbrev_np(signal_number);
+      Event(t_s, EventLevel::kInfo, "hexfsw",
+            std::string("stopped by signal ") + strsignal(signal_number) + " (SIG" +
+                (abbrev ? abbrev : std::to_string(signal_number).c_str()) + "), control released");
       log_->Flush();
       return kExitOk;
     }
@@ -431,7 +441,7 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
   // Devices and files: failures are exit code 3.
   std::unique_ptr<RunLog> log;
   try {
-    log = std::make_unique<RunLog>(options.log_dir, config.log.flush_period_s);
+    log = std::make_unique<RunLog>(options.log_dir, config.log);
     log->SetEcho(stderr, EventLevel::kWarn);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexfsw: cannot open the logs: %s\n", e.what());
