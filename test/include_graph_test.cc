@@ -35,7 +35,8 @@ struct Unit {
 const std::map<std::string, std::string> kLibraries = {
     {"mujoco/", "MuJoCo"}, {"GL/", "OSMesa"},     {"yaml-cpp/", "yaml-cpp"},
     {"Eigen/", "Eigen"},   {"CLI/", "CLI11"},     {"nlohmann/", "nlohmann-json"},
-    {"benchmark/", "benchmark"}, {"gtest/", "GoogleTest"}, {"gmock/", "GoogleTest"}};
+    {"benchmark/", "benchmark"}, {"gtest/", "GoogleTest"}, {"gmock/", "GoogleTest"},
+    {"sodium", "libsodium"}};
 
 // The backticked words of a table cell.
 std::vector<std::string> Ticked(const std::string& cell) {

@@ -5,7 +5,8 @@ add_library(hexsim_check STATIC check.cc)
 hexsim_headers(hexsim_check check.h constants.h)
 
 # hexsim_wire: everything that crosses a process boundary. Linked by both hexsim
-# and hexfsw, so it may use the C++ standard library and POSIX only.
+# and hexfsw, so it may use the C++ standard library, POSIX and libsodium (the MAC of
+# the Ground Station link, gs_signing.cc) only.
 add_library(hexsim_wire STATIC clock.cc)
 file(GLOB wire_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.h)
 list(REMOVE_ITEM wire_headers check.h constants.h)
@@ -30,4 +31,7 @@ target_sources(hexsim_wire PRIVATE
   gs_stream.cc
   socket.cc
   time_sync.cc
+  gs_signing.cc
 )
+# Packet signing: libsodium's HMAC-SHA-256, random bytes and BLAKE2b.
+target_link_libraries(hexsim_wire PRIVATE PkgConfig::SODIUM)

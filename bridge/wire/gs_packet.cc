@@ -99,10 +99,16 @@ bool AllWithin(const std::array<double, 3>& v, double bound) {
   return std::fabs(v[0]) <= bound && std::fabs(v[1]) <= bound && std::fabs(v[2]) <= bound;
 }
 
+// A time field from the network, checked before any arithmetic on it.
+bool TimeWithin(int64_t t_us, const PacketLimits& limits) {
+  return t_us >= -limits.max_abs_time_us && t_us <= limits.max_abs_time_us;
+}
+
 // Payload decoders with their plausibility checks.
 DecodeStatus DecodePose(const uint8_t* p, const PacketLimits& limits, PoseMsg* m) {
   if (GetU32(p + 12) != 0) return DecodeStatus::kBadLength;
   m->stamp_gs_us = GetI64(p);
+  if (!TimeWithin(m->stamp_gs_us, limits)) return DecodeStatus::kOutOfRange;
   m->trigger_seq = GetU32(p + 8);
   m->p_ned_m = GetTriple(p + 16);
   m->euler_rad = GetTriple(p + 40);
@@ -124,10 +130,14 @@ DecodeStatus DecodePose(const uint8_t* p, const PacketLimits& limits, PoseMsg* m
   return DecodeStatus::kOk;
 }
 
-DecodeStatus DecodeReply(const uint8_t* p, TimeSyncReplyMsg* m) {
+DecodeStatus DecodeReply(const uint8_t* p, const PacketLimits& limits, TimeSyncReplyMsg* m) {
   m->t1_vehicle_us = GetI64(p);
   m->t2_gs_us = GetI64(p + 8);
   m->t3_gs_us = GetI64(p + 16);
+  if (!TimeWithin(m->t1_vehicle_us, limits) || !TimeWithin(m->t2_gs_us, limits) ||
+      !TimeWithin(m->t3_gs_us, limits)) {
+    return DecodeStatus::kOutOfRange;
+  }
   return m->t3_gs_us >= m->t2_gs_us ? DecodeStatus::kOk : DecodeStatus::kOutOfRange;
 }
 
@@ -148,6 +158,11 @@ const char* ToString(DecodeStatus status) {
     case DecodeStatus::kBadCrc: return "bad_crc";
     case DecodeStatus::kNonFinite: return "non_finite";
     case DecodeStatus::kOutOfRange: return "out_of_range";
+    case DecodeStatus::kUnsigned: return "unsigned";
+    case DecodeStatus::kBadMac: return "bad_mac";
+    case DecodeStatus::kReplayed: return "replayed";
+    case DecodeStatus::kStale: return "stale";
+    case DecodeStatus::kRateLimited: return "rate_limited";
     case DecodeStatus::kCount: break;
   }
   return "unknown";
@@ -184,7 +199,8 @@ size_t Encode(const Packet& packet, uint8_t* out, size_t capacity) {
   out[3] = static_cast<uint8_t>(type);
   PutU32(out + 4, packet.sequence);
   PutU16(out + 8, static_cast<uint16_t>(payload));
-  PutU16(out + 10, 0);
+  out[10] = 0;  // flags: unsigned
+  out[11] = 0;
   std::visit([&](const auto& msg) { EncodePayload(msg, out + kHeaderSize); }, packet.body);
   PutU32(out + kHeaderSize + payload, Crc32(out, kHeaderSize + payload));
   return total;
@@ -208,8 +224,10 @@ DecodeStatus CheckHeader(const uint8_t* data, size_t* packet_size) {
   if (data[2] != kVersion) return DecodeStatus::kBadVersion;
   if (!KnownType(data[3])) return DecodeStatus::kBadType;
   const size_t payload = PayloadSize(static_cast<PacketType>(data[3]));
-  if (GetU16(data + 8) != payload || GetU16(data + 10) != 0) return DecodeStatus::kBadLength;
-  *packet_size = kHeaderSize + payload + kCrcSize;
+  if (GetU16(data + 8) != payload || (data[10] & ~kFlagSigned) != 0 || data[11] != 0) {
+    return DecodeStatus::kBadLength;
+  }
+  *packet_size = kHeaderSize + payload + kCrcSize + (IsSigned(data) ? kSignatureSize : 0);
   return DecodeStatus::kOk;
 }
 
@@ -228,7 +246,7 @@ DecodeStatus Decode(const uint8_t* data, size_t size, const PacketLimits& limits
   if (size < total) return DecodeStatus::kTruncated;
 
   // CRC before looking at any value.
-  const size_t crc_at = total - kCrcSize;
+  const size_t crc_at = kHeaderSize + PayloadSize(static_cast<PacketType>(data[3]));
   if (GetU32(data + crc_at) != Crc32(data, crc_at)) return DecodeStatus::kBadCrc;
 
   out->sequence = GetU32(data + 4);
@@ -245,17 +263,19 @@ DecodeStatus Decode(const uint8_t* data, size_t size, const PacketLimits& limits
       m.t_vehicle_us = GetI64(p);
       m.t_gs_us = GetI64(p + 8);
       out->body = m;
-      return DecodeStatus::kOk;
+      const bool times_ok = TimeWithin(m.t_vehicle_us, limits) &&
+                            (m.t_gs_us == kUnknownTime || TimeWithin(m.t_gs_us, limits));
+      return times_ok ? DecodeStatus::kOk : DecodeStatus::kOutOfRange;
     }
     case PacketType::kTimeSyncRequest: {
       TimeSyncRequestMsg m;
       m.t1_vehicle_us = GetI64(p);
       out->body = m;
-      return DecodeStatus::kOk;
+      return TimeWithin(m.t1_vehicle_us, limits) ? DecodeStatus::kOk : DecodeStatus::kOutOfRange;
     }
     case PacketType::kTimeSyncReply: {
       TimeSyncReplyMsg m;
-      const DecodeStatus s = DecodeReply(p, &m);
+      const DecodeStatus s = DecodeReply(p, limits, &m);
       out->body = m;
       return s;
     }

@@ -28,10 +28,22 @@ TimeSyncEstimator::TimeSyncEstimator(const TimeSyncParams& params) : params_(par
   RequireFinitePositive(params.max_round_trip_s, "TimeSyncParams.max_round_trip_s");
   RequireFiniteNonNegative(params.drift_prior_std_ppm, "TimeSyncParams.drift_prior_std_ppm");
   RequireFiniteNonNegative(params.step_cusum_threshold, "TimeSyncParams.step_cusum_threshold");
+  if (params.max_abs_time_us <= 0 || params.max_abs_time_us > (int64_t{1} << 61)) {
+    ThrowFieldError("TimeSyncParams.max_abs_time_us", "in (0, 2^61]",
+                    static_cast<double>(params.max_abs_time_us));
+  }
 }
 
 // One exchange: consistency checks, then the NTP offset and round trip.
 bool TimeSyncEstimator::AddExchange(const TimeSyncExchange& x) {
+  // Range first: within +-2^61 every sum of four differences below fits in int64.
+  const int64_t limit = params_.max_abs_time_us;
+  for (const int64_t t : {x.t1_vehicle_us, x.t2_gs_us, x.t3_gs_us, x.t4_vehicle_us}) {
+    if (t < -limit || t > limit) {
+      ++rejected_;
+      return false;
+    }
+  }
   const int64_t round_trip_us = (x.t4_vehicle_us - x.t1_vehicle_us) - (x.t3_gs_us - x.t2_gs_us);
   if (x.t4_vehicle_us < x.t1_vehicle_us || x.t3_gs_us < x.t2_gs_us || round_trip_us < 0 ||
       static_cast<double>(round_trip_us) > params_.max_round_trip_s * kUsPerS) {

@@ -49,6 +49,10 @@ struct TimeSyncParams {
   /// a false step is expected about once in 10^5 exchanges; a step of 2.5 scatters is
   /// found after about 7.
   double step_cusum_threshold = 12.0;
+  /// |t| of each of t1..t4 [us] an exchange may have; beyond it the exchange is refused
+  /// before any arithmetic, so that no difference of the four overflows int64 (about
+  /// 3170 years, as PacketLimits::max_abs_time_us).
+  int64_t max_abs_time_us = 100'000'000'000'000'000;
 };
 
 /// One completed exchange, all in microseconds.
@@ -76,12 +80,14 @@ class TimeSyncEstimator {
  public:
   /// Throws hexsim::InputError naming the field when `params` is out of range
   /// (window_size < min_exchanges, min_exchanges < 2, keep_fraction not in (0, 1],
-  /// round_trip_outlier_sigmas <= 0, max_round_trip_s <= 0, drift_prior_std_ppm < 0).
+  /// round_trip_outlier_sigmas <= 0, max_round_trip_s <= 0, drift_prior_std_ppm < 0,
+  /// max_abs_time_us not in (0, 2^61]).
   explicit TimeSyncEstimator(const TimeSyncParams& params = {});
 
   /// Adds one exchange and refits. Returns false (and counts it in rejected())
-  /// when it is inconsistent: t4 < t1, t3 < t2, a negative round trip, or one longer
-  /// than max_round_trip_s.
+  /// when it is inconsistent: a time beyond +-max_abs_time_us (checked first, so
+  /// t2 = INT64_MIN, t3 = INT64_MAX is refused without overflow), t4 < t1, t3 < t2, a
+  /// negative round trip, or one longer than max_round_trip_s.
   bool AddExchange(const TimeSyncExchange& exchange);
 
   /// Convenience for the flight software: a reply packet received at `t4_vehicle_us`.

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <set>
+#include <string>
 
 #include "bridge/wire/constants.h"
 
@@ -28,7 +30,7 @@ PoseMsg RandomPose(std::mt19937_64& rng) {
 Packet RandomPacket(std::mt19937_64& rng) {
   Packet p;
   p.sequence = static_cast<uint32_t>(rng());
-  const auto i64 = [&] { return static_cast<int64_t>(rng() >> 2); };
+  const auto i64 = [&] { return static_cast<int64_t>(rng() >> 8); };  // within max_abs_time_us
   switch (rng() % 4) {
     case 0: p.body = RandomPose(rng); break;
     case 1: p.body = CameraTriggerMsg{i64(), i64()}; break;
@@ -85,7 +87,7 @@ TEST(GsPacketTest, PoseBytesAreAtTheDocumentedOffsets) {
   ASSERT_EQ(b.size(), 128U);
   EXPECT_EQ(b[0], 'H');
   EXPECT_EQ(b[1], 'G');
-  EXPECT_EQ(b[2], 1);
+  EXPECT_EQ(b[2], 2);
   EXPECT_EQ(b[3], 1);
   EXPECT_EQ(b[4], 0x01);
   EXPECT_EQ(b[7], 0x04);
@@ -144,11 +146,14 @@ TEST(GsPacketTest, EachHeaderFaultGetsItsStatus) {
   };
   EXPECT_EQ(status_with(0, 'X'), DecodeStatus::kBadMagic);
   EXPECT_EQ(status_with(1, 'X'), DecodeStatus::kBadMagic);
-  EXPECT_EQ(status_with(2, 2), DecodeStatus::kBadVersion);
+  EXPECT_EQ(status_with(2, 1), DecodeStatus::kBadVersion);  // version 1: no flags, no signature
   EXPECT_EQ(status_with(3, 9), DecodeStatus::kBadType);
   EXPECT_EQ(status_with(3, 0), DecodeStatus::kBadType);
   EXPECT_EQ(status_with(8, 9), DecodeStatus::kBadLength);
-  EXPECT_EQ(status_with(10, 1), DecodeStatus::kBadLength);
+  EXPECT_EQ(status_with(10, 2), DecodeStatus::kBadLength);  // unknown flag
+  EXPECT_EQ(status_with(11, 1), DecodeStatus::kBadLength);  // reserved byte
+  // The signed flag makes the header claim a signature block that is not there.
+  EXPECT_EQ(status_with(10, kFlagSigned), DecodeStatus::kTruncated);
   EXPECT_EQ(status_with(13, good[13] ^ 0x10), DecodeStatus::kBadCrc);
   EXPECT_EQ(status_with(good.size() - 1, good.back() ^ 1), DecodeStatus::kBadCrc);
   EXPECT_EQ(Decode(good.data(), good.size() - 1, {}, &q, &consumed), DecodeStatus::kTruncated);
@@ -201,10 +206,41 @@ TEST(GsPacketTest, NonFiniteAndOutOfRangePosesAreRejected) {
   EXPECT_EQ(Decode(b.data(), b.size(), {}, &q, &consumed), DecodeStatus::kOutOfRange);
 }
 
+// Time fields from the network are range-checked before any arithmetic: the extremes
+// of int64 are rejected as out of range (t3 >= t2 alone would let them through).
+TEST(GsPacketTest, TimeFieldsBeyondTheLimitAreOutOfRange) {
+  Packet q;
+  size_t consumed = 0;
+  const auto status_of = [&](const Packet& p) {
+    const std::vector<uint8_t> b = Encode(p);
+    return Decode(b.data(), b.size(), {}, &q, &consumed);
+  };
+  constexpr int64_t kMin = std::numeric_limits<int64_t>::min();
+  constexpr int64_t kMax = std::numeric_limits<int64_t>::max();
+  const int64_t limit = PacketLimits{}.max_abs_time_us;
+  EXPECT_EQ(status_of({1, TimeSyncReplyMsg{0, kMin, kMax}}), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(status_of({1, TimeSyncReplyMsg{kMin, 0, 1}}), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(status_of({1, TimeSyncReplyMsg{0, -limit, limit}}), DecodeStatus::kOk);
+  EXPECT_EQ(status_of({1, TimeSyncReplyMsg{0, 0, limit + 1}}), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(status_of({1, TimeSyncRequestMsg{kMax}}), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(status_of({1, CameraTriggerMsg{0, kUnknownTime}}), DecodeStatus::kOk);
+  EXPECT_EQ(status_of({1, CameraTriggerMsg{0, kMin + 1}}), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(status_of({1, CameraTriggerMsg{kMin, 0}}), DecodeStatus::kOutOfRange);
+  PoseMsg pose;
+  pose.stamp_gs_us = kMin;
+  EXPECT_EQ(status_of({1, pose}), DecodeStatus::kOutOfRange);
+}
+
 TEST(GsPacketTest, StatusNamesAreDistinct) {
   EXPECT_STREQ(ToString(DecodeStatus::kBadCrc), "bad_crc");
   EXPECT_STREQ(ToString(DecodeStatus::kNonFinite), "non_finite");
   EXPECT_STRNE(ToString(DecodeStatus::kTruncated), ToString(DecodeStatus::kOutOfRange));
+  std::set<std::string> names;
+  for (size_t i = 0; i < static_cast<size_t>(DecodeStatus::kCount); ++i) {
+    names.insert(ToString(static_cast<DecodeStatus>(i)));
+  }
+  EXPECT_EQ(names.size(), static_cast<size_t>(DecodeStatus::kCount));
+  EXPECT_EQ(names.count("unknown"), 0U);
 }
 
 }  // namespace

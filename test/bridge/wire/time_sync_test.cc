@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire::gs {
 namespace {
@@ -151,6 +154,24 @@ TEST(TimeSyncTest, InconsistentExchangesAreRefused) {
   EXPECT_TRUE(est.AddReply({100, 150, 160}, 220));
   EXPECT_EQ(est.estimate().exchanges, 1U);
   EXPECT_FALSE(est.valid());
+}
+
+// GIVEN replies whose times are the extremes of int64 (a hostile or broken sender)
+// WHEN added THEN each is refused and counted before any subtraction (no signed
+// overflow; the UBSan build would abort on one) and the estimate is untouched.
+TEST(TimeSyncTest, TimesAtTheExtremesOfInt64AreRefusedWithoutOverflow) {
+  TimeSyncEstimator est;
+  constexpr int64_t kMin = std::numeric_limits<int64_t>::min();
+  constexpr int64_t kMax = std::numeric_limits<int64_t>::max();
+  EXPECT_FALSE(est.AddReply({0, kMin, kMax}, 10));
+  EXPECT_FALSE(est.AddReply({kMin, 0, 0}, kMax));
+  EXPECT_FALSE(est.AddExchange({kMax, 0, 0, kMax}));
+  EXPECT_FALSE(est.AddExchange({0, 0, TimeSyncParams{}.max_abs_time_us + 1, 10}));
+  EXPECT_EQ(est.rejected(), 4U);
+  EXPECT_EQ(est.estimate().exchanges, 0U);
+  TimeSyncParams bad;
+  bad.max_abs_time_us = 0;
+  EXPECT_THROW(TimeSyncEstimator{bad}, InputError);
 }
 
 // The Ground Station clock is set forward by 0.25 s in the middle of a flight (the
