@@ -8,9 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <vector>
+
+#include "bridge/wire/check.h"
 
 namespace hexsim::wire {
 namespace {
@@ -82,6 +85,14 @@ class TcpPeer {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
     backlog_.clear();
+  }
+
+  // Gives up the descriptor without closing it (a newcomer becoming the peer).
+  int Release() {
+    const int fd = fd_;
+    fd_ = -1;
+    backlog_.clear();
+    return fd;
   }
 
   // Returns false when the connection failed (caller counts the disconnect).
@@ -176,7 +187,35 @@ size_t ReceiveOnPeer(TcpPeer* peer, uint8_t* buffer, size_t capacity, LinkStats*
   return n;
 }
 
-// TCP listening end: one peer at a time, the newest connection wins.
+// A token bucket on the caller's clock: `rate` per second up to `burst`.
+class RateBucket {
+ public:
+  void Reset(double rate, double burst, double now_s) {
+    rate_ = rate;
+    burst_ = burst;
+    tokens_ = burst;
+    at_s_ = now_s;
+  }
+  void Advance(double now_s) {
+    if (now_s <= at_s_) return;
+    tokens_ = std::min(burst_, tokens_ + (now_s - at_s_) * rate_);
+    at_s_ = now_s;
+  }
+  bool Take() {
+    if (tokens_ < 1.0) return false;
+    tokens_ -= 1.0;
+    return true;
+  }
+
+ private:
+  double rate_ = 0.0, burst_ = 0.0, tokens_ = 0.0, at_s_ = 0.0;
+};
+
+// Connections one TryAccept call takes at most: bounded work per call under a flood.
+constexpr int kMaxAcceptsPerCall = 16;
+
+// TCP listening end: one peer at a time. Without HoldNewcomers the newest connection
+// wins; with it, newcomers wait until they authenticate (file comment of socket.h).
 class TcpListenLink final : public PacketLink {
  public:
   explicit TcpListenLink(const LinkUrl& url) : url_(url) {
@@ -187,7 +226,7 @@ class TcpListenLink final : public PacketLink {
     ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
     const sockaddr_in addr = ToSockaddr(url);
     if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 ||
-        ::listen(listen_fd_, 4) != 0) {
+        ::listen(listen_fd_, 16) != 0) {
       const std::string message = SysError("cannot listen", text);
       ::close(listen_fd_);
       throw SocketError(message);
@@ -196,12 +235,48 @@ class TcpListenLink final : public PacketLink {
   }
   ~TcpListenLink() override { ::close(listen_fd_); }
 
-  void Service(double) override { TryAccept(); }
+  void HoldNewcomers(const ListenParams& params) override {
+    bool valid = true;
+    try {
+      Validate(params);
+    } catch (const std::invalid_argument&) {
+      valid = false;
+    }
+    HEXSIM_CHECK_MSG(valid, "HoldNewcomers: invalid ListenParams");
+    hold_ = true;
+    params_ = params;
+    accepts_.Reset(params.max_accepts_per_s, params.accept_burst, now_s_);
+  }
+
+  void Service(double now_s) override {
+    now_s_ = std::max(now_s_, now_s);
+    accepts_.Advance(now_s_);
+    TryAccept();
+    // Newcomers that did not authenticate in time.
+    for (size_t i = 0; i < candidates_.size();) {
+      if (now_s_ - candidates_[i].since_s > params_.pending_timeout_s) {
+        candidates_.erase(candidates_.begin() + static_cast<std::ptrdiff_t>(i));
+        ++stats_.newcomers_dropped;
+      } else {
+        ++i;
+      }
+    }
+  }
 
   bool Send(const uint8_t* data, size_t size) override {
     TryAccept();
-    if (!peer_.open()) return Refused();
-    return SendOnPeer(&peer_, data, size, &stats_);
+    if (peer_.open()) return SendOnPeer(&peer_, data, size, &stats_);
+    // No peer: every newcomer hears it (time-sync requests a Ground Station answers).
+    bool any = false;
+    for (Candidate& c : candidates_) {
+      LinkStats ignored;
+      bool failed = false;
+      any = c.peer->Send(data, size, &ignored, &failed) || any;
+    }
+    if (!any) return Refused();
+    ++stats_.sends;
+    stats_.bytes_sent += size;
+    return true;
   }
 
   size_t Receive(uint8_t* buffer, size_t capacity) override {
@@ -211,25 +286,100 @@ class TcpListenLink final : public PacketLink {
     return ReceiveOnPeer(&peer_, buffer, capacity, &stats_);
   }
 
-  bool connected() const override { return peer_.open(); }
+  void Candidates(std::vector<uint64_t>* ids) const override {
+    ids->clear();
+    for (const Candidate& c : candidates_) ids->push_back(c.id);
+  }
+
+  size_t ReceiveCandidate(uint64_t id, uint8_t* buffer, size_t capacity, bool* closed) override {
+    *closed = true;
+    Candidate* c = Find(id);
+    if (c == nullptr) return 0;
+    bool lost = false;
+    const size_t n = c->peer->Receive(buffer, capacity, &stats_, &lost);
+    *closed = lost;
+    if (lost) Erase(id);
+    return n;
+  }
+
+  void PromoteCandidate(uint64_t id) override {
+    Candidate* c = Find(id);
+    if (c == nullptr) return;
+    if (peer_.open()) {
+      peer_.Close();
+      ++stats_.disconnects;
+    }
+    peer_.Adopt(c->peer->Release());
+    ++stats_.peer_replacements;
+    Erase(id);
+  }
+
+  void DropCandidate(uint64_t id) override {
+    if (Find(id) == nullptr) return;
+    Erase(id);
+    ++stats_.newcomers_dropped;
+  }
+
+  bool connected() const override { return peer_.open() || !candidates_.empty(); }
   bool is_datagram() const override { return false; }
   std::string local_url() const override { return url_.ToString(); }
   int fd() const override { return peer_.open() ? peer_.fd() : listen_fd_; }
   bool Ready() const override {
+    // Newcomers are looked at on every call while they are held (their timeouts too).
+    if (!candidates_.empty()) return true;
     pollfd fds[2] = {{listen_fd_, POLLIN, 0}, {peer_.open() ? peer_.fd() : -1, POLLIN, 0}};
     return PollRetrying(fds, 2, 0) != 0;  // an error says "look": Service and Receive report it
   }
 
  private:
-  // Accepts one pending connection; true when it replaced an existing peer.
+  struct Candidate {
+    uint64_t id;
+    std::unique_ptr<TcpPeer> peer;
+    double since_s;
+  };
+
+  Candidate* Find(uint64_t id) {
+    for (Candidate& c : candidates_) {
+      if (c.id == id) return &c;
+    }
+    return nullptr;
+  }
+  void Erase(uint64_t id) {
+    candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
+                                     [&](const Candidate& c) { return c.id == id; }),
+                      candidates_.end());
+  }
+
+  // Accepts pending connections; true when one replaced an existing peer (only without
+  // HoldNewcomers, where the newest connection wins).
   bool TryAccept() {
-    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-    if (fd < 0) return false;
-    const bool replaced = peer_.open();
-    if (replaced) ++stats_.disconnects;
-    peer_.Adopt(fd);
-    ++stats_.connects;
-    return replaced;
+    if (!hold_) {
+      const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (fd < 0) return false;
+      const bool replaced = peer_.open();
+      if (replaced) ++stats_.disconnects;
+      peer_.Adopt(fd);
+      ++stats_.connects;
+      return replaced;
+    }
+    for (int i = 0; i < kMaxAcceptsPerCall; ++i) {
+      const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (fd < 0) break;
+      if (!accepts_.Take()) {
+        ::close(fd);
+        ++stats_.connections_refused;
+        continue;
+      }
+      ++stats_.connects;
+      if (candidates_.size() >= params_.max_pending) {
+        candidates_.erase(candidates_.begin());
+        ++stats_.newcomers_dropped;
+      }
+      auto peer = std::make_unique<TcpPeer>();
+      peer->Adopt(fd);
+      candidates_.push_back({next_id_++, std::move(peer), now_s_});
+    }
+    return false;
   }
   bool Refused() {
     ++stats_.send_failures;
@@ -239,6 +389,12 @@ class TcpListenLink final : public PacketLink {
   LinkUrl url_;
   int listen_fd_ = -1;
   TcpPeer peer_;
+  bool hold_ = false;
+  ListenParams params_;
+  RateBucket accepts_;
+  double now_s_ = 0.0;
+  uint64_t next_id_ = 1;
+  std::vector<Candidate> candidates_;
 };
 
 // TCP connecting end: non-blocking connect, retried by Service after a refusal or drop.
@@ -375,7 +531,9 @@ class UdpLink final : public PacketLink {
       if (n >= 0) {
         if (listen_) {
           if (!have_peer_) ++stats_.connects;
-          peer_ = from;
+          last_from_ = from;
+          // Held: the last authenticated sender keeps the replies once there is one.
+          if (!hold_ || !have_authenticated_) peer_ = from;
           have_peer_ = true;
         }
         stats_.bytes_received += static_cast<uint64_t>(n);
@@ -385,6 +543,14 @@ class UdpLink final : public PacketLink {
       if (errno == EINTR || errno == ECONNREFUSED) continue;  // ICMP from an absent peer
       return 0;
     }
+  }
+
+  void HoldNewcomers(const ListenParams&) override { hold_ = listen_; }
+  void MarkAuthenticated() override {
+    if (!hold_ || !have_peer_) return;
+    if (have_authenticated_ && !SameAddress(peer_, last_from_)) ++stats_.peer_replacements;
+    peer_ = last_from_;
+    have_authenticated_ = true;
   }
 
   bool connected() const override { return !listen_ || have_peer_; }
@@ -409,11 +575,29 @@ class UdpLink final : public PacketLink {
   LinkUrl url_;
   bool listen_;
   int fd_ = -1;
+  static bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) {
+    return a.sin_addr.s_addr == b.sin_addr.s_addr && a.sin_port == b.sin_port;
+  }
+
   sockaddr_in peer_{};
   bool have_peer_ = false;
+  bool hold_ = false;                // HoldNewcomers: replies to authenticated senders
+  bool have_authenticated_ = false;
+  sockaddr_in last_from_{};          // sender of the datagram received last
 };
 
 }  // namespace
+
+void Validate(const ListenParams& p) {
+  if (p.max_pending < 1 || p.max_pending > 64) {
+    ThrowFieldError("ListenParams.max_pending", "within [1, 64]", static_cast<double>(p.max_pending));
+  }
+  RequireFinitePositive(p.pending_timeout_s, "ListenParams.pending_timeout_s");
+  RequireFinitePositive(p.max_accepts_per_s, "ListenParams.max_accepts_per_s");
+  if (!(p.accept_burst >= 1.0 && p.accept_burst < 1e6)) {
+    ThrowFieldError("ListenParams.accept_burst", "within [1, 1e6)", p.accept_burst);
+  }
+}
 
 std::string LinkUrl::ToString() const {
   return std::string(protocol == LinkProtocol::kTcp ? "tcp://" : "udp://") + host + ":" +

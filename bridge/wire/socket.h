@@ -13,6 +13,16 @@
 // one datagram, each Send sends one. A TCP listener serves one peer at a time; a new
 // connection replaces the old one (a reconnecting Ground Station). A UDP listener
 // answers the address of the last datagram it received.
+//
+// Authenticated peers (HoldNewcomers, set by a keyed PacketChannel): a TCP listener
+// holds each new connection as a newcomer (at most max_pending; a further one drops
+// the oldest) beside its current peer, which keeps the link until it closes or a
+// newcomer presents a valid signed packet (PromoteCandidate). A newcomer that has not
+// done so within pending_timeout_s is closed; connections beyond max_accepts_per_s are
+// accepted and closed at once, so the kernel's backlog never fills. While there is no
+// current peer, Send goes to every newcomer (so a Ground Station that answers only
+// requests can authenticate). A UDP listener answers the last sender whose datagram
+// passed (MarkAuthenticated), and the last sender only until one has.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +30,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace hexsim::wire {
 
@@ -57,7 +68,22 @@ struct LinkStats {
   uint64_t connects = 0;         ///< connections established (accepted or connected)
   uint64_t disconnects = 0;      ///< connections lost (peer closed, reset, error)
   uint64_t connect_attempts = 0; ///< connect() calls made by a client
+  uint64_t connections_refused = 0;  ///< accepted and closed at once: over max_accepts_per_s
+  uint64_t newcomers_dropped = 0;    ///< newcomers closed: timed out, displaced, or failed
+  uint64_t peer_replacements = 0;    ///< newcomers that authenticated and became the peer
 };
+
+/// Peer rules of a listener whose peers authenticate (see the file comment).
+struct ListenParams {
+  size_t max_pending = 4;            ///< newcomers held at once (TCP)
+  double pending_timeout_s = 2.0;    ///< a newcomer must authenticate within this [s]
+  double max_accepts_per_s = 5.0;    ///< connections accepted per second, sustained
+  double accept_burst = 5.0;         ///< connections accepted back to back
+};
+
+/// Throws hexsim::InputError naming the field unless max_pending is 1..64 and the
+/// times and rates are finite and > 0 (the burst >= 1).
+void Validate(const ListenParams& params);
 
 /// Reconnect behaviour of a connecting (client) TCP link.
 struct ConnectParams {
@@ -121,6 +147,31 @@ class PacketLink {
 
   /// Counters since construction.
   const LinkStats& stats() const { return stats_; }
+
+  /// Switches a listener to the authenticated peer rules (see the file comment); does
+  /// nothing on a connecting end. Precondition: Validate(params) passes (checked, aborts).
+  virtual void HoldNewcomers(const ListenParams& params) {}
+
+  /// Says that the datagram received last passed the signature check: a UDP listener
+  /// answers its sender from now on. Nothing to do on other links.
+  virtual void MarkAuthenticated() {}
+
+  /// The ids of the newcomers a TCP listener holds, oldest first (none elsewhere).
+  virtual void Candidates(std::vector<uint64_t>* ids) const { ids->clear(); }
+
+  /// Reads available bytes of newcomer `id` without blocking; sets `*closed` (and
+  /// forgets the newcomer) when it closed or is unknown.
+  virtual size_t ReceiveCandidate(uint64_t id, uint8_t* buffer, size_t capacity, bool* closed) {
+    *closed = true;
+    return 0;
+  }
+
+  /// Newcomer `id` authenticated: it becomes the peer, the current one is closed
+  /// (counted as a disconnect). Unknown ids are ignored.
+  virtual void PromoteCandidate(uint64_t id) {}
+
+  /// Closes newcomer `id` (it sent a packet that failed); unknown ids are ignored.
+  virtual void DropCandidate(uint64_t id) {}
 
  protected:
   PacketLink() = default;

@@ -7,6 +7,9 @@
 #include <map>
 #include <random>
 
+#include "bridge/wire/check.h"
+#include "bridge/wire/gs_signing.h"
+
 namespace hexsim::wire::gs {
 namespace {
 
@@ -231,6 +234,82 @@ TEST(GsStreamTest, RandomBytesYieldNothing) {
     EXPECT_FALSE(decoder.FeedDatagram(noise.data() + i, 1 + (i % 200), &got));
   }
   EXPECT_TRUE(got.empty());
+}
+
+// GIVEN a keyed decoder WHEN a stream mixes valid signed poses with unsigned ones,
+// poses signed with another key, a replay and a pose with one bit flipped after its
+// CRC THEN exactly the valid poses come out, every other one is counted by its reason,
+// and the stream stays in sync at every split point.
+TEST(GsStreamTest, AKeyedDecoderDeliversOnlyValidSignedPackets) {
+  SigningKey key, other;
+  key.fill(1);
+  other.fill(2);
+  Signer signer(key, 1), stranger(other, 1);
+  std::vector<uint8_t> stream;
+  const auto put = [&](std::vector<uint8_t> bytes) { stream.insert(stream.end(), bytes.begin(), bytes.end()); };
+  const auto signed_pose = [&](uint32_t seq, Signer* s) {
+    std::vector<uint8_t> b = Encode(PoseAt(seq, 0.1 * seq));
+    s->Sign(&b, 1'000'000 + 1000 * seq);
+    return b;
+  };
+  const std::vector<uint8_t> first = signed_pose(1, &signer);
+  put(first);
+  put(Encode(PoseAt(2, 3.0)));         // unsigned
+  put(signed_pose(3, &stranger));      // wrong key
+  put(first);                          // replay
+  std::vector<uint8_t> flipped = signed_pose(4, &signer);
+  flipped.back() ^= 0x01;              // MAC
+  put(flipped);
+  put(signed_pose(5, &signer));
+  for (size_t split = 1; split < stream.size(); split += 37) {
+    PacketDecoder decoder;
+    decoder.RequireSignatures(key);
+    std::vector<Packet> out;
+    decoder.Feed(stream.data(), split, &out);
+    decoder.Feed(stream.data() + split, stream.size() - split, &out);
+    ASSERT_EQ(out.size(), 2u) << "split " << split;
+    EXPECT_EQ(out[0].sequence, 1u);
+    EXPECT_EQ(out[1].sequence, 5u);
+    const DecoderStats& st = decoder.stats();
+    EXPECT_EQ(st.count(DecodeStatus::kUnsigned), 1u);
+    EXPECT_EQ(st.count(DecodeStatus::kBadMac), 2u);
+    EXPECT_EQ(st.count(DecodeStatus::kReplayed), 1u);
+    EXPECT_EQ(st.total_rejected(), 4u);
+    EXPECT_EQ(st.skipped_bytes, 0u);
+  }
+}
+
+// GIVEN a keyed decoder with a burst of 10 and 100 packets per second WHEN 50 valid
+// packets arrive at one instant THEN 10 are checked and delivered and 40 dropped as
+// rate limited; 0.1 s later 10 more are allowed.
+TEST(GsStreamTest, PacketsBeyondTheRateCapAreDroppedUnchecked) {
+  SigningKey key;
+  key.fill(1);
+  Signer signer(key, 1);
+  LinkGuardParams guard;
+  guard.max_packets_per_s = 100;
+  guard.max_packets_burst = 10;
+  PacketDecoder decoder;
+  decoder.RequireSignatures(key, guard);
+  std::vector<uint8_t> stream;
+  for (uint32_t seq = 1; seq <= 60; ++seq) {
+    std::vector<uint8_t> b = Encode(PoseAt(seq, 0.0));
+    signer.Sign(&b, 1000 * seq);
+    stream.insert(stream.end(), b.begin(), b.end());
+  }
+  const size_t half = stream.size() * 50 / 60;
+  std::vector<Packet> out;
+  decoder.SetTime(1.0);
+  decoder.Feed(stream.data(), half, &out);
+  EXPECT_EQ(out.size(), 10u);
+  EXPECT_EQ(decoder.stats().count(DecodeStatus::kRateLimited), 40u);
+  decoder.SetTime(1.1);
+  decoder.Feed(stream.data() + half, stream.size() - half, &out);
+  EXPECT_EQ(out.size(), 20u);
+  EXPECT_EQ(decoder.stats().count(DecodeStatus::kRateLimited), 40u);
+  LinkGuardParams bad;
+  bad.max_packets_per_s = 0;
+  EXPECT_THROW(decoder.RequireSignatures(key, bad), InputError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "bridge/wire/socket.h"
 
 #include <gtest/gtest.h>
+#include <poll.h>
 
 #include <memory>
 #include <string>
@@ -261,6 +262,209 @@ TEST(SocketTest, UdpRoundTrip) {
   ASSERT_EQ(got.size(), 1U);
   EXPECT_EQ(got[0].sequence, 22U);
   EXPECT_EQ(server.decoder_stats().count(gs::DecodeStatus::kBadCrc), 1U);
+}
+
+
+// ---- Authenticated peers (keyed channels) ----
+
+gs::SigningKey KeyOf(uint8_t fill) {
+  gs::SigningKey key;
+  key.fill(fill);
+  return key;
+}
+
+Packet Pose(uint32_t seq, double north_m) {
+  gs::PoseMsg m;
+  m.stamp_gs_us = seq;
+  m.p_ned_m = {north_m, 0.0, -1.0};
+  return Packet{seq, m};
+}
+
+// Drains `server` at its time `t_s` until `count` packets arrived or about 2 s of wall
+// time passed (Service at `t_s` each time).
+std::vector<Packet> ReceiveAt(PacketChannel& server, double t_s, size_t count) {
+  std::vector<Packet> got;
+  for (int i = 0; i < 200 && got.size() < count; ++i) {
+    server.SetTime(t_s);
+    server.Service(t_s);
+    server.link().WaitReadable(10);
+    server.Drain(&got);
+  }
+  return got;
+}
+
+// Polls `server` at time `t_s` for about `ms` of wall time, collecting what arrives.
+std::vector<Packet> PollFor(PacketChannel& server, double t_s, int ms) {
+  std::vector<Packet> got;
+  for (int i = 0; i < ms / 10; ++i) {
+    server.SetTime(t_s);
+    server.Service(t_s);
+    ::poll(nullptr, 0, 10);
+    server.Drain(&got);
+  }
+  return got;
+}
+
+std::unique_ptr<PacketChannel> KeyedClient(const std::string& url, const gs::SigningKey& key,
+                                           uint8_t link_id) {
+  auto client = std::make_unique<PacketChannel>(ConnectLink(url));
+  client->UseKey(key, link_id);
+  EXPECT_TRUE(client->link().WaitConnected(2000));
+  return client;
+}
+
+// GIVEN a keyed listener whose Ground Station has authenticated WHEN a second process
+// connects and sends unsigned, wrongly signed and replayed poses THEN the first keeps
+// the link, every bad packet is counted by reason, the newcomer is dropped at its first
+// bad packet, and the peer's next pose still arrives.
+TEST(AuthenticatedPeerTest, AnAuthenticatedPeerIsNotDisplacedByNewcomers) {
+  PacketChannel server(ListenLink("tcp://127.0.0.1:0"));
+  server.UseKey(KeyOf(1), 0);
+  const std::string url = server.link().local_url();
+  auto gs = KeyedClient(url, KeyOf(1), 1);
+  gs->SetTime(1.0);
+  ASSERT_TRUE(gs->Send(Pose(1, 0.5)));
+  ASSERT_EQ(ReceiveAt(server, 1.0, 1).size(), 1U);
+  EXPECT_EQ(server.link().stats().peer_replacements, 1U);  // the first one, from newcomer
+
+  // A captured signed pose for the replay.
+  std::vector<uint8_t> captured = gs::Encode(Pose(2, 0.5));
+  gs::Signer same_link(KeyOf(1), 1);
+  same_link.Sign(&captured, 1'000'000);  // the same timestamp as the accepted one
+
+  PacketChannel unsigned_attacker(ConnectLink(url));
+  ASSERT_TRUE(unsigned_attacker.link().WaitConnected(2000));
+  ASSERT_TRUE(unsigned_attacker.Send(Pose(9, 3.0)));
+  EXPECT_TRUE(PollFor(server, 1.1, 100).empty());
+  auto wrong_key = KeyedClient(url, KeyOf(2), 1);
+  wrong_key->SetTime(5.0);
+  ASSERT_TRUE(wrong_key->Send(Pose(9, 3.0)));
+  EXPECT_TRUE(PollFor(server, 1.2, 100).empty());
+  PacketChannel replayer(ConnectLink(url));
+  ASSERT_TRUE(replayer.link().WaitConnected(2000));
+  ASSERT_TRUE(replayer.SendBytes(captured.data(), captured.size()));
+  EXPECT_TRUE(PollFor(server, 1.3, 100).empty());
+
+  const gs::DecoderStats& stats = server.decoder_stats();
+  EXPECT_EQ(stats.count(gs::DecodeStatus::kUnsigned), 1U);
+  EXPECT_EQ(stats.count(gs::DecodeStatus::kBadMac), 1U);
+  EXPECT_EQ(stats.count(gs::DecodeStatus::kReplayed), 1U);
+  EXPECT_EQ(server.link().stats().newcomers_dropped, 3U);
+  EXPECT_EQ(server.link().stats().peer_replacements, 1U);
+  // The Ground Station still has the link.
+  gs->SetTime(1.5);
+  ASSERT_TRUE(gs->Send(Pose(3, 0.6)));
+  const std::vector<Packet> after = ReceiveAt(server, 1.5, 1);
+  ASSERT_EQ(after.size(), 1U);
+  EXPECT_EQ(std::get<gs::PoseMsg>(after[0].body).p_ned_m[0], 0.6);
+}
+
+// GIVEN an authenticated peer WHEN a restarted Ground Station (same key, a newer clock)
+// connects and sends a valid pose THEN it replaces the old peer.
+TEST(AuthenticatedPeerTest, ANewcomerWithAValidPacketReplacesThePeer) {
+  PacketChannel server(ListenLink("tcp://127.0.0.1:0"));
+  server.UseKey(KeyOf(1), 0);
+  const std::string url = server.link().local_url();
+  auto old_gs = KeyedClient(url, KeyOf(1), 1);
+  old_gs->SetTime(1.0);
+  ASSERT_TRUE(old_gs->Send(Pose(1, 0.5)));
+  ASSERT_EQ(ReceiveAt(server, 1.0, 1).size(), 1U);
+  auto new_gs = KeyedClient(url, KeyOf(1), 1);
+  new_gs->SetTime(2.0);
+  ASSERT_TRUE(new_gs->Send(Pose(1, 0.7)));
+  const std::vector<Packet> got = ReceiveAt(server, 2.0, 1);
+  ASSERT_EQ(got.size(), 1U);
+  EXPECT_EQ(std::get<gs::PoseMsg>(got[0].body).p_ned_m[0], 0.7);
+  EXPECT_EQ(server.link().stats().peer_replacements, 2U);
+  // Replies now go to the new one.
+  server.SetTime(2.1);
+  ASSERT_TRUE(server.Send(Request(5, 42)));
+  new_gs->SetTime(2.1);
+  EXPECT_EQ(ReceiveCount(*new_gs, 1).size(), 1U);
+}
+
+// GIVEN a keyed listener WHEN connections arrive faster than max_accepts_per_s and stay
+// silent THEN those over the cap are closed at once, at most max_pending are held, and
+// the held ones are dropped after pending_timeout_s of the listener's clock.
+TEST(AuthenticatedPeerTest, ConnectionRateAndSilentNewcomersAreCapped) {
+  PacketChannel server(ListenLink("tcp://127.0.0.1:0"));
+  gs::LinkGuardParams guard;
+  guard.listen.max_pending = 3;
+  guard.listen.accept_burst = 5;
+  guard.listen.max_accepts_per_s = 5;
+  guard.listen.pending_timeout_s = 2.0;
+  server.UseKey(KeyOf(1), 0, guard);
+  const std::string url = server.link().local_url();
+  std::vector<std::unique_ptr<PacketLink>> clients;
+  for (int i = 0; i < 12; ++i) {
+    clients.push_back(ConnectLink(url));
+    ASSERT_TRUE(clients.back()->WaitConnected(2000));
+  }
+  PollFor(server, 0.0, 200);
+  std::vector<uint64_t> held;
+  server.link().Candidates(&held);
+  EXPECT_EQ(held.size(), 3U);
+  EXPECT_EQ(server.link().stats().connects, 5U);              // the burst
+  EXPECT_EQ(server.link().stats().connections_refused, 7U);   // the rest, closed at once
+  EXPECT_EQ(server.link().stats().newcomers_dropped, 2U);     // displaced by newer ones
+  PollFor(server, 2.5, 30);
+  server.link().Candidates(&held);
+  EXPECT_TRUE(held.empty());
+  EXPECT_EQ(server.link().stats().newcomers_dropped, 5U);
+}
+
+// GIVEN a keyed listener WHEN one connection floods it THEN one Drain call reads at
+// most max_bytes_per_drain bytes, and packets beyond the rate cap are dropped unchecked.
+TEST(AuthenticatedPeerTest, AFloodCostsBoundedWorkPerDrain) {
+  PacketChannel server(ListenLink("tcp://127.0.0.1:0"));
+  gs::LinkGuardParams guard;
+  guard.max_packets_burst = 50;
+  guard.max_packets_per_s = 100;
+  server.UseKey(KeyOf(1), 0, guard);
+  auto gs = KeyedClient(server.link().local_url(), KeyOf(1), 1);
+  gs->SetTime(1.0);
+  ASSERT_TRUE(gs->Send(Pose(1, 0.0)));
+  ASSERT_EQ(ReceiveAt(server, 1.0, 1).size(), 1U);
+  uint32_t sent = 0;
+  for (; sent < 2000; ++sent) {
+    gs->SetTime(1.0 + 1e-4 * sent);
+    if (!gs->Send(Pose(2 + sent, 0.0))) break;
+  }
+  ASSERT_GT(sent, 1000U);
+  ::poll(nullptr, 0, 100);
+  const uint64_t before = server.link().stats().bytes_received;
+  std::vector<Packet> got;
+  server.SetTime(1.0);
+  server.Drain(&got);
+  EXPECT_LE(server.link().stats().bytes_received - before, guard.max_bytes_per_drain);
+  EXPECT_GT(server.link().stats().bytes_received - before, 0U);
+  // Drain it all at the same instant: the bucket (49 left) lets 49 through.
+  for (int i = 0; i < 100; ++i) server.Drain(&got);
+  EXPECT_EQ(got.size(), 49U);
+  EXPECT_EQ(server.decoder_stats().count(gs::DecodeStatus::kRateLimited), sent - 49);
+}
+
+// GIVEN a keyed UDP listener answering its authenticated Ground Station WHEN another
+// socket sends it (unsigned) datagrams THEN the replies still go to the Ground Station.
+TEST(AuthenticatedPeerTest, UdpRepliesGoToTheLastAuthenticatedSender) {
+  PacketChannel server(ListenLink("udp://127.0.0.1:0"));
+  server.UseKey(KeyOf(1), 0);
+  const std::string url = server.link().local_url();
+  auto gs = KeyedClient(url, KeyOf(1), 1);
+  gs->SetTime(1.0);
+  ASSERT_TRUE(gs->Send(Pose(1, 0.0)));
+  ASSERT_EQ(ReceiveAt(server, 1.0, 1).size(), 1U);
+  PacketChannel attacker(ConnectLink(url));
+  ASSERT_TRUE(attacker.Send(Pose(2, 3.0)));
+  EXPECT_TRUE(PollFor(server, 1.1, 50).empty());
+  EXPECT_EQ(server.decoder_stats().count(gs::DecodeStatus::kUnsigned), 1U);
+  server.SetTime(1.2);
+  ASSERT_TRUE(server.Send(Request(7, 1)));
+  EXPECT_EQ(ReceiveCount(*gs, 1).size(), 1U);
+  std::vector<Packet> none;
+  ::poll(nullptr, 0, 50);
+  attacker.Drain(&none);
+  EXPECT_TRUE(none.empty());
 }
 
 }  // namespace
