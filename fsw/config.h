@@ -167,6 +167,23 @@ struct FailsafeConfig {
   double low_battery_filter_s = 1.0;  ///< time constant of the voltage's low-pass (0: none)
 };
 
+/// The Ground Station link's receiver rules when it is signed (--gs-key): the
+/// signature's stale window, the caps on packets, bytes and connections, and the
+/// time-sync requests awaiting a reply (docs/flying_the_hexakopter.md, "The link key").
+struct GsLinkConfig {
+  int link_id = 0;                    ///< hexfsw's own signing link id (the GS's differ)
+  double stale_window_s = 2.0;        ///< signed packets older than this are stale [s]
+  double max_packets_per_s = 2000.0;  ///< packets checked per second and connection
+  double max_packets_burst = 400.0;   ///< ... back to back
+  int max_bytes_per_drain = 16384;    ///< bytes read per D frame at most (bounded work)
+  int max_pending_connections = 4;    ///< newcomers held while the peer keeps the link
+  double pending_timeout_s = 2.0;     ///< a newcomer must authenticate within this [s]
+  double max_accepts_per_s = 5.0;     ///< connections accepted per second (more: closed)
+  double accept_burst = 5.0;          ///< ... back to back
+  int time_sync_outstanding = 128;    ///< requests remembered for matching their replies
+  double report_period_s = 1.0;       ///< rejected packets: one events.log line at most this often
+};
+
 /// Log files.
 struct LogConfig {
   double flush_period_s = 0.5;        ///< flush the CSV files at least this often (vehicle time)
@@ -192,6 +209,7 @@ struct FswConfig {
   CameraConfig camera;
   FailsafeConfig failsafe;
   LogConfig log;
+  GsLinkConfig gs_link;
 };
 
 // ---------------------------------------------------------------------------------
@@ -303,6 +321,21 @@ void VisitParams(V& v, FailsafeConfig& x) {
 }
 
 template <class V>
+void VisitParams(V& v, GsLinkConfig& x) {
+  v.Int("link_id", x.link_id, 0, 255);
+  v.Num("stale_window_s", x.stale_window_s, 0.01, 60);
+  v.Num("max_packets_per_s", x.max_packets_per_s, 1, 1e6);
+  v.Num("max_packets_burst", x.max_packets_burst, 1, 1e6);
+  v.Int("max_bytes_per_drain", x.max_bytes_per_drain, 143, 1 << 24);
+  v.Int("max_pending_connections", x.max_pending_connections, 1, 64);
+  v.Num("pending_timeout_s", x.pending_timeout_s, 0.01, 60);
+  v.Num("max_accepts_per_s", x.max_accepts_per_s, 0.01, 1000);
+  v.Num("accept_burst", x.accept_burst, 1, 1000);
+  v.Int("time_sync_outstanding", x.time_sync_outstanding, 1, 1024);
+  v.Num("report_period_s", x.report_period_s, 0.01, 3600);
+}
+
+template <class V>
 void VisitParams(V& v, LogConfig& x) {
   v.Num("flush_period_s", x.flush_period_s, 0.01, 1.0);
 }
@@ -322,6 +355,7 @@ void VisitParams(V& v, FswConfig& c) {
   v.Section("camera", [&] { VisitParams(v, c.camera); });
   v.Section("failsafe", [&] { VisitParams(v, c.failsafe); });
   v.Section("log", [&] { VisitParams(v, c.log); });
+  v.Section("gs_link", [&] { VisitParams(v, c.gs_link); });
 }
 
 /// Loads `path`, then applies each `overrides` entry ("key.path=value", value in YAML

@@ -16,6 +16,7 @@
 #include "bridge/wire/mk_frame.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/wire/serial_port.h"
+#include "bridge/wire/gs_signing.h"
 #include "bridge/wire/socket.h"
 #include "fsw/board_units.h"
 #include "fsw/config.h"
@@ -157,6 +158,8 @@ void App::LogStats(double t_s) {
   stats.serial_rx_undecodable = undecodable_;
   stats.gs = gs_->counters();
   stats.gs_rejected = gs_->decoder_stats().total_rejected();
+  stats.gs_decoder = gs_->decoder_stats();
+  stats.gs_link = gs_->link_stats();
   stats.gs_clock_steps = gs_->time_sync().clock_steps();
   stats.estimator = estimator_.counters();
   stats.ground_anchors = anchor_state_.anchors;
@@ -260,6 +263,10 @@ void App::AfterAnswer(double t_s) {
   log_->Control(pending_control_);
   // The counters line every kStatsPeriodS, at a D frame's time, so that events.log
   // comes out the same in every lockstep run.
+  // Packets the signed link rejected: one line per report period at most.
+  if (std::optional<std::string> report = gs_->RejectReport(t_s)) {
+    Event(t_s, EventLevel::kWarn, "gs_link", *report);
+  }
   if (!stats_started_ || t_s >= next_stats_t_s_) {
     if (stats_started_) LogStats(t_s);
     stats_started_ = true;
@@ -438,9 +445,33 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
     return kExitStartup;
   }
   const double t0_s = clock->NowUs() * 1e-6;
+  // The link key: a non-loopback listener needs one unless --insecure-gs says otherwise.
+  std::optional<wire::gs::SigningKey> key;
+  if (!options.gs_key_path.empty()) {
+    try {
+      key = wire::gs::ReadKeyFile(options.gs_key_path);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "hexfsw: --gs-key: %s\n", e.what());
+      return kExitBadInput;
+    }
+  }
+  bool loopback = true;  // a malformed URL is reported by the listener below
+  try {
+    loopback = wire::ParseLinkUrl(options.gs_url).host.rfind("127.", 0) == 0;
+  } catch (const std::invalid_argument&) {
+  }
+  if (!key && !options.insecure_gs && !loopback) {
+    std::fprintf(stderr,
+                 "hexfsw: --gs %s listens beyond this computer without a link key: anyone on the "
+                 "network could steer the vehicle. Give --gs-key FILE (made by `hexgs keygen FILE`, "
+                 "the same file on the Ground Station), or --insecure-gs to accept unsigned "
+                 "packets anyway\n",
+                 options.gs_url.c_str());
+    return kExitBadInput;
+  }
   std::unique_ptr<GsClient> gs;
   try {
-    gs = std::make_unique<GsClient>(options.gs_url, config.camera);
+    gs = std::make_unique<GsClient>(options.gs_url, config.camera, config.gs_link, key);
   } catch (const std::invalid_argument& e) {
     log->Event(t0_s, EventLevel::kError, "gs_link", std::string("--gs: ") + e.what());
     std::fprintf(stderr, "hexfsw: --gs: %s\n", e.what());
@@ -453,6 +484,13 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
   std::printf("gs listening on %s\n", gs->connect_url().c_str());
   std::fflush(stdout);
   log->Event(t0_s, EventLevel::kInfo, "gs_link", "listening on " + gs->connect_url());
+  if (key) {
+    log->Event(t0_s, EventLevel::kInfo, "gs_link",
+               "packets signed with the --gs-key key; unsigned ones are refused");
+  } else {
+    log->Event(t0_s, EventLevel::kWarn, "gs_link",
+               "packets unsigned (no --gs-key): any process that reaches the port can send poses");
+  }
   try {
     PublishConfig(config, options, log.get(), t0_s);
   } catch (const std::exception& e) {

@@ -18,7 +18,8 @@ namespace hexsim::fsw {
 enum ExitCode : int {
   kExitOk = 0,        ///< stopped by SIGINT/SIGTERM (or --help)
   kExitInternal = 1,  ///< unexpected internal error
-  kExitBadInput = 2,  ///< bad configuration file, --set override or command-line value
+  kExitBadInput = 2,  ///< bad configuration file, --set override, command-line value or key
+                      ///< file, or a non-loopback --gs without --gs-key or --insecure-gs
   kExitStartup = 3,   ///< cannot start: serial device, socket, clock file, log directory, handshake timeout
   kExitRefused = 4,   ///< refused to fly: unknown board version or debug label layout
   kExitLinkLost = 5,  ///< serial link lost (read/write error, device gone, `D` silence)
@@ -29,6 +30,8 @@ struct FswOptions {
   std::string serial_device;           ///< --serial
   int baud = 57600;                    ///< --baud
   std::string gs_url;                  ///< --gs
+  std::string gs_key_path;             ///< --gs-key: the link key file, empty: unsigned
+  bool insecure_gs = false;            ///< --insecure-gs: unsigned on a non-loopback address
   std::string config_path;             ///< --config
   std::string log_dir;                 ///< --log
   std::string clock_spec = "monotonic";  ///< --clock: monotonic | sim:PATH

@@ -24,10 +24,55 @@ gs::TimeSyncParams SyncParams(const CameraConfig& camera) {
   return params;
 }
 
+wire::gs::LinkGuardParams GuardParams(const GsLinkConfig& link) {
+  wire::gs::LinkGuardParams guard;
+  guard.verifier.stale_window_s = link.stale_window_s;
+  guard.max_packets_per_s = link.max_packets_per_s;
+  guard.max_packets_burst = link.max_packets_burst;
+  guard.max_bytes_per_drain = static_cast<size_t>(link.max_bytes_per_drain);
+  guard.listen.max_pending = static_cast<size_t>(link.max_pending_connections);
+  guard.listen.pending_timeout_s = link.pending_timeout_s;
+  guard.listen.max_accepts_per_s = link.max_accepts_per_s;
+  guard.listen.accept_burst = link.accept_burst;
+  return guard;
+}
+
+// The counters a RejectReport line tells, with their names.
+constexpr gs::DecodeStatus kReported[] = {gs::DecodeStatus::kUnsigned, gs::DecodeStatus::kBadMac,
+                                          gs::DecodeStatus::kReplayed, gs::DecodeStatus::kStale,
+                                          gs::DecodeStatus::kRateLimited};
+
 }  // namespace
 
-GsClient::GsClient(const std::string& url, const CameraConfig& camera)
-    : camera_(camera), channel_(wire::ListenLink(url)), time_sync_(SyncParams(camera)) {}
+GsClient::GsClient(const std::string& url, const CameraConfig& camera, const GsLinkConfig& link,
+                   const std::optional<wire::gs::SigningKey>& key)
+    : camera_(camera), link_(link), channel_(wire::ListenLink(url)), time_sync_(SyncParams(camera)) {
+  if (key) channel_.UseKey(*key, static_cast<uint8_t>(link.link_id), GuardParams(link));
+}
+
+std::optional<std::string> GsClient::RejectReport(double t_s) {
+  std::vector<uint64_t> now;
+  std::vector<std::string> names;
+  for (gs::DecodeStatus status : kReported) {
+    now.push_back(decoder_stats().count(status));
+    names.push_back(gs::ToString(status));
+  }
+  now.push_back(counters_.sync_unsolicited);
+  names.push_back("sync_unsolicited");
+  now.push_back(link_stats().newcomers_dropped);
+  names.push_back("newcomers_dropped");
+  now.push_back(link_stats().connections_refused);
+  names.push_back("connections_refused");
+  if (reported_.empty()) reported_.assign(now.size(), 0);
+  if (now == reported_ || t_s - last_report_t_s_ < link_.report_period_s) return std::nullopt;
+  std::string line = "rejected since the last report:";
+  for (size_t i = 0; i < now.size(); ++i) {
+    if (now[i] != reported_[i]) line += " " + names[i] + "=" + std::to_string(now[i] - reported_[i]);
+  }
+  reported_ = now;
+  last_report_t_s_ = t_s;
+  return line;
+}
 
 std::string GsClient::connect_url() const {
   wire::LinkUrl url = wire::ParseLinkUrl(channel_.link().local_url());
@@ -66,12 +111,23 @@ void GsClient::Drain(double t_s, std::vector<CameraMeasurement>* out) {
     return;
   }
   if (!link.Ready()) return;
+  channel_.SetTime(t_s);
   channel_.Service(t_s);
   scratch_.clear();
   channel_.Drain(&scratch_);
   for (const gs::Packet& packet : scratch_) {
     // Time-sync replies: t4 is the vehicle time at which they are processed.
     if (const auto* reply = std::get_if<gs::TimeSyncReplyMsg>(&packet.body)) {
+      // Only the answer to a request still outstanding counts (its sequence and t1).
+      const auto request = std::find_if(
+          outstanding_sync_.begin(), outstanding_sync_.end(), [&](const auto& entry) {
+            return entry.first == packet.sequence && entry.second == reply->t1_vehicle_us;
+          });
+      if (request == outstanding_sync_.end()) {
+        ++counters_.sync_unsolicited;
+        continue;
+      }
+      outstanding_sync_.erase(request);
       if (time_sync_.AddReply(*reply, ToUs(t_s))) {
         ++counters_.sync_replies;
       } else {
@@ -128,6 +184,7 @@ bool GsClient::SendPacket(const gs::Packet& packet) {
 
 int GsClient::SendDue(double t_s) {
   int sent = 0;
+  channel_.SetTime(t_s);  // the signing clock
   const int64_t t_us = ToUs(t_s);
   // Time-sync requests (estimate mode only): one per call until the estimate is valid,
   // so that camera fixes become usable within a fraction of a second; then periodic.
@@ -136,6 +193,10 @@ int GsClient::SendDue(double t_s) {
       channel_.link().connected()) {
     gs::Packet packet{next_sync_seq_, gs::TimeSyncRequestMsg{t_us}};
     if (SendPacket(packet)) {
+      outstanding_sync_.emplace_back(next_sync_seq_, t_us);
+      while (outstanding_sync_.size() > static_cast<size_t>(link_.time_sync_outstanding)) {
+        outstanding_sync_.pop_front();
+      }
       ++next_sync_seq_;
       ++counters_.sync_requests;
       ++sent;

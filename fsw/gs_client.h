@@ -3,11 +3,18 @@
 // offset estimate from time-sync exchanges, sends time-sync requests and camera
 // triggers when they are due, and turns pose packets into camera measurements in
 // vehicle time.
+//
+// With a key the link is signed both ways (gs_signing.h) and the listener's peer rules
+// hold (socket.h): only packets signed with the key count, an authenticated Ground
+// Station keeps the link, and a time-sync reply counts only when it answers a request
+// still outstanding (its header sequence number and t1 those of a request sent, among
+// the last time_sync_outstanding).
 #pragma once
 
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,14 +49,17 @@ struct GsCounters {
   uint64_t triggers = 0;          ///< camera triggers sent
   uint64_t send_failures = 0;     ///< packets the link refused (no peer, buffer full)
   uint64_t unexpected = 0;        ///< packets of a type the vehicle does not receive
+  uint64_t sync_unsolicited = 0;  ///< time-sync replies answering no outstanding request
 };
 
 /// The Ground Station link of the flight software. Not copyable.
 class GsClient {
  public:
-  /// Listens on `url` (tcp:// or udp://, see socket.h). Throws std::invalid_argument
-  /// for a malformed URL and wire::SocketError when it cannot be bound.
-  GsClient(const std::string& url, const CameraConfig& camera);
+  /// Listens on `url` (tcp:// or udp://, see socket.h); signs and requires signatures
+  /// with `key` when given, under `link`'s rules. Throws std::invalid_argument for a
+  /// malformed URL or bad `link` values and wire::SocketError when it cannot be bound.
+  GsClient(const std::string& url, const CameraConfig& camera, const GsLinkConfig& link = {},
+           const std::optional<wire::gs::SigningKey>& key = std::nullopt);
 
   /// The URL to give the Ground Station: the bound address, with 0.0.0.0 shown as
   /// 127.0.0.1 so that a local parent can connect to it.
@@ -87,6 +97,15 @@ class GsClient {
   const GsCounters& counters() const { return counters_; }
   /// Rejected-packet counters of the stream decoder.
   const wire::gs::DecoderStats& decoder_stats() const { return channel_.decoder_stats(); }
+  /// Connection counters of the listener (newcomers dropped, connections refused).
+  const wire::LinkStats& link_stats() const { return channel_.link().stats(); }
+  /// True when the link is signed.
+  bool keyed() const { return channel_.keyed(); }
+
+  /// One line for events.log when packets were rejected by a signature rule, the rate
+  /// cap or the peer rules since the last line, at most once per report_period_s of
+  /// vehicle time `t_s`: the counts since the last line by reason; nullopt otherwise.
+  std::optional<std::string> RejectReport(double t_s);
 
  private:
   int64_t VehicleToGsUs(int64_t t_vehicle_us) const;
@@ -94,7 +113,11 @@ class GsClient {
   bool SendPacket(const wire::gs::Packet& packet);
 
   CameraConfig camera_;
+  GsLinkConfig link_;
   wire::gs::PacketChannel channel_;
+  std::deque<std::pair<uint32_t, int64_t>> outstanding_sync_;  // sent requests: sequence, t1
+  std::vector<uint64_t> reported_;  // counters at the last RejectReport line
+  double last_report_t_s_ = -1e300;
   wire::gs::TimeSyncEstimator time_sync_;
   std::vector<wire::gs::Packet> scratch_;
   std::deque<uint32_t> recent_pose_seqs_;      // for duplicate detection

@@ -74,6 +74,16 @@ std::string FormatStatsLine(const StatsLine& stats) {
       << " cam_fused=" << est.camera_fused << " cam_gated=" << est.camera_gated
       << " cam_stale=" << est.camera_stale << " imu_hiccups=" << est.imu_hiccups
       << " acc_gated=" << est.acc_gated << " ground_anchors=" << stats.ground_anchors;
+  // The Ground Station link's rejects by reason and its peer rules.
+  using wire::gs::DecodeStatus;
+  for (DecodeStatus status : {DecodeStatus::kUnsigned, DecodeStatus::kBadMac, DecodeStatus::kReplayed,
+                              DecodeStatus::kStale, DecodeStatus::kRateLimited, DecodeStatus::kBadCrc}) {
+    out << " gs_" << wire::gs::ToString(status) << "=" << stats.gs_decoder.count(status);
+  }
+  out << " gs_sync_unsolicited=" << gs.sync_unsolicited
+      << " gs_newcomers_dropped=" << stats.gs_link.newcomers_dropped
+      << " gs_connections_refused=" << stats.gs_link.connections_refused
+      << " gs_peer_replacements=" << stats.gs_link.peer_replacements;
   // The offset with 6 decimals, as the other times of the logs.
   if (stats.gs_offset_s) {
     std::ostringstream offset;

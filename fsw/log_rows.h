@@ -41,6 +41,8 @@ struct StatsLine {
   uint64_t serial_rx_undecodable = 0;   ///< well-framed serial messages that did not decode
   GsCounters gs;                        ///< the Ground Station link's counters
   uint64_t gs_rejected = 0;             ///< Ground Station packets the decoder rejected
+  wire::gs::DecoderStats gs_decoder;    ///< ... by reason
+  wire::LinkStats gs_link;              ///< the listener's connection counters
   uint64_t gs_clock_steps = 0;          ///< steps of the Ground Station clock seen by the time sync
   EstimatorCounters estimator;          ///< the estimator's counters
   uint64_t ground_anchors = 0;          ///< camera re-anchorings at rest
@@ -50,7 +52,10 @@ struct StatsLine {
 /// The stats line text: "D=.. b=.. B=.. B_missing=.. B_unexpected=.. d_renewals=..
 /// rx_rejected=.. rx_undecodable=.. poses=.. pose_duplicates=.. pose_no_clock=..
 /// gs_rejected=.. sync_replies=.. gs_clock_steps=.. triggers=.. cam_fused=..
-/// cam_gated=.. cam_stale=.. imu_hiccups=.. acc_gated=.. ground_anchors=..", then
+/// cam_gated=.. cam_stale=.. imu_hiccups=.. acc_gated=.. ground_anchors=..
+/// gs_unsigned=.. gs_bad_mac=.. gs_replayed=.. gs_stale=.. gs_rate_limited=..
+/// gs_bad_crc=.. gs_sync_unsolicited=.. gs_newcomers_dropped=.. gs_connections_refused=..
+/// gs_peer_replacements=..", then
 /// " gs_offset_s=" with 6 decimals when the offset is known.
 std::string FormatStatsLine(const StatsLine& stats);
 

@@ -50,6 +50,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gs", options.gs_url, "Ground Station listen URL, tcp://HOST:PORT or udp://HOST:PORT")
       ->required();
+  app.add_option("--gs-key", options.gs_key_path,
+                 "Ground Station link key (32 bytes, mode 0600; `hexgs keygen FILE`): sign and "
+                 "require signed packets");
+  app.add_flag("--insecure-gs", options.insecure_gs,
+               "accept unsigned Ground Station packets on a non-loopback --gs address");
   app.add_option("--config", options.config_path, "configuration YAML (fsw/config/default.yaml)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -263,6 +263,7 @@ void GroundStation::AnswerTriggers() {
 
 void GroundStation::OnVehicleBytes(const uint8_t* data, size_t size, double t_s) {
   uplink_packets_.clear();
+  uplink_.SetTime(t_s);
   uplink_.Feed(data, size, &uplink_packets_);
   for (const wire::gs::Packet& packet : uplink_packets_) {
     if (const auto* req = std::get_if<wire::gs::TimeSyncRequestMsg>(&packet.body)) {

@@ -204,6 +204,10 @@ class GroundStation {
   /// whose send time has come are sent (dropped or given a delivery time).
   void AdvanceTo(double t_s) { SendDue(t_s); }
 
+  /// From now on accepts only vehicle packets signed with `key` (gs_signing.h); the
+  /// rest are counted by reason in uplink_decoder_stats.
+  void RequireSignatures(const wire::gs::SigningKey& key) { uplink_.RequireSignatures(key); }
+
   /// Takes bytes the vehicle sent (camera triggers, time-sync requests), read at sim
   /// time `t_s`; bytes may split or join packets. Bad bytes are counted
   /// (uplink_decoder_stats) and ignored; never throws on them.

@@ -7,14 +7,21 @@
 //   while (emulator.PopDue(t_s, &packet)) Send(packet);  // whenever t_s reaches
 //                                                      // emulator.NextEventTime()
 // and write each packet to the flight software's socket at its delivery time.
+//
+// Signed link (SignWith): PopDue signs each packet as it leaves, stamped with the sim
+// time of its delivery, so the report's corruption stages (noise, delay, drops, the two
+// bugs) all act before signing, as they would on a real network before the receiver.
+// The bytes from the vehicle must then be signed with the same key.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "bridge/groundstation/cortex.h"
 #include "bridge/groundstation/ground_station.h"
+#include "bridge/wire/gs_signing.h"
 #include "sim/truth_state.h"
 
 namespace hexsim::groundstation {
@@ -42,10 +49,13 @@ class GroundStationEmulator {
     ground_station_.OnVehicleBytes(data, size, t_s);
   }
 
-  /// Moves the next packet due by `t_s` into `*packet` (delivery order); false if none.
-  bool PopDue(double t_s, std::vector<uint8_t>* packet) {
-    return ground_station_.PopDue(t_s, packet);
-  }
+  /// Signs every packet from now on with `key` as link `link_id` and requires the
+  /// vehicle's packets signed with it (see GroundStation::RequireSignatures).
+  void SignWith(const wire::gs::SigningKey& key, uint8_t link_id);
+
+  /// Moves the next packet due by `t_s` into `*packet` (delivery order), signed at
+  /// `t_s` when SignWith was called; false if none.
+  bool PopDue(double t_s, std::vector<uint8_t>* packet);
 
   /// Earliest sim time PopDue has work; +infinity when nothing is pending.
   double NextEventTime() const { return ground_station_.NextEventTime(); }
@@ -59,6 +69,7 @@ class GroundStationEmulator {
  private:
   CortexStage cortex_;
   GroundStation ground_station_;
+  std::unique_ptr<wire::gs::Signer> signer_;  // null: unsigned
 };
 
 }  // namespace hexsim::groundstation

@@ -4,6 +4,14 @@
 // Ground Station stage, over the link URL hexfsw listens on; it answers time-sync
 // requests and camera triggers and reconnects after a drop. CLOCK_MONOTONIC is its
 // clock and therefore the Ground Station clock. See docs/hardware.md.
+//
+// With --gs-key the link is signed (bridge/wire/gs_signing.h): every packet leaves
+// stamped with the wall clock (CLOCK_REALTIME) counted from 2015-01-01, so the stamps
+// keep increasing across a restart of hexgs, and only vehicle packets signed with the
+// key are answered; each new connection starts the vehicle's replay state afresh, so
+// that a rebooted vehicle (whose clock starts again) is heard. `hexgs keygen FILE`
+// makes a key.
+#include <time.h>
 #include <poll.h>
 #include <sys/stat.h>
 
@@ -22,7 +30,9 @@
 #include "bridge/hexgs/hexgs_config.h"
 #include "bridge/hexgs/mocap_pose.h"
 #include "bridge/hexgs/relay.h"
+#include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
+#include "bridge/wire/gs_signing.h"
 #include "bridge/wire/socket.h"
 
 namespace {
@@ -51,7 +61,17 @@ struct Options {
   double status_interval_s = 1.0;
   double duration_s = 0.0;
   double retry_interval_s = 0.5;
+  std::string gs_key_path;  ///< --gs-key: sign the link with this key file
+  int link_id = 1;          ///< --link-id: this Ground Station's signing link id
 };
+
+// The signing clock: CLOCK_REALTIME in us since MAVLink's signing epoch, 2015-01-01.
+int64_t WallSigningClockUs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000 -
+         hexsim::wire::gs::kSigningEpochUnixUs;
+}
 
 double MonotonicS() { return hexsim::wire::MonotonicClock().NowUs() * 1e-6; }
 
@@ -77,6 +97,13 @@ class Hexgs {
  public:
   Hexgs(const Options& o, const hexsim::hexgs::RelayParams& params) : o_(o), relay_(params) {}
 
+  /// Signs the link with `key`.
+  void UseKey(const hexsim::wire::gs::SigningKey& key) {
+    key_ = key;
+    signer_ = std::make_unique<hexsim::wire::gs::Signer>(key, static_cast<uint8_t>(o_.link_id));
+    relay_.RequireSignatures(key);
+  }
+
   int Run();
 
  private:
@@ -89,6 +116,8 @@ class Hexgs {
 
   Options o_;
   hexsim::hexgs::Relay relay_;
+  std::optional<hexsim::wire::gs::SigningKey> key_;
+  std::unique_ptr<hexsim::wire::gs::Signer> signer_;
   std::unique_ptr<hexsim::wire::PacketLink> gs_;
   std::unique_ptr<hexsim::wire::PacketLink> mocap_;
   std::unique_ptr<SampleLog> log_;
@@ -144,6 +173,9 @@ void Hexgs::ServiceLink(double t_s) {
     relay_.OnVehicleBytes(buffer, n, t_s);
   }
   const bool connected = gs_->connected();
+  // A new connection: the vehicle may have restarted with its clock; its replay state
+  // starts afresh (nobody else can write into a connection hexgs made).
+  if (connected && !was_connected_ && key_) relay_.RequireSignatures(*key_);
   if (connected != was_connected_) {
     std::fprintf(stderr, connected ? "hexgs: link up to %s\n" : "hexgs: link down to %s, reconnecting\n",
                  o_.gs_url.c_str());
@@ -154,6 +186,7 @@ void Hexgs::ServiceLink(double t_s) {
 void Hexgs::SendDue(double t_s) {
   std::vector<uint8_t> packet;
   while (relay_.PopDue(t_s, &packet)) {
+    if (signer_) signer_->Sign(&packet, WallSigningClockUs());
     if (gs_->Send(packet.data(), packet.size())) {
       ++packets_sent_;
     } else {
@@ -168,14 +201,17 @@ void Hexgs::PrintStatus(double t_s, const char* prefix) {
   const double dt = std::max(1e-9, t_s - last_status_s_);
   std::fprintf(stderr,
                "hexgs%s: t=%.1f link=%s reconnects=%llu mocap=%.1f Hz poses=%llu untracked=%llu gaps=%llu "
-               "out_of_order=%llu bad=%llu sent=%llu send_failures=%llu time_sync=%llu triggers=%llu\n",
+               "out_of_order=%llu bad=%llu sent=%llu send_failures=%llu time_sync=%llu triggers=%llu "
+               "uplink_rejected=%llu signed=%s\n",
                prefix, t_s, gs_->connected() ? "up" : "down",
                static_cast<unsigned long long>(gs_->stats().connects > 0 ? gs_->stats().connects - 1 : 0),
                static_cast<double>(r.poses - poses_at_last_status_) / dt, static_cast<unsigned long long>(r.poses),
                static_cast<unsigned long long>(r.untracked), static_cast<unsigned long long>(r.sequence_gaps),
                static_cast<unsigned long long>(r.out_of_order), static_cast<unsigned long long>(bad_datagrams_),
                static_cast<unsigned long long>(packets_sent_), static_cast<unsigned long long>(send_failures_),
-               static_cast<unsigned long long>(g.time_sync_requests), static_cast<unsigned long long>(g.triggers));
+               static_cast<unsigned long long>(g.time_sync_requests), static_cast<unsigned long long>(g.triggers),
+               static_cast<unsigned long long>(relay_.stage().uplink_decoder_stats().total_rejected()),
+               signer_ ? "yes" : "no");
   poses_at_last_status_ = r.poses;
   last_status_s_ = t_s;
 }
@@ -263,11 +299,34 @@ int Hexgs::Run() {
 
 }  // namespace
 
+// `hexgs keygen FILE [--force]`: 32 random bytes, a new file of mode 0600.
+int Keygen(const std::string& path, bool force) {
+  try {
+    hexsim::wire::gs::WriteKeyFile(path, hexsim::wire::gs::RandomKey(), force);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexgs keygen: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::printf("wrote a new 32-byte link key to %s (mode 0600); copy it to the vehicle as it is "
+              "(scp -p) and give both hexgs and hexfsw --gs-key\n",
+              path.c_str());
+  return kExitOk;
+}
+
 int main(int argc, char** argv) {
   Options o;
   CLI::App app{"hexgs: Ground Station relay, MoCap pose stream -> hexfsw Ground Station packets"};
-  app.add_option("--gs", o.gs_url, "hexfsw's Ground Station URL to connect to, tcp://VEHICLE:PORT or udp://...")
-      ->required();
+  std::string keygen_path;
+  bool keygen_force = false;
+  CLI::App* keygen = app.add_subcommand("keygen", "Make a new link key file (32 random bytes, mode 0600)");
+  keygen->add_option("file", keygen_path, "the key file to create")->required();
+  keygen->add_flag("--force", keygen_force, "replace an existing file");
+  app.add_option("--gs", o.gs_url, "hexfsw's Ground Station URL to connect to, tcp://VEHICLE:PORT or udp://... (required)");
+  app.add_option("--gs-key", o.gs_key_path, "link key file (hexgs keygen): sign the link")
+      ->check(CLI::ExistingFile);
+  app.add_option("--link-id", o.link_id, "this Ground Station's signing link id")
+      ->check(CLI::Range(1, 255))
+      ->capture_default_str();
   CLI::Option* mocap =
       app.add_option("--mocap", o.mocap_url, "UDP URL to receive the MoCap pose stream on")->capture_default_str();
   CLI::Option* replay = app.add_option("--replay", o.replay_path, "replay a pose CSV in real time instead")
@@ -294,10 +353,27 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
+  if (keygen->parsed()) return Keygen(keygen_path, keygen_force);
+  if (o.gs_url.empty()) {
+    std::fprintf(stderr, "hexgs: --gs is required (or the keygen subcommand)\n");
+    return kExitBadInput;
+  }
   hexsim::hexgs::RelayParams params;
+  std::optional<hexsim::wire::gs::SigningKey> key;
+  try {
+    if (!o.gs_key_path.empty()) key = hexsim::wire::gs::ReadKeyFile(o.gs_key_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexgs: --gs-key: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (!key) {
+    std::fprintf(stderr, "hexgs: no --gs-key: the link is unsigned, and hexfsw accepts that only "
+                         "on loopback or with --insecure-gs\n");
+  }
   try {
     if (!o.config_path.empty()) params = hexsim::hexgs::LoadHexgsConfig(o.config_path);
     Hexgs hexgs(o, params);
+    if (key) hexgs.UseKey(*key);
     return hexgs.Run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexgs: %s\n", e.what());

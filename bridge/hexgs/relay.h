@@ -99,6 +99,10 @@ class Relay {
     stage_.OnVehicleBytes(data, size, t_s);
   }
 
+  /// From now on answers only vehicle packets signed with `key`, with a fresh replay
+  /// state (GroundStation::RequireSignatures).
+  void RequireSignatures(const wire::gs::SigningKey& key) { stage_.RequireSignatures(key); }
+
   /// Moves the next packet due by `t_s` into `*packet`; false if none is due.
   bool PopDue(double t_s, std::vector<uint8_t>* packet) { return stage_.PopDue(t_s, packet); }
 

@@ -156,3 +156,16 @@ failsafe:
 
 log:
   flush_period_s: 0.5          # CSV files flushed at least this often (vehicle time)
+
+gs_link:                       # the signed Ground Station link (--gs-key), receiver rules
+  link_id: 0                   # hexfsw's own signing link id (Ground Stations use others)
+  stale_window_s: 2.0          # signed packets older than this (vs the newest seen) are stale
+  max_packets_per_s: 2000      # packets checked per second and connection; more are dropped
+  max_packets_burst: 400       # ... back to back (the poses arrive at 10-100 Hz)
+  max_bytes_per_drain: 16384   # bytes read per D frame at most, so a flood cannot stall it
+  max_pending_connections: 4   # newcomers held while the authenticated peer keeps the link
+  pending_timeout_s: 2.0       # a newcomer without a valid signed packet by then is closed
+  max_accepts_per_s: 5.0       # connections accepted per second; more are closed at once
+  accept_burst: 5              # ... back to back
+  time_sync_outstanding: 128   # time-sync requests remembered; a reply must answer one
+  report_period_s: 1.0         # rejected packets: one events.log line at most this often

@@ -38,6 +38,13 @@ CLI::App* SetupRun(CLI::App& app, RunOptions* options) {
   AddVideoFlags(cmd, &options->video_flags);
   cmd->add_flag("--report", options->report, "Write report.html after the flight");
   cmd->add_flag("--quiet", options->quiet, "No progress line");
+  cmd->add_option("--gs-key", options->gs_key_path,
+                  "Ground Station link key file (default: one derived from the seed, written to "
+                  "OUT/gs.key)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--insecure-gs", options->insecure_gs, "Fly the Ground Station link unsigned");
+  cmd->add_option("--gs-capture", options->gs_capture_path,
+                  "Also write every Ground Station byte sent to hexfsw to this file");
   return cmd;
 }
 
@@ -65,6 +72,9 @@ int RunRun(const RunOptions& options) {
   config.realtime = options.realtime;
   config.answer_timeout_s = options.timeout_s;
   config.progress = !options.quiet && ::isatty(STDERR_FILENO);
+  config.gs_key_path = options.gs_key_path;
+  config.insecure_gs = options.insecure_gs;
+  config.gs_capture_path = options.gs_capture_path;
 
   RunOutcome outcome;
   try {

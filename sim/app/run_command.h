@@ -25,6 +25,9 @@ struct RunOptions {
   VideoFlags video_flags;             ///< override the scenario's render settings
   bool report = false;
   bool quiet = false;
+  std::string gs_key_path;            ///< --gs-key; empty: a key derived from the seed
+  bool insecure_gs = false;           ///< --insecure-gs: the link unsigned
+  std::string gs_capture_path;        ///< --gs-capture: the link's bytes to hexfsw, as sent
 };
 
 /// Adds the `run` subcommand to `app`; it fills `options` when parsed.

@@ -18,6 +18,7 @@
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
+#include "bridge/wire/gs_signing.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
@@ -106,6 +107,7 @@ class LockstepRun {
   std::vector<uint8_t> tx_batch_;  // serial bytes due and not yet written
   bool tx_batch_due_ = false;      // tx_batch_ holds a frame that must go out now
   bool board_low_battery_ = false; // the board's low-battery flag, as last logged
+  std::ofstream gs_capture_;       // RunConfig::gs_capture_path, when set
 };
 
 void LockstepRun::Start() {
@@ -129,6 +131,20 @@ void LockstepRun::Start() {
   fc_ = std::make_unique<flightctrl::FlightCtrlEmulator>(fc_params, scenario_.imu, scenario_.rc,
                                                           scenario_.seed);
   gs_ = std::make_unique<groundstation::GroundStationEmulator>(scenario_.ground_station);
+  // The link key: the given file, or one derived from the seed and written beside the logs.
+  std::string gs_key_path;
+  if (!config_.insecure_gs) {
+    gs_key_path = config_.gs_key_path.empty() ? out + "/gs.key" : config_.gs_key_path;
+    const wire::gs::SigningKey key = config_.gs_key_path.empty()
+                                         ? wire::gs::DeriveSimulationKey(scenario_.seed)
+                                         : wire::gs::ReadKeyFile(config_.gs_key_path);
+    if (config_.gs_key_path.empty()) wire::gs::WriteKeyFile(gs_key_path, key, true);
+    gs_->SignWith(key, config_.gs_link_id);
+  }
+  if (!config_.gs_capture_path.empty()) {
+    gs_capture_.open(config_.gs_capture_path, std::ios::binary | std::ios::trunc);
+    HEXSIM_REQUIRE(gs_capture_.good(), "cannot create the link capture " + config_.gs_capture_path);
+  }
   for (const FaultSpec& f : faults_.faults()) {
     if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
   }
@@ -146,9 +162,13 @@ void LockstepRun::Start() {
   std::remove((out + "/" + kFswClockFile).c_str());  // an earlier --realtime run's
   const std::string clock_spec =
       config_.realtime ? std::string("monotonic") : "sim:" + clock_->path();
-  const std::vector<std::string> argv = {
+  std::vector<std::string> argv = {
       config_.fsw_path, "--serial", pty_->slave_path(), "--gs", "tcp://127.0.0.1:0",
       "--config", out + "/fsw_config.yaml", "--log", out, "--clock", clock_spec};
+  if (!gs_key_path.empty()) {
+    argv.push_back("--gs-key");
+    argv.push_back(gs_key_path);
+  }
   std::string command;
   for (const auto& a : argv) command += a + " ";
   events_->Write(0.0, "INFO", "starting " + command);
@@ -174,7 +194,8 @@ void LockstepRun::Start() {
   if (!gs_link_->WaitConnected(static_cast<int>(config_.answer_timeout_s * 1000))) {
     throw RunAbort{kRunFswFailed, "cannot connect the Ground Station to hexfsw at " + url};
   }
-  events_->Write(0.0, "INFO", "ground station connected to " + url);
+  events_->Write(0.0, "INFO", "ground station connected to " + url +
+                                 (config_.insecure_gs ? ", link unsigned" : ", link signed"));
 }
 
 void LockstepRun::ApplyFaults(double t_s) {
@@ -294,6 +315,10 @@ void LockstepRun::DeliverDue(double t_s) {
   std::vector<uint8_t> packet;
   while (gs_->PopDue(t_s, &packet)) {
     clock_->Publish(ToUs(t_s));
+    if (gs_capture_) {
+      gs_capture_.write(reinterpret_cast<const char*>(packet.data()), static_cast<std::streamsize>(packet.size()));
+      gs_capture_.flush();
+    }
     gs_link_->Send(packet.data(), packet.size());
     clock_->PublishGsBytesSent(gs_link_->stats().bytes_sent);
   }
@@ -423,6 +448,8 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   counts["gs_packets_sent"] = gs.packets_sent;
   counts["gs_packets_dropped"] = gs.dropped_random + gs.dropped_outage;
   counts["gs_poses_suppressed"] = gs.poses_suppressed;
+  const wire::gs::DecoderStats& uplink = gs_->ground_station().uplink_decoder_stats();
+  counts["gs_uplink_rejected"] = uplink.total_rejected();
   m["counts"] = counts;
   if (!scenario_.dispersed.empty()) m["dispersed"] = DispersedMetrics(scenario_.dispersed);
 

@@ -45,6 +45,16 @@ struct RunConfig {
   bool realtime = false;              ///< pace simulation time to the wall clock
   double answer_timeout_s = 10.0;     ///< wall-clock limit on any wait for hexfsw
   bool progress = false;              ///< print a progress line (on a terminal)
+  /// The Ground Station link key file; empty: a key derived from the scenario's seed
+  /// (gs::DeriveSimulationKey; sim runs are no security boundary but must repeat) is
+  /// written to <out_dir>/gs.key with mode 0600. Either way hexfsw gets it (--gs-key)
+  /// and every packet both ways is signed.
+  std::string gs_key_path;
+  bool insecure_gs = false;           ///< fly the link unsigned (no key at all)
+  uint8_t gs_link_id = 1;             ///< the emulated Ground Station's signing link id
+  /// When set, every byte written to hexfsw's Ground Station socket is also appended
+  /// to this file, as sent (the packet stream frames itself): a capture of the link.
+  std::string gs_capture_path;
   /// When set, receives the motor setpoints of every physics step where they changed,
   /// so that a benchmark can replay the same physics without the loop (hexsim bench).
   std::vector<SetpointChange>* setpoint_changes = nullptr;

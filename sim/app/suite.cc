@@ -332,6 +332,11 @@ int RunSuite(const SuiteOptions& options) {
           argv.push_back("--fsw");
           argv.push_back(options.fsw_path);
         }
+        if (!options.gs_key_path.empty()) {
+          argv.push_back("--gs-key");
+          argv.push_back(options.gs_key_path);
+        }
+        if (options.insecure_gs) argv.push_back("--insecure-gs");
         return std::make_unique<ChildProcess>(argv, job.run_dir + "/hexsim.stdout", job.run_dir + "/hexsim.stderr");
       },
       [&](size_t j, const PoolJobEnd& end) {

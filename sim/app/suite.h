@@ -69,6 +69,10 @@ struct SuiteOptions {
   int jobs = 1;
   std::string hexsim_path;         ///< this executable
   std::string fsw_path;            ///< passed on as --fsw when not empty
+  /// Passed on to every run: the Ground Station link key file (--gs-key) or, when
+  /// set, an unsigned link (--insecure-gs); default: each run's key from its seed.
+  std::string gs_key_path;
+  bool insecure_gs = false;
   long long seed_base = -1;        ///< >= 0: statistical goldens fly seeds from this one
   bool verbose = false;            ///< print every metric's statistical comparison
 };

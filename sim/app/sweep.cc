@@ -611,6 +611,11 @@ SweepCounts ExecuteSweep(const SweepPlan& plan, const std::string& dir, const Sw
           argv.push_back("--fsw");
           argv.push_back(execution.fsw_path);
         }
+        if (!execution.gs_key_path.empty()) {
+          argv.push_back("--gs-key");
+          argv.push_back(execution.gs_key_path);
+        }
+        if (execution.insecure_gs) argv.push_back("--insecure-gs");
         return std::make_unique<ChildProcess>(argv, run_dir + "/hexsim.stdout", run_dir + "/hexsim.stderr");
       },
       [&](size_t i, const PoolJobEnd& end) {

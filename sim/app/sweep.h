@@ -108,6 +108,10 @@ struct SweepExecution {
   int shards = 1;            ///< ... of this many: runs whose index % shards == shard
   std::string hexsim_path;   ///< the hexsim executable that flies each run
   std::string fsw_path;      ///< passed on as --fsw when not empty
+  /// Passed on to every run: the Ground Station link key file (--gs-key) or, when
+  /// set, an unsigned link (--insecure-gs); default: each run's key from its seed.
+  std::string gs_key_path;
+  bool insecure_gs = false;
   double run_timeout_s = 600.0;
   bool progress = true;      ///< progress line on stderr
 };

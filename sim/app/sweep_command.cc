@@ -249,6 +249,11 @@ CLI::App* SetupSweep(CLI::App& app, SweepOptions* options) {
   cmd->add_option("--jobs,-j", options->jobs, "Runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--shard", options->shard, "Run only shard I of N (I/N, or auto/N from the array task index)");
   cmd->add_option("--fsw", options->fsw_path, "hexfsw executable for every run")->check(CLI::ExistingFile);
+  cmd->add_option("--gs-key", options->gs_key_path,
+                  "Ground Station link key file for every run (default: each run's own, from its seed)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--insecure-gs", options->insecure_gs, "Fly every run's Ground Station link unsigned");
+
   cmd->add_flag("!--no-html", options->html, "Do not write summary.html");
   cmd->add_option("--python", options->python, "Python interpreter with matplotlib")->capture_default_str();
   cmd->add_flag("--slurm", options->slurm, "Run the shards as a Slurm array job (sbatch --wait), then merge");
@@ -289,6 +294,8 @@ int RunSweepCommand(const SweepOptions& options) {
     execution.jobs = options.jobs;
     execution.hexsim_path = options.hexsim_path;
     execution.fsw_path = options.fsw_path;
+    execution.gs_key_path = options.gs_key_path;
+    execution.insecure_gs = options.insecure_gs;
     execution.run_timeout_s = spec.run_timeout_s;
     if (!options.shard.empty()) ParseShard(options.shard, &execution.shard, &execution.shards);
     const SweepCounts counts = ExecuteSweep(plan, options.out_dir, execution);

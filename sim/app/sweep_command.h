@@ -23,6 +23,8 @@ struct SweepOptions {
   int jobs = 1;
   std::string shard;          ///< "I/N" or "auto/N" ("": all runs, then merge)
   std::string fsw_path;       ///< passed on to each run as --fsw
+  std::string gs_key_path;    ///< passed on to each run as --gs-key (local runs)
+  bool insecure_gs = false;   ///< passed on to each run as --insecure-gs (local runs)
   bool html = true;           ///< write summary.html (tools/sweep_report.py)
   std::string python = "/usr/bin/python3";
   // --slurm

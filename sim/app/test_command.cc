@@ -17,6 +17,11 @@ CLI::App* SetupTest(CLI::App& app, SuiteOptions* options) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->add_option("--fsw", options->fsw_path, "hexfsw executable")->check(CLI::ExistingFile);
+  cmd->add_option("--gs-key", options->gs_key_path,
+                  "Ground Station link key file for every run (default: each run's own, from its seed)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--insecure-gs", options->insecure_gs, "Fly every run's Ground Station link unsigned");
+
   cmd->add_option("--seed-base", options->seed_base,
                   "Statistical goldens fly their seeds from this one (a fresh block of seeds)")
       ->check(CLI::NonNegativeNumber);

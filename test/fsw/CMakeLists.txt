@@ -28,9 +28,23 @@ add_dependencies(fsw_hexfsw_flight_test hexfsw)
 # The hexfsw command line: --help names every option, an unknown flag is exit code 2.
 hexsim_cli_test(cli_hexfsw_help COMMAND $<TARGET_FILE:hexfsw> --help
   OUTPUT "Usage: .*hexfsw \\[OPTIONS\\]" "--serial TEXT REQUIRED" "--baud " "--gs TEXT REQUIRED"
-         "--config TEXT:FILE REQUIRED" "--log TEXT REQUIRED" "--clock " "--set ")
+         "--gs-key " "--insecure-gs" "--config TEXT:FILE REQUIRED" "--log TEXT REQUIRED" "--clock " "--set ")
 hexsim_cli_test(cli_hexfsw_bad_flag
   COMMAND $<TARGET_FILE:hexfsw> --serial /dev/null --gs tcp://127.0.0.1:0
           --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
           --no-such-flag
   EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+
+# The Ground Station link key: a listener beyond loopback needs one (or --insecure-gs),
+# and a key file others may read is refused; both exit code 2, saying why.
+hexsim_cli_test(cli_hexfsw_no_key_beyond_loopback
+  COMMAND $<TARGET_FILE:hexfsw> --serial /dev/null --gs tcp://0.0.0.0:0
+          --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
+  EXIT_CODE 2 OUTPUT "listens beyond this computer without a link key" "--insecure-gs")
+set(open_key ${CMAKE_CURRENT_BINARY_DIR}/readable_by_all.key)
+file(WRITE ${open_key} "0123456789abcdef0123456789abcdef")
+file(CHMOD ${open_key} PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
+hexsim_cli_test(cli_hexfsw_key_file_readable_by_others
+  COMMAND $<TARGET_FILE:hexfsw> --serial /dev/null --gs tcp://0.0.0.0:0 --gs-key ${open_key}
+          --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
+  EXIT_CODE 2 OUTPUT "--gs-key: key file '.*readable_by_all.key': mode 0644 lets group or others")

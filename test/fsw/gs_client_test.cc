@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "bridge/wire/clock.h"
@@ -20,8 +21,11 @@ namespace gs = wire::gs;
 // The Ground Station's end of the link, connected to `client`.
 class GroundStation {
  public:
-  explicit GroundStation(GsClient* client) : client_(client) {
+  /// Connects to `client`; signs with `key` (as link 1) when given.
+  explicit GroundStation(GsClient* client, const std::optional<gs::SigningKey>& key = std::nullopt)
+      : client_(client) {
     channel_ = std::make_unique<gs::PacketChannel>(wire::ConnectLink(client->connect_url()));
+    if (key) channel_->UseKey(*key, 1);
     EXPECT_TRUE(channel_->link().WaitConnected(2000));
     // Let the vehicle side accept.
     for (int i = 0; i < 100 && !client_->connected(); ++i) {
@@ -33,6 +37,8 @@ class GroundStation {
   }
 
   void Send(const gs::Packet& packet) { EXPECT_TRUE(channel_->Send(packet)); }
+  /// The signing clock of the packets sent next [s].
+  void SetTime(double t_s) { channel_->SetTime(t_s); }
   uint64_t bytes_sent() const { return channel_->link().stats().bytes_sent; }
 
   // Packets the vehicle sent, waiting up to 1 s for at least `n`.
@@ -193,6 +199,71 @@ TEST(GsClientTest, TriggersAtTheConfiguredRateAndUsesTheTriggerTime) {
   ASSERT_EQ(m.size(), 1u);
   EXPECT_TRUE(m[0].has_time);
   EXPECT_NEAR(m[0].t_img_s, third.t_vehicle_us * 1e-6, 1e-9);
+}
+
+// GIVEN a signed link WHEN the Ground Station answers hexfsw's time-sync requests and
+// also sends replies to requests never made, a repeated reply and a reply whose t1 is not
+// the request's THEN only the answers to outstanding requests reach the estimator; the
+// others are counted as unsolicited.
+TEST(GsClientTest, OnlyRepliesToOutstandingRequestsCount) {
+  gs::SigningKey key;
+  key.fill(5);
+  CameraConfig camera;
+  camera.time_sync_min_exchanges = 2;
+  GsClient client("tcp://127.0.0.1:0", camera, GsLinkConfig{}, key);
+  ASSERT_TRUE(client.keyed());
+  GroundStation station(&client, key);
+  station.SetTime(0.5);
+  station.Send(Pose(1, 0.0));  // the Ground Station authenticates with its first pose
+  ASSERT_EQ(DrainAtLeast(&client, 0.5, 1).size(), 1u);
+  ASSERT_EQ(client.SendDue(1.0), 1);
+  const auto requests = station.Receive(1);
+  ASSERT_EQ(requests.size(), 1u);
+  const auto& request = std::get<gs::TimeSyncRequestMsg>(requests[0].body);
+  const auto reply_to = [&](uint32_t seq, int64_t t1_us) {
+    gs::TimeSyncReplyMsg reply{t1_us, t1_us + 10'000, t1_us + 11'000};
+    return gs::Packet{seq, reply};
+  };
+  station.SetTime(1.01);
+  station.Send(reply_to(requests[0].sequence + 7, request.t1_vehicle_us));  // never asked
+  station.Send(reply_to(requests[0].sequence, request.t1_vehicle_us + 1));  // wrong t1
+  station.Send(reply_to(requests[0].sequence, request.t1_vehicle_us));      // the answer
+  station.Send(reply_to(requests[0].sequence, request.t1_vehicle_us));      // again
+  std::vector<CameraMeasurement> none;
+  for (int i = 0; i < 200 && client.counters().sync_replies + client.counters().sync_unsolicited < 4; ++i) {
+    client.Drain(1.02, &none);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  EXPECT_EQ(client.counters().sync_replies, 1u);
+  EXPECT_EQ(client.counters().sync_unsolicited, 3u);
+  EXPECT_EQ(client.decoder_stats().total_rejected(), 0u);
+  // The report line names what was rejected since the last one.
+  const std::optional<std::string> report = client.RejectReport(1.02);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_NE(report->find("sync_unsolicited=3"), std::string::npos) << *report;
+  EXPECT_FALSE(client.RejectReport(1.5).has_value());  // nothing new
+}
+
+// GIVEN a keyed client WHEN an unsigned Ground Station connects and pushes poses THEN
+// none is delivered, each is counted as unsigned, and one report line says so.
+TEST(GsClientTest, AKeyedClientDeliversNoUnsignedPose) {
+  gs::SigningKey key;
+  key.fill(5);
+  GsClient client("tcp://127.0.0.1:0", CameraConfig{}, GsLinkConfig{}, key);
+  GroundStation station(&client);
+  station.Send(Pose(1, 0.0));
+  std::vector<CameraMeasurement> out;
+  for (int i = 0; i < 100 && client.decoder_stats().count(gs::DecodeStatus::kUnsigned) == 0; ++i) {
+    client.Drain(0.1, &out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(client.decoder_stats().count(gs::DecodeStatus::kUnsigned), 1u);
+  EXPECT_EQ(client.link_stats().newcomers_dropped, 1u);
+  const std::optional<std::string> report = client.RejectReport(0.1);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_NE(report->find("unsigned=1"), std::string::npos) << *report;
+  EXPECT_NE(report->find("newcomers_dropped=1"), std::string::npos) << *report;
 }
 
 }  // namespace

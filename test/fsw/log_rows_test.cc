@@ -113,6 +113,20 @@ TEST(LogRowsTest, StatsLineListsEveryCounterAndTheOffsetWhenKnown) {
   stats.estimator.imu_hiccups = 14;
   stats.estimator.acc_gated = 15;
   stats.ground_anchors = 16;
+  using wire::gs::DecodeStatus;
+  const auto reject = [&](DecodeStatus status, uint64_t n) {
+    stats.gs_decoder.rejected[static_cast<size_t>(status)] = n;
+  };
+  reject(DecodeStatus::kUnsigned, 17);
+  reject(DecodeStatus::kBadMac, 18);
+  reject(DecodeStatus::kReplayed, 19);
+  reject(DecodeStatus::kStale, 20);
+  reject(DecodeStatus::kRateLimited, 21);
+  reject(DecodeStatus::kBadCrc, 22);
+  stats.gs.sync_unsolicited = 23;
+  stats.gs_link.newcomers_dropped = 24;
+  stats.gs_link.connections_refused = 25;
+  stats.gs_link.peer_replacements = 26;
   // WHEN the line is formatted without and with a known clock offset
   const std::string without = FormatStatsLine(stats);
   stats.gs_offset_s = -0.0113154;
@@ -122,7 +136,9 @@ TEST(LogRowsTest, StatsLineListsEveryCounterAndTheOffsetWhenKnown) {
       "D=400 b=399 B=398 B_missing=1 B_unexpected=2 d_renewals=9 rx_rejected=3 "
       "rx_undecodable=4 poses=100 pose_duplicates=5 pose_no_clock=6 gs_rejected=7 "
       "sync_replies=30 gs_clock_steps=8 triggers=11 cam_fused=90 cam_gated=12 cam_stale=13 "
-      "imu_hiccups=14 acc_gated=15 ground_anchors=16";
+      "imu_hiccups=14 acc_gated=15 ground_anchors=16 gs_unsigned=17 gs_bad_mac=18 "
+      "gs_replayed=19 gs_stale=20 gs_rate_limited=21 gs_bad_crc=22 gs_sync_unsolicited=23 "
+      "gs_newcomers_dropped=24 gs_connections_refused=25 gs_peer_replacements=26";
   EXPECT_EQ(without, expected);
   // AND the offset follows with six decimals
   EXPECT_EQ(with, expected + " gs_offset_s=-0.011315");
