@@ -89,6 +89,9 @@ CLI::App* SetupBench(CLI::App& app, BenchOptions* options) {
   cmd->add_option("--jobs,-j", options->jobs, "Flights at once in the --sweep measurement")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  cmd->add_flag("--insecure-gs", options->insecure_gs, "Fly the Ground Station link unsigned");
+  cmd->add_flag("--compare-signing", options->compare_signing,
+                "Then fly again with the link the other way (signed/unsigned) and compare");
   return cmd;
 }
 
@@ -162,6 +165,7 @@ int RunBench(const BenchOptions& options) {
   config.fsw_path = DefaultFswPath();
   config.fsw_config_path = DefaultFswConfigPath();
   config.room_model_path = sim::DefaultRoomModelPath();
+  config.insecure_gs = options.insecure_gs;
   // At most one change per step. Allocated and written once before the flight (then
   // emptied, keeping the memory), so that recording costs the timed loop neither a
   // reallocation nor a page fault.
@@ -200,6 +204,26 @@ int RunBench(const BenchOptions& options) {
   std::printf("cpu_hexsim_s=%.3f cpu_hexfsw_s=%.3f (user + system, whole run)\n",
               seconds(self.ru_utime) + seconds(self.ru_stime),
               seconds(children.ru_utime) + seconds(children.ru_stime));
+  if (options.compare_signing) {
+    // The same flight right after, the link the other way: the factors' ratio is the
+    // cost of signing (HMAC-SHA-256 per packet both ways) in the whole loop.
+    RunConfig other = config;
+    other.out_dir = options.out_dir + "/other_signing";
+    other.insecure_gs = !config.insecure_gs;
+    other.setpoint_changes = nullptr;
+    const RunOutcome second = RunScenario(scenario, other);
+    if (second.exit_code >= kRunBadInput) {
+      std::cerr << "hexsim bench: the second flight failed: " << second.message << "\n";
+      return second.exit_code;
+    }
+    const double other_factor = second.sim_time_s / second.flight_wall_s;
+    const double signed_factor = config.insecure_gs ? other_factor : closed_loop;
+    const double unsigned_factor = config.insecure_gs ? closed_loop : other_factor;
+    std::printf("realtime_factor_signed=%.1f realtime_factor_unsigned=%.1f signed_over_unsigned=%.3f "
+                "(back to back, %s first)\n",
+                signed_factor, unsigned_factor, signed_factor / unsigned_factor,
+                config.insecure_gs ? "unsigned" : "signed");
+  }
   if (options.video) {
     render::VideoBenchOptions video;
     video.recording.fps = 30.0;

@@ -8,6 +8,9 @@
 // `hexsim bench --sweep` instead flies the hover as a sweep (sim/app/sweep.h) of
 // --sweep-runs seeds with --jobs at once and as a one-run sweep, and prints both in
 // simulated seconds per wall second (start-up included) and their ratio.
+// `--compare-signing` flies the hover a second time right after the first with the
+// Ground Station link the other way (unsigned after signed, or signed after
+// --insecure-gs) and prints both real-time factors and their ratio.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -24,6 +27,8 @@ struct BenchOptions {
   bool sweep = false;         ///< instead: a sweep's throughput against one flight alone
   int sweep_runs = 32;
   int jobs = 2;
+  bool insecure_gs = false;   ///< fly the Ground Station link unsigned
+  bool compare_signing = false;  ///< also fly the other way (signed / unsigned), back to back
 };
 
 /// Adds the `bench` subcommand to `app`; it fills `options` when parsed.

@@ -10,6 +10,10 @@ endfunction()
 # MikroKopter wire: decoder throughput and D-frame encode cost.
 hexsim_bench(wire_bench SOURCES wire_bench.cc LIBS hexsim_wire benchmark::benchmark)
 
+# Ground Station link: sign and check one packet (ns), a pose through the decoder keyed
+# and unkeyed.
+hexsim_bench(gs_link_bench SOURCES gs_link_bench.cc LIBS hexsim_wire benchmark::benchmark)
+
 # Estimator: IMU prediction + accelerometer update, delayed camera replay.
 hexsim_bench(ekf_bench SOURCES ekf_bench.cc LIBS hexfsw_estimation benchmark::benchmark)
 

@@ -183,3 +183,15 @@ hexsim_cli_test(cli_gs_emulator COMMAND ${hexsim_exe} gs-emulator --pty --durati
   OUTPUT "pty: /dev/pts/[0-9]+" "mocap: udp://127.0.0.1:9" "t=0.3 s armed=0 .* mocap=[0-9]+ "
   FILES ${cli_out}/gs_emulator_poses.csv)
 # --- end hexsim command line ---
+
+# The Ground Station link under attack during a real flight (gs_attack_test.sh): the
+# attacker is a process of its own on loopback.
+add_executable(gs_attacker gs_attacker.cc)
+target_link_libraries(gs_attacker PRIVATE hexsim_wire)
+target_include_directories(gs_attacker PRIVATE ${HEXSIM_SOURCE_DIR})
+add_test(NAME gs_link_attack
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_attack_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          ${HEXSIM_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gs_link_attack)
+# A --realtime hover (30 s of wall time, so that the attacks span the flight), run alone.
+set_tests_properties(gs_link_attack PROPERTIES LABELS realtime RUN_SERIAL TRUE TIMEOUT 120)
+add_dependencies(gs_attacker hexsim hexfsw)
