@@ -36,7 +36,7 @@ const std::map<std::string, std::string> kLibraries = {
     {"mujoco/", "MuJoCo"}, {"GL/", "OSMesa"},     {"yaml-cpp/", "yaml-cpp"},
     {"Eigen/", "Eigen"},   {"CLI/", "CLI11"},     {"nlohmann/", "nlohmann-json"},
     {"benchmark/", "benchmark"}, {"gtest/", "GoogleTest"}, {"gmock/", "GoogleTest"},
-    {"zstd.h", "zstd"}};
+    {"zstd.h", "zstd"}, {"sodium", "libsodium"}};
 
 // The backticked words of a table cell.
 std::vector<std::string> Ticked(const std::string& cell) {

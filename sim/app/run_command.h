@@ -26,6 +26,9 @@ struct RunOptions {
   bool report = false;
   bool mcap = false;                  ///< write RUN_DIR/flight.mcap after the flight
   bool quiet = false;
+  std::string gs_key_path;            ///< --gs-key; empty: a key derived from the seed
+  bool insecure_gs = false;           ///< --insecure-gs: the link unsigned
+  std::string gs_capture_path;        ///< --gs-capture: the link's bytes to hexfsw, as sent
 };
 
 /// Adds the `run` subcommand to `app`; it fills `options` when parsed.
