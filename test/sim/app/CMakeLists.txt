@@ -77,6 +77,8 @@ add_custom_target(regression_update_golden
 hexsim_gtest(app_paper_findings_test SOURCES paper_findings_test.cc LIBS hexsim_app
              LABELS flight)
 add_dependencies(app_paper_findings_test hexsim hexfsw)
+target_compile_definitions(app_paper_findings_test PRIVATE
+                           HEXSIM_PAPER_RUNS_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_findings")
 hexsim_gtest(app_run_video_test SOURCES run_video_test.cc LABELS flight)
 
 # The flight report on a short real flight (hexsim run --report).

@@ -31,12 +31,13 @@ struct Flight {
   nlohmann::json metrics;
 };
 
-// Runs scenarios/paper/<name>.yaml into a fresh directory under the temporary
-// directory, one per test (ctest runs the tests in parallel), and returns its metrics;
+// Runs scenarios/paper/<name>.yaml into a fresh directory under the test's build
+// directory (HEXSIM_PAPER_RUNS_DIR, so two checkouts' suites never share one), one per
+// test (ctest runs the tests in parallel), and returns its metrics;
 // fails the test when hexsim does not exit 0.
 Flight Fly(const std::string& name) {
   const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path out = fs::path(::testing::TempDir()) / "hexsim_paper_findings" /
+  const fs::path out = fs::path(HEXSIM_PAPER_RUNS_DIR) /
                        (test != nullptr ? test->name() : "none") / name;
   fs::remove_all(out);
   fs::create_directories(out.parent_path());
