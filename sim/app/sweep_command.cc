@@ -131,9 +131,15 @@ int RunSlurm(const SweepOptions& options, const SweepPlan& plan) {
   const std::string script_path = dir + "/slurm/sweep.sbatch";
   {
     std::ofstream script(script_path);
+    // The flags a local sweep passes on to its runs, for every array task's sweep.
+    std::vector<std::string> run_flags;
+    if (!options.fsw_path.empty()) run_flags.insert(run_flags.end(), {"--fsw", fs::absolute(options.fsw_path).string()});
+    if (!options.gs_key_path.empty()) {
+      run_flags.insert(run_flags.end(), {"--gs-key", fs::absolute(options.gs_key_path).string()});
+    }
+    if (options.insecure_gs) run_flags.push_back("--insecure-gs");
     script << SlurmScript(plan.name, options.hexsim_path, fs::absolute(options.sweep_path).lexically_normal().string(),
-                          dir, tasks, options.max_parallel, options.partition,
-                          options.fsw_path.empty() ? "" : fs::absolute(options.fsw_path).string());
+                          dir, tasks, options.max_parallel, options.partition, run_flags);
     if (!script) throw InputError("cannot write " + script_path);
   }
   if (options.dry_run) {
@@ -220,7 +226,8 @@ void ParseShard(const std::string& text, int* shard, int* shards) {
 
 std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim_path,
                         const std::string& sweep_path, const std::string& out_dir, int tasks,
-                        int max_parallel, const std::string& partition, const std::string& fsw_path) {
+                        int max_parallel, const std::string& partition,
+                        const std::vector<std::string>& run_flags) {
   RequireSbatchValue("the sweep directory", out_dir);
   RequireSbatchValue("--partition", partition);
   std::ostringstream s;
@@ -237,7 +244,7 @@ std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim
   s << "set -euo pipefail\n"
     << "exec " << ShellQuote(hexsim_path) << " sweep " << ShellQuote(sweep_path) << " --out " << ShellQuote(out_dir)
     << " --shard auto/" << tasks << " --jobs 1";
-  if (!fsw_path.empty()) s << " --fsw " << ShellQuote(fsw_path);
+  for (const std::string& flag : run_flags) s << " " << (flag.rfind("--", 0) == 0 ? flag : ShellQuote(flag));
   s << "\n";
   return s.str();
 }

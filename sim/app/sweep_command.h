@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace hexsim::app {
 
@@ -23,8 +24,8 @@ struct SweepOptions {
   int jobs = 1;
   std::string shard;          ///< "I/N" or "auto/N" ("": all runs, then merge)
   std::string fsw_path;       ///< passed on to each run as --fsw
-  std::string gs_key_path;    ///< passed on to each run as --gs-key (local runs)
-  bool insecure_gs = false;   ///< passed on to each run as --insecure-gs (local runs)
+  std::string gs_key_path;    ///< passed on to each run as --gs-key
+  bool insecure_gs = false;   ///< passed on to each run as --insecure-gs
   bool html = true;           ///< write summary.html (tools/sweep_report.py)
   std::string python = "/usr/bin/python3";
   // --slurm
@@ -53,10 +54,13 @@ void ParseShard(const std::string& text, int* shard, int* shards);
 /// The sbatch array script of a sweep: `tasks` array tasks (at most `max_parallel` at
 /// once when > 0), each running `hexsim sweep SWEEP --out DIR --shard auto/TASKS` in DIR
 /// (`--chdir`: the submitting folder may not exist on the nodes), with absolute paths;
-/// task output in DIR/slurm/task_INDEX.out. Throws InputError when `out_dir` or
-/// `partition` holds a character an #SBATCH line cannot carry (", \, %, a newline).
+/// task output in DIR/slurm/task_INDEX.out; `run_flags` follow on each task's command
+/// line, the flags (words that begin with --) as they are and their values (absolute
+/// paths) quoted. Throws InputError when `out_dir` or `partition` holds a
+/// character an #SBATCH line cannot carry (", \, %, a newline).
 std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim_path,
                         const std::string& sweep_path, const std::string& out_dir, int tasks,
-                        int max_parallel, const std::string& partition, const std::string& fsw_path);
+                        int max_parallel, const std::string& partition,
+                        const std::vector<std::string>& run_flags);
 
 }  // namespace hexsim::app

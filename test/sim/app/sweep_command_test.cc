@@ -114,9 +114,10 @@ TEST(ParseShard, RejectsBadTextsAndAnIndexNotBelowTheCount) {
   EXPECT_EQ(ShardError("9/4"), "--shard 9/4: shard 9 is not below 4");
 }
 
-TEST(SlurmScript, ArrayWithThrottlePartitionAndFsw) {
-  const std::string script = SlurmScript("hover_dispersed", "/opt/hexsim/bin/hexsim", "/shared/s.sweep.yaml",
-                                         "/shared/out", 8, 2, "batch", "/opt/hexsim/bin/hexfsw");
+TEST(SlurmScript, ArrayWithThrottlePartitionAndRunFlags) {
+  const std::string script =
+      SlurmScript("hover_dispersed", "/opt/hexsim/bin/hexsim", "/shared/s.sweep.yaml", "/shared/out", 8, 2, "batch",
+                  {"--fsw", "/opt/hexsim/bin/hexfsw", "--gs-key", "/shared/gs.key", "--insecure-gs"});
   EXPECT_EQ(script,
             "#!/bin/bash\n"
             "# Sweep hover_dispersed: one array task per shard; written by hexsim sweep --slurm.\n"
@@ -130,11 +131,11 @@ TEST(SlurmScript, ArrayWithThrottlePartitionAndFsw) {
             "#SBATCH --partition=\"batch\"\n"
             "set -euo pipefail\n"
             "exec '/opt/hexsim/bin/hexsim' sweep '/shared/s.sweep.yaml' --out '/shared/out' --shard auto/8 --jobs 1"
-            " --fsw '/opt/hexsim/bin/hexfsw'\n");
+            " --fsw '/opt/hexsim/bin/hexfsw' --gs-key '/shared/gs.key' --insecure-gs\n");
 }
 
 TEST(SlurmScript, WithoutThrottlePartitionOrFswAndWithQuotesInPaths) {
-  const std::string script = SlurmScript("s", "/it's/hexsim", "/a b/s.yaml", "/out", 1, 0, "", "");
+  const std::string script = SlurmScript("s", "/it's/hexsim", "/a b/s.yaml", "/out", 1, 0, "", {});
   EXPECT_NE(script.find("\n#SBATCH --array=0-0\n"), std::string::npos) << script;
   EXPECT_EQ(script.find("--partition"), std::string::npos) << script;
   EXPECT_EQ(script.find("--fsw"), std::string::npos) << script;
@@ -144,20 +145,20 @@ TEST(SlurmScript, WithoutThrottlePartitionOrFswAndWithQuotesInPaths) {
 }
 
 TEST(SlurmScript, QuotesASweepDirectoryWithSpacesAndRejectsWhatSbatchCannotCarry) {
-  const std::string script = SlurmScript("s", "/bin/hexsim", "/s.yaml", "/my sweeps/s", 2, 0, "", "");
+  const std::string script = SlurmScript("s", "/bin/hexsim", "/s.yaml", "/my sweeps/s", 2, 0, "", {});
   EXPECT_NE(script.find("\n#SBATCH --chdir=\"/my sweeps/s\"\n#SBATCH --output=\"/my sweeps/s/slurm/task_%a.out\"\n"),
             std::string::npos)
       << script;
   for (const std::string dir : {"/a\"b", "/a\\b", "/100%", "/a\nb"}) {
     try {
-      SlurmScript("s", "/bin/hexsim", "/s.yaml", dir, 2, 0, "", "");
+      SlurmScript("s", "/bin/hexsim", "/s.yaml", dir, 2, 0, "", {});
       ADD_FAILURE() << "no InputError for " << dir;
     } catch (const InputError& e) {
       EXPECT_EQ(std::string(e.what()), "the sweep directory '" + dir +
                                            "' holds \", \\, % or a newline, which an #SBATCH line cannot carry");
     }
   }
-  EXPECT_THROW(SlurmScript("s", "/bin/hexsim", "/s.yaml", "/out", 2, 0, "a\"b", ""), InputError);
+  EXPECT_THROW(SlurmScript("s", "/bin/hexsim", "/s.yaml", "/out", 2, 0, "a\"b", {}), InputError);
 }
 
 TEST(RunSweepCommand, SlurmWithoutSbatchOnPathIsBadInputAfterWritingTheScript) {
