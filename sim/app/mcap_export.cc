@@ -7,9 +7,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -1099,11 +1101,21 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
     result.written = writer.Close();
     if (std::fclose(out) != 0) {
       out = nullptr;
-      throw std::runtime_error("cannot write " + tmp);
+      throw std::runtime_error(std::string("cannot close the MCAP file: ") + std::strerror(errno));
     }
     out = nullptr;
     ::chmod(tmp.c_str(), 0644);
     fs::rename(tmp, out_path);
+  } catch (const InputError&) {
+    if (out != nullptr) std::fclose(out);
+    ::unlink(tmp.c_str());
+    throw;
+  } catch (const std::exception& e) {
+    // A write that failed (a full disk, a file size limit): the message names the file
+    // and the system's reason; the temporary is gone.
+    if (out != nullptr) std::fclose(out);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(out_path + ": " + e.what() + " (nothing written)");
   } catch (...) {
     if (out != nullptr) std::fclose(out);
     ::unlink(tmp.c_str());

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -71,6 +73,10 @@ void PutStringMap(std::string* s, const std::map<std::string, std::string>& m) {
   }
   PutU32(s, CheckedU32(entries.size()));
   s->append(entries);
+}
+// The error of a failed write to the stream: the reason the system gave.
+std::runtime_error WriteError(const char* what) {
+  return std::runtime_error(std::string("cannot ") + what + " the MCAP file: " + std::strerror(errno));
 }
 // One record: opcode, uint64 content length, content.
 std::string Record(uint8_t opcode, const std::string& content) {
@@ -353,7 +359,7 @@ McapWriteSummary McapWriter::Close() {
   PutU32(&footer, summary_crc);
   footer.append(kMagic, sizeof(kMagic));
   WriteBytes(footer);
-  if (std::fflush(out_) != 0) throw std::runtime_error("cannot write the MCAP file");
+  if (std::fflush(out_) != 0) throw WriteError("flush");
   closed_ = true;
 
   McapWriteSummary summary;
@@ -369,9 +375,7 @@ McapWriteSummary McapWriter::Close() {
 }
 
 void McapWriter::WriteBytes(const std::string& bytes) {
-  if (std::fwrite(bytes.data(), 1, bytes.size(), out_) != bytes.size()) {
-    throw std::runtime_error("cannot write the MCAP file");
-  }
+  if (std::fwrite(bytes.data(), 1, bytes.size(), out_) != bytes.size()) throw WriteError("write");
   position_ += bytes.size();
   data_crc_ = Crc32(bytes.data(), bytes.size(), data_crc_);
   if (in_summary_) summary_crc_ = Crc32(bytes.data(), bytes.size(), summary_crc_);

@@ -57,7 +57,8 @@ uint32_t Crc32(const void* data, size_t size, uint32_t crc = 0);
 /// Writes one MCAP file to an open stream. Add schemas and channels, then messages in
 /// any order (in log-time order gives chunks that do not overlap in time, which
 /// viewers read fastest), then Close(). Throws std::runtime_error when the stream
-/// cannot be written or compression fails; a writer that threw, or that is destroyed
+/// cannot be written (its message gives the system's reason, such as "No space left on
+/// device") or compression fails; a writer that threw, or that is destroyed
 /// before Close(), leaves an incomplete file that the caller must discard.
 class McapWriter {
  public:

@@ -1,14 +1,19 @@
 // ExportRunToMcap on the CLI tests' 4 s hover (test/sim/app/CMakeLists.txt, cli_run):
 // message counts against the logs, corrupted and cut-short logs (a clear error naming
-// file and line, no file left behind), and the run directories the independent reader
+// file and line, no file left behind), a failed write (the file and the reason, no file
+// left behind), and the run directories the independent reader
 // checks next (mcap_check_realtime, mcap_check_real_flight): the run as a real-time run
 // would have logged it (hexfsw's times on its monotonic clock, fsw_clock.json) and as a
 // real flight (hexfsw's logs and hexgs's mocap.csv).
 #include "sim/app/mcap_export.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -193,6 +198,53 @@ TEST(McapExport, CorruptedCsvNamesFileAndLine) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("events.log:3: not a line"), std::string::npos) << e.what();
   }
+  ExpectNothingWritten(dir);
+}
+
+// Limits the size of the files this process writes to `bytes` (a full disk, as a
+// writer sees it) for its lifetime; writes past it fail with EFBIG.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    previous_signal_ = std::signal(SIGXFSZ, SIG_IGN);
+    ::getrlimit(RLIMIT_FSIZE, &previous_);
+    rlimit limit = previous_;
+    limit.rlim_cur = bytes;
+    EXPECT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &previous_);
+    std::signal(SIGXFSZ, previous_signal_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit previous_{};
+  void (*previous_signal_)(int) = nullptr;
+};
+
+TEST(McapExport, WriteFailureNamesTheFileAndLeavesNothing) {
+  const std::string dir = ScratchDir("mcap_export") + "/write_failure";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = dir + "/flight.mcap";
+  std::string message;
+  {
+    // GIVEN room for 64 kB of the export's 0.4 MB
+    FileSizeLimit limit(64u << 10);
+    // WHEN the run is exported
+    try {
+      ExportRunToMcap(kRunDir, out, McapExportParams{});
+    } catch (const InputError& e) {
+      message = std::string("bad input: ") + e.what();
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+  }
+  // THEN the error names the output and the system's reason, and nothing is left
+  EXPECT_NE(message.find(out + ": "), std::string::npos) << message;
+  EXPECT_NE(message.find(std::strerror(EFBIG)), std::string::npos) << message;
   ExpectNothingWritten(dir);
 }
 

@@ -287,5 +287,22 @@ TEST(McapWriter, RejectsMisuse) {
   std::fclose(f);
 }
 
+TEST(McapWriter, WriteFailureGivesTheReason) {
+  // GIVEN a stream on a full device (every write fails once the buffer is flushed)
+  std::FILE* f = std::fopen("/dev/full", "wb");
+  ASSERT_NE(f, nullptr);
+  McapWriter writer(f, McapWriterParams{});
+  writer.AddChannel(0, "/x", "json");
+  writer.WriteMessage(0, 5, 5, "{}");
+  // WHEN it is closed THEN the error says why the bytes did not get written
+  try {
+    writer.Close();
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  std::fclose(f);
+}
+
 }  // namespace
 }  // namespace hexsim::app
