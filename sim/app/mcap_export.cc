@@ -850,6 +850,19 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   if (!out_dir.empty() && !fs::is_directory(out_dir)) {
     throw InputError("cannot write " + out_path + ": no folder " + out_dir.string());
   }
+  // The output never replaces a file it was made from (--out RUN_DIR/truth.csv).
+  if (fs::exists(out_path)) {
+    std::vector<std::string> inputs = result.sources;
+    inputs.push_back(room_path);
+    for (const char* file : {"fsw_clock.json", "scenario.yaml"}) {
+      if (has(file)) inputs.push_back(path(file));
+    }
+    for (const std::string& input : inputs) {
+      if (fs::equivalent(out_path, input)) {
+        throw InputError("cannot write " + out_path + ": it is " + input + ", a file the export reads");
+      }
+    }
+  }
   std::string tmp = out_path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) throw std::runtime_error("cannot create a temporary file beside " + out_path);

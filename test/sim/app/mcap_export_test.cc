@@ -1,7 +1,7 @@
 // ExportRunToMcap on the CLI tests' 4 s hover (test/sim/app/CMakeLists.txt, cli_run):
 // message counts against the logs, corrupted and cut-short logs (a clear error naming
 // file and line, no file left behind), a failed write (the file and the reason, no file
-// left behind), and the run directories the independent reader
+// left behind), an output that would replace a log, and the run directories the independent reader
 // checks next (mcap_check_realtime, mcap_check_real_flight): the run as a real-time run
 // would have logged it (hexfsw's times on its monotonic clock, fsw_clock.json) and as a
 // real flight (hexfsw's logs and hexgs's mocap.csv).
@@ -245,6 +245,22 @@ TEST(McapExport, WriteFailureNamesTheFileAndLeavesNothing) {
   // THEN the error names the output and the system's reason, and nothing is left
   EXPECT_NE(message.find(out + ": "), std::string::npos) << message;
   EXPECT_NE(message.find(std::strerror(EFBIG)), std::string::npos) << message;
+  ExpectNothingWritten(dir);
+}
+
+TEST(McapExport, NeverReplacesALogItReads) {
+  const std::string dir = CopyRun(ScratchDir("mcap_export") + "/out_is_input", kSimFiles);
+  const std::string truth = ReadBytes(dir + "/truth.csv");
+  // GIVEN an output path that is the run's truth.csv
+  // WHEN exporting THEN bad input naming it, and truth.csv is as it was
+  try {
+    ExportRunToMcap(dir, dir + "/truth.csv", McapExportParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truth.csv, a file the export reads"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(ReadBytes(dir + "/truth.csv"), truth);
   ExpectNothingWritten(dir);
 }
 
