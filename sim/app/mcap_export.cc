@@ -746,6 +746,12 @@ void RequirePositive(double value, const char* name) {
   }
 }
 
+void RequireNonNegative(double value, const char* name) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw InputError(std::string(name) + " must be finite and >= 0");
+  }
+}
+
 }  // namespace
 
 std::string DefaultMcapPath(const std::string& run_dir) { return run_dir + "/flight.mcap"; }
@@ -757,6 +763,8 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   RequirePositive(params.reference_spacing_s, "reference_spacing_s");
   RequirePositive(params.trail_period_s, "trail_period_s");
   RequirePositive(params.trail_spacing_s, "trail_spacing_s");
+  RequireNonNegative(params.reference_window_s, "reference_window_s");
+  RequireNonNegative(params.trail_length_s, "trail_length_s");
   McapExportResult result;
   auto has = [&run_dir](const char* name) { return fs::exists(run_dir + "/" + name); };
   auto path = [&run_dir](const char* name) { return run_dir + "/" + std::string(name); };

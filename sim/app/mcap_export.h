@@ -36,6 +36,7 @@ namespace hexsim::app {
 
 /// Parameters of ExportRunToMcap.
 struct McapExportParams {
+  /// The file's chunking and compression.
   McapWriterParams writer;
   /// Room model for /scene/room and the vehicle's rotors ("" = models/mocap_room.xml).
   std::string room_model_path;
@@ -57,8 +58,8 @@ struct McapExportParams {
 
 /// What ExportRunToMcap wrote.
 struct McapExportResult {
-  McapWriteSummary written;
-  std::map<std::string, uint64_t> messages_by_topic;
+  McapWriteSummary written;                           ///< what the writer wrote
+  std::map<std::string, uint64_t> messages_by_topic;  ///< every channel's message count
   std::vector<std::string> sources;  ///< the files read, in the order read
   std::vector<std::string> notices;  ///< dropped cut-short lines, clamped negative times
 };
@@ -68,12 +69,13 @@ std::string DefaultMcapPath(const std::string& run_dir);
 
 /// Reads the logs of `run_dir` (truth.csv, estimate.csv, control.csv, camera.csv,
 /// mocap.csv, events.log, sim_events.log, fsw_clock.json, scenario.yaml: those that
-/// exist, at least one log) and writes `out_path` through a temporary file beside it, renamed on
-/// success, so that a failure never leaves a partial MCAP. Throws InputError naming the
-/// file and line of a corrupted or cut-short log, a missing column, a bad room model or
-/// an output folder that does not exist or an output that is one of the files read;
-/// std::runtime_error naming `out_path` and the
-/// system's reason (a full disk, a file size limit) when the output cannot be written.
+/// exist, at least one log) and writes `out_path` through a temporary file beside it,
+/// renamed on success, so that a failure never leaves a partial MCAP. Throws InputError
+/// naming the file and line of a corrupted or cut-short log, a missing column, a bad
+/// room model, an output folder that does not exist, an output that is one of the files
+/// read, or a period or spacing of `params` that is not > 0 or a span that is negative;
+/// std::runtime_error naming `out_path` and the system's reason (a full disk, a file
+/// size limit) when the output cannot be written.
 McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& out_path,
                                  const McapExportParams& params);
 

@@ -1,10 +1,11 @@
 // ExportRunToMcap on the CLI tests' 4 s hover (test/sim/app/CMakeLists.txt, cli_run):
 // message counts against the logs, corrupted and cut-short logs (a clear error naming
 // file and line, no file left behind), a failed write (the file and the reason, no file
-// left behind), an output that would replace a log, and the run directories the independent reader
-// checks next (mcap_check_realtime, mcap_check_real_flight): the run as a real-time run
-// would have logged it (hexfsw's times on its monotonic clock, fsw_clock.json) and as a
-// real flight (hexfsw's logs and hexgs's mocap.csv).
+// left behind), an output that would replace a log, negative spans, and the run
+// directories the independent reader checks next (mcap_check_realtime,
+// mcap_check_real_flight): the run as a real-time run would have logged it (hexfsw's
+// times on its monotonic clock, fsw_clock.json) and as a real flight (hexfsw's logs and
+// hexgs's mocap.csv).
 #include "sim/app/mcap_export.h"
 
 #include <gtest/gtest.h>
@@ -261,6 +262,26 @@ TEST(McapExport, NeverReplacesALogItReads) {
         << e.what();
   }
   EXPECT_EQ(ReadBytes(dir + "/truth.csv"), truth);
+  ExpectNothingWritten(dir);
+}
+
+TEST(McapExport, RejectsNegativeSpans) {
+  const std::string dir = ScratchDir("mcap_export") + "/negative_span";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // GIVEN a reference window or a trail reaching back a negative time
+  for (const char* name : {"reference_window_s", "trail_length_s"}) {
+    McapExportParams params;
+    (std::string(name) == "reference_window_s" ? params.reference_window_s
+                                               : params.trail_length_s) = -1.0;
+    // WHEN exporting THEN the parameter is named and nothing is written
+    try {
+      ExportRunToMcap(kRunDir, dir + "/flight.mcap", params);
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
   ExpectNothingWritten(dir);
 }
 
