@@ -12,11 +12,11 @@ namespace hexsim::app {
 
 /// Options of `hexsim export`.
 struct ExportOptions {
-  std::string run_dir;
-  std::string out;          ///< default RUN_DIR/flight.mcap
-  std::string model_path;   ///< room model; default models/mocap_room.xml
-  bool allow_truncated = false;
-  int zstd_level = 3;
+  std::string run_dir;           ///< the run directory or a real flight's log folder
+  std::string out;               ///< default RUN_DIR/flight.mcap
+  std::string model_path;        ///< room model; default models/mocap_room.xml
+  bool allow_truncated = false;  ///< drop a log's cut-short last line instead of failing
+  int zstd_level = McapWriterParams{}.zstd_level;  ///< zstd compression level (1 .. 19)
 };
 
 /// Adds the `export` subcommand to `app`; it fills `options` when parsed.

@@ -444,7 +444,7 @@ Eigen::Quaterniond XTowards(const Eigen::Vector3d& d) {
 
 // What the scene needs of the room model, in NED (room_ned) and body FRD.
 struct RoomGeometry {
-  Eigen::Vector3d floor_half_m{5.0, 3.5, 0.0};
+  Eigen::Vector3d floor_half_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d volume_centre_ned_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d volume_half_m = Eigen::Vector3d::Zero();
   struct Camera {
@@ -455,7 +455,7 @@ struct RoomGeometry {
   };
   std::vector<Camera> cameras;
   std::vector<Eigen::Vector3d> rotors_frd_m;
-  double rotor_radius_m = 0.127;
+  double rotor_radius_m = 0.0;
 };
 
 RoomGeometry ReadRoom(const std::string& path) {

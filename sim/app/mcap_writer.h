@@ -40,14 +40,14 @@ struct McapWriterParams {
 
 /// What an McapWriter wrote, returned by Close().
 struct McapWriteSummary {
-  uint64_t file_size_bytes = 0;
-  uint64_t message_count = 0;
-  uint32_t chunk_count = 0;
-  uint16_t schema_count = 0;
-  uint32_t channel_count = 0;
+  uint64_t file_size_bytes = 0;           ///< every byte written, both magics included
+  uint64_t message_count = 0;             ///< Message records, all channels
+  uint32_t chunk_count = 0;               ///< Chunk records
+  uint16_t schema_count = 0;              ///< Schema records (ids 1 .. schema_count)
+  uint32_t channel_count = 0;             ///< Channel records (ids 0 .. channel_count - 1)
   uint64_t uncompressed_chunk_bytes = 0;  ///< the chunks' records before compression
-  uint64_t message_start_time_ns = 0;
-  uint64_t message_end_time_ns = 0;
+  uint64_t message_start_time_ns = 0;     ///< earliest log time (0 without messages) [ns]
+  uint64_t message_end_time_ns = 0;       ///< latest log time (0 without messages) [ns]
 };
 
 /// CRC-32 (ISO-HDLC, as zlib and the MCAP specification use) of `size` bytes at `data`,
@@ -66,6 +66,7 @@ class McapWriter {
   /// its start; not owned, not closed). Throws std::invalid_argument when
   /// `params.compression` is neither "zstd" nor "" or chunk_size_bytes is 0.
   McapWriter(std::FILE* out, const McapWriterParams& params);
+  /// Not copyable: a copy would write the same file's records twice.
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
 
