@@ -858,6 +858,9 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   if (!out_dir.empty() && !fs::is_directory(out_dir)) {
     throw InputError("cannot write " + out_path + ": no folder " + out_dir.string());
   }
+  if (fs::is_directory(out_path)) {
+    throw InputError("cannot write " + out_path + ": it is a folder (--out names the file)");
+  }
   // The output never replaces a file it was made from (--out RUN_DIR/truth.csv).
   if (fs::exists(out_path)) {
     std::vector<std::string> inputs = result.sources;

@@ -262,6 +262,14 @@ TEST(McapExport, NeverReplacesALogItReads) {
         << e.what();
   }
   EXPECT_EQ(ReadBytes(dir + "/truth.csv"), truth);
+  // GIVEN an output path that is a folder WHEN exporting THEN bad input naming it
+  fs::create_directories(dir + "/sub");
+  try {
+    ExportRunToMcap(dir, dir + "/sub", McapExportParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sub: it is a folder"), std::string::npos) << e.what();
+  }
   ExpectNothingWritten(dir);
 }
 
