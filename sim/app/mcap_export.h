@@ -72,8 +72,8 @@ std::string DefaultMcapPath(const std::string& run_dir);
 /// exist, at least one log) and writes `out_path` through a temporary file beside it,
 /// renamed on success, so that a failure never leaves a partial MCAP. Throws InputError
 /// naming the file and line of a corrupted or cut-short log, a missing column, a bad
-/// room model, an output folder that does not exist, an output that is one of the files
-/// read, or a period or spacing of `params` that is not > 0 or a span that is negative;
+/// room model, an output folder that does not exist, an output that is a folder or one
+/// of the files read, or a period or spacing of `params` that is not > 0 or a span that is negative;
 /// std::runtime_error naming `out_path` and the system's reason (a full disk, a file
 /// size limit) when the output cannot be written.
 McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& out_path,
