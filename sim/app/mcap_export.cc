@@ -7,9 +7,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -442,7 +444,7 @@ Eigen::Quaterniond XTowards(const Eigen::Vector3d& d) {
 
 // What the scene needs of the room model, in NED (room_ned) and body FRD.
 struct RoomGeometry {
-  Eigen::Vector3d floor_half_m{5.0, 3.5, 0.0};
+  Eigen::Vector3d floor_half_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d volume_centre_ned_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d volume_half_m = Eigen::Vector3d::Zero();
   struct Camera {
@@ -453,7 +455,7 @@ struct RoomGeometry {
   };
   std::vector<Camera> cameras;
   std::vector<Eigen::Vector3d> rotors_frd_m;
-  double rotor_radius_m = 0.127;
+  double rotor_radius_m = 0.0;
 };
 
 RoomGeometry ReadRoom(const std::string& path) {
@@ -744,6 +746,12 @@ void RequirePositive(double value, const char* name) {
   }
 }
 
+void RequireNonNegative(double value, const char* name) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw InputError(std::string(name) + " must be finite and >= 0");
+  }
+}
+
 }  // namespace
 
 std::string DefaultMcapPath(const std::string& run_dir) { return run_dir + "/flight.mcap"; }
@@ -755,6 +763,8 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   RequirePositive(params.reference_spacing_s, "reference_spacing_s");
   RequirePositive(params.trail_period_s, "trail_period_s");
   RequirePositive(params.trail_spacing_s, "trail_spacing_s");
+  RequireNonNegative(params.reference_window_s, "reference_window_s");
+  RequireNonNegative(params.trail_length_s, "trail_length_s");
   McapExportResult result;
   auto has = [&run_dir](const char* name) { return fs::exists(run_dir + "/" + name); };
   auto path = [&run_dir](const char* name) { return run_dir + "/" + std::string(name); };
@@ -847,6 +857,22 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   const fs::path out_dir = fs::path(out_path).parent_path();
   if (!out_dir.empty() && !fs::is_directory(out_dir)) {
     throw InputError("cannot write " + out_path + ": no folder " + out_dir.string());
+  }
+  if (fs::is_directory(out_path)) {
+    throw InputError("cannot write " + out_path + ": it is a folder (--out names the file)");
+  }
+  // The output never replaces a file it was made from (--out RUN_DIR/truth.csv).
+  if (fs::exists(out_path)) {
+    std::vector<std::string> inputs = result.sources;
+    inputs.push_back(room_path);
+    for (const char* file : {"fsw_clock.json", "scenario.yaml"}) {
+      if (has(file)) inputs.push_back(path(file));
+    }
+    for (const std::string& input : inputs) {
+      if (fs::equivalent(out_path, input)) {
+        throw InputError("cannot write " + out_path + ": it is " + input + ", a file the export reads");
+      }
+    }
   }
   std::string tmp = out_path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmp.data());
@@ -1099,11 +1125,21 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
     result.written = writer.Close();
     if (std::fclose(out) != 0) {
       out = nullptr;
-      throw std::runtime_error("cannot write " + tmp);
+      throw std::runtime_error(std::string("cannot close the MCAP file: ") + std::strerror(errno));
     }
     out = nullptr;
     ::chmod(tmp.c_str(), 0644);
     fs::rename(tmp, out_path);
+  } catch (const InputError&) {
+    if (out != nullptr) std::fclose(out);
+    ::unlink(tmp.c_str());
+    throw;
+  } catch (const std::exception& e) {
+    // A write that failed (a full disk, a file size limit): the message names the file
+    // and the system's reason; the temporary is gone.
+    if (out != nullptr) std::fclose(out);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(out_path + ": " + e.what() + " (nothing written)");
   } catch (...) {
     if (out != nullptr) std::fclose(out);
     ::unlink(tmp.c_str());

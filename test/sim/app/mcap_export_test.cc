@@ -1,14 +1,20 @@
 // ExportRunToMcap on the CLI tests' 4 s hover (test/sim/app/CMakeLists.txt, cli_run):
 // message counts against the logs, corrupted and cut-short logs (a clear error naming
-// file and line, no file left behind), and the run directories the independent reader
-// checks next (mcap_check_realtime, mcap_check_real_flight): the run as a real-time run
-// would have logged it (hexfsw's times on its monotonic clock, fsw_clock.json) and as a
-// real flight (hexfsw's logs and hexgs's mocap.csv).
+// file and line, no file left behind), a failed write (the file and the reason, no file
+// left behind), an output that would replace a log, negative spans, and the run
+// directories the independent reader checks next (mcap_check_realtime,
+// mcap_check_real_flight): the run as a real-time run would have logged it (hexfsw's
+// times on its monotonic clock, fsw_clock.json) and as a real flight (hexfsw's logs and
+// hexgs's mocap.csv).
 #include "sim/app/mcap_export.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -192,6 +198,97 @@ TEST(McapExport, CorruptedCsvNamesFileAndLine) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("events.log:3: not a line"), std::string::npos) << e.what();
+  }
+  ExpectNothingWritten(dir);
+}
+
+// Limits the size of the files this process writes to `bytes` (a full disk, as a
+// writer sees it) for its lifetime; writes past it fail with EFBIG.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    previous_signal_ = std::signal(SIGXFSZ, SIG_IGN);
+    ::getrlimit(RLIMIT_FSIZE, &previous_);
+    rlimit limit = previous_;
+    limit.rlim_cur = bytes;
+    EXPECT_EQ(::setrlimit(RLIMIT_FSIZE, &limit), 0);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &previous_);
+    std::signal(SIGXFSZ, previous_signal_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+
+ private:
+  rlimit previous_{};
+  void (*previous_signal_)(int) = nullptr;
+};
+
+TEST(McapExport, WriteFailureNamesTheFileAndLeavesNothing) {
+  const std::string dir = ScratchDir("mcap_export") + "/write_failure";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = dir + "/flight.mcap";
+  std::string message;
+  {
+    // GIVEN room for 64 kB of the export's 0.4 MB
+    FileSizeLimit limit(64u << 10);
+    // WHEN the run is exported
+    try {
+      ExportRunToMcap(kRunDir, out, McapExportParams{});
+    } catch (const InputError& e) {
+      message = std::string("bad input: ") + e.what();
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+  }
+  // THEN the error names the output and the system's reason, and nothing is left
+  EXPECT_NE(message.find(out + ": "), std::string::npos) << message;
+  EXPECT_NE(message.find(std::strerror(EFBIG)), std::string::npos) << message;
+  ExpectNothingWritten(dir);
+}
+
+TEST(McapExport, NeverReplacesALogItReads) {
+  const std::string dir = CopyRun(ScratchDir("mcap_export") + "/out_is_input", kSimFiles);
+  const std::string truth = ReadBytes(dir + "/truth.csv");
+  // GIVEN an output path that is the run's truth.csv
+  // WHEN exporting THEN bad input naming it, and truth.csv is as it was
+  try {
+    ExportRunToMcap(dir, dir + "/truth.csv", McapExportParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truth.csv, a file the export reads"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(ReadBytes(dir + "/truth.csv"), truth);
+  // GIVEN an output path that is a folder WHEN exporting THEN bad input naming it
+  fs::create_directories(dir + "/sub");
+  try {
+    ExportRunToMcap(dir, dir + "/sub", McapExportParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sub: it is a folder"), std::string::npos) << e.what();
+  }
+  ExpectNothingWritten(dir);
+}
+
+TEST(McapExport, RejectsNegativeSpans) {
+  const std::string dir = ScratchDir("mcap_export") + "/negative_span";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // GIVEN a reference window or a trail reaching back a negative time
+  for (const char* name : {"reference_window_s", "trail_length_s"}) {
+    McapExportParams params;
+    (std::string(name) == "reference_window_s" ? params.reference_window_s
+                                               : params.trail_length_s) = -1.0;
+    // WHEN exporting THEN the parameter is named and nothing is written
+    try {
+      ExportRunToMcap(kRunDir, dir + "/flight.mcap", params);
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
   }
   ExpectNothingWritten(dir);
 }
