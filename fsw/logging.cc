@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/log_text.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -250,7 +251,8 @@ void RunLog::Event(double t_s, EventLevel level, const std::string& source,
                    const std::string& message) {
   char stamp[32];
   std::snprintf(stamp, sizeof(stamp), "%.6f", t_s);
-  const std::string line = std::string(stamp) + " " + LevelName(level) + " " + source + ": " + message + "\n";
+  const std::string line =
+      std::string(stamp) + " " + LevelName(level) + " " + wire::OneLine(source) + ": " + wire::OneLine(message) + "\n";
   const bool echo = echo_ && static_cast<int>(level) >= static_cast<int>(echo_level_);
   if (!Skip(&events_)) {
     Check(&events_,

@@ -19,6 +19,7 @@
 #include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
 #include "bridge/wire/gs_signing.h"
+#include "bridge/wire/log_text.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/socket.h"
@@ -52,7 +53,7 @@ class EventLog {
   }
   ~EventLog() { std::fclose(out_); }
   void Write(double t_s, const char* level, const std::string& message) {
-    std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, message.c_str());
+    std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, wire::OneLine(message).c_str());
     std::fflush(out_);
   }
 

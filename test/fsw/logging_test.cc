@@ -82,6 +82,7 @@ TEST(LoggingTest, RowsHaveOneValuePerColumn) {
     cam.status = "fused";
     log.Camera(cam);
     log.Event(1.25, EventLevel::kWarn, "test", "a warning");
+    log.Event(1.5, EventLevel::kError, "test", "what(): line one\nline two");
   }
   const auto estimate = Lines(dir + "/estimate.csv");
   ASSERT_EQ(estimate.size(), 2u);
@@ -97,8 +98,10 @@ TEST(LoggingTest, RowsHaveOneValuePerColumn) {
   EXPECT_EQ(camera[1].substr(0, 12), "1.250000,12,");
   EXPECT_NE(camera[1].find(",fused"), std::string::npos);
   const auto events = Lines(dir + "/events.log");
-  ASSERT_EQ(events.size(), 1u);
+  ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[0], "1.250000 WARN test: a warning");
+  // A message with a newline stays one line.
+  EXPECT_EQ(events[1], "1.500000 ERROR test: what(): line one\\x0Aline two");
 }
 
 TEST(LoggingTest, FlushedWithinOnePeriodOfVehicleTime) {
