@@ -168,12 +168,13 @@ void Hexgs::PrintStatus(double t_s, const char* prefix) {
   const double dt = std::max(1e-9, t_s - last_status_s_);
   std::fprintf(stderr,
                "hexgs%s: t=%.1f link=%s reconnects=%llu mocap=%.1f Hz poses=%llu untracked=%llu gaps=%llu "
-               "out_of_order=%llu bad=%llu sent=%llu send_failures=%llu time_sync=%llu triggers=%llu\n",
+               "out_of_order=%llu restarts=%llu resyncs=%llu bad=%llu sent=%llu send_failures=%llu time_sync=%llu triggers=%llu\n",
                prefix, t_s, gs_->connected() ? "up" : "down",
                static_cast<unsigned long long>(gs_->stats().connects > 0 ? gs_->stats().connects - 1 : 0),
                static_cast<double>(r.poses - poses_at_last_status_) / dt, static_cast<unsigned long long>(r.poses),
                static_cast<unsigned long long>(r.untracked), static_cast<unsigned long long>(r.sequence_gaps),
-               static_cast<unsigned long long>(r.out_of_order), static_cast<unsigned long long>(bad_datagrams_),
+               static_cast<unsigned long long>(r.out_of_order), static_cast<unsigned long long>(r.sequence_restarts),
+               static_cast<unsigned long long>(r.source_resyncs), static_cast<unsigned long long>(bad_datagrams_),
                static_cast<unsigned long long>(packets_sent_), static_cast<unsigned long long>(send_failures_),
                static_cast<unsigned long long>(g.time_sync_requests), static_cast<unsigned long long>(g.triggers));
   poses_at_last_status_ = r.poses;

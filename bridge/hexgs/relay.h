@@ -37,10 +37,25 @@ enum class SampleTime {
 groundstation::GroundStationParams HardwareGroundStationParams();
 
 /// Everything the relay is configured with.
+///
+/// Sequence rule: a record whose frame number is at most `sequence_reorder_frames`
+/// behind the newest (or equal to it) is late and dropped; one further behind, or one
+/// after more than `sequence_max_gap_frames` missing frames, means the MoCap bridge restarted its numbering
+/// (or sent one wild number): the record is taken and the numbering restarts from it
+/// (counted in RelayStats::sequence_restarts, never as lost frames). So no single
+/// datagram can make the relay drop the stream for good.
+/// Source-time rule (SampleTime::kSource): a record whose sample time from the current
+/// offset is earlier than its arrival minus latency_s by more than `source_resync_s`
+/// (the MoCap clock was set back, or one earlier record carried a wild time) restarts the
+/// offset from this record (counted in RelayStats::source_resyncs); a sequence restart
+/// restarts the offset too.
 struct RelayParams {
   AxisMappingParams mapping;
   SampleTime sample_time = SampleTime::kReceive;
   double latency_s = 0.0;  ///< MoCap latency (exposure to datagram) subtracted from sample times [s]
+  uint64_t sequence_reorder_frames = 100;   ///< how far behind the newest a record is late [frames]
+  uint64_t sequence_max_gap_frames = 10000; ///< most missing frames counted as lost, not a restart [frames]
+  double source_resync_s = 1.0;             ///< kSource: transit beyond the fastest that restarts the offset [s]
   groundstation::GroundStationParams ground_station = HardwareGroundStationParams();
 };
 
@@ -65,6 +80,9 @@ void VisitParams(V& v, RelayParams& p) {
              schema::Choices<SampleTime>{{"receive", SampleTime::kReceive},
                                          {"source", SampleTime::kSource}});
     v.Num("latency_s", p.latency_s, 0, 1);
+    v.Int("reorder_window_frames", p.sequence_reorder_frames, 0, 1LL << 40);
+    v.Int("max_gap_frames", p.sequence_max_gap_frames, 1, 1LL << 40);
+    v.Num("source_resync_s", p.source_resync_s, 0.001, 3600);
   });
   v.Section("ground_station", [&] {
     groundstation::VisitParams(v, p.ground_station);
@@ -77,21 +95,23 @@ struct RelayStats {
   uint64_t poses = 0;          ///< tracked poses passed to the Ground Station stage
   uint64_t untracked = 0;      ///< LOST records (body not seen)
   uint64_t sequence_gaps = 0;  ///< MoCap frames missing from the stream (sequence jumps)
-  uint64_t out_of_order = 0;   ///< records not later than the previous one, discarded
+  uint64_t out_of_order = 0;   ///< late records (sequence or sample time), discarded
+  uint64_t sequence_restarts = 0;  ///< numbering restarts (see RelayParams), record taken
+  uint64_t source_resyncs = 0;     ///< source-time offset restarts (see RelayParams), record taken
 };
 
 /// The relay. Not thread-safe; times must not decrease (except as described for OnPose).
 class Relay {
  public:
   /// Throws hexsim::InputError naming the field for a bad mapping, a negative
-  /// latency or bad Ground Station parameters.
+  /// latency, a zero max gap, a non-positive resync time or bad Ground Station parameters.
   explicit Relay(const RelayParams& params = {});
 
   /// Takes a MoCap record that arrived at relay time `t_receive_s`. A tracked pose
   /// becomes a CortexSample at its sample time (see SampleTime) for the Ground Station
-  /// stage; an untracked one only lets time pass. A record whose sample time is not
-  /// later than the previous one's is counted and discarded. Returns the sample fed to
-  /// the stage, or nullptr.
+  /// stage; an untracked one only lets time pass. A late record (the sequence rule of
+  /// RelayParams) or one whose sample time is not later than the previous one's is
+  /// counted and discarded. Returns the sample fed to the stage, or nullptr.
   const groundstation::CortexSample* OnPose(const MocapPose& pose, double t_receive_s);
 
   /// Bytes the vehicle sent, read at relay time `t_s` (see GroundStation::OnVehicleBytes).

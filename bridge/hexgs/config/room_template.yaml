@@ -15,6 +15,13 @@ mocap:
   # source: keep the MoCap frame times, offset by the smallest transit seen.
   sample_time: receive
   latency_s: 0.0          # MoCap exposure-to-datagram latency [s] (Cortex/Motive report it)
+  # Frame numbers: a frame up to reorder_window_frames behind the newest is late and
+  # dropped; one further behind or after more than max_gap_frames missing frames restarts the numbering
+  # (the MoCap bridge was restarted). source: a frame whose time puts it more than
+  # source_resync_s before its arrival restarts the clock offset.
+  reorder_window_frames: 100
+  max_gap_frames: 10000
+  source_resync_s: 1.0
 
 ground_station:           # the emulator's Ground Station stage; keys as in a scenario
   mode: push              # push (rate_hz) | trigger (answer hexfsw's camera triggers)

@@ -38,6 +38,9 @@ mocap:
   ned_origin_m: [1, 2, 3]
   sample_time: source
   latency_s: 0.004
+  reorder_window_frames: 50
+  max_gap_frames: 500
+  source_resync_s: 0.5
 ground_station:
   mode: trigger
   sampling: {rate_hz: 25}
@@ -52,6 +55,9 @@ ground_station:
   EXPECT_EQ(p.mapping.ned_origin_m, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(p.sample_time, SampleTime::kSource);
   EXPECT_EQ(p.latency_s, 0.004);
+  EXPECT_EQ(p.sequence_reorder_frames, 50u);
+  EXPECT_EQ(p.sequence_max_gap_frames, 500u);
+  EXPECT_EQ(p.source_resync_s, 0.5);
   EXPECT_EQ(p.ground_station.mode, groundstation::GroundStationMode::kTrigger);
   EXPECT_EQ(p.ground_station.sampling.rate_hz, 25.0);
   EXPECT_EQ(p.ground_station.link.downlink.mean_s, 0.19);

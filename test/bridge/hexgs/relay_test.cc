@@ -224,6 +224,95 @@ TEST(RelayTest, CountsGapsUntrackedAndOutOfOrderRecords) {
   EXPECT_EQ(relay.stats().out_of_order, 2u);
 }
 
+TEST(RelayTest, OneHugeSequenceNumberCostsOneRestartNotTheStream) {
+  // GIVEN a stream at frame 100
+  Relay relay;
+  ASSERT_NE(relay.OnPose(PoseAt(100, 0.0), 1.000), nullptr);
+  // WHEN one datagram carries a sequence number near 2^64
+  EXPECT_NE(relay.OnPose(PoseAt(UINT64_MAX - 3, 0.0), 1.005), nullptr);
+  // THEN the stream's next frames are taken again (a restart each way); no frames are
+  // counted lost across a restart
+  EXPECT_NE(relay.OnPose(PoseAt(102, 0.0), 1.010), nullptr);
+  EXPECT_NE(relay.OnPose(PoseAt(104, 0.0), 1.015), nullptr);
+  EXPECT_EQ(relay.stats().poses, 4u);
+  EXPECT_EQ(relay.stats().sequence_restarts, 2u);
+  EXPECT_EQ(relay.stats().sequence_gaps, 1u);  // frame 103
+  EXPECT_EQ(relay.stats().out_of_order, 0u);
+}
+
+TEST(RelayTest, TheMocapBridgeRestartingItsNumberingIsFollowed) {
+  // GIVEN a stream far into its numbering, with the source clock
+  RelayParams params;
+  params.sample_time = SampleTime::kSource;
+  Relay relay(params);
+  for (uint64_t k = 0; k < 5; ++k) ASSERT_NE(relay.OnPose(PoseAt(50000 + k, 250.0 + 0.005 * k), 1.0 + 0.005 * k), nullptr);
+  // WHEN the bridge restarts: numbering and clock from 0
+  const groundstation::CortexSample* first = relay.OnPose(PoseAt(0, 0.0), 1.100);
+  // THEN the first record after it is used at its arrival, and the stream goes on
+  ASSERT_NE(first, nullptr);
+  EXPECT_NEAR(first->t_s, 1.100, 1e-9);
+  const groundstation::CortexSample* next = relay.OnPose(PoseAt(1, 0.005), 1.105);
+  ASSERT_NE(next, nullptr);
+  EXPECT_NEAR(next->t_s, 1.105, 1e-9);
+  EXPECT_EQ(relay.stats().sequence_restarts, 1u);
+  EXPECT_EQ(relay.stats().out_of_order, 0u);
+  EXPECT_EQ(relay.stats().poses, 7u);
+}
+
+TEST(RelayTest, LateFramesWithinTheReorderWindowAreDroppedAndCounted) {
+  RelayParams params;
+  params.sequence_reorder_frames = 10;
+  Relay relay(params);
+  ASSERT_NE(relay.OnPose(PoseAt(100, 0.0), 1.000), nullptr);
+  EXPECT_EQ(relay.OnPose(PoseAt(90, 0.0), 1.001), nullptr);   // 10 behind: late
+  EXPECT_NE(relay.OnPose(PoseAt(89, 0.0), 1.002), nullptr);   // 11 behind: a restart
+  EXPECT_EQ(relay.stats().out_of_order, 1u);
+  EXPECT_EQ(relay.stats().sequence_restarts, 1u);
+}
+
+TEST(RelayTest, AForwardJumpWithinTheGapLimitCountsLostFrames) {
+  RelayParams params;
+  params.sequence_max_gap_frames = 1000;
+  Relay relay(params);
+  ASSERT_NE(relay.OnPose(PoseAt(1, 0.0), 1.000), nullptr);
+  ASSERT_NE(relay.OnPose(PoseAt(1002, 0.0), 1.005), nullptr);  // 1000 lost: a gap
+  ASSERT_NE(relay.OnPose(PoseAt(3004, 0.0), 1.010), nullptr);  // 2001 lost: a restart
+  EXPECT_EQ(relay.stats().sequence_gaps, 1000u);
+  EXPECT_EQ(relay.stats().sequence_restarts, 1u);
+}
+
+TEST(RelayTest, OneHugeSourceTimeCostsOneResyncNotTheStream) {
+  // GIVEN the source clock; WHEN one record carries a time 1e9 s ahead
+  RelayParams params;
+  params.sample_time = SampleTime::kSource;
+  Relay relay(params);
+  ASSERT_NE(relay.OnPose(PoseAt(1, 10.000), 1.000), nullptr);
+  ASSERT_NE(relay.OnPose(PoseAt(2, 1e9), 1.005), nullptr);
+  // THEN the next records are still used, at their arrival times
+  const groundstation::CortexSample* s = relay.OnPose(PoseAt(3, 10.010), 1.010);
+  ASSERT_NE(s, nullptr);
+  EXPECT_NEAR(s->t_s, 1.010, 1e-9);
+  ASSERT_NE(relay.OnPose(PoseAt(4, 10.015), 1.015), nullptr);
+  EXPECT_EQ(relay.stats().source_resyncs, 1u);
+  EXPECT_EQ(relay.stats().out_of_order, 0u);
+}
+
+TEST(RelayTest, AHugeSourceTimeNeverPutsASampleAfterItsArrival) {
+  // GIVEN the source clock; WHEN a record's time is so large that the offset rounds
+  // (ulp 2 s at 1e16 s)
+  RelayParams params;
+  params.sample_time = SampleTime::kSource;
+  Relay relay(params);
+  ASSERT_NE(relay.OnPose(PoseAt(1, 5.0), 1.000), nullptr);
+  const groundstation::CortexSample* wild = relay.OnPose(PoseAt(2, 9.887e15), 1.001);
+  // THEN its sample time is at most its arrival, and the next frames are taken at once
+  ASSERT_NE(wild, nullptr);
+  EXPECT_LE(wild->t_s, 1.001);
+  EXPECT_NE(relay.OnPose(PoseAt(3, 5.010), 1.010), nullptr);
+  EXPECT_NE(relay.OnPose(PoseAt(4, 5.015), 1.015), nullptr);
+  EXPECT_EQ(relay.stats().out_of_order, 0u);
+}
+
 TEST(RelayTest, RejectsNegativeLatency) {
   RelayParams params;
   params.latency_s = -0.1;
