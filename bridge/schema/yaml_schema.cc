@@ -423,10 +423,25 @@ void YamlReader::BeginKeyedElement(const std::string& name) {
   if (!element.IsMap()) throw ErrorAt(element, path, "expected a mapping, got " + Describe(element));
 }
 
+void YamlReader::CheckPlainKeys(const YAML::Node& node, const std::string& path) const {
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) CheckPlainKeys(node[i], path + "." + std::to_string(i));
+  } else if (node.IsMap()) {
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        throw ErrorAt(kv.first, Join(path, "?"), "a key must be a plain name, got " + Describe(kv.first));
+      }
+      CheckPlainKeys(kv.second, Join(path, kv.first.Scalar()));
+    }
+  }
+}
+
 void YamlReader::Raw(const char* key, YAML::Node& value) {
   const YAML::Node node = Value(key);
   if (!node) return;
   if (!node.IsMap()) throw ErrorAt(node, PathOf(key), "expected a mapping, got " + Describe(node));
+  // Whoever reads the copy later cannot say where a bad key was: check them here.
+  CheckPlainKeys(node, PathOf(key));
   value = YAML::Clone(node);
 }
 

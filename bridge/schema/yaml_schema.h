@@ -142,7 +142,8 @@ class YamlReader {
     }
     EndMap();
   }
-  /// Extension: any YAML value, taken as it is (a copy); must be a mapping if present.
+  /// Extension: any YAML value, taken as it is (a copy); must be a mapping if present,
+  /// and every key in it, at any depth, a plain name (else InputError at that key).
   void Raw(const char* key, YAML::Node& value);
   /// Extension: a section that may instead be the word `none`. A mapping sets `present`
   /// and is read by body() as Section; `none` clears `present`; an absent key keeps it
@@ -193,6 +194,7 @@ class YamlReader {
   void ReadRowAt(const char* key, double* out, size_t n, double lo, double hi);
 
   YAML::Node Value(const std::string& key);
+  void CheckPlainKeys(const YAML::Node& node, const std::string& path) const;
   void CheckIsMap(const MapContext& context) const;
   double ToDouble(const YAML::Node& node, const std::string& path) const;
   void CheckRange(const YAML::Node& node, const std::string& path, double value, double lo,

@@ -60,7 +60,8 @@ void BoundsField(const YAML::Node& node, const std::string& origin, const std::s
 void OnlyFields(const YAML::Node& law, const std::string& origin, const std::string& key,
                 const std::vector<std::string>& allowed) {
   for (const auto& field : law) {
-    const std::string name = field.first.as<std::string>("");
+    if (!field.first.IsScalar()) throw DispersionError(origin, key, "a field name must be a plain name");
+    const std::string name = field.first.Scalar();
     bool known = false;
     for (const std::string& a : allowed) known = known || a == name;
     if (!known) throw DispersionError(origin, key, "unknown field '" + name + "'");
@@ -230,7 +231,10 @@ std::vector<Dispersion> ReadDispersions(const YAML::Node& node, const std::strin
   if (!node.IsDefined() || node.IsNull()) return out;
   if (!node.IsMap()) throw InputError(OriginOf(file, node) + ": dispersions must map key paths to laws");
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>("");
+    if (!entry.first.IsScalar()) {
+      throw InputError(OriginOf(file, entry.first) + ": key 'dispersions.?': a key must be a plain name (a key path)");
+    }
+    const std::string key = entry.first.Scalar();
     out.push_back(ReadOne(key, entry.second, OriginOf(file, entry.first)));
   }
   return out;

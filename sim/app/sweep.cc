@@ -123,7 +123,8 @@ std::vector<SweepPoint> MakePoints(const SweepFields& spec, const YamlReader& re
   if (spec.grid.IsMap() && spec.grid.size() > 0) {
     std::vector<std::pair<std::string, std::vector<std::string>>> axes;
     for (const auto& axis : spec.grid) {
-      const std::string key = axis.first.as<std::string>("");
+      if (!axis.first.IsScalar()) throw reader.ErrorFor("grid", "a key must be a plain name (a key path)");
+      const std::string key = axis.first.Scalar();
       if (!axis.second.IsSequence() || axis.second.size() == 0) {
         throw reader.ErrorFor("grid", "'" + key + "' must be a non-empty list of values");
       }
@@ -152,12 +153,18 @@ std::vector<SweepPoint> MakePoints(const SweepFields& spec, const YamlReader& re
   } else if (spec.points.IsMap() && spec.points.size() > 0) {
     for (const auto& entry : spec.points) {
       SweepPoint point;
-      point.name = entry.first.as<std::string>("");
+      if (!entry.first.IsScalar()) throw reader.ErrorFor("points", "a point name must be a plain name");
+      point.name = entry.first.Scalar();
       if (!IsSafeName(point.name) || point.name.find('.') != std::string::npos) {
         throw reader.ErrorFor("points", "'" + point.name + "' is not a point name (letters, digits, _ -)");
       }
       if (!entry.second.IsMap()) throw reader.ErrorFor("points", "'" + point.name + "' must map key paths to values");
-      for (const auto& kv : entry.second) point.set.emplace_back(kv.first.as<std::string>(""), FlowText(kv.second));
+      for (const auto& kv : entry.second) {
+        if (!kv.first.IsScalar()) {
+          throw reader.ErrorFor("points", "'" + point.name + "': a key must be a plain name (a key path)");
+        }
+        point.set.emplace_back(kv.first.Scalar(), FlowText(kv.second));
+      }
       points.push_back(point);
     }
   } else {

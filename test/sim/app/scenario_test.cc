@@ -341,5 +341,18 @@ TEST(ScenarioTest, NonScalarKeyIsAnErrorNotACrash) {
   EXPECT_NE(e.find("plain name"), std::string::npos) << e;
 }
 
+TEST(ScenarioTest, NonScalarKeyAnywhereNamesFileLineAndKey) {
+  // Alone, nested in a section, and inside the fsw overrides (passed on to hexfsw, which
+  // could only name its own merged file).
+  const std::string alone = LoadError("? [a, b]\n: 1\n");
+  EXPECT_NE(alone.find(".yaml:1: key 'name': is required"), std::string::npos) << alone;
+  const std::string nested = LoadError("name: x\nduration_s: 5\nrc:\n  ? {a: 1}\n  : 2\n");
+  EXPECT_NE(nested.find(".yaml:4: key 'rc.?': a key must be a plain name, got a mapping"), std::string::npos)
+      << nested;
+  const std::string fsw = LoadError("name: x\nduration_s: 5\nfsw:\n  flight:\n    ? [a, b]\n    : 1\n");
+  EXPECT_NE(fsw.find(".yaml:5: key 'fsw.flight.?': a key must be a plain name, got a list"), std::string::npos)
+      << fsw;
+}
+
 }  // namespace
 }  // namespace hexsim::app
