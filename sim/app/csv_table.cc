@@ -1,5 +1,6 @@
 #include "sim/app/csv_table.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
@@ -46,6 +47,12 @@ CsvTable CsvTable::Read(const std::string& path) {
       throw InputError(path + ": file is empty (no header line)");
     }
     names = SplitCells(header);
+    for (size_t c = 0; c < names.size(); ++c) {
+      if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(c), names[c]) !=
+          names.begin() + static_cast<std::ptrdiff_t>(c)) {
+        throw InputError(path + ":1: column '" + names[c] + "' appears twice");
+      }
+    }
     numeric.assign(names.size(), true);
     std::string line;
     int line_no = 1;

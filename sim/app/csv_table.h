@@ -13,7 +13,8 @@ class CsvTable {
   /// Reads `path`. A column whose cells are all numbers is numeric; any other (for
   /// example a `mode` column) is kept as text. A truncated last line (a run that was killed) is dropped and
   /// reported by truncated_last_line(). Throws InputError naming the file when it is
-  /// missing, empty, or a row has the wrong number of cells (with its line number).
+  /// missing, empty, a column name appears twice, or a row has the wrong number of
+  /// cells (with its line number).
   static CsvTable Read(const std::string& path);
 
   /// True when the table has a column named `name`.

@@ -41,6 +41,16 @@ TEST(CsvTableTest, BadRowNamesLine) {
   EXPECT_THROW(CsvTable::Read("/nonexistent.csv"), InputError);
 }
 
+TEST(CsvTableTest, RepeatedColumnNameNamesTheColumn) {
+  // Two columns of one name would share one vector of twice the rows.
+  try {
+    CsvTable::Read(Write("d.csv", "t_s,x,x\n0,1,2\n1,3,4\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("d.csv:1: column 'x' appears twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST(InterpolateTest, LinearAndClamped) {
   const std::vector<double> x{0, 1, 2}, y{0, 10, 40};
   size_t hint = 0;
