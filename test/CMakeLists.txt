@@ -1,5 +1,13 @@
 # Tests mirror the source tree: test/X/y_test.cc tests X/y.cc.
 
+# Wall-clock waits in the test rigs are stretched by this factor in the sanitized
+# builds (their binaries run several times slower); simulated time is never scaled.
+if(HEXSIM_SANITIZE OR HEXSIM_TSAN)
+  set(HEXSIM_TIMEOUT_SCALE 4)
+else()
+  set(HEXSIM_TIMEOUT_SCALE 1)
+endif()
+
 # hexsim_gtest(NAME SOURCES... LIBS lib... [LABELS label...])
 # Builds one GoogleTest executable and registers each of its tests with CTest.
 function(hexsim_gtest name)
@@ -10,6 +18,9 @@ function(hexsim_gtest name)
   target_compile_definitions(${name} PRIVATE
     HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}"
     HEXSIM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  if(HEXSIM_TIMEOUT_SCALE GREATER 1)
+    target_compile_definitions(${name} PRIVATE HEXSIM_TIMEOUT_SCALE=${HEXSIM_TIMEOUT_SCALE})
+  endif()
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
@@ -58,6 +69,11 @@ add_subdirectory(sim/render)
 add_subdirectory(sim/app)
 add_subdirectory(hil)
 add_subdirectory(cluster)
+add_subdirectory(fuzz)
+
+# The tests of the components that run threads of their own (label tsan), built alone
+# by the tsan preset.
+add_custom_target(tsan_tests DEPENDS app_truth_log_test video_writer_test)
 
 # The include graph of the tree against the table in docs/architecture.md.
 hexsim_gtest(include_graph_test SOURCES include_graph_test.cc LIBS)

@@ -70,12 +70,14 @@ void PacketDecoder::Process(std::vector<Packet>* out, size_t* appended) {
     size_t consumed = 0;
     const DecodeStatus status = Decode(buffer_.data(), total, limits_, &packet, &consumed);
     if (status == DecodeStatus::kBadCrc) {
-      // A packet cut short shows as a CRC failure with the next header inside it.
+      // A packet cut short shows as a CRC failure with the next header inside it. Only
+      // the failed packet's bytes decide (a magic too near its end for a whole header
+      // counts), so the reason does not depend on how much of the stream has arrived.
       DecodeStatus reason = DecodeStatus::kBadCrc;
       for (size_t j = 1; j + 1 < total; ++j) {
         if (buffer_[j] != kMagic0 || buffer_[j + 1] != kMagic1) continue;
         size_t inner_total = 0;
-        if (j + kHeaderSize > size_ || CheckHeader(buffer_.data() + j, &inner_total) ==
+        if (j + kHeaderSize > total || CheckHeader(buffer_.data() + j, &inner_total) ==
                                            DecodeStatus::kOk) {
           reason = DecodeStatus::kTruncated;
           break;

@@ -11,6 +11,32 @@ namespace hexsim::wire::gs {
 namespace {
 
 constexpr double kUsPerS = 1e6;
+// Times an exchange may carry [us] (about 73,000 years either side of the epoch): any
+// difference of two of them, and of two such differences, fits in an int64.
+constexpr int64_t kMaxAbsTimeUs = int64_t{1} << 61;
+
+bool InRange(int64_t t_us) { return t_us >= -kMaxAbsTimeUs && t_us <= kMaxAbsTimeUs; }
+
+// a - b in seconds, without overflow for any two stamps (exact as before when the
+// difference fits in an int64).
+double SecondsBetween(int64_t a_us, int64_t b_us) {
+  int64_t difference_us = 0;
+  if (!__builtin_sub_overflow(a_us, b_us, &difference_us)) return static_cast<double>(difference_us) / kUsPerS;
+  return (static_cast<double>(a_us) - static_cast<double>(b_us)) / kUsPerS;
+}
+
+// base_us + offset_us rounded, saturated at the int64 range instead of overflowing.
+int64_t AddSaturated(int64_t base_us, double offset_us) {
+  constexpr double kLimit = 9.2233720368547758e18;  // 2^63
+  const double rounded = std::round(offset_us);
+  int64_t sum = 0;
+  if (rounded > -kLimit && rounded < kLimit &&
+      !__builtin_add_overflow(base_us, static_cast<int64_t>(rounded), &sum)) {
+    return sum;
+  }
+  return static_cast<double>(base_us) + offset_us > 0 ? std::numeric_limits<int64_t>::max()
+                                                      : std::numeric_limits<int64_t>::min();
+}
 
 }  // namespace
 
@@ -32,9 +58,16 @@ TimeSyncEstimator::TimeSyncEstimator(const TimeSyncParams& params) : params_(par
 
 // One exchange: consistency checks, then the NTP offset and round trip.
 bool TimeSyncEstimator::AddExchange(const TimeSyncExchange& x) {
+  // Range and order first (the vehicle clock never goes back: replies are taken in the
+  // order they arrive), so that the differences below cannot overflow.
+  if (!InRange(x.t1_vehicle_us) || !InRange(x.t2_gs_us) || !InRange(x.t3_gs_us) || !InRange(x.t4_vehicle_us) ||
+      x.t4_vehicle_us < x.t1_vehicle_us || x.t3_gs_us < x.t2_gs_us ||
+      (have_t0_ && x.t4_vehicle_us < estimate_.t_ref_vehicle_us)) {
+    ++rejected_;
+    return false;
+  }
   const int64_t round_trip_us = (x.t4_vehicle_us - x.t1_vehicle_us) - (x.t3_gs_us - x.t2_gs_us);
-  if (x.t4_vehicle_us < x.t1_vehicle_us || x.t3_gs_us < x.t2_gs_us || round_trip_us < 0 ||
-      static_cast<double>(round_trip_us) > params_.max_round_trip_s * kUsPerS) {
+  if (round_trip_us < 0 || static_cast<double>(round_trip_us) > params_.max_round_trip_s * kUsPerS) {
     ++rejected_;
     return false;
   }
@@ -81,6 +114,15 @@ bool TimeSyncEstimator::AddExchange(const TimeSyncExchange& x) {
   if (window_.size() >= params_.min_exchanges) restarted_ = false;
   estimate_.t_ref_vehicle_us = x.t4_vehicle_us;
   Refit();
+  if (!(std::isfinite(a_) && std::isfinite(b_) && std::isfinite(caa_) && std::isfinite(cbb_))) {
+    // Exchanges so far apart (or offsets so large) that the fit leaves double range:
+    // start again from this exchange, as after a clock step.
+    window_.erase(window_.begin(), window_.end() - 1);
+    a_ = b_ = caa_ = cab_ = cbb_ = 0.0;
+    restarted_ = true;
+    ++clock_steps_;
+    Refit();
+  }
   return true;
 }
 
@@ -176,27 +218,27 @@ void TimeSyncEstimator::Refit() {
 
 double TimeSyncEstimator::OffsetAt(int64_t t_vehicle_us) const {
   if (!valid()) return 0.0;
-  const double x = static_cast<double>(t_vehicle_us - t0_us_) / kUsPerS - t_ref_s_;
+  const double x = SecondsBetween(t_vehicle_us, t0_us_) - t_ref_s_;
   return a_ + b_ * x;
 }
 
 double TimeSyncEstimator::OffsetStdAt(int64_t t_vehicle_us) const {
   if (!valid()) return std::numeric_limits<double>::infinity();
-  const double x = static_cast<double>(t_vehicle_us - t0_us_) / kUsPerS - t_ref_s_;
+  const double x = SecondsBetween(t_vehicle_us, t0_us_) - t_ref_s_;
   return std::sqrt(std::max(0.0, caa_ + 2.0 * x * cab_ + x * x * cbb_));
 }
 
 // gs = t + a + b (t - t_ref) in relative seconds, solved for t.
 int64_t TimeSyncEstimator::GsToVehicleUs(int64_t stamp_gs_us) const {
   if (!valid()) return stamp_gs_us;
-  const double g = static_cast<double>(stamp_gs_us - t0_us_) / kUsPerS;
+  const double g = SecondsBetween(stamp_gs_us, t0_us_);
   const double t = (g - a_ + b_ * t_ref_s_) / (1.0 + b_);
-  return t0_us_ + static_cast<int64_t>(std::llround(t * kUsPerS));
+  return AddSaturated(t0_us_, t * kUsPerS);
 }
 
 int64_t TimeSyncEstimator::VehicleToGsUs(int64_t t_vehicle_us) const {
   if (!valid()) return t_vehicle_us;
-  return t_vehicle_us + static_cast<int64_t>(std::llround(OffsetAt(t_vehicle_us) * kUsPerS));
+  return AddSaturated(t_vehicle_us, OffsetAt(t_vehicle_us) * kUsPerS);
 }
 
 }  // namespace hexsim::wire::gs

@@ -80,7 +80,8 @@ class TimeSyncEstimator {
   explicit TimeSyncEstimator(const TimeSyncParams& params = {});
 
   /// Adds one exchange and refits. Returns false (and counts it in rejected())
-  /// when it is inconsistent: t4 < t1, t3 < t2, a negative round trip, or one longer
+  /// when it is inconsistent: a time outside +-2^61 us, t4 < t1, t3 < t2, t4 earlier
+  /// than the previous accepted exchange's t4, a negative round trip, or one longer
   /// than max_round_trip_s.
   bool AddExchange(const TimeSyncExchange& exchange);
 
