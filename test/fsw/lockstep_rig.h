@@ -27,16 +27,12 @@
 #include "sim/app/child_process.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::fsw::testing {
 
 namespace mk = wire::mk;
 
-// HEXSIM_TIMEOUT_SCALE (test/CMakeLists.txt) stretches the wall-clock waits of the
-// sanitized builds, whose hexfsw runs several times slower; the release build keeps 1.
-#ifndef HEXSIM_TIMEOUT_SCALE
-#define HEXSIM_TIMEOUT_SCALE 1
-#endif
 inline constexpr int kAnswerTimeoutMs = 10000 * HEXSIM_TIMEOUT_SCALE;  // wall clock; generous for a loaded machine
 
 /// Returns the whole file at `path` ("" when missing).

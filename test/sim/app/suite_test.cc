@@ -21,6 +21,7 @@
 #include "sim/app/child_process.h"
 #include "test/sim/app/scratch_files.h"
 #include "bridge/wire/check.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
@@ -354,7 +355,7 @@ SuiteRun RunHexsimTest(const std::string& tag, const std::vector<std::string>& a
   argv.insert(argv.end(), args.begin(), args.end());
   ChildProcess process(argv, out, err);
   ChildExit exit;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120 * HEXSIM_TIMEOUT_SCALE);
   while (!process.Poll(&exit) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -19,6 +19,7 @@
 #include "sim/app/child_process.h"
 #include "test/sim/app/scratch_files.h"
 #include "sim/app/scenario.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
@@ -278,7 +279,7 @@ Command Hexsim(const std::string& tag, const std::vector<std::string>& args, int
   argv.insert(argv.end(), args.begin(), args.end());
   ChildProcess process(argv, out, err);
   ChildExit exit;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(180 * HEXSIM_TIMEOUT_SCALE);
   while (!process.Poll(&exit) && std::chrono::steady_clock::now() < deadline) {
     if (kill_after_records > 0) {
       int records = 0;

@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
@@ -101,7 +102,7 @@ TEST(TruthLogTest, FlushedRowsReachTheFileWithoutAClose) {
   TakeRows(&log, &rng, 300);
   EXPECT_EQ(Lines(ReadAll(path)), 0u) << "nothing handed over yet, nothing written";
   log.Flush();
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5 * HEXSIM_TIMEOUT_SCALE);
   while (Lines(ReadAll(path)) < 301 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
