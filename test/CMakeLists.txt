@@ -71,8 +71,8 @@ add_subdirectory(hil)
 add_subdirectory(cluster)
 add_subdirectory(fuzz)
 
-# The tests of the components that run threads of their own (label tsan), built alone
-# by the tsan preset.
+# The tests of the components that run threads of their own, built alone and run by
+# the tsan preset (CMakePresets.json selects them by name).
 add_custom_target(tsan_tests DEPENDS app_truth_log_test video_writer_test)
 
 # The include graph of the tree against the table in docs/architecture.md.

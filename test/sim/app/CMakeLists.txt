@@ -1,6 +1,7 @@
 hexsim_gtest(app_metrics_test SOURCES metrics_test.cc csv_table_test.cc LIBS hexsim_app)
-# truth_log and video_writer run threads: the tsan preset runs their tests (label tsan).
-hexsim_gtest(app_truth_log_test SOURCES truth_log_test.cc LIBS hexsim_app LABELS unit tsan)
+# truth_log and video_writer run threads: the tsan preset runs their tests
+# (CMakePresets.json, by test name; target tsan_tests).
+hexsim_gtest(app_truth_log_test SOURCES truth_log_test.cc LIBS hexsim_app)
 hexsim_gtest(app_child_process_test SOURCES child_process_test.cc LIBS hexsim_app)
 hexsim_gtest(app_wall_clock_test SOURCES wall_clock_test.cc LIBS hexsim_app)
 

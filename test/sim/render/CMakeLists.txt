@@ -5,5 +5,5 @@ hexsim_gtest(osmesa_context_test SOURCES osmesa_context_test.cc lsan_suppression
 hexsim_gtest(png_writer_test SOURCES png_writer_test.cc LIBS hexsim_render)
 hexsim_gtest(renderer_test SOURCES renderer_test.cc lsan_suppressions.cc LIBS hexsim_render hexsim_groundstation)
 hexsim_gtest(run_log_test SOURCES run_log_test.cc LIBS hexsim_render)
-hexsim_gtest(video_writer_test SOURCES video_writer_test.cc LIBS hexsim_render LABELS unit tsan)
+hexsim_gtest(video_writer_test SOURCES video_writer_test.cc LIBS hexsim_render)
 hexsim_gtest(recording_test SOURCES recording_test.cc lsan_suppressions.cc LIBS hexsim_render)
