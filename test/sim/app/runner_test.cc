@@ -33,6 +33,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
 #include "sim/model_params.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
@@ -98,7 +99,7 @@ struct HexsimRun {
   // Waits up to `timeout_s` for the process to end; returns false if it did not.
   bool Wait(double timeout_s) {
     const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s * HEXSIM_TIMEOUT_SCALE);
     while (std::chrono::steady_clock::now() < deadline) {
       if (process->Poll(&exit)) return finished = true;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -198,7 +199,7 @@ bool Gone(pid_t pid, double timeout_s) {
 // simulated second), up to `timeout_s`.
 bool WaitForTruthRows(const std::string& run_dir, size_t rows, double timeout_s) {
   const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s * HEXSIM_TIMEOUT_SCALE);
   while (std::chrono::steady_clock::now() < deadline) {
     if (LineCount(run_dir + "/truth.csv") > rows) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
