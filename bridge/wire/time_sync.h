@@ -86,8 +86,9 @@ class TimeSyncEstimator {
 
   /// Adds one exchange and refits. Returns false (and counts it in rejected())
   /// when it is inconsistent: a time beyond +-max_abs_time_us (checked first, so
-  /// t2 = INT64_MIN, t3 = INT64_MAX is refused without overflow), t4 < t1, t3 < t2, a
-  /// negative round trip, or one longer than max_round_trip_s.
+  /// t2 = INT64_MIN, t3 = INT64_MAX is refused without overflow), t4 < t1, t3 < t2, t4
+  /// earlier than the previous accepted exchange's t4, a negative round trip, or one
+  /// longer than max_round_trip_s.
   bool AddExchange(const TimeSyncExchange& exchange);
 
   /// Convenience for the flight software: a reply packet received at `t4_vehicle_us`.

@@ -27,12 +27,13 @@
 #include "sim/app/child_process.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::fsw::testing {
 
 namespace mk = wire::mk;
 
-inline constexpr int kAnswerTimeoutMs = 10000;  // wall clock; generous for a loaded machine
+inline constexpr int kAnswerTimeoutMs = 10000 * HEXSIM_TIMEOUT_SCALE;  // wall clock; generous for a loaded machine
 
 /// Returns the whole file at `path` ("" when missing).
 inline std::string ReadFile(const std::string& path) {
