@@ -107,9 +107,12 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
   LiftoffNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
+  // Armed near the floor by the estimate, and in a slow descent whatever it says (the
+  // estimate is what a slow descent does not trust).
   const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
                         phase_ == Phase::kFailsafeLand) &&
-                       last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m;
+                       (slow_descent_ ||
+                        last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m);
   if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
     const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
     recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
@@ -164,6 +167,28 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
   landing_ = std::make_unique<LandingTrajectory>(start, land);
   Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", step);
   return true;
+}
+
+void FlightManager::StartSlowDescent(double t_s, const EstimatorOutput& estimate,
+                                     const std::string& why, FlightStep* step) {
+  Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
+        why + ", slow descent at " + Format(config_.failsafe.slow_descent_thrust_fraction) +
+            " of the weight until the floor carries the vehicle",
+        step);
+  slow_descent_ = true;
+  slow_hold_ = HoldSample(estimate);
+}
+
+FlightStep FlightManager::SlowDescentStep(double t_s, const EstimatorOutput& estimate) {
+  // Horizontal: the controller holds the point; vertical: the reference follows the
+  // estimate (no vertical error to integrate) and the thrust is set, not controlled.
+  TrajectorySample reference = slow_hold_;
+  reference.p_ned_m[2] = estimate.x[kD];
+  FlightStep out = Fly(t_s, estimate, reference, FlightMode::kFailsafe);
+  const double cos_tilt = std::cos(estimate.x[kPhi]) * std::cos(estimate.x[kTheta]);
+  out.command.thrust_N = config_.failsafe.slow_descent_thrust_fraction * config_.vehicle.mass_kg *
+                         config_.vehicle.g_m_s2 / std::max(cos_tilt, 0.5);
+  return out;
 }
 
 bool FlightManager::CameraInconsistent(const EstimatorOutput& estimate) const {
@@ -272,6 +297,7 @@ void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::s
   last_floor_imu_t_s_ = -1.0;
   recent_floor_push_m_s2_.clear();
   touchdown_.clear();
+  slow_descent_ = false;
   fixes_above_floor_ = 0;
   phase_ = phase;
   phase_t0_s_ = t_s;
@@ -480,6 +506,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     event = step.event;
   }
 
+  // The camera vouches for the estimate's position (a fix fused lately).
+  const bool camera_fresh = camera_age_s <= fs.camera_lost_hold_s;
   FlightStep out;
   switch (phase_) {
     case Phase::kFlying: {
@@ -507,13 +535,18 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       const bool past_touchdown =
           part + 1 == flight_->size() &&
           t_rel - flight_->part_start_s(part) >= (land ? land->touchdown_time_s() : 0.0);
-      if (!touchdown_.empty() || Landed(t_s, estimate, past_touchdown) ||
-          t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
+      // Motors to idle only on evidence that the floor carries the vehicle: its push on
+      // the accelerometers, or the estimate at rest there with the camera to vouch for it.
+      if (!touchdown_.empty() || (camera_fresh && Landed(t_s, estimate, past_touchdown))) {
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
               touchdown_.empty() ? "landed, motors to idle" : touchdown_, &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);
+      } else if (t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
+        StartSlowDescent(t_s, estimate, "landing's time over with no touchdown seen", &step);
+        event = step.event;
+        out = SlowDescentStep(t_s, estimate);
       }
       break;
     }
@@ -524,6 +557,18 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       out = Fly(t_s, estimate, rejoin_->At(t_s - phase_t0_s_), FlightMode::kFailsafe);
       break;
     case Phase::kFailsafeLand: {
+      if (slow_descent_) {
+        out = SlowDescentStep(t_s, estimate);
+        if (!touchdown_.empty() || (camera_fresh && Landed(t_s, estimate, true))) {
+          Enter(Phase::kIdle, FlightMode::kIdle, t_s,
+                "slow descent done, " + (touchdown_.empty() ? "landed, motors to idle" : touchdown_),
+                &step);
+          event = step.event;
+          out = FlightStep{};
+          out.reference = HoldSample(estimate);
+        }
+        break;
+      }
       // The camera back during a landing on dead reckoning can move the estimate metres
       // from the landing's point: once the fixes are fused again, land where the vehicle
       // is instead of flying back there near the floor (once per landing; on dead
@@ -543,14 +588,20 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       }
       const double t_rel = t_s - phase_t0_s_;
       out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
-      if (!touchdown_.empty() || Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||
-          t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
+      // As the plan's landing: idle on the floor's push, or at rest with the camera fresh;
+      // the time out without either is a slow descent, never motors to idle in the air.
+      if (!touchdown_.empty() ||
+          (camera_fresh && Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()))) {
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
               "failsafe landing done" + (touchdown_.empty() ? ", motors to idle" : ", " + touchdown_),
               &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);
+      } else if (t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
+        StartSlowDescent(t_s, estimate, "failsafe landing's time over with no touchdown seen", &step);
+        event = step.event;
+        out = SlowDescentStep(t_s, estimate);
       }
       break;
     }

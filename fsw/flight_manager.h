@@ -91,7 +91,9 @@ class FlightManager {
   /// takeoff, liftoff_accel_samples samples whose mean is liftoff_accel_m_s2 beyond that
   /// average are the liftoff, dated at the sample before them; during a landing,
   /// touchdown_accel_samples samples whose mean is touchdown_accel_m_s2 beyond the
-  /// thrust's are the touchdown: the next Step() sets the motors to idle.
+  /// thrust's are the touchdown: the next Step() sets the motors to idle. The detector is
+  /// armed touchdown_arm_height_m above the floor by the estimate, and in a slow descent
+  /// (a landing's time out with no touchdown seen) whatever the estimate says.
   LiftoffNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
 
  private:
@@ -101,6 +103,13 @@ class FlightManager {
   FlightStep Fly(double t_s, const EstimatorOutput& estimate, const TrajectorySample& reference,
                  FlightMode mode);
   bool Landed(double t_s, const EstimatorOutput& estimate, bool past_touchdown);
+  // The landing's time is out with no touchdown seen: descend level at
+  // failsafe.slow_descent_thrust_fraction of the weight until the floor's push
+  // ("WHY, slow descent until the floor carries the vehicle").
+  void StartSlowDescent(double t_s, const EstimatorOutput& estimate, const std::string& why,
+                        FlightStep* step);
+  // One step of the slow descent: level at its starting point, the thrust fixed.
+  FlightStep SlowDescentStep(double t_s, const EstimatorOutput& estimate);
   // A failsafe landing from `start` ("WHY, failsafe landing"; true), or motors to idle
   // when it is already at the floor ("WHY at the floor, motors to idle"; false).
   bool LandFrom(const TrajectoryStart& start, double t_s, const std::string& why, FlightStep* step);
@@ -153,6 +162,8 @@ class FlightManager {
   bool inconsistent_ = false;      // this hold is for a camera inconsistent with the estimate
   int resumes_ = 0;                // rejoins in this flight
   bool landing_rebased_ = false;   // the failsafe landing started again where the vehicle is
+  bool slow_descent_ = false;      // kFailsafeLand is a slow descent (its time ran out)
+  TrajectorySample slow_hold_;     // the slow descent's horizontal point and heading
 };
 
 }  // namespace hexsim::fsw

@@ -147,6 +147,15 @@ TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {
               HasSubstr("--set flight.liftoff_fixes=-2: key 'flight.liftoff_fixes': value"));
 }
 
+TEST(ConfigTest, ASlowDescentTheTouchdownDetectorCannotSeeIsRejected) {
+  // (1 - 0.98) 9.81 = 0.196 m/s^2 of the floor's push, below touchdown_accel_m_s2 (0.3)
+  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_thrust_fraction: 0.98\n"),
+              HasSubstr("test.yaml:2: key 'failsafe.slow_descent_thrust_fraction': leaves"));
+  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_thrust_fraction: 0.995\n"),
+              HasSubstr("key 'failsafe.slow_descent_thrust_fraction': value 0.995 is outside"));
+  EXPECT_DOUBLE_EQ(ParseConfig("", "default").failsafe.slow_descent_thrust_fraction, 0.95);
+}
+
 TEST(ConfigTest, UnknownKeyNamesKeyAndLine) {
   EXPECT_THAT(ErrorOf("vehicle:\n  mass_kg: 2.0\n  mass_kgg: 2.0\n"),
               HasSubstr("test.yaml:3: key 'vehicle.mass_kgg': unknown key"));

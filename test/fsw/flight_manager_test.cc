@@ -32,10 +32,10 @@ struct ScriptedVehicle {
   }
   // Tells `manager` the IMU's body-z specific force of a 2 kg vehicle commanded `step`:
   // on the floor until the thrust exceeds its weight (the floor carries the rest), then
-  // in the air (the thrust per mass).
+  // in the air (the thrust per mass) until it is back at its floor (d = -0.02).
   void Imu(double t_s, const FlightStep& step, FlightManager* manager) {
     const double thrust_m_s2 = step.motors_on ? step.command.thrust_N / 2.0 : 0.0;
-    airborne = airborne || thrust_m_s2 > 9.81;
+    airborne = thrust_m_s2 > 9.81 || (airborne && estimate.x[kD] < -0.02);
     const double f_z = airborne ? -thrust_m_s2 : -9.81;
     manager->NoteSpecificForce(t_s, f_z, -thrust_m_s2);
   }
@@ -564,6 +564,78 @@ TEST_F(HoveringTest, TheFloorsPushEndsALandingOnlyNearTheFloor) {
     manager.NoteSpecificForce(t, -9.81 - 2 * config.flight.touchdown_accel_m_s2, -9.81);
   }
   step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
+}
+
+TEST_F(HoveringTest, ALandingOnDeadReckoningWithTheVehicleStillUpNeverIdlesInTheAir) {
+  // GIVEN the hover at 1 m, the camera lost at 6 s, and a vehicle that flies 0.9 m above
+  // its estimate (dead reckoning gone wrong): the estimate reaches the floor while the
+  // vehicle is still up, and the floor never pushes. Once the landing's time is out the
+  // vehicle's height is integrated from the commanded thrust (level).
+  const double camera_stop_s = 6.0, offset_m = 0.9, mass_kg = 2.0, g = 9.81;
+  double height_m = -1.0, vd_m_s = 0.0, impact_m_s = -1.0;
+  bool slow = false, saw_slow_event = false;
+  for (; t < 60.0 && step.mode != FlightMode::kIdle; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, std::min(t, camera_stop_s) - 0.3);
+    saw_slow_event = saw_slow_event || step.event.find("slow descent at 0.950") != std::string::npos;
+    slow = slow || saw_slow_event;
+    // THEN the motors stay on while the vehicle is above the floor
+    if (height_m > 0.0) ASSERT_TRUE(step.motors_on) << t << " at " << height_m << " m";
+    if (!slow) {
+      vehicle.Follow(step);
+      height_m = -0.02 - vehicle.estimate.x[kD] + offset_m;
+      manager.NoteSpecificForce(t, -step.command.thrust_N / mass_kg, -step.command.thrust_N / mass_kg);
+      continue;
+    }
+    // The slow descent: the thrust is 0.95 of the weight, whatever the estimate says.
+    if (step.motors_on) EXPECT_NEAR(step.command.thrust_N, 0.95 * mass_kg * g, 1e-6) << t;
+    const double thrust_m_s2 = step.motors_on ? step.command.thrust_N / mass_kg : 0.0;
+    if (height_m > 0.0) {
+      vd_m_s += (g - thrust_m_s2) * kDt;
+      height_m -= vd_m_s * kDt;
+      if (height_m <= 0.0) impact_m_s = vd_m_s;
+    }
+    manager.NoteSpecificForce(t, height_m > 0.0 ? -thrust_m_s2 : -g, -thrust_m_s2);
+  }
+  // AND it ends on the floor, by the floor's push, the impact that of (1 - 0.95) g over 0.9 m
+  EXPECT_TRUE(saw_slow_event);
+  ASSERT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_FALSE(step.motors_on);
+  EXPECT_LE(height_m, 0.0);
+  EXPECT_NE(step.event.find("slow descent done, touchdown"), std::string::npos) << step.event;
+  EXPECT_NEAR(impact_m_s, std::sqrt(2.0 * 0.05 * g * offset_m), 0.05);
+}
+
+TEST_F(HoveringTest, TheLandingsTimeOutIsASlowDescentNotMotorsToIdle) {
+  // GIVEN the plan's landing with the camera lost at its start and an estimate that
+  // hangs 0.5 m above the floor (the vehicle and its estimate both up)
+  for (; t < 40.0 && step.mode != FlightMode::kLand; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+  }
+  ASSERT_EQ(step.mode, FlightMode::kLand);
+  const double lost_s = t;
+  vehicle.estimate.x[kD] = -0.52;
+  vehicle.estimate.x.segment<3>(kU).setZero();
+  for (; t < 60.0 && step.mode == FlightMode::kLand; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
+    manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
+  }
+  // THEN its time out is a slow descent with the motors on; the push ends it anywhere
+  EXPECT_EQ(step.mode, FlightMode::kFailsafe);
+  EXPECT_TRUE(step.motors_on);
+  EXPECT_NE(step.event.find("landing's time over with no touchdown seen"), std::string::npos)
+      << step.event;
+  for (int i = 0; i < 40; ++i, t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
+    ASSERT_TRUE(step.motors_on) << t;
+    manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
+  }
+  for (int i = 0; i < config.flight.touchdown_accel_samples; ++i) {
+    manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
+  }
+  step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
   EXPECT_EQ(step.mode, FlightMode::kIdle);
   EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
 }
