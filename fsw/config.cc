@@ -44,12 +44,10 @@ void CheckConsistency(const FswConfig& c, const YamlReader& reader) {
   if (c.failsafe.camera_lost_hold_s > c.failsafe.camera_lost_land_s) {
     fail("failsafe.camera_lost_hold_s", "must not exceed failsafe.camera_lost_land_s");
   }
-  // The slow descent ends only on the floor's push: the floor must be able to show it.
-  if ((1.0 - c.failsafe.slow_descent_thrust_fraction) * c.vehicle.g_m_s2 <=
-      c.flight.touchdown_accel_m_s2) {
-    fail("failsafe.slow_descent_thrust_fraction",
-         "leaves (1 - fraction) g at or below flight.touchdown_accel_m_s2: the touchdown "
-         "detector could not see the floor");
+  if (c.failsafe.slow_descent_touchdown_fraction >= c.failsafe.slow_descent_thrust_fraction) {
+    fail("failsafe.slow_descent_touchdown_fraction",
+         "must be below failsafe.slow_descent_thrust_fraction (the thrust the floor's "
+         "contact drives the slow descent below)");
   }
   // The components' own validation, reported against the config file.
   try {

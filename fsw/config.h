@@ -186,13 +186,18 @@ struct FailsafeConfig {
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
   double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
   /// A landing (the plan's or a failsafe one) whose time runs out without a touchdown
-  /// the floor's push shows (flight.touchdown_accel_m_s2), and without the camera to say
-  /// it is on the floor, is not ended on the estimate: the vehicle descends level at this
-  /// fraction of its weight (the thrust per mass learned from the accelerometers, so a
-  /// constant (1 - fraction) g down), with the touchdown detector armed whatever the
-  /// estimate says, until the floor's push is seen. (1 - fraction) g must exceed
-  /// flight.touchdown_accel_m_s2 for the detector to see the floor.
+  /// seen, and without the camera to say it is on the floor, is not ended on the
+  /// estimate: the vehicle descends level with its measured body-z specific force held
+  /// at this fraction of g (the thrust integrated on the accelerometer's error, so a
+  /// (1 - fraction) g descent whatever the position estimate and the learned thrust
+  /// scale say), until the floor carries it (slow_descent_touchdown_fraction).
   double slow_descent_thrust_fraction = 0.95;
+  /// The slow descent's thrust changes by this x m x (specific force error) per second.
+  double slow_descent_gain_per_s = 2.0;
+  /// In the slow descent the floor carries the vehicle when the commanded thrust is
+  /// below this fraction of the weight while the measured specific force still is
+  /// slow_descent_thrust_fraction g or more (the vehicle not falling): motors to idle.
+  double slow_descent_touchdown_fraction = 0.75;
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
   double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
   double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
@@ -347,6 +352,8 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("failsafe_touchdown_m_s", x.failsafe_touchdown_m_s, 0.01, 2);
   v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
   v.Num("slow_descent_thrust_fraction", x.slow_descent_thrust_fraction, 0.5, 0.99);
+  v.Num("slow_descent_gain_per_s", x.slow_descent_gain_per_s, 0.1, 50);
+  v.Num("slow_descent_touchdown_fraction", x.slow_descent_touchdown_fraction, 0.1, 0.95);
   v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
   v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
   v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);

@@ -107,12 +107,21 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
   LiftoffNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
-  // Armed near the floor by the estimate, and in a slow descent whatever it says (the
-  // estimate is what a slow descent does not trust).
+  // The slow descent: the measured force alone (SlowDescentStep).
+  if (phase_ == Phase::kFailsafeLand && slow_descent_) {
+    recent_lift_m_s2_.push_back(-f_z_body_m_s2);
+    if (recent_lift_m_s2_.size() > static_cast<std::size_t>(config_.flight.touchdown_accel_samples)) {
+      recent_lift_m_s2_.pop_front();
+    }
+    return note;
+  }
+  // Armed near the floor by the estimate, and only with the camera fresh: the thrust
+  // per mass compared with is the learned thrust scale's, which dead reckoning corrupts
+  // (3.5 % in 6 s without the camera in a turn, about 0.34 m/s^2: above the threshold).
   const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
                         phase_ == Phase::kFailsafeLand) &&
-                       (slow_descent_ ||
-                        last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m);
+                       camera_fresh_ &&
+                       last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m;
   if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
     const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
     recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
@@ -171,23 +180,48 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
 
 void FlightManager::StartSlowDescent(double t_s, const EstimatorOutput& estimate,
                                      const std::string& why, FlightStep* step) {
+  const FailsafeConfig& fs = config_.failsafe;
   Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
-        why + ", slow descent at " + Format(config_.failsafe.slow_descent_thrust_fraction) +
-            " of the weight until the floor carries the vehicle",
+        why + ", slow descent at " + Format(fs.slow_descent_thrust_fraction) +
+            " g of measured lift until the floor carries the vehicle",
         step);
   slow_descent_ = true;
   slow_hold_ = HoldSample(estimate);
+  slow_thrust_N_ = fs.slow_descent_thrust_fraction * config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
+  slow_last_t_s_ = t_s;
 }
 
-FlightStep FlightManager::SlowDescentStep(double t_s, const EstimatorOutput& estimate) {
-  // Horizontal: the controller holds the point; vertical: the reference follows the
-  // estimate (no vertical error to integrate) and the thrust is set, not controlled.
-  TrajectorySample reference = slow_hold_;
-  reference.p_ned_m[2] = estimate.x[kD];
-  FlightStep out = Fly(t_s, estimate, reference, FlightMode::kFailsafe);
-  const double cos_tilt = std::cos(estimate.x[kPhi]) * std::cos(estimate.x[kTheta]);
-  out.command.thrust_N = config_.failsafe.slow_descent_thrust_fraction * config_.vehicle.mass_kg *
-                         config_.vehicle.g_m_s2 / std::max(cos_tilt, 0.5);
+FlightStep FlightManager::SlowDescentStep(double t_s) {
+  const FailsafeConfig& fs = config_.failsafe;
+  const double m = config_.vehicle.mass_kg, g = config_.vehicle.g_m_s2;
+  // Level, as the blind descent: the board holds the attitude on its own sensors. The
+  // estimate a slow descent does not trust is not flown on (after 6 s of dead reckoning
+  // in a turn it was 3 m/s and 5 deg off: holding a point on it flew the vehicle across
+  // the room at 15-20 deg of tilt). The reference logged is the point it began at.
+  FlightStep out;
+  out.mode = FlightMode::kFailsafe;
+  out.motors_on = true;
+  out.reference = slow_hold_;
+  // The lift the accelerometers measure is the thrust per mass in the air, whatever the
+  // thrust scale: integrating the thrust on its error from fraction x g (vertical) holds
+  // the descent's acceleration at (1 - fraction) g. On the floor the measured lift stays
+  // g while the thrust keeps falling: the floor carries the difference.
+  const double target_m_s2 = fs.slow_descent_thrust_fraction * g;
+  const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
+  const double dt_s = std::max(0.0, t_s - slow_last_t_s_);
+  slow_last_t_s_ = t_s;
+  if (recent_lift_m_s2_.size() == window) {
+    double lift_m_s2 = 0.0;
+    for (double lift : recent_lift_m_s2_) lift_m_s2 += lift / static_cast<double>(window);
+    slow_thrust_N_ = std::clamp(slow_thrust_N_ - fs.slow_descent_gain_per_s * m * (lift_m_s2 - target_m_s2) * dt_s,
+                                0.0, m * g);
+    if (slow_thrust_N_ < fs.slow_descent_touchdown_fraction * m * g && lift_m_s2 >= target_m_s2) {
+      touchdown_ = "touchdown: thrust " + Format(slow_thrust_N_ / (m * g)) + " of the weight with " +
+                   Format(lift_m_s2) + " m/s^2 of measured lift over " + std::to_string(window) +
+                   " IMU samples (the floor carries the rest), motors to idle";
+    }
+  }
+  out.command.thrust_N = slow_thrust_N_;
   return out;
 }
 
@@ -298,6 +332,7 @@ void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::s
   recent_floor_push_m_s2_.clear();
   touchdown_.clear();
   slow_descent_ = false;
+  recent_lift_m_s2_.clear();
   fixes_above_floor_ = 0;
   phase_ = phase;
   phase_t0_s_ = t_s;
@@ -353,6 +388,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   const double camera_age_s =
       last_camera_fused_t_s < 0.0 ? INFINITY : t_s - last_camera_fused_t_s;
   const FailsafeConfig& fs = config_.failsafe;
+  // The camera vouches for the estimate's position (a fix fused lately).
+  camera_fresh_ = camera_age_s <= fs.camera_lost_hold_s;
   FlightStep step;
   std::string event;
 
@@ -506,8 +543,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     event = step.event;
   }
 
-  // The camera vouches for the estimate's position (a fix fused lately).
-  const bool camera_fresh = camera_age_s <= fs.camera_lost_hold_s;
+  const bool camera_fresh = camera_fresh_;
   FlightStep out;
   switch (phase_) {
     case Phase::kFlying: {
@@ -546,7 +582,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       } else if (t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
         StartSlowDescent(t_s, estimate, "landing's time over with no touchdown seen", &step);
         event = step.event;
-        out = SlowDescentStep(t_s, estimate);
+        out = SlowDescentStep(t_s);
       }
       break;
     }
@@ -558,7 +594,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       break;
     case Phase::kFailsafeLand: {
       if (slow_descent_) {
-        out = SlowDescentStep(t_s, estimate);
+        out = SlowDescentStep(t_s);
         if (!touchdown_.empty() || (camera_fresh && Landed(t_s, estimate, true))) {
           Enter(Phase::kIdle, FlightMode::kIdle, t_s,
                 "slow descent done, " + (touchdown_.empty() ? "landed, motors to idle" : touchdown_),
@@ -601,7 +637,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       } else if (t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
         StartSlowDescent(t_s, estimate, "failsafe landing's time over with no touchdown seen", &step);
         event = step.event;
-        out = SlowDescentStep(t_s, estimate);
+        out = SlowDescentStep(t_s);
       }
       break;
     }

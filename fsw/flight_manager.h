@@ -91,9 +91,11 @@ class FlightManager {
   /// takeoff, liftoff_accel_samples samples whose mean is liftoff_accel_m_s2 beyond that
   /// average are the liftoff, dated at the sample before them; during a landing,
   /// touchdown_accel_samples samples whose mean is touchdown_accel_m_s2 beyond the
-  /// thrust's are the touchdown: the next Step() sets the motors to idle. The detector is
-  /// armed touchdown_arm_height_m above the floor by the estimate, and in a slow descent
-  /// (a landing's time out with no touchdown seen) whatever the estimate says.
+  /// thrust's are the touchdown: the next Step() sets the motors to idle. That detector
+  /// is armed touchdown_arm_height_m above the floor by the estimate, and only with the
+  /// camera fresh (dead reckoning corrupts the learned thrust scale it relies on). In a
+  /// slow descent (a landing's time out with no touchdown seen) the measured force
+  /// alone drives the thrust and tells the floor (failsafe.slow_descent_*).
   LiftoffNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);
 
  private:
@@ -108,8 +110,9 @@ class FlightManager {
   // ("WHY, slow descent until the floor carries the vehicle").
   void StartSlowDescent(double t_s, const EstimatorOutput& estimate, const std::string& why,
                         FlightStep* step);
-  // One step of the slow descent: level at its starting point, the thrust fixed.
-  FlightStep SlowDescentStep(double t_s, const EstimatorOutput& estimate);
+  // One step of the slow descent: level (attitude 0 to the board), the thrust integrated
+  // on the measured specific force's error; sets touchdown_ when the floor carries it.
+  FlightStep SlowDescentStep(double t_s);
   // A failsafe landing from `start` ("WHY, failsafe landing"; true), or motors to idle
   // when it is already at the floor ("WHY at the floor, motors to idle"; false).
   bool LandFrom(const TrajectoryStart& start, double t_s, const std::string& why, FlightStep* step);
@@ -164,6 +167,10 @@ class FlightManager {
   bool landing_rebased_ = false;   // the failsafe landing started again where the vehicle is
   bool slow_descent_ = false;      // kFailsafeLand is a slow descent (its time ran out)
   TrajectorySample slow_hold_;     // the slow descent's horizontal point and heading
+  double slow_thrust_N_ = 0.0;     // its thrust command
+  double slow_last_t_s_ = 0.0;     // the time of its last step
+  std::deque<double> recent_lift_m_s2_;  // measured upward body specific force (-f_z), slow descent
+  bool camera_fresh_ = false;      // a fix fused within camera_lost_hold_s at the last Step()
 };
 
 }  // namespace hexsim::fsw

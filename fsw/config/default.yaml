@@ -154,9 +154,11 @@ failsafe:
   land_rebase_m: 0.5           # a failsafe landing this far from the estimate: land where it is
   failsafe_descent_m_s: 0.3    # descent rate of a failsafe landing
   failsafe_touchdown_m_s: 0.1  # its speed at the floor (at most the descent rate)
-  slow_descent_thrust_fraction: 0.95   # a landing's time out with no touchdown seen (floor's push)
-                               # nor the camera's word: level descent at this fraction of the
-                               # weight, touchdown detector armed, until the floor's push
+  slow_descent_thrust_fraction: 0.95   # a landing's time out with no touchdown seen nor the camera's
+                               # word: level descent, measured specific force held at this x g
+  slow_descent_gain_per_s: 2.0 # its thrust changes by this x m x (specific force error) per s
+  slow_descent_touchdown_fraction: 0.75   # thrust below this x m g with the specific force still
+                               # at the descent's: the floor carries the vehicle, motors to idle
   d_frame_silence_s: 0.5       # no D frame this long: link lost, exit code 5
   blind_thrust_fraction: 0.9   # estimator lost in flight: level descent at this fraction of m g
   blind_descent_max_s: 8.0     # ... for at most this long, then motors to idle

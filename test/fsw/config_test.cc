@@ -147,13 +147,15 @@ TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {
               HasSubstr("--set flight.liftoff_fixes=-2: key 'flight.liftoff_fixes': value"));
 }
 
-TEST(ConfigTest, ASlowDescentTheTouchdownDetectorCannotSeeIsRejected) {
-  // (1 - 0.98) 9.81 = 0.196 m/s^2 of the floor's push, below touchdown_accel_m_s2 (0.3)
-  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_thrust_fraction: 0.98\n"),
-              HasSubstr("test.yaml:2: key 'failsafe.slow_descent_thrust_fraction': leaves"));
+TEST(ConfigTest, SlowDescentKeysAreCheckedTogether) {
+  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_touchdown_fraction: 0.95\n"),
+              HasSubstr("test.yaml:2: key 'failsafe.slow_descent_touchdown_fraction': must be below"));
   EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_thrust_fraction: 0.995\n"),
               HasSubstr("key 'failsafe.slow_descent_thrust_fraction': value 0.995 is outside"));
-  EXPECT_DOUBLE_EQ(ParseConfig("", "default").failsafe.slow_descent_thrust_fraction, 0.95);
+  const FswConfig defaults = ParseConfig("", "default");
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_thrust_fraction, 0.95);
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_gain_per_s, 2.0);
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_touchdown_fraction, 0.75);
 }
 
 TEST(ConfigTest, UnknownKeyNamesKeyAndLine) {

@@ -569,42 +569,50 @@ TEST_F(HoveringTest, TheFloorsPushEndsALandingOnlyNearTheFloor) {
 }
 
 TEST_F(HoveringTest, ALandingOnDeadReckoningWithTheVehicleStillUpNeverIdlesInTheAir) {
-  // GIVEN the hover at 1 m, the camera lost at 6 s, and a vehicle that flies 0.9 m above
-  // its estimate (dead reckoning gone wrong): the estimate reaches the floor while the
-  // vehicle is still up, and the floor never pushes. Once the landing's time is out the
-  // vehicle's height is integrated from the commanded thrust (level).
-  const double camera_stop_s = 6.0, offset_m = 0.9, mass_kg = 2.0, g = 9.81;
-  double height_m = -1.0, vd_m_s = 0.0, impact_m_s = -1.0;
-  bool slow = false, saw_slow_event = false;
+  // GIVEN the hover at 1 m, the camera lost at 6 s, a vehicle that flies 0.9 m above its
+  // estimate (dead reckoning gone wrong: the estimate reaches the floor while the
+  // vehicle is still up) and a learned thrust scale 3.5 % low (the vehicle's thrust is
+  // 1.035 x what the manager thinks it commands, so the floor's-push detector would see
+  // 0.34 m/s^2 of "push" in the air). Once the landing's time is out the vehicle's
+  // height is integrated from its true thrust (level).
+  const double camera_stop_s = 6.0, offset_m = 0.9, mass_kg = 2.0, g = 9.81, scale = 1.035;
+  double height_m = -1.0, vd_m_s = 0.0, impact_m_s = -1.0, touch_s = -1.0;
+  bool slow = false;
   for (; t < 60.0 && step.mode != FlightMode::kIdle; t += kDt) {
     step = manager.Step(t, vehicle.estimate, true, std::min(t, camera_stop_s) - 0.3);
-    saw_slow_event = saw_slow_event || step.event.find("slow descent at 0.950") != std::string::npos;
-    slow = slow || saw_slow_event;
+    slow = slow || step.event.find("slow descent at 0.950 g") != std::string::npos;
     // THEN the motors stay on while the vehicle is above the floor
-    if (height_m > 0.0) ASSERT_TRUE(step.motors_on) << t << " at " << height_m << " m";
+    if (height_m > 0.0) {
+      ASSERT_TRUE(step.motors_on) << t << " at " << height_m << " m";
+    }
+    const double lift_m_s2 = step.motors_on ? scale * step.command.thrust_N / mass_kg : 0.0;
     if (!slow) {
       vehicle.Follow(step);
       height_m = -0.02 - vehicle.estimate.x[kD] + offset_m;
-      manager.NoteSpecificForce(t, -step.command.thrust_N / mass_kg, -step.command.thrust_N / mass_kg);
+      manager.NoteSpecificForce(t, -lift_m_s2, -step.command.thrust_N / mass_kg);
       continue;
     }
-    // The slow descent: the thrust is 0.95 of the weight, whatever the estimate says.
-    if (step.motors_on) EXPECT_NEAR(step.command.thrust_N, 0.95 * mass_kg * g, 1e-6) << t;
-    const double thrust_m_s2 = step.motors_on ? step.command.thrust_N / mass_kg : 0.0;
     if (height_m > 0.0) {
-      vd_m_s += (g - thrust_m_s2) * kDt;
+      vd_m_s += (g - lift_m_s2) * kDt;
       height_m -= vd_m_s * kDt;
-      if (height_m <= 0.0) impact_m_s = vd_m_s;
+      if (height_m <= 0.0) {
+        impact_m_s = vd_m_s;
+        touch_s = t;
+      }
     }
-    manager.NoteSpecificForce(t, height_m > 0.0 ? -thrust_m_s2 : -g, -thrust_m_s2);
+    manager.NoteSpecificForce(t, height_m > 0.0 ? -lift_m_s2 : -g, -step.command.thrust_N / mass_kg);
   }
-  // AND it ends on the floor, by the floor's push, the impact that of (1 - 0.95) g over 0.9 m
-  EXPECT_TRUE(saw_slow_event);
+  // AND it ends on the floor, told by the thrust falling below 0.75 of the weight with
+  // the lift still g, within 3 s of the contact; the impact about that of
+  // (1 - 0.95) g over 0.85 m (0.91 m/s), a little less for the thrust scale's error at first
+  EXPECT_TRUE(slow);
   ASSERT_EQ(step.mode, FlightMode::kIdle);
   EXPECT_FALSE(step.motors_on);
   EXPECT_LE(height_m, 0.0);
-  EXPECT_NE(step.event.find("slow descent done, touchdown"), std::string::npos) << step.event;
-  EXPECT_NEAR(impact_m_s, std::sqrt(2.0 * 0.05 * g * offset_m), 0.05);
+  EXPECT_NE(step.event.find("slow descent done, touchdown: thrust"), std::string::npos) << step.event;
+  EXPECT_GT(impact_m_s, 0.5);
+  EXPECT_LT(impact_m_s, 0.95);
+  EXPECT_LT(t - touch_s, 3.0);
 }
 
 TEST_F(HoveringTest, TheLandingsTimeOutIsASlowDescentNotMotorsToIdle) {
@@ -622,22 +630,28 @@ TEST_F(HoveringTest, TheLandingsTimeOutIsASlowDescentNotMotorsToIdle) {
     step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
     manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
   }
-  // THEN its time out is a slow descent with the motors on; the push ends it anywhere
+  // THEN its time out is a slow descent with the motors on, at 0.95 of the weight while
+  // the accelerometers measure what the thrust gives (in the air)
   EXPECT_EQ(step.mode, FlightMode::kFailsafe);
   EXPECT_TRUE(step.motors_on);
   EXPECT_NE(step.event.find("landing's time over with no touchdown seen"), std::string::npos)
       << step.event;
-  for (int i = 0; i < 40; ++i, t += kDt) {
+  for (int i = 0; i < 100; ++i, t += kDt) {
     step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
     ASSERT_TRUE(step.motors_on) << t;
     manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
   }
-  for (int i = 0; i < config.flight.touchdown_accel_samples; ++i) {
+  EXPECT_NEAR(step.command.thrust_N, 0.95 * 2.0 * 9.81, 0.05);
+  // AND on the floor (the lift stays g) the thrust falls until the floor carries the
+  // vehicle: 0.2 x m g at 2 x m x 0.49 N/s, about 2 s
+  const double floor_s = t;
+  for (; t < floor_s + 5.0 && step.mode != FlightMode::kIdle; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
     manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
   }
-  step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
   EXPECT_EQ(step.mode, FlightMode::kIdle);
-  EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
+  EXPECT_NEAR(t - floor_s, 2.0, 0.3);
+  EXPECT_NE(step.event.find("touchdown: thrust"), std::string::npos) << step.event;
 }
 
 // --- The camera regained after a camera-lost hold -------------------------------
