@@ -121,6 +121,11 @@ struct FlightConfig {
   /// scale s) above this is the touchdown: the floor carries the vehicle, motors to idle.
   double touchdown_accel_m_s2 = 0.3;
   int touchdown_accel_samples = 5;     ///< IMU samples averaged for touchdown_accel_m_s2
+  /// The same threshold with no fix fused within failsafe.camera_lost_hold_s: dead
+  /// reckoning moves the learned thrust scale the push is measured against (3.5 %,
+  /// about 0.31 m/s^2 of apparent push in the air, after 6 s without the camera in a
+  /// turn), so a larger push is asked for.
+  double touchdown_accel_stale_m_s2 = 0.6;
   /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
   /// where the previous one ended, the takeoff where the vehicle stands when armed;
   /// the land's touchdown_d_m is set to the d of that takeoff point when the flight
@@ -309,6 +314,7 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Num("liftoff_timeout_s", x.liftoff_timeout_s, 0, 60);
   v.Num("touchdown_arm_height_m", x.touchdown_arm_height_m, 0.01, 10);
   v.Num("touchdown_accel_m_s2", x.touchdown_accel_m_s2, 0.01, 20);
+  v.Num("touchdown_accel_stale_m_s2", x.touchdown_accel_stale_m_s2, 0.01, 20);
   v.Int("touchdown_accel_samples", x.touchdown_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });
 }

@@ -115,20 +115,21 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
     }
     return note;
   }
-  // Armed near the floor by the estimate, and only with the camera fresh: the thrust
-  // per mass compared with is the learned thrust scale's, which dead reckoning corrupts
-  // (3.5 % in 6 s without the camera in a turn, about 0.34 m/s^2: above the threshold).
+  // Armed near the floor by the estimate. The thrust per mass compared with is the
+  // learned thrust scale's, which dead reckoning moves (3.5 % in 6 s without the camera
+  // in a turn, 0.31 m/s^2 of apparent push): with the camera stale a larger push counts.
   const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
                         phase_ == Phase::kFailsafeLand) &&
-                       camera_fresh_ &&
                        last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m;
+  const double push_min_m_s2 =
+      camera_fresh_ ? config_.flight.touchdown_accel_m_s2 : config_.flight.touchdown_accel_stale_m_s2;
   if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
     const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
     recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
     if (recent_floor_push_m_s2_.size() > window) recent_floor_push_m_s2_.pop_front();
     double mean = 0.0;
     for (double push : recent_floor_push_m_s2_) mean += push / static_cast<double>(window);
-    if (recent_floor_push_m_s2_.size() == window && mean >= config_.flight.touchdown_accel_m_s2) {
+    if (recent_floor_push_m_s2_.size() == window && mean >= push_min_m_s2) {
       touchdown_ = "touchdown: the floor carries " + Format(mean) + " m/s^2 over " +
                    std::to_string(window) + " IMU samples, motors to idle";
     }

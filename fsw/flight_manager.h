@@ -92,8 +92,9 @@ class FlightManager {
   /// average are the liftoff, dated at the sample before them; during a landing,
   /// touchdown_accel_samples samples whose mean is touchdown_accel_m_s2 beyond the
   /// thrust's are the touchdown: the next Step() sets the motors to idle. That detector
-  /// is armed touchdown_arm_height_m above the floor by the estimate, and only with the
-  /// camera fresh (dead reckoning corrupts the learned thrust scale it relies on). In a
+  /// is armed touchdown_arm_height_m above the floor by the estimate, and asks for
+  /// touchdown_accel_stale_m_s2 with the camera stale (dead reckoning moves the learned
+  /// thrust scale it relies on). In a
   /// slow descent (a landing's time out with no touchdown seen) the measured force
   /// alone drives the thrust and tells the floor (failsafe.slow_descent_*).
   LiftoffNote NoteSpecificForce(double t_s, double f_z_body_m_s2, double f_z_thrust_m_s2);

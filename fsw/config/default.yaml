@@ -54,6 +54,9 @@ estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi thet
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
   alpha_x_m_s2: 0.0            # predetermined accelerometer bias, body x, eq. (21)
   alpha_y_m_s2: 0.0            # predetermined accelerometer bias, body y, eq. (21)
+  accel_bias_tau_s: 0.0        # alpha_x, alpha_y learned from the drag innovation with the camera, time constant (0: off)
+  accel_bias_camera_age_s: 0.5 # ... while a fix was fused at most this long ago
+  accel_bias_max_m_s2: 0.5     # ... within this of the predetermined values
   gyro_bias_init_rad_s: [0.0, 0.0, 0.0]   # initial gyro bias when not taken from the mean
   substeps: 10                 # prediction sub-steps per IMU interval
   accel_model: rotor_drag      # rotor_drag (eq. 21-22) | traditional
@@ -107,6 +110,7 @@ flight:
   liftoff_timeout_s: 3.0       # no liftoff this long after the ramp's top: motors to idle
   touchdown_accel_m_s2: 0.3    # landing: upward specific force this far beyond the motors'
   touchdown_accel_samples: 5   # thrust per mass over this many IMU samples: touchdown, motors to idle
+  touchdown_accel_stale_m_s2: 0.6   # ... with the camera stale (dead reckoning moves the thrust scale)
   touchdown_arm_height_m: 0.3  # the touchdown detector is armed this close above the takeoff point
   trajectory:                  # takeoff first, land last; each segment starts where the previous ended
     # types and fields: hover {duration_s}; smooth_line {end_ned_m, max_speed_m_s,

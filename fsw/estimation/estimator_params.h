@@ -68,6 +68,19 @@ struct EstimatorParams {
   Eigen::Vector3d R_acc_var_m2_s4 = Eigen::Vector3d(0.05, 0.05, 0.05);
   /// Camera noise variances for n, e, d [m^2] and psi [rad^2], eq. (23).
   Eigen::Vector4d R_cam_var = Eigen::Vector4d(4e-4, 4e-4, 4e-4, 2.89e-4);
+  /// The accelerometer x/y biases of eq. (21) learned in flight: while a camera fix was
+  /// fused within accel_bias_camera_age_s, alpha_x, alpha_y follow the mean of the
+  /// rotor-drag innovation with this time constant [s] (0: the predetermined biases
+  /// only, as the report). The drag term is small (lambda_1 sum(omega) / m = 0.042 /s
+  /// at hover), so an unlearned bias of 0.1 m/s^2 reads as 2.4 m/s of velocity once the
+  /// camera is gone; with the camera the fixes hide it. Off by default: in a hover the
+  /// innovation's mean is not all accelerometer bias (regression fault_mocap_outage:
+  /// estimation e std 0.14 -> 0.28 m with 5 s), in a circle it is (below, docs).
+  double accel_bias_tau_s = 0.0;
+  /// Newest fused fix at most this old [s]: the velocity is the camera's, the bias learned.
+  double accel_bias_camera_age_s = 0.5;
+  /// The learned biases are kept within +- this [m/s^2] of the predetermined ones.
+  double accel_bias_max_m_s2 = 0.5;
   /// Initial gyro bias estimate (used when init_gyro_bias_from_mean is false) [rad/s].
   Eigen::Vector3d gyro_bias_init_rad_s = Eigen::Vector3d::Zero();
   /// Euler sub-steps per prediction interval (the report's hard-coded 10 and 5).
@@ -132,6 +145,9 @@ void VisitParams(V& v, EstimatorParams& x) {
   v.Nums("R_cam_var", x.R_cam_var, 1e-12, 1e6);
   v.Num("alpha_x_m_s2", x.alpha_x_m_s2, -5, 5);
   v.Num("alpha_y_m_s2", x.alpha_y_m_s2, -5, 5);
+  v.Num("accel_bias_tau_s", x.accel_bias_tau_s, 0, 1e6);
+  v.Num("accel_bias_camera_age_s", x.accel_bias_camera_age_s, 0, 10);
+  v.Num("accel_bias_max_m_s2", x.accel_bias_max_m_s2, 0, 5);
   v.Nums("gyro_bias_init_rad_s", x.gyro_bias_init_rad_s, -1, 1);
   v.Int("substeps", x.substeps, 1, 1000);
   v.Choice("accel_model", x.accel_model,

@@ -104,14 +104,16 @@ constexpr const char* kCircleLanded = "wait takeoff hover track failsafe idle";
 INSTANTIATE_TEST_SUITE_P(
     Outages, FailsafeFlightTest,
     // The circle's 4 s outage lands about 4 m east: dead reckoning from the turn drifts
-    // 2.4 m before the fixes return (scenarios/failsafe/circle_outage_4s.yaml).
+    // 2.4 m before the fixes return (scenarios/failsafe/circle_outage_4s.yaml). The 6 s
+    // one, with the accelerometer biases learned, lands about 3.5 m from it.
     ::testing::Values(Case{"hover_outage_1_5s", kHoverResumed, true, 0.15},
                       Case{"hover_outage_2_5s", kHoverResumed, true, 0.15},
                       Case{"hover_outage_4s", kHoverLanded, false, 1.0},
                       Case{"hover_outage_6s", kHoverLanded, false, 1.0},
                       Case{"circle_outage_1_5s", kCircleResumed, true, 0.15},
                       Case{"circle_outage_2_5s", kCircleResumed, true, 0.15},
-                      Case{"circle_outage_4s", kCircleLanded, false, 5.0}),
+                      Case{"circle_outage_4s", kCircleLanded, false, 5.0},
+                      Case{"circle_outage_6s", kCircleLanded, false, 4.5}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scenario); });
 
 // hexfsw's exit code 6 (log rows lost) at the end of a run: hexsim gives no verdict on
