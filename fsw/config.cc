@@ -44,6 +44,11 @@ void CheckConsistency(const FswConfig& c, const YamlReader& reader) {
   if (c.failsafe.camera_lost_hold_s > c.failsafe.camera_lost_land_s) {
     fail("failsafe.camera_lost_hold_s", "must not exceed failsafe.camera_lost_land_s");
   }
+  if (c.failsafe.slow_descent_touchdown_fraction >= c.failsafe.slow_descent_thrust_fraction) {
+    fail("failsafe.slow_descent_touchdown_fraction",
+         "must be below failsafe.slow_descent_thrust_fraction (the thrust the floor's "
+         "contact drives the slow descent below)");
+  }
   // The components' own validation, reported against the config file.
   try {
     ValidateEstimatorParams(c.estimator);

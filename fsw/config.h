@@ -121,6 +121,11 @@ struct FlightConfig {
   /// scale s) above this is the touchdown: the floor carries the vehicle, motors to idle.
   double touchdown_accel_m_s2 = 0.3;
   int touchdown_accel_samples = 5;     ///< IMU samples averaged for touchdown_accel_m_s2
+  /// The same threshold with no fix fused within failsafe.camera_lost_hold_s: dead
+  /// reckoning moves the learned thrust scale the push is measured against (3.5 %,
+  /// about 0.31 m/s^2 of apparent push in the air, after 6 s without the camera in a
+  /// turn), so a larger push is asked for.
+  double touchdown_accel_stale_m_s2 = 0.6;
   /// In order: a takeoff, any airborne segments, a land. Each segment starts at rest
   /// where the previous one ended, the takeoff where the vehicle stands when armed;
   /// the land's touchdown_d_m is set to the d of that takeoff point when the flight
@@ -185,6 +190,19 @@ struct FailsafeConfig {
   double land_rebase_m = 0.5;
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
   double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
+  /// A landing (the plan's or a failsafe one) whose time runs out without a touchdown
+  /// seen, and without the camera to say it is on the floor, is not ended on the
+  /// estimate: the vehicle descends level with its measured body-z specific force held
+  /// at this fraction of g (the thrust integrated on the accelerometer's error, so a
+  /// (1 - fraction) g descent whatever the position estimate and the learned thrust
+  /// scale say), until the floor carries it (slow_descent_touchdown_fraction).
+  double slow_descent_thrust_fraction = 0.95;
+  /// The slow descent's thrust changes by this x m x (specific force error) per second.
+  double slow_descent_gain_per_s = 2.0;
+  /// In the slow descent the floor carries the vehicle when the commanded thrust is
+  /// below this fraction of the weight while the measured specific force still is
+  /// slow_descent_thrust_fraction g or more (the vehicle not falling): motors to idle.
+  double slow_descent_touchdown_fraction = 0.75;
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
   double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
   double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
@@ -314,6 +332,7 @@ void VisitParams(V& v, FlightConfig& x) {
   v.Num("liftoff_timeout_s", x.liftoff_timeout_s, 0, 60);
   v.Num("touchdown_arm_height_m", x.touchdown_arm_height_m, 0.01, 10);
   v.Num("touchdown_accel_m_s2", x.touchdown_accel_m_s2, 0.01, 20);
+  v.Num("touchdown_accel_stale_m_s2", x.touchdown_accel_stale_m_s2, 0.01, 20);
   v.Int("touchdown_accel_samples", x.touchdown_accel_samples, 1, 1000);
   v.List("trajectory", x.trajectory, [&](TrajectorySegment& s) { VisitParams(v, s); });
 }
@@ -356,6 +375,9 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("failsafe_descent_m_s", x.failsafe_descent_m_s, 0.01, 2);
   v.Num("failsafe_touchdown_m_s", x.failsafe_touchdown_m_s, 0.01, 2);
   v.Num("d_frame_silence_s", x.d_frame_silence_s, 0.05, 0.9);
+  v.Num("slow_descent_thrust_fraction", x.slow_descent_thrust_fraction, 0.5, 0.99);
+  v.Num("slow_descent_gain_per_s", x.slow_descent_gain_per_s, 0.1, 50);
+  v.Num("slow_descent_touchdown_fraction", x.slow_descent_touchdown_fraction, 0.1, 0.95);
   v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
   v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
   v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);

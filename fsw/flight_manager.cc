@@ -107,16 +107,29 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
   LiftoffNote note;
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
+  // The slow descent: the measured force alone (SlowDescentStep).
+  if (phase_ == Phase::kFailsafeLand && slow_descent_) {
+    recent_lift_m_s2_.push_back(-f_z_body_m_s2);
+    if (recent_lift_m_s2_.size() > static_cast<std::size_t>(config_.flight.touchdown_accel_samples)) {
+      recent_lift_m_s2_.pop_front();
+    }
+    return note;
+  }
+  // Armed near the floor by the estimate. The thrust per mass compared with is the
+  // learned thrust scale's, which dead reckoning moves (3.5 % in 6 s without the camera
+  // in a turn, 0.31 m/s^2 of apparent push): with the camera stale a larger push counts.
   const bool landing = ((phase_ == Phase::kFlying && mode_ == FlightMode::kLand) ||
                         phase_ == Phase::kFailsafeLand) &&
                        last_estimate_d_m_ > touchdown_d_m_ - config_.flight.touchdown_arm_height_m;
+  const double push_min_m_s2 =
+      camera_fresh_ ? config_.flight.touchdown_accel_m_s2 : config_.flight.touchdown_accel_stale_m_s2;
   if (landing && std::isfinite(f_z_thrust_m_s2) && touchdown_.empty()) {
     const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
     recent_floor_push_m_s2_.push_back(f_z_thrust_m_s2 - f_z_body_m_s2);
     if (recent_floor_push_m_s2_.size() > window) recent_floor_push_m_s2_.pop_front();
     double mean = 0.0;
     for (double push : recent_floor_push_m_s2_) mean += push / static_cast<double>(window);
-    if (recent_floor_push_m_s2_.size() == window && mean >= config_.flight.touchdown_accel_m_s2) {
+    if (recent_floor_push_m_s2_.size() == window && mean >= push_min_m_s2) {
       touchdown_ = "touchdown: the floor carries " + Format(mean) + " m/s^2 over " +
                    std::to_string(window) + " IMU samples, motors to idle";
     }
@@ -164,6 +177,53 @@ bool FlightManager::LandFrom(const TrajectoryStart& start, double t_s, const std
   landing_ = std::make_unique<LandingTrajectory>(start, land);
   Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s, why + ", failsafe landing", step);
   return true;
+}
+
+void FlightManager::StartSlowDescent(double t_s, const EstimatorOutput& estimate,
+                                     const std::string& why, FlightStep* step) {
+  const FailsafeConfig& fs = config_.failsafe;
+  Enter(Phase::kFailsafeLand, FlightMode::kFailsafe, t_s,
+        why + ", slow descent at " + Format(fs.slow_descent_thrust_fraction) +
+            " g of measured lift until the floor carries the vehicle",
+        step);
+  slow_descent_ = true;
+  slow_hold_ = HoldSample(estimate);
+  slow_thrust_N_ = fs.slow_descent_thrust_fraction * config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
+  slow_last_t_s_ = t_s;
+}
+
+FlightStep FlightManager::SlowDescentStep(double t_s) {
+  const FailsafeConfig& fs = config_.failsafe;
+  const double m = config_.vehicle.mass_kg, g = config_.vehicle.g_m_s2;
+  // Level, as the blind descent: the board holds the attitude on its own sensors. The
+  // estimate a slow descent does not trust is not flown on (after 6 s of dead reckoning
+  // in a turn it was 3 m/s and 5 deg off: holding a point on it flew the vehicle across
+  // the room at 15-20 deg of tilt). The reference logged is the point it began at.
+  FlightStep out;
+  out.mode = FlightMode::kFailsafe;
+  out.motors_on = true;
+  out.reference = slow_hold_;
+  // The lift the accelerometers measure is the thrust per mass in the air, whatever the
+  // thrust scale: integrating the thrust on its error from fraction x g (vertical) holds
+  // the descent's acceleration at (1 - fraction) g. On the floor the measured lift stays
+  // g while the thrust keeps falling: the floor carries the difference.
+  const double target_m_s2 = fs.slow_descent_thrust_fraction * g;
+  const std::size_t window = static_cast<std::size_t>(config_.flight.touchdown_accel_samples);
+  const double dt_s = std::max(0.0, t_s - slow_last_t_s_);
+  slow_last_t_s_ = t_s;
+  if (recent_lift_m_s2_.size() == window) {
+    double lift_m_s2 = 0.0;
+    for (double lift : recent_lift_m_s2_) lift_m_s2 += lift / static_cast<double>(window);
+    slow_thrust_N_ = std::clamp(slow_thrust_N_ - fs.slow_descent_gain_per_s * m * (lift_m_s2 - target_m_s2) * dt_s,
+                                0.0, m * g);
+    if (slow_thrust_N_ < fs.slow_descent_touchdown_fraction * m * g && lift_m_s2 >= target_m_s2) {
+      touchdown_ = "touchdown: thrust " + Format(slow_thrust_N_ / (m * g)) + " of the weight with " +
+                   Format(lift_m_s2) + " m/s^2 of measured lift over " + std::to_string(window) +
+                   " IMU samples (the floor carries the rest), motors to idle";
+    }
+  }
+  out.command.thrust_N = slow_thrust_N_;
+  return out;
 }
 
 bool FlightManager::CameraInconsistent(const EstimatorOutput& estimate) const {
@@ -272,6 +332,8 @@ void FlightManager::Enter(Phase phase, FlightMode mode, double t_s, const std::s
   last_floor_imu_t_s_ = -1.0;
   recent_floor_push_m_s2_.clear();
   touchdown_.clear();
+  slow_descent_ = false;
+  recent_lift_m_s2_.clear();
   fixes_above_floor_ = 0;
   phase_ = phase;
   phase_t0_s_ = t_s;
@@ -327,6 +389,8 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
   const double camera_age_s =
       last_camera_fused_t_s < 0.0 ? INFINITY : t_s - last_camera_fused_t_s;
   const FailsafeConfig& fs = config_.failsafe;
+  // The camera vouches for the estimate's position (a fix fused lately).
+  camera_fresh_ = camera_age_s <= fs.camera_lost_hold_s;
   FlightStep step;
   std::string event;
 
@@ -480,6 +544,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     event = step.event;
   }
 
+  const bool camera_fresh = camera_fresh_;
   FlightStep out;
   switch (phase_) {
     case Phase::kFlying: {
@@ -507,13 +572,18 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       const bool past_touchdown =
           part + 1 == flight_->size() &&
           t_rel - flight_->part_start_s(part) >= (land ? land->touchdown_time_s() : 0.0);
-      if (!touchdown_.empty() || Landed(t_s, estimate, past_touchdown) ||
-          t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
+      // Motors to idle only on evidence that the floor carries the vehicle: its push on
+      // the accelerometers, or the estimate at rest there with the camera to vouch for it.
+      if (!touchdown_.empty() || (camera_fresh && Landed(t_s, estimate, past_touchdown))) {
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
               touchdown_.empty() ? "landed, motors to idle" : touchdown_, &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);
+      } else if (t_rel > flight_->duration_s() + config_.flight.landed_hold_s) {
+        StartSlowDescent(t_s, estimate, "landing's time over with no touchdown seen", &step);
+        event = step.event;
+        out = SlowDescentStep(t_s);
       }
       break;
     }
@@ -524,6 +594,18 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       out = Fly(t_s, estimate, rejoin_->At(t_s - phase_t0_s_), FlightMode::kFailsafe);
       break;
     case Phase::kFailsafeLand: {
+      if (slow_descent_) {
+        out = SlowDescentStep(t_s);
+        if (!touchdown_.empty() || (camera_fresh && Landed(t_s, estimate, true))) {
+          Enter(Phase::kIdle, FlightMode::kIdle, t_s,
+                "slow descent done, " + (touchdown_.empty() ? "landed, motors to idle" : touchdown_),
+                &step);
+          event = step.event;
+          out = FlightStep{};
+          out.reference = HoldSample(estimate);
+        }
+        break;
+      }
       // The camera back during a landing on dead reckoning can move the estimate metres
       // from the landing's point: once the fixes are fused again, land where the vehicle
       // is instead of flying back there near the floor (once per landing; on dead
@@ -543,14 +625,20 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       }
       const double t_rel = t_s - phase_t0_s_;
       out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
-      if (!touchdown_.empty() || Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()) ||
-          t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
+      // As the plan's landing: idle on the floor's push, or at rest with the camera fresh;
+      // the time out without either is a slow descent, never motors to idle in the air.
+      if (!touchdown_.empty() ||
+          (camera_fresh && Landed(t_s, estimate, t_rel >= landing_->touchdown_time_s()))) {
         Enter(Phase::kIdle, FlightMode::kIdle, t_s,
               "failsafe landing done" + (touchdown_.empty() ? ", motors to idle" : ", " + touchdown_),
               &step);
         event = step.event;
         out = FlightStep{};
         out.reference = HoldSample(estimate);
+      } else if (t_rel > landing_->duration_s() + config_.flight.landed_hold_s) {
+        StartSlowDescent(t_s, estimate, "failsafe landing's time over with no touchdown seen", &step);
+        event = step.event;
+        out = SlowDescentStep(t_s);
       }
       break;
     }

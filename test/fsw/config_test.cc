@@ -147,6 +147,17 @@ TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {
               HasSubstr("--set flight.liftoff_fixes=-2: key 'flight.liftoff_fixes': value"));
 }
 
+TEST(ConfigTest, SlowDescentKeysAreCheckedTogether) {
+  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_touchdown_fraction: 0.95\n"),
+              HasSubstr("test.yaml:2: key 'failsafe.slow_descent_touchdown_fraction': must be below"));
+  EXPECT_THAT(ErrorOf("failsafe:\n  slow_descent_thrust_fraction: 0.995\n"),
+              HasSubstr("key 'failsafe.slow_descent_thrust_fraction': value 0.995 is outside"));
+  const FswConfig defaults = ParseConfig("", "default");
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_thrust_fraction, 0.95);
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_gain_per_s, 2.0);
+  EXPECT_DOUBLE_EQ(defaults.failsafe.slow_descent_touchdown_fraction, 0.75);
+}
+
 TEST(ConfigTest, UnknownKeyNamesKeyAndLine) {
   EXPECT_THAT(ErrorOf("vehicle:\n  mass_kg: 2.0\n  mass_kgg: 2.0\n"),
               HasSubstr("test.yaml:3: key 'vehicle.mass_kgg': unknown key"));

@@ -32,10 +32,10 @@ struct ScriptedVehicle {
   }
   // Tells `manager` the IMU's body-z specific force of a 2 kg vehicle commanded `step`:
   // on the floor until the thrust exceeds its weight (the floor carries the rest), then
-  // in the air (the thrust per mass).
+  // in the air (the thrust per mass) until it is back at its floor (d = -0.02).
   void Imu(double t_s, const FlightStep& step, FlightManager* manager) {
     const double thrust_m_s2 = step.motors_on ? step.command.thrust_N / 2.0 : 0.0;
-    airborne = airborne || thrust_m_s2 > 9.81;
+    airborne = thrust_m_s2 > 9.81 || (airborne && estimate.x[kD] < -0.02);
     const double f_z = airborne ? -thrust_m_s2 : -9.81;
     manager->NoteSpecificForce(t_s, f_z, -thrust_m_s2);
   }
@@ -566,6 +566,92 @@ TEST_F(HoveringTest, TheFloorsPushEndsALandingOnlyNearTheFloor) {
   step = manager.Step(t, vehicle.estimate, true, t - 0.3);
   EXPECT_EQ(step.mode, FlightMode::kIdle);
   EXPECT_NE(step.event.find("touchdown"), std::string::npos) << step.event;
+}
+
+TEST_F(HoveringTest, ALandingOnDeadReckoningWithTheVehicleStillUpNeverIdlesInTheAir) {
+  // GIVEN the hover at 1 m, the camera lost at 6 s, a vehicle that flies 0.9 m above its
+  // estimate (dead reckoning gone wrong: the estimate reaches the floor while the
+  // vehicle is still up) and a learned thrust scale 3.5 % low (the vehicle's thrust is
+  // 1.035 x what the manager thinks it commands, so the floor's-push detector would see
+  // 0.34 m/s^2 of "push" in the air). Once the landing's time is out the vehicle's
+  // height is integrated from its true thrust (level).
+  const double camera_stop_s = 6.0, offset_m = 0.9, mass_kg = 2.0, g = 9.81, scale = 1.035;
+  double height_m = -1.0, vd_m_s = 0.0, impact_m_s = -1.0, touch_s = -1.0;
+  bool slow = false;
+  for (; t < 60.0 && step.mode != FlightMode::kIdle; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, std::min(t, camera_stop_s) - 0.3);
+    slow = slow || step.event.find("slow descent at 0.950 g") != std::string::npos;
+    // THEN the motors stay on while the vehicle is above the floor
+    if (height_m > 0.0) {
+      ASSERT_TRUE(step.motors_on) << t << " at " << height_m << " m";
+    }
+    const double lift_m_s2 = step.motors_on ? scale * step.command.thrust_N / mass_kg : 0.0;
+    if (!slow) {
+      vehicle.Follow(step);
+      height_m = -0.02 - vehicle.estimate.x[kD] + offset_m;
+      manager.NoteSpecificForce(t, -lift_m_s2, -step.command.thrust_N / mass_kg);
+      continue;
+    }
+    if (height_m > 0.0) {
+      vd_m_s += (g - lift_m_s2) * kDt;
+      height_m -= vd_m_s * kDt;
+      if (height_m <= 0.0) {
+        impact_m_s = vd_m_s;
+        touch_s = t;
+      }
+    }
+    manager.NoteSpecificForce(t, height_m > 0.0 ? -lift_m_s2 : -g, -step.command.thrust_N / mass_kg);
+  }
+  // AND it ends on the floor, told by the thrust falling below 0.75 of the weight with
+  // the lift still g, within 3 s of the contact; the impact about that of
+  // (1 - 0.95) g over 0.85 m (0.91 m/s), a little less for the thrust scale's error at first
+  EXPECT_TRUE(slow);
+  ASSERT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_FALSE(step.motors_on);
+  EXPECT_LE(height_m, 0.0);
+  EXPECT_NE(step.event.find("slow descent done, touchdown: thrust"), std::string::npos) << step.event;
+  EXPECT_GT(impact_m_s, 0.5);
+  EXPECT_LT(impact_m_s, 0.95);
+  EXPECT_LT(t - touch_s, 3.0);
+}
+
+TEST_F(HoveringTest, TheLandingsTimeOutIsASlowDescentNotMotorsToIdle) {
+  // GIVEN the plan's landing with the camera lost at its start and an estimate that
+  // hangs 0.5 m above the floor (the vehicle and its estimate both up)
+  for (; t < 40.0 && step.mode != FlightMode::kLand; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, t - 0.3);
+    vehicle.Follow(step);
+  }
+  ASSERT_EQ(step.mode, FlightMode::kLand);
+  const double lost_s = t;
+  vehicle.estimate.x[kD] = -0.52;
+  vehicle.estimate.x.segment<3>(kU).setZero();
+  for (; t < 60.0 && step.mode == FlightMode::kLand; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
+    manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
+  }
+  // THEN its time out is a slow descent with the motors on, at 0.95 of the weight while
+  // the accelerometers measure what the thrust gives (in the air)
+  EXPECT_EQ(step.mode, FlightMode::kFailsafe);
+  EXPECT_TRUE(step.motors_on);
+  EXPECT_NE(step.event.find("landing's time over with no touchdown seen"), std::string::npos)
+      << step.event;
+  for (int i = 0; i < 100; ++i, t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
+    ASSERT_TRUE(step.motors_on) << t;
+    manager.NoteSpecificForce(t, -step.command.thrust_N / 2.0, -step.command.thrust_N / 2.0);
+  }
+  EXPECT_NEAR(step.command.thrust_N, 0.95 * 2.0 * 9.81, 0.05);
+  // AND on the floor (the lift stays g) the thrust falls until the floor carries the
+  // vehicle: 0.2 x m g at 2 x m x 0.49 N/s, about 2 s
+  const double floor_s = t;
+  for (; t < floor_s + 5.0 && step.mode != FlightMode::kIdle; t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, lost_s - 0.3);
+    manager.NoteSpecificForce(t, -9.81, -step.command.thrust_N / 2.0);
+  }
+  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  EXPECT_NEAR(t - floor_s, 2.0, 0.3);
+  EXPECT_NE(step.event.find("touchdown: thrust"), std::string::npos) << step.event;
 }
 
 // --- The camera regained after a camera-lost hold -------------------------------
