@@ -13,6 +13,7 @@
 
 #include "bridge/hexgs/mocap_pose.h"
 #include "bridge/wire/gs_packet.h"
+#include "bridge/wire/gs_signing.h"
 #include "bridge/wire/mk_frame.h"
 
 namespace {
@@ -105,6 +106,29 @@ void GsSeeds(const fs::path& root) {
   Append(&stream, Bytes(pose.begin(), pose.begin() + 40));  // cut short
   Append(&stream, request);
   WriteSeed(root, "gs_stream", "mixed", stream);
+
+  // gs_signed: mode 1 (the target signs the packets it finds), nothing flipped; mode 3
+  // with a flip in the second packet; mode 0, a stream signed here with the target's
+  // key and stamps (so that mutations start from valid signatures).
+  Bytes packets;
+  for (const Bytes* packet : {&pose, &reply, &trigger, &request}) Append(&packets, *packet);
+  Bytes to_sign = {1, 0};
+  Append(&to_sign, packets);
+  WriteSeed(root, "gs_signed", "signed_by_target", to_sign);
+  Bytes flipped = {3 | 4 | (2 << 5), 1};
+  Append(&flipped, packets);
+  WriteSeed(root, "gs_signed", "one_byte_flipped", flipped);
+  gs::SigningKey key{};
+  for (size_t i = 0; i < key.size(); ++i) key[i] = static_cast<uint8_t>(1 + 7 * i);
+  gs::Signer signer(key, 3);
+  Bytes presigned = {0};
+  int64_t clock_us = 99'000'000;
+  for (const Bytes* packet : {&pose, &reply, &trigger, &request}) {
+    Bytes one = *packet;
+    signer.Sign(&one, clock_us += 10'000);
+    Append(&presigned, one);
+  }
+  WriteSeed(root, "gs_signed", "presigned", presigned);
 
   // time_sync: records t1 t2 t3 t4 [us]: 0.2 s apart, 2 ms round trips, the Ground
   // Station clock 0.25 s ahead.
