@@ -90,9 +90,14 @@ class Json {
   }
   void Vector3(const char* key, const Eigen::Vector3d& v) {
     OpenObject(key);
-    Number("x", v.x());
-    Number("y", v.y());
-    Number("z", v.z());
+    Xyz(v);
+    Close();
+  }
+  // The next element of an open array: the point {x, y, z} (foxglove.Point3).
+  void PointElement(const Eigen::Vector3d& v) {
+    Element();
+    Open();
+    Xyz(v);
     Close();
   }
   // A computed unit quaternion, to 9 significant digits (1e-9 rad, far below what
@@ -134,6 +139,12 @@ class Json {
   void Clear() { text_.clear(); first_ = true; }
 
  private:
+  void Xyz(const Eigen::Vector3d& v) {
+    Number("x", v.x());
+    Number("y", v.y());
+    Number("z", v.z());
+  }
+
   std::string text_;
   bool first_ = true;
 };
@@ -560,12 +571,7 @@ std::string RoomScene(uint64_t t_ns, const RoomGeometry& room) {
           p[axis] = end * h[axis];
           p[(axis + 1) % 3] = s1 * h[(axis + 1) % 3];
           p[(axis + 2) % 3] = s2 * h[(axis + 2) % 3];
-          j.Element();
-          j.Open();
-          j.Number("x", p.x());
-          j.Number("y", p.y());
-          j.Number("z", p.z());
-          j.Close();
+          j.PointElement(p);
         }
       }
     }
@@ -661,12 +667,7 @@ std::string VehicleScene(uint64_t t_ns, const RoomGeometry& room, bool truth, bo
     j.OpenArray("points");
     for (const Eigen::Vector3d& rotor : room.rotors_frd_m) {
       for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.0, 0.0, rotor.z()), rotor}) {
-        j.Element();
-        j.Open();
-        j.Number("x", p.x());
-        j.Number("y", p.y());
-        j.Number("z", p.z());
-        j.Close();
+        j.PointElement(p);
       }
     }
     j.CloseArray();
