@@ -38,4 +38,8 @@ target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE
 
 # The one user-facing command line tool.
 add_executable(hexsim main.cc)
+if(HEXSIM_SANITIZE)
+  # Its renderer's OSMesa driver keeps allocations until exit (see the file).
+  target_sources(hexsim PRIVATE ${HEXSIM_SOURCE_DIR}/sim/render/lsan_suppressions.cc)
+endif()
 target_link_libraries(hexsim PRIVATE hexsim_app)
