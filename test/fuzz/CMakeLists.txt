@@ -47,19 +47,19 @@ function(hexsim_fuzz_target name)
   endif()
 endfunction()
 
-# Executions per target: about 6 s each on one core of the CI machine, about a
-# minute of fuzzing in all (measured figures in the commit that set them).
-hexsim_fuzz_target(mk_decoder RUNS 300000 LIBS hexsim_wire)
-hexsim_fuzz_target(gs_packet RUNS 600000 LIBS hexsim_wire)
-hexsim_fuzz_target(gs_stream RUNS 150000 LIBS hexsim_wire)
-hexsim_fuzz_target(gs_signed RUNS 300000 LIBS hexsim_wire)
-hexsim_fuzz_target(time_sync RUNS 150000 LIBS hexsim_wire)
-hexsim_fuzz_target(pose_datagram RUNS 25000 LIBS hexsim_hexgs)
-hexsim_fuzz_target(pose_csv RUNS 12000 LIBS hexsim_hexgs)
-hexsim_fuzz_target(hexgs_config RUNS 20000 LIBS hexsim_hexgs)
-hexsim_fuzz_target(fsw_config RUNS 10000 LIBS hexfsw_app)
-hexsim_fuzz_target(scenario RUNS 6000 LIBS hexsim_app)
-hexsim_fuzz_target(csv_table RUNS 12000 LIBS hexsim_app)
+# Executions per target: about 4-20 s each on one core of the CI machine, about 85 s
+# of fuzzing in all, 45 s of wall time with two at once.
+hexsim_fuzz_target(mk_decoder RUNS 750000 LIBS hexsim_wire)
+hexsim_fuzz_target(gs_packet RUNS 1500000 LIBS hexsim_wire)
+hexsim_fuzz_target(gs_stream RUNS 375000 LIBS hexsim_wire)
+hexsim_fuzz_target(gs_signed RUNS 750000 LIBS hexsim_wire)
+hexsim_fuzz_target(time_sync RUNS 375000 LIBS hexsim_wire)
+hexsim_fuzz_target(pose_datagram RUNS 62500 LIBS hexsim_hexgs)
+hexsim_fuzz_target(pose_csv RUNS 30000 LIBS hexsim_hexgs)
+hexsim_fuzz_target(hexgs_config RUNS 50000 LIBS hexsim_hexgs)
+hexsim_fuzz_target(fsw_config RUNS 25000 LIBS hexfsw_app)
+hexsim_fuzz_target(scenario RUNS 15000 LIBS hexsim_app)
+hexsim_fuzz_target(csv_table RUNS 30000 LIBS hexsim_app)
 
 # The seed corpus generator and its check against the files in the tree.
 if(NOT HEXSIM_FUZZ)

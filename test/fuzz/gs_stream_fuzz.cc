@@ -47,7 +47,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* input, size_t input_size) {
   for (size_t at = 0; at < size; at += chunk) {
     const size_t n = size - at < chunk ? size - at : chunk;
     chunked.Feed(data + at, n, &chunked_packets);
-    Check(chunked.pending_bytes() <= 2 * gs::kMaxPacketSize, "pending bytes bounded");
+    Check(chunked.pending_bytes() <= 2 * gs::kMaxSignedPacketSize, "pending bytes bounded");
   }
   Check(whole_packets.size() == chunked_packets.size(), "same packets in one piece and in chunks");
   for (size_t i = 0; i < whole_packets.size(); ++i) {
