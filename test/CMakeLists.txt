@@ -70,6 +70,9 @@ add_subdirectory(sim/app)
 add_subdirectory(hil)
 add_subdirectory(cluster)
 add_subdirectory(fuzz)
+if(HEXSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The tests of the components that run threads of their own, built alone and run by
 # the tsan preset (CMakePresets.json selects them by name).

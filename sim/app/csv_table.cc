@@ -80,6 +80,7 @@ CsvTable CsvTable::Read(const std::string& path) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
+  table.columns_ = names;
   for (size_t c = 0; c < names.size(); ++c) {
     if (numeric[c]) {
       table.numeric_[names[c]].reserve(complete_rows);

@@ -24,6 +24,10 @@ class CsvTable {
   /// The text column `name` (a column with a non-numeric cell; every cell as written).
   /// Throws InputError naming the file and column when it is absent or numeric.
   const std::vector<std::string>& TextColumn(const std::string& name) const;
+  /// True when the table has a numeric column named `name`.
+  bool IsNumeric(const std::string& name) const { return numeric_.count(name) > 0; }
+  /// The column names in the order of the header line.
+  const std::vector<std::string>& columns() const { return columns_; }
   size_t rows() const { return rows_; }
   bool truncated_last_line() const { return truncated_; }
   const std::string& path() const { return path_; }
@@ -32,6 +36,7 @@ class CsvTable {
   std::string path_;
   size_t rows_ = 0;
   bool truncated_ = false;
+  std::vector<std::string> columns_;
   std::map<std::string, std::vector<double>> numeric_;
   std::map<std::string, std::vector<std::string>> text_;
 };

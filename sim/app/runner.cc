@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -36,6 +38,43 @@ namespace {
 
 volatile sig_atomic_t g_stop_signal = 0;
 void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+// The stop handlers of SIGINT and SIGTERM while any run flies: runs may fly at once on
+// several threads of one process (the Python module), so the first run to start puts
+// them in place and clears the stop flag, and the last one to end restores the
+// handlers it found. A stop signal ends every run in flight.
+class StopSignalScope {
+ public:
+  StopSignalScope() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (active_++ > 0) return;
+    struct sigaction action {};
+    action.sa_handler = OnStopSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+    signal(SIGPIPE, SIG_IGN);
+    g_stop_signal = 0;
+  }
+  ~StopSignalScope() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--active_ > 0) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignalScope(const StopSignalScope&) = delete;
+  StopSignalScope& operator=(const StopSignalScope&) = delete;
+
+ private:
+  static std::mutex mutex_;
+  static int active_;
+  static struct sigaction old_int_;
+  static struct sigaction old_term_;
+};
+std::mutex StopSignalScope::mutex_;
+int StopSignalScope::active_ = 0;
+struct sigaction StopSignalScope::old_int_ {};
+struct sigaction StopSignalScope::old_term_ {};
 
 int64_t ToUs(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
 
@@ -462,14 +501,7 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
 RunOutcome LockstepRun::Run() {
   RunOutcome outcome;
   wall_start_s_ = WallNow_s();
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  struct sigaction old_int {}, old_term {};
-  sigaction(SIGINT, &action, &old_int);
-  sigaction(SIGTERM, &action, &old_term);
-  signal(SIGPIPE, SIG_IGN);
-  g_stop_signal = 0;
+  std::optional<StopSignalScope> stop_signals(std::in_place);
   try {
     Start();
     WaitForAnswer(0.0, true);
@@ -501,6 +533,8 @@ RunOutcome LockstepRun::Run() {
   if (fsw_) {
     outcome.fsw_peak_rss_mb = fsw_->PeakRssMb();
     const ChildExit exit = fsw_->Terminate(SIGTERM, 5.0);
+    outcome.fsw_exit = exit;
+    outcome.fsw_stderr_tail = fsw_->StderrTail(15);
     if (events_) events_->Write(world_->time_s(), "INFO", "hexfsw ended: " + exit.Describe());
     // hexfsw's exit code 6 (fsw/flight_software.h kExitLogsLost): it flew on but lost
     // log rows, so metrics from its logs would judge an incomplete flight.
@@ -513,8 +547,7 @@ RunOutcome LockstepRun::Run() {
     }
   }
   if (truth_) truth_->Close();  // Finish() reads it
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  stop_signals.reset();
 
   outcome.wall_time_s = WallNow_s() - wall_start_s_;
   outcome.sim_time_s = world_ ? world_->time_s() : 0.0;

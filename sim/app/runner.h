@@ -70,10 +70,15 @@ struct RunOutcome {
   double startup_wall_s = 0.0;  ///< until hexfsw answered its first frame
   double flight_wall_s = 0.0;   ///< the lockstep flight itself: first to last physics step
   double fsw_peak_rss_mb = 0.0;  ///< hexfsw's own peak resident set size
+  /// How hexfsw ended (its exit once the run stopped it, or the exit or crash that
+  /// ended the run), and the last lines of its stderr; unset when it never started.
+  ChildExit fsw_exit;
+  std::string fsw_stderr_tail;
 };
 
 /// Runs `scenario` to its end (or to the first failure) and writes the run directory of
-/// docs/run_outputs.md. Never throws for a failing hexfsw: the outcome says which
+/// docs/run_outputs.md. Several runs may fly at once on different threads, each with its
+/// own `config.out_dir`; SIGINT or SIGTERM ends every run in flight. Never throws for a failing hexfsw: the outcome says which
 /// failure it was, with hexfsw's stderr tail in the message. Throws InputError or
 /// sim::ModelError for bad input found before the flight starts.
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);

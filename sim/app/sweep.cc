@@ -77,10 +77,20 @@ bool IsSafeName(const std::string& name) {
   return name != "." && name != "..";
 }
 
-// A YAML value as one line of flow YAML.
+// Sets flow style on `node` and everything in it (a parsed node keeps the style it was
+// written in, which the emitter follows over its own setting).
+void SetFlowStyle(YAML::Node node) {
+  if (!node.IsSequence() && !node.IsMap()) return;
+  node.SetStyle(YAML::EmitterStyle::Flow);
+  for (auto it = node.begin(); it != node.end(); ++it) SetFlowStyle(node.IsMap() ? it->second : *it);
+}
+
+// A YAML value as one line of flow YAML (also one written in block style).
 std::string FlowText(const YAML::Node& node) {
+  const YAML::Node flow = YAML::Clone(node);
+  SetFlowStyle(flow);
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out << YAML::Flow << flow;
   return out.c_str();
 }
 

@@ -138,6 +138,25 @@ expect:
   EXPECT_EQ(text.find(Scratch()), std::string::npos);
 }
 
+TEST(SweepPlanTest, PointValuesWrittenInBlockStyleBecomeOneLineOfFlowYaml) {
+  // GIVEN a point whose value is a block-style list (as a YAML emitter writes one)
+  const std::string dir = Scratch() + "/block";
+  const SweepSpec spec = ReadSweep(SweepFile(dir, R"(runs: 1
+points:
+  stiff:
+    fsw.control.lqr.q_pos_per_m2:
+      - 8
+      - 8
+      - 12
+)"));
+  // WHEN planned THEN the value is flow YAML and the case file loads with it
+  const SweepPlan plan = PlanSweep(spec);
+  ASSERT_EQ(plan.points.size(), 1u);
+  EXPECT_EQ(plan.points[0].set[0].second, "[8, 8, 12]");
+  const Scenario flown = LoadScenarioText(plan.case_texts[0], "case");
+  EXPECT_EQ(flown.fsw["control"]["lqr"]["q_pos_per_m2"].size(), 3u);
+}
+
 TEST(SweepPlanTest, ADirectoryOfAnotherSweepIsRefused) {
   const std::string dir = Scratch() + "/other";
   WritePlan(PlanSweep(ReadSweep(SweepFile(dir, "runs: 2\n"))), dir + "/out");
