@@ -1,7 +1,7 @@
 # The Python package hexsim (docs/python.md): the compiled extension _hexsim (pybind11,
 # hexsim_module.cc) and the pure-Python modules beside it, assembled in
 # <build>/python/hexsim so that `PYTHONPATH=<build>/python` imports it, and installed by
-# `cmake --install` with the hexsim and hexfsw executables it runs.
+# `cmake --install` with the executables (hexsim, hexfsw, hexgs).
 
 set(HEXSIM_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
     "The Python interpreter the module is built for and its tests run with")
@@ -46,10 +46,11 @@ endforeach()
 set(HEXSIM_PACKAGE_BIN_DIR "\"${CMAKE_RUNTIME_OUTPUT_DIRECTORY}\"")
 configure_file(_paths.py.in ${package_dir}/_paths.py @ONLY)
 file(RELATIVE_PATH bin_from_package /prefix/${HEXSIM_PYTHON_INSTALL_DIR}/hexsim /prefix/bin)
-set(HEXSIM_PACKAGE_BIN_DIR "os.path.join(os.path.dirname(os.path.abspath(__file__)), \"${bin_from_package}\")")
+set(HEXSIM_PACKAGE_BIN_DIR
+    "os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), \"${bin_from_package}\"))")
 configure_file(_paths.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py @ONLY)
 
-install(TARGETS hexsim hexfsw RUNTIME DESTINATION bin)
+install(TARGETS hexsim hexfsw hexgs RUNTIME DESTINATION bin)
 install(TARGETS _hexsim LIBRARY DESTINATION ${HEXSIM_PYTHON_INSTALL_DIR}/hexsim)
 list(TRANSFORM python_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/hexsim/)
 install(FILES ${python_sources} ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py

@@ -84,9 +84,10 @@ YAML::Node ToYaml(const py::handle& value, const std::string& where) {
     return list;
   }
   if (py::hasattr(value, "__float__")) {
-    if (py::hasattr(value, "dtype") && py::str(value.attr("dtype").attr("kind")).cast<std::string>() == "i") {
-      return YAML::Node(value.attr("__int__")().cast<long long>());
-    }
+    const std::string kind =
+        py::hasattr(value, "dtype") ? py::str(value.attr("dtype").attr("kind")).cast<std::string>() : "";
+    if (kind == "b") return YAML::Node(value.attr("__bool__")().cast<bool>());
+    if (kind == "i" || kind == "u") return YAML::Node(value.attr("__int__")().cast<long long>());
     return ToYaml(py::float_(value.attr("__float__")()), where);
   }
   Raise("InputError", where + ": cannot write a " + py::str(value.get_type().attr("__name__")).cast<std::string>() +

@@ -9,7 +9,7 @@ import re
 import numpy as np
 
 from . import _hexsim, _paths
-from ._errors import FlightSoftwareError, InputError
+from ._errors import FlightSoftwareError, HexsimError, InputError
 from .scenario import as_scenario
 
 # Exit codes of `hexsim run` (sim/app/runner.h).
@@ -85,6 +85,9 @@ def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None,
                                   stderr_tail=outcome["fsw_stderr_tail"], run_dir=out_dir)
     if code == _INTERRUPTED:
         raise KeyboardInterrupt(outcome["message"])
+    if outcome["render_code"] > 0:
+        raise HexsimError("%s: the flight completed but its video failed (hexsim render's exit code %d)"
+                          % (out_dir, outcome["render_code"]))
     return Run(out_dir, outcome)
 
 
@@ -145,6 +148,12 @@ class Run:
     @property
     def fsw_peak_rss_mb(self):
         return self._outcome["fsw_peak_rss_mb"] if self._outcome else None
+
+    @property
+    def video(self):
+        """The path of video.mp4, or None when the run has none."""
+        path = os.path.join(self.dir, "video.mp4")
+        return path if os.path.exists(path) else None
 
     @property
     def is_simulated(self):

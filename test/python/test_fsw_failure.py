@@ -83,3 +83,32 @@ def test_hexfsw_rejecting_its_config_raises_with_its_exit_code_and_message(tmp_p
     assert error.value.signal is None
     assert "q_pos_per_m3" in error.value.stderr_tail
     assert "hexfsw exited during start-up (exit code 2)" in str(error.value)
+
+
+def test_sigint_ends_the_run_with_keyboard_interrupt_and_gives_pythons_handler_back(tmp_path, short_hover_path):
+    run_dir = str(tmp_path / "interrupted")
+    scenario = hexsim.Scenario.load(short_hover_path).set("duration_s", 600)
+    raised = []
+
+    def fly():
+        try:
+            hexsim.run(scenario, run_dir)
+        except BaseException as e:
+            raised.append(e)
+
+    thread = threading.Thread(target=fly)
+    thread.start()
+    deadline = time.monotonic() + 60
+    while truth_rows(run_dir) < 400 and time.monotonic() < deadline and thread.is_alive():
+        time.sleep(0.01)
+    assert thread.is_alive()
+    # While a run flies, SIGINT is the run's: it stops, the interpreter goes on.
+    os.kill(os.getpid(), signal.SIGINT)
+    thread.join(60)
+    assert len(raised) == 1 and isinstance(raised[0], KeyboardInterrupt), raised
+    assert "interrupted by" in str(raised[0])
+    assert children_mentioning(run_dir) == []
+    # Once no run flies, SIGINT is Python's again.
+    with pytest.raises(KeyboardInterrupt):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(5)

@@ -74,7 +74,7 @@ def test_events_merge_both_logs_in_time_order(short_run):
 def test_seed_override_draws_a_different_flight(tmp_path, short_hover_path):
     run = hexsim.run(short_hover_path, tmp_path / "seed7", seed=7)
     assert run.seed == 7
-    assert run.metrics["seed"] == 7 if "seed" in run.metrics else True
+    assert run.metrics["seed"] == 7
     with open(os.path.join(run.dir, "scenario.yaml")) as f:
         assert "seed: 7" in f.read()
 

@@ -43,7 +43,7 @@ def test_out_of_range_value_names_the_key(tmp_path, short_hover_path):
     text = open(short_hover_path).read().replace("duration_s: 5", "duration_s: -5")
     path = tmp_path / "negative.yaml"
     path.write_text(text)
-    with pytest.raises(hexsim.ScenarioError, match=r"bad\.yaml|negative\.yaml:\d+: .*duration_s"):
+    with pytest.raises(hexsim.ScenarioError, match=r"negative\.yaml:\d+: .*duration_s"):
         hexsim.Scenario.load(path)
 
 
@@ -51,7 +51,7 @@ def test_bad_set_names_the_override_and_leaves_the_scenario(short_hover_path):
     s = hexsim.Scenario.load(short_hover_path).set("duration_s", 6)
     with pytest.raises(hexsim.ScenarioError) as error:
         s.set("imu.gyro_lowpass_hzz", 5)
-    assert "--set imu.gyro_lowpass_hzz=5" in str(error.value) or "gyro_lowpass_hzz" in str(error.value)
+    assert str(error.value) == "--set imu.gyro_lowpass_hzz=5: key 'imu.gyro_lowpass_hzz': unknown key"
     assert s.overrides == ["duration_s=6"]
     assert s.duration_s == 6.0
 
