@@ -192,6 +192,8 @@ class PyScenario {
 
   const app::Scenario& loaded() const { return loaded_; }
   const std::string& path() const { return path_; }
+  const std::string& text() const { return text_; }
+  const std::string& source_name() const { return name_; }
   const std::vector<std::string>& overrides() const { return overrides_; }
   const std::string& model() const { return model_; }
 
@@ -374,6 +376,8 @@ PYBIND11_MODULE(_hexsim, m) {
       .def("dump", [](const PyScenario& s) { return app::DumpScenario(s.loaded()); })
       .def("copy", [](const PyScenario& s) { return PyScenario(s); })
       .def_property_readonly("path", &PyScenario::path)
+      .def_property_readonly("text", &PyScenario::text)
+      .def_property_readonly("source_name", &PyScenario::source_name)
       .def_property_readonly("overrides", &PyScenario::overrides)
       .def_property_readonly("model", &PyScenario::model)
       .def_property_readonly("name", [](const PyScenario& s) { return s.loaded().name; })

@@ -175,6 +175,18 @@ class Run:
                 self._metrics = self._log_metrics()
         return self._metrics
 
+    def metric(self, path):
+        """The metric at the dotted `path` of metrics (for example "tracking.n.std", as
+        expect bounds and sweeps name them) as a float: NaN when it is absent or null."""
+        value = self.metrics
+        for part in path.split("."):
+            if not isinstance(value, dict) or part not in value:
+                return math.nan
+            value = value[part]
+        if isinstance(value, bool):
+            return float(value)
+        return float(value) if isinstance(value, (int, float)) else math.nan
+
     def _log_metrics(self):
         counts = {}
         camera = os.path.join(self.dir, "camera.csv")

@@ -99,9 +99,21 @@ class Scenario:
         """The values its dispersions drew for its seed: {key: value text}."""
         return dict(self._impl.dispersed)
 
+    def __reduce__(self):
+        # Pickled as its source and overrides (for multiprocessing): loaded and checked
+        # again where it is unpickled.
+        impl = self._impl
+        return (_rebuild, (impl.path, impl.text, impl.source_name, list(impl.overrides), impl.model))
+
     def __repr__(self):
         return "Scenario(%r, file=%r, seed=%d, duration_s=%g)" % (self.name, self.file, self.seed,
                                                                 self.duration_s)
+
+
+def _rebuild(path, text, name, overrides, model):
+    if path:
+        return Scenario(_hexsim.Scenario.from_file(path, overrides, model))
+    return Scenario(_hexsim.Scenario.from_text(text, name, overrides, model))
 
 
 def as_scenario(scenario):

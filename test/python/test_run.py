@@ -1,6 +1,7 @@
 """hexsim.run and Run: a short flight's arrays, metrics and events equal its files."""
 import csv
 import json
+import math
 import os
 
 import numpy as np
@@ -44,6 +45,9 @@ def test_the_flight_passed_and_its_metrics_are_metrics_json(short_run):
     with open(os.path.join(short_run.dir, "metrics.json")) as f:
         assert short_run.metrics == json.load(f)
     assert short_run.metrics["counts"]["camera_fused"] >= 20
+    assert short_run.metric("counts.camera_fused") == short_run.metrics["counts"]["camera_fused"]
+    assert short_run.metric("estimation.d.std") == short_run.metrics["estimation"]["d"]["std"]
+    assert math.isnan(short_run.metric("no.such.metric"))
     assert short_run.seed == 3
     assert short_run.is_simulated
     assert short_run.sim_time_s == pytest.approx(5.0)

@@ -106,3 +106,13 @@ def test_dispersions_are_drawn_for_the_seed(short_hover_path):
     assert set(a) == {"vehicle.mass_kg"}
     assert a != b
     assert 1.9 <= float(a["vehicle.mass_kg"]) <= 2.1
+
+
+def test_a_pickled_scenario_loads_again_with_its_overrides(short_hover_path):
+    import pickle
+    s = hexsim.Scenario.load(short_hover_path).set("duration_s", 6).set("seed", 9)
+    back = pickle.loads(pickle.dumps(s))
+    assert back.overrides == s.overrides
+    assert back.effective_yaml() == s.effective_yaml()
+    d = hexsim.Scenario.from_dict({"name": "from_dict", "duration_s": 2}, name="trial")
+    assert pickle.loads(pickle.dumps(d)).effective_yaml() == d.effective_yaml()
