@@ -417,5 +417,6 @@ PYBIND11_MODULE(_hexsim, m) {
         py::arg("progress"));
   m.def("merge_sweep", &Merge, py::arg("dir"));
   m.def("default_fsw_config_path", &app::DefaultFswConfigPath);
+  m.attr("DEFAULT_ANSWER_TIMEOUT_S") = app::RunConfig{}.answer_timeout_s;
   m.def("default_room_model_path", &sim::DefaultRoomModelPath);
 }

@@ -44,7 +44,7 @@ def default_room_model_path():
     return _hexsim.default_room_model_path()
 
 
-def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None, timeout_s=10.0,
+def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None, timeout_s=None,
         realtime=False, gs_key=None, insecure_gs=False, gs_capture=None):
     """Flies `scenario` (a Scenario, a path or a dict) closed-loop with hexfsw, as
     `hexsim run` does, and writes the run directory `out_dir`. The GIL is released while
@@ -55,7 +55,7 @@ def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None,
       render.enabled); videos render one at a time.
     fsw, fsw_config: the hexfsw executable (default: next to hexsim) and its base config
       (default: fsw/config/default.yaml); timeout_s: the wall-clock limit on any wait for
-      hexfsw; realtime, gs_key, insecure_gs, gs_capture: as `hexsim run`'s flags.
+      hexfsw (default: RunConfig's, as `hexsim run --timeout`); realtime, gs_key, insecure_gs, gs_capture: as `hexsim run`'s flags.
 
     Returns a Run; a flight whose expect bounds failed is a Run with passed False.
     Raises ScenarioError or InputError for bad input, FlightSoftwareError when hexfsw
@@ -69,6 +69,8 @@ def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None,
     if seed is not None and (isinstance(seed, bool) or int(seed) != seed or seed < 0):
         raise InputError("seed %r: must be a whole number >= 0" % (seed,))
     out_dir = os.fspath(out_dir)
+    if timeout_s is None:
+        timeout_s = _hexsim.DEFAULT_ANSWER_TIMEOUT_S
     outcome = _hexsim.run(scenario._impl, out_dir, None if seed is None else int(seed), bool(video), fsw,
                           os.fspath(fsw_config) if fsw_config is not None else "", float(timeout_s),
                           bool(realtime), os.fspath(gs_key) if gs_key is not None else "", bool(insecure_gs),
