@@ -11,11 +11,15 @@ add_library(hexfsw_app STATIC
   flight_manager.cc
   flight_software.cc
   gs_client.cc
+  gs_transport.cc
+  inputs_log.cc
   log_rows.cc
   logging.cc
+  vehicle_io.cc
 )
 hexsim_folder_headers(fsw_headers)
 hexsim_headers(hexfsw_app ${fsw_headers})
+target_compile_definitions(hexfsw_app PRIVATE HEXSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hexfsw_app PUBLIC hexsim_wire hexfsw_estimation hexfsw_control
   hexsim_schema Eigen3::Eigen yaml-cpp)
 

@@ -1,8 +1,7 @@
 #include "fsw/flight_software.h"
 
-#include <poll.h>
-
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,10 +23,16 @@
 #include "fsw/fc_session.h"
 #include "fsw/flight_manager.h"
 #include "fsw/gs_client.h"
+#include "fsw/gs_transport.h"
+#include "fsw/inputs_log.h"
 #include "fsw/log_rows.h"
 #include "fsw/logging.h"
+#include "fsw/vehicle_io.h"
 
 namespace hexsim::fsw {
+
+const char* const kFswVersion = HEXSIM_VERSION;
+
 namespace {
 
 namespace mk = wire::mk;
@@ -47,17 +52,17 @@ std::string Fixed(double value, int digits) {
   return out.str();
 }
 
-// One run of the flight software with its open devices and logs.
+// One run of the flight software with its inputs (live devices or a record) and logs.
 class App {
  public:
-  App(const FswConfig& config, std::unique_ptr<wire::Clock> clock, std::unique_ptr<RunLog> log,
-      std::unique_ptr<GsClient> gs, std::unique_ptr<wire::SerialPort> port, bool gs_on_arrival)
+  App(const FswConfig& config, std::unique_ptr<RunLog> log, std::unique_ptr<InputRecorder> recorder,
+      std::unique_ptr<GsClient> gs, std::unique_ptr<VehicleIo> io, bool gs_on_arrival)
       : config_(config),
         gs_on_arrival_(gs_on_arrival),
-        clock_(std::move(clock)),
         log_(std::move(log)),
+        recorder_(std::move(recorder)),
         gs_(std::move(gs)),
-        port_(std::move(port)),
+        io_(std::move(io)),
         session_(config.serial),
         decoder_(mk::FrameDecoderParams{mk::kFcAddress}),
         estimator_(config.estimator),
@@ -67,17 +72,25 @@ class App {
   /// Runs the loop; an exception is logged, the board released, and exit code 1 returned.
   /// The logs are closed (fsync'd) on the way out; a clean stop that lost log rows is
   /// exit code 6.
-  int Run(const volatile std::sig_atomic_t* stop_signal) {
+  int Run() {
     int code = kExitInternal;
     try {
-      code = Loop(stop_signal);
+      code = Loop();
+    } catch (const RecordEnded&) {
+      // A replay whose record ends before the flight did: it ends where the record does.
+      code = kExitOk;
+    } catch (const ReplayError& e) {
+      // A replay whose record is corrupt or out of step: bad input.
+      Event(recorder_->last_t_us() * 1e-6, EventLevel::kError, "replay", e.what());
+      std::fprintf(stderr, "hexfsw: --replay: %s\n", e.what());
+      code = kExitBadInput;
     } catch (const std::exception& e) {
-      const double t_s = Now();
+      const double t_s = EndTime();
       SendRelease();
       Event(t_s, EventLevel::kError, "hexfsw", std::string("internal error: ") + e.what());
       std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
     }
-    if (!log_->Close(Now()) && code == kExitOk) {
+    if (!log_->Close(EndTime()) && code == kExitOk) {
       std::fprintf(stderr, "hexfsw: log rows were lost (see events.log), exit code %d\n", kExitLogsLost);
       code = kExitLogsLost;
     }
@@ -85,8 +98,17 @@ class App {
   }
 
  private:
-  int Loop(const volatile std::sig_atomic_t* stop_signal);
-  double Now() const { return clock_->NowUs() * 1e-6; }
+  int Loop();
+  double Now() { return io_->NowUs() * 1e-6; }
+  // The clock on the way out: a replay whose record ended, or is corrupt, has none left
+  // and keeps its last reading.
+  double EndTime() {
+    try {
+      return Now();
+    } catch (const std::runtime_error&) {
+      return recorder_->last_t_us() * 1e-6;
+    }
+  }
   bool SendBurst(const std::vector<mk::Message>& burst);
   std::optional<int> HandleFrame(const mk::Frame& frame, double t_s);
   void AnswerDebug(const mk::DebugOut& debug, double t_s, std::vector<mk::Message>* burst);
@@ -104,10 +126,10 @@ class App {
 
   const FswConfig& config_;
   const bool gs_on_arrival_;  // read Ground Station packets when they arrive (camera.gs_read)
-  std::unique_ptr<wire::Clock> clock_;
   std::unique_ptr<RunLog> log_;
+  std::unique_ptr<InputRecorder> recorder_;  // inputs.log, fed by io_ and gs_
   std::unique_ptr<GsClient> gs_;
-  std::unique_ptr<wire::SerialPort> port_;
+  std::unique_ptr<VehicleIo> io_;
   FcSession session_;
   mk::FrameDecoder decoder_;
   Estimator estimator_;
@@ -135,17 +157,17 @@ bool App::SendBurst(const std::vector<mk::Message>& burst) {
     tx_.insert(tx_.end(), frame, frame + size);
   }
   if (tx_.empty()) return true;
-  const wire::IoResult result = port_->WriteAll(tx_.data(), tx_.size(), kWriteTimeoutMs);
+  const wire::IoResult result = io_->WriteSerial(tx_.data(), tx_.size(), kWriteTimeoutMs);
   return result.status == wire::IoStatus::kOk;
 }
 
 // Best effort on the way out: hand control back to the RC pilot (Config bit 0 clear).
 void App::SendRelease() {
-  if (!port_->is_open()) return;
+  if (!io_->serial_open()) return;
   mk::ExternControl release;
   release.frame = session_.next_frame();
   const mk::EncodedFrame frame = mk::Encode(release);
-  port_->WriteAll(frame.data(), frame.size, kWriteTimeoutMs);
+  io_->WriteSerial(frame.data(), frame.size, kWriteTimeoutMs);
 }
 
 int App::LinkLost(double t_s, const std::string& why) {
@@ -322,7 +344,7 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
   const bool sent = burst.empty() || SendBurst(burst);
   // The frame's fusion and log rows follow the answer, and are kept when it failed.
   if (event == FcEvent::kDebug) AfterAnswer(t_s);
-  if (!sent) return LinkLost(t_s, "cannot write to " + port_->path());
+  if (!sent) return LinkLost(t_s, "cannot write to " + io_->serial_path());
   return std::nullopt;
 }
 
@@ -330,10 +352,11 @@ std::optional<int> App::HandleFrame(const mk::Frame& frame, double t_s) {
 // the read; returns an exit code when the run must end.
 std::optional<int> App::ReadAndHandle() {
   uint8_t buffer[4096];
-  const wire::IoResult result = port_->Read(buffer, sizeof(buffer));
-  const double t_s = Now();
+  int64_t t_us = 0;
+  const wire::IoResult result = io_->ReadSerial(buffer, sizeof(buffer), &t_us);
+  const double t_s = t_us * 1e-6;
   if (result.status == wire::IoStatus::kDisconnected || result.status == wire::IoStatus::kError) {
-    return LinkLost(t_s, wire::DescribeIo(result, port_->path()));
+    return LinkLost(t_s, wire::DescribeIo(result, io_->serial_path()));
   }
   rx_frames_.clear();
   decoder_.Feed(buffer, result.bytes, [&](const mk::Frame& frame) { rx_frames_.push_back(frame); });
@@ -347,36 +370,35 @@ std::optional<int> App::ReadAndHandle() {
 // on arrival, Ground Station packets that arrive meanwhile are read at once, stamped
 // with the time they came (time-sync replies need it), and kept for the next D frame.
 bool App::WaitForInput(int timeout_ms) {
-  if (!gs_on_arrival_) return port_->WaitReadable(timeout_ms);
-  pollfd fds[2] = {{port_->fd(), POLLIN, 0}, {gs_->fd(), POLLIN, 0}};
-  if (::poll(fds, 2, timeout_ms) <= 0) return false;  // timeout, or a signal to look at
-  if (fds[1].revents != 0) gs_->Drain(Now(), &cameras_);
-  return fds[0].revents != 0;
+  const InputWake wake = io_->Wait(timeout_ms, gs_on_arrival_);
+  if (wake.gs) gs_->Drain(Now(), &cameras_);
+  return wake.serial;
 }
 
-int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
+int App::Loop() {
   const double t_start_s = Now();
   Event(t_start_s, EventLevel::kInfo, "gs_link",
         gs_on_arrival_ ? "Ground Station packets read on arrival"
                        : "Ground Station packets read at each D frame (lockstep order)");
   Event(t_start_s, EventLevel::kInfo, "fc_link",
-        "serial " + port_->path() + " at " + std::to_string(port_->baud()) + " baud; sending v");
+        "serial " + io_->serial_path() + " at " + std::to_string(io_->baud()) + " baud; sending v");
   if (!SendBurst(session_.Start(t_start_s))) {
-    return LinkLost(t_start_s, "cannot write to " + port_->path());
+    return LinkLost(t_start_s, "cannot write to " + io_->serial_path());
   }
   while (true) {
+    // A replay ends where its record does.
+    if (io_->ended()) return kExitOk;
     // Stop on SIGINT, SIGTERM, SIGHUP or SIGQUIT: give control back, flush, exit 0.
-    if (*stop_signal != 0) {
+    if (const int signal_number = io_->StopSignal(); signal_number != 0) {
       // First what the board sent before the stop (a last `B`), so that the final
       // counters do not depend on when the signal came.
-      while (port_->WaitReadable(0)) {
+      while (io_->Wait(0, false).serial) {
         if (const std::optional<int> code = ReadAndHandle()) return *code;
       }
       const double t_s = Now();
       SendRelease();
       // The final counters, then the last line: which signal ended the run.
       LogStats(t_s);
-      const int signal_number = static_cast<int>(*stop_signal);
       const char* abbrev = sigabbrev_np(signal_number);
       Event(t_s, EventLevel::kInfo, "hexfsw",
             std::string("stopped by signal ") + strsignal(signal_number) + " (SIG" +
@@ -388,6 +410,7 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
     if (WaitForInput(kPollMs)) {
       if (const std::optional<int> code = ReadAndHandle()) return *code;
     }
+    if (io_->ended()) return kExitOk;
     // Timeouts, in the configured clock.
     const double t_s = Now();
     if (session_.phase() == FcPhase::kRunning) {
@@ -396,7 +419,7 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
       }
     } else {
       if (session_.StartupTimedOut(t_s)) {
-        const std::string why = "no answer from the FlightCtrl on " + port_->path() + " within " +
+        const std::string why = "no answer from the FlightCtrl on " + io_->serial_path() + " within " +
                                 Fixed(config_.serial.startup_timeout_s, 1) + " s";
         Event(t_s, EventLevel::kError, "fc_link", why);
         log_->Flush();
@@ -406,35 +429,156 @@ int App::Loop(const volatile std::sig_atomic_t* stop_signal) {
       std::vector<mk::Message> retry;
       if (session_.RetryDue(t_s, &retry)) {
         Event(t_s, EventLevel::kWarn, "fc_link", "no answer yet, resending the request");
-        if (!SendBurst(retry)) return LinkLost(t_s, "cannot write to " + port_->path());
+        if (!SendBurst(retry)) return LinkLost(t_s, "cannot write to " + io_->serial_path());
       }
     }
   }
 }
 
 // Prints the effective configuration and records it in the log directory.
-void PublishConfig(const FswConfig& config, const FswOptions& options, RunLog* log, double t_s) {
+void PublishConfig(const FswConfig& config, const std::string& config_path, RunLog* log, double t_s) {
   const std::string text = DumpConfig(config);
-  std::printf("# hexfsw effective configuration (from %s)\n%s", options.config_path.c_str(),
-              text.c_str());
+  std::printf("# hexfsw effective configuration (from %s)\n%s", config_path.c_str(), text.c_str());
   std::fflush(stdout);
   log->WriteFile("fsw.yaml", text);
-  log->Event(t_s, EventLevel::kInfo, "config", "loaded " + options.config_path);
+  log->Event(t_s, EventLevel::kInfo, "config", "loaded " + config_path);
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) log->Event(t_s, EventLevel::kInfo, "config", line);
+}
+
+// The events.log lines of the Ground Station listener, once it listens at `url`.
+void LogListening(RunLog* log, double t_s, const std::string& url, bool keyed) {
+  log->Event(t_s, EventLevel::kInfo, "gs_link", "listening on " + url);
+  if (keyed) {
+    log->Event(t_s, EventLevel::kInfo, "gs_link",
+               "packets signed with the --gs-key key; unsigned ones are refused");
+  } else {
+    log->Event(t_s, EventLevel::kWarn, "gs_link",
+               "packets unsigned (no --gs-key): any process that reaches the port can send poses");
+  }
+}
+
+// The inputs.log header (docs/inputs_log.md).
+std::vector<wire::InputHeaderEntry> InputsHeader(const FswConfig& config, const std::string& config_path,
+                                           const std::string& serial_path, int baud,
+                                           const std::string& gs_url, bool keyed, bool gs_on_arrival,
+                                           const std::string& clock_spec, int64_t t0_us) {
+  return {{"hexfsw_version", kFswVersion},
+          {"config_path", config_path},
+          {"config", DumpConfig(config)},
+          {"serial", serial_path},
+          {"baud", std::to_string(baud)},
+          {"gs_url", gs_url},
+          {"gs_keyed", keyed ? "true" : "false"},
+          {"gs_read", gs_on_arrival ? "on_arrival" : "lockstep"},
+          {"clock", clock_spec},
+          {"t0_us", std::to_string(t0_us)}};
+}
+
+// Loads the configuration; nullopt (the message printed) when it is bad input.
+std::optional<FswConfig> LoadFswConfig(const FswOptions& options) {
+  try {
+    return LoadConfig(options.config_path, options.overrides);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "hexfsw: configuration error: %s\n", e.what());
+    return std::nullopt;
+  }
+}
+
+// Opens the log directory; nullptr (the message printed) when it cannot.
+std::unique_ptr<RunLog> OpenLogs(const FswOptions& options, const FswConfig& config) {
+  try {
+    // A replay's logs are not fsync'd: they can be made again, and it runs fast.
+    auto log = std::make_unique<RunLog>(options.log_dir, config.log, options.replay_path.empty());
+    log->SetEcho(stderr, EventLevel::kWarn);
+    return log;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: cannot open the logs: %s\n", e.what());
+    return nullptr;
+  }
+}
+
+// `hexfsw --replay`: the loop on the recorded inputs (docs/replay.md).
+int RunReplay(const FswOptions& options, const volatile std::sig_atomic_t* stop_signal) {
+  const std::optional<FswConfig> loaded = LoadFswConfig(options);
+  if (!loaded) return kExitBadInput;
+  const FswConfig& config = *loaded;
+  std::vector<uint8_t> bytes;
+  {
+    std::FILE* file = std::fopen(options.replay_path.c_str(), "rb");
+    if (!file) {
+      std::fprintf(stderr, "hexfsw: --replay %s: %s\n", options.replay_path.c_str(), std::strerror(errno));
+      return kExitBadInput;
+    }
+    uint8_t chunk[1 << 16];
+    for (size_t n; (n = std::fread(chunk, 1, sizeof(chunk), file)) > 0;) bytes.insert(bytes.end(), chunk, chunk + n);
+    std::fclose(file);
+  }
+  wire::InputLogReader reader(std::move(bytes));
+  if (!reader.ok()) {
+    std::fprintf(stderr, "hexfsw: --replay %s: %s\n", options.replay_path.c_str(), reader.error().c_str());
+    return kExitBadInput;
+  }
+  if (reader.HeaderValue("hexfsw_version") != kFswVersion) {
+    std::fprintf(stderr, "hexfsw: --replay %s: recorded by hexfsw %s, replayed by %s\n",
+                 options.replay_path.c_str(), reader.HeaderValue("hexfsw_version").c_str(), kFswVersion);
+  }
+  std::unique_ptr<RunLog> log = OpenLogs(options, config);
+  if (!log) return kExitStartup;
+  auto recorder = std::make_unique<InputRecorder>(log.get());
+  const int64_t t0_us = std::atoll(reader.HeaderValue("t0_us").c_str());
+  const double t0_s = t0_us * 1e-6;
+  const bool keyed = reader.HeaderValue("gs_keyed") == "true";
+  const bool gs_on_arrival = reader.HeaderValue("gs_read") == "on_arrival";
+  const std::string gs_url = reader.HeaderValue("gs_url");
+  LogListening(log.get(), t0_s, gs_url, keyed);
+  try {
+    PublishConfig(config, options.config_path, log.get(), t0_s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: cannot write the logs: %s\n", e.what());
+    return kExitStartup;
+  }
+  try {
+    auto io = std::make_unique<ReplayIo>(&reader, recorder.get(), stop_signal);
+    recorder->Header(t0_us, InputsHeader(config, options.config_path, io->serial_path(), io->baud(), gs_url,
+                                         keyed, gs_on_arrival, reader.HeaderValue("clock"), t0_us));
+    const ReplayIo* replay_io = io.get();
+    auto transport = std::make_unique<RecordedTransport>(io.get(), keyed, gs_url);
+    auto gs = std::make_unique<GsClient>(std::move(transport), config.camera, config.gs_link);
+    App app(config, std::move(log), std::move(recorder), std::move(gs), std::move(io), gs_on_arrival);
+    const int code = app.Run();
+    if (reader.truncated()) {
+      std::fprintf(stderr,
+                   "hexfsw: --replay %s: warning: the file ends inside a record at byte %zu (%zu bytes "
+                   "cut short): replayed up to the last whole record\n",
+                   options.replay_path.c_str(), reader.truncated_offset(), reader.size() - reader.truncated_offset());
+    } else if (replay_io->ended_early()) {
+      std::fprintf(stderr,
+                   "hexfsw: --replay %s: warning: the record ends before the flight did (hexfsw stopped "
+                   "without its last lines): replayed to its end\n",
+                   options.replay_path.c_str());
+    } else if (code == kExitOk && reader.offset() != reader.size()) {
+      std::fprintf(stderr, "hexfsw: --replay %s: warning: the replay ended at byte %zu of %zu\n",
+                   options.replay_path.c_str(), reader.offset(), reader.size());
+    }
+    return code;
+  } catch (const ReplayError& e) {
+    std::fprintf(stderr, "hexfsw: --replay %s: %s\n", options.replay_path.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
 }
 
 }  // namespace
 
 int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_t* stop_signal) {
+  if (!options.replay_path.empty()) return RunReplay(options, stop_signal);
   // Configuration and clock: bad input is exit code 2.
-  FswConfig config;
-  try {
-    config = LoadConfig(options.config_path, options.overrides);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "hexfsw: configuration error: %s\n", e.what());
-    return kExitBadInput;
-  }
+  const std::optional<FswConfig> loaded = LoadFswConfig(options);
+  if (!loaded) return kExitBadInput;
+  const FswConfig& config = *loaded;
   std::unique_ptr<wire::Clock> clock;
   try {
     clock = wire::MakeClock(options.clock_spec);
@@ -446,15 +590,11 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
     return kExitStartup;
   }
   // Devices and files: failures are exit code 3.
-  std::unique_ptr<RunLog> log;
-  try {
-    log = std::make_unique<RunLog>(options.log_dir, config.log);
-    log->SetEcho(stderr, EventLevel::kWarn);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hexfsw: cannot open the logs: %s\n", e.what());
-    return kExitStartup;
-  }
-  const double t0_s = clock->NowUs() * 1e-6;
+  std::unique_ptr<RunLog> log = OpenLogs(options, config);
+  if (!log) return kExitStartup;
+  auto recorder = std::make_unique<InputRecorder>(log.get());
+  const int64_t t0_us = clock->NowUs();
+  const double t0_s = t0_us * 1e-6;
   // The link key: a non-loopback listener needs one unless --insecure-gs says otherwise.
   std::optional<wire::gs::SigningKey> key;
   if (!options.gs_key_path.empty()) {
@@ -479,9 +619,11 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
                  options.gs_url.c_str());
     return kExitBadInput;
   }
-  std::unique_ptr<GsClient> gs;
+  std::unique_ptr<ChannelTransport> transport;
   try {
-    gs = std::make_unique<GsClient>(options.gs_url, config.camera, config.gs_link, key);
+    transport = std::make_unique<ChannelTransport>(options.gs_url, key ? &*key : nullptr,
+                                                   static_cast<uint8_t>(config.gs_link.link_id),
+                                                   LinkGuardOf(config.gs_link));
   } catch (const std::invalid_argument& e) {
     log->Event(t0_s, EventLevel::kError, "gs_link", std::string("--gs: ") + e.what());
     std::fprintf(stderr, "hexfsw: --gs: %s\n", e.what());
@@ -491,18 +633,12 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
     std::fprintf(stderr, "hexfsw: cannot listen for the Ground Station: %s\n", e.what());
     return kExitStartup;
   }
-  std::printf("gs listening on %s\n", gs->connect_url().c_str());
+  const std::string gs_url = transport->connect_url();
+  std::printf("gs listening on %s\n", gs_url.c_str());
   std::fflush(stdout);
-  log->Event(t0_s, EventLevel::kInfo, "gs_link", "listening on " + gs->connect_url());
-  if (key) {
-    log->Event(t0_s, EventLevel::kInfo, "gs_link",
-               "packets signed with the --gs-key key; unsigned ones are refused");
-  } else {
-    log->Event(t0_s, EventLevel::kWarn, "gs_link",
-               "packets unsigned (no --gs-key): any process that reaches the port can send poses");
-  }
+  LogListening(log.get(), t0_s, gs_url, key.has_value());
   try {
-    PublishConfig(config, options, log.get(), t0_s);
+    PublishConfig(config, options.config_path, log.get(), t0_s);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexfsw: cannot write the logs: %s\n", e.what());
     return kExitStartup;
@@ -524,9 +660,16 @@ int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_
     const bool gs_on_arrival =
         config.camera.gs_read == CameraConfig::GsRead::kOnArrival ||
         (config.camera.gs_read == CameraConfig::GsRead::kAuto && sim_clock == nullptr);
-    if (sim_clock != nullptr && !gs_on_arrival) gs->UseLockstepByteCount(sim_clock);
-    App app(config, std::move(clock), std::move(log), std::move(gs), std::move(port), gs_on_arrival);
-    return app.Run(stop_signal);
+    if (sim_clock != nullptr && !gs_on_arrival) transport->UseLockstepByteCount(sim_clock);
+    // Everything received from here on is recorded in inputs.log.
+    recorder->Header(t0_us, InputsHeader(config, options.config_path, port->path(), port->baud(), gs_url,
+                                         key.has_value(), gs_on_arrival, options.clock_spec, t0_us));
+    transport->RecordTo(recorder.get());
+    auto io = std::make_unique<LiveIo>(std::move(clock), std::move(port), stop_signal, recorder.get());
+    io->SetGsFd(transport.get());
+    auto gs = std::make_unique<GsClient>(std::move(transport), config.camera, config.gs_link);
+    App app(config, std::move(log), std::move(recorder), std::move(gs), std::move(io), gs_on_arrival);
+    return app.Run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexfsw: internal error: %s\n", e.what());
     return kExitInternal;

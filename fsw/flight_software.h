@@ -6,6 +6,10 @@
 //   3. send the due Ground Station packets (time-sync requests, camera triggers),
 //   4. write one serial burst: optional `d` renewal, then the `b` ExternControl.
 // A frame's time is the clock reading when its bytes were read.
+//
+// Every input the loop takes (serial bytes, Ground Station packets, clock readings, the
+// stop) is recorded in inputs.log (fsw/inputs_log.h), and `--replay` runs the same loop
+// on such a record instead of the devices (fsw/vehicle_io.h, docs/replay.md).
 #pragma once
 
 #include <csignal>
@@ -29,8 +33,12 @@ enum ExitCode : int {
   kExitLogsLost = 6,
 };
 
+/// This hexfsw's version, as inputs.log records it.
+extern const char* const kFswVersion;
+
 /// The command line of hexfsw.
 struct FswOptions {
+  std::string replay_path;             ///< --replay: an inputs.log to run on instead of the devices
   std::string serial_device;           ///< --serial
   int baud = 57600;                    ///< --baud
   std::string gs_url;                  ///< --gs
@@ -45,7 +53,10 @@ struct FswOptions {
 /// Runs hexfsw until it is stopped (`*stop_signal` becomes non-zero: the number of
 /// the signal received) or fails, and returns the exit code. Messages for the
 /// operator go to stderr; stdout carries the "gs listening on URL" line and the
-/// effective configuration. Never throws.
+/// effective configuration. With `replay_path` it runs on that record instead, as fast
+/// as it can, until the record ends (exit code 2 for a corrupt record, naming the byte
+/// offset; a record cut short is replayed up to its last whole record, with a warning).
+/// Never throws.
 int RunFlightSoftware(const FswOptions& options, const volatile std::sig_atomic_t* stop_signal);
 
 }  // namespace hexsim::fsw

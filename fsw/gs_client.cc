@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/socket.h"
 
 namespace hexsim::fsw {
@@ -24,7 +25,14 @@ gs::TimeSyncParams SyncParams(const CameraConfig& camera) {
   return params;
 }
 
-wire::gs::LinkGuardParams GuardParams(const GsLinkConfig& link) {
+// The counters a RejectReport line tells, with their names.
+constexpr gs::DecodeStatus kReported[] = {gs::DecodeStatus::kUnsigned, gs::DecodeStatus::kBadMac,
+                                          gs::DecodeStatus::kReplayed, gs::DecodeStatus::kStale,
+                                          gs::DecodeStatus::kRateLimited};
+
+}  // namespace
+
+wire::gs::LinkGuardParams LinkGuardOf(const GsLinkConfig& link) {
   wire::gs::LinkGuardParams guard;
   guard.verifier.stale_window_s = link.stale_window_s;
   guard.max_packets_per_s = link.max_packets_per_s;
@@ -37,17 +45,23 @@ wire::gs::LinkGuardParams GuardParams(const GsLinkConfig& link) {
   return guard;
 }
 
-// The counters a RejectReport line tells, with their names.
-constexpr gs::DecodeStatus kReported[] = {gs::DecodeStatus::kUnsigned, gs::DecodeStatus::kBadMac,
-                                          gs::DecodeStatus::kReplayed, gs::DecodeStatus::kStale,
-                                          gs::DecodeStatus::kRateLimited};
-
-}  // namespace
-
 GsClient::GsClient(const std::string& url, const CameraConfig& camera, const GsLinkConfig& link,
                    const std::optional<wire::gs::SigningKey>& key)
-    : camera_(camera), link_(link), channel_(wire::ListenLink(url)), time_sync_(SyncParams(camera)) {
-  if (key) channel_.UseKey(*key, static_cast<uint8_t>(link.link_id), GuardParams(link));
+    : GsClient(std::make_unique<ChannelTransport>(url, key ? &*key : nullptr,
+                                                  static_cast<uint8_t>(link.link_id), LinkGuardOf(link)),
+               camera, link) {
+  live_ = static_cast<ChannelTransport*>(transport_.get());
+}
+
+GsClient::GsClient(std::unique_ptr<GsTransport> transport, const CameraConfig& camera,
+                   const GsLinkConfig& link)
+    : camera_(camera), link_(link), transport_(std::move(transport)), time_sync_(SyncParams(camera)) {
+  HEXSIM_CHECK(transport_ != nullptr);
+}
+
+void GsClient::UseLockstepByteCount(const wire::SimClockReader* clock) {
+  HEXSIM_CHECK(live_ != nullptr);
+  live_->UseLockstepByteCount(clock);
 }
 
 std::optional<std::string> GsClient::RejectReport(double t_s) {
@@ -74,11 +88,7 @@ std::optional<std::string> GsClient::RejectReport(double t_s) {
   return line;
 }
 
-std::string GsClient::connect_url() const {
-  wire::LinkUrl url = wire::ParseLinkUrl(channel_.link().local_url());
-  if (url.host == "0.0.0.0") url.host = "127.0.0.1";
-  return url.ToString();
-}
+std::string GsClient::connect_url() const { return transport_->connect_url(); }
 
 bool GsClient::has_clock_offset() const {
   return camera_.clock_offset == CameraConfig::ClockOffset::kFixed || time_sync_.valid();
@@ -104,17 +114,8 @@ double GsClient::GsToVehicleS(int64_t stamp_gs_us) const {
 }
 
 void GsClient::Drain(double t_s, std::vector<CameraMeasurement>* out) {
-  // Called at every D frame; most have no packet waiting.
-  const wire::PacketLink& link = channel_.link();
-  if (lockstep_clock_ != nullptr && link.connected() &&
-      lockstep_clock_->gs_bytes_sent() == std::optional<uint64_t>(link.stats().bytes_received)) {
-    return;
-  }
-  if (!link.Ready()) return;
-  channel_.SetTime(t_s);
-  channel_.Service(t_s);
   scratch_.clear();
-  channel_.Drain(&scratch_);
+  transport_->Receive(t_s, &scratch_);
   for (const gs::Packet& packet : scratch_) {
     // Time-sync replies: t4 is the vehicle time at which they are processed.
     if (const auto* reply = std::get_if<gs::TimeSyncReplyMsg>(&packet.body)) {
@@ -173,9 +174,9 @@ void GsClient::Drain(double t_s, std::vector<CameraMeasurement>* out) {
   }
 }
 
-bool GsClient::SendPacket(const gs::Packet& packet) {
-  if (!channel_.link().connected()) return false;
-  if (!channel_.Send(packet)) {
+bool GsClient::SendPacket(double t_s, const gs::Packet& packet) {
+  if (!transport_->connected()) return false;
+  if (!transport_->Send(t_s, packet)) {
     ++counters_.send_failures;
     return false;
   }
@@ -184,15 +185,14 @@ bool GsClient::SendPacket(const gs::Packet& packet) {
 
 int GsClient::SendDue(double t_s) {
   int sent = 0;
-  channel_.SetTime(t_s);  // the signing clock
   const int64_t t_us = ToUs(t_s);
   // Time-sync requests (estimate mode only): one per call until the estimate is valid,
   // so that camera fixes become usable within a fraction of a second; then periodic.
   if (camera_.clock_offset == CameraConfig::ClockOffset::kEstimate &&
       (!sync_sent_ || !time_sync_.valid() || t_s - last_sync_t_s_ >= camera_.time_sync_period_s) &&
-      channel_.link().connected()) {
+      transport_->connected()) {
     gs::Packet packet{next_sync_seq_, gs::TimeSyncRequestMsg{t_us}};
-    if (SendPacket(packet)) {
+    if (SendPacket(t_s, packet)) {
       outstanding_sync_.emplace_back(next_sync_seq_, t_us);
       while (outstanding_sync_.size() > static_cast<size_t>(link_.time_sync_outstanding)) {
         outstanding_sync_.pop_front();
@@ -207,12 +207,12 @@ int GsClient::SendDue(double t_s) {
   // Camera triggers at the configured rate (trigger mode).
   if (camera_.mode == CameraConfig::Mode::kTrigger &&
       (!trigger_sent_ || t_s >= next_trigger_t_s_ - 1e-9) &&
-      channel_.link().connected()) {
+      transport_->connected()) {
     gs::CameraTriggerMsg trigger;
     trigger.t_vehicle_us = t_us;
     trigger.t_gs_us = has_clock_offset() ? VehicleToGsUs(t_us) : gs::kUnknownTime;
     gs::Packet packet{next_trigger_seq_, trigger};
-    if (SendPacket(packet)) {
+    if (SendPacket(t_s, packet)) {
       triggers_.emplace_back(next_trigger_seq_, t_us);
       if (triggers_.size() > kRecentTriggers) triggers_.pop_front();
       ++next_trigger_seq_;

@@ -24,6 +24,7 @@
 #include "bridge/wire/gs_stream.h"
 #include "bridge/wire/time_sync.h"
 #include "fsw/config.h"
+#include "fsw/gs_transport.h"
 
 namespace hexsim::fsw {
 
@@ -52,6 +53,9 @@ struct GsCounters {
   uint64_t sync_unsolicited = 0;  ///< time-sync replies answering no outstanding request
 };
 
+/// The receiver's rules of `link` (stale window, rate cap, peer rules).
+wire::gs::LinkGuardParams LinkGuardOf(const GsLinkConfig& link);
+
 /// The Ground Station link of the flight software. Not copyable.
 class GsClient {
  public:
@@ -60,6 +64,9 @@ class GsClient {
   /// malformed URL or bad `link` values and wire::SocketError when it cannot be bound.
   GsClient(const std::string& url, const CameraConfig& camera, const GsLinkConfig& link = {},
            const std::optional<wire::gs::SigningKey>& key = std::nullopt);
+  /// Uses `transport` (precondition: not null), live or recorded, under `link`'s rules.
+  /// Throws std::invalid_argument for bad `link` values.
+  GsClient(std::unique_ptr<GsTransport> transport, const CameraConfig& camera, const GsLinkConfig& link);
 
   /// The URL to give the Ground Station: the bound address, with 0.0.0.0 shown as
   /// 127.0.0.1 so that a local parent can connect to it.
@@ -72,7 +79,8 @@ class GsClient {
   /// In lockstep (docs/lockstep.md rule 5): the simulator's count of the bytes it has
   /// sent on this link, read from `clock` (which must outlive this client). While
   /// connected, Drain then skips the socket when every one of them has been received.
-  void UseLockstepByteCount(const wire::SimClockReader* clock) { lockstep_clock_ = clock; }
+  /// Precondition (checked, aborts): the client was made with the URL constructor.
+  void UseLockstepByteCount(const wire::SimClockReader* clock);
 
   /// Sends the time-sync request and camera trigger that are due at `t_s` (never
   /// blocks): a time-sync request on every call until the offset estimate is valid,
@@ -90,17 +98,17 @@ class GsClient {
   const wire::gs::TimeSyncEstimator& time_sync() const { return time_sync_; }
   /// The descriptor that turns readable when Drain has something to do (the connection,
   /// or the listening socket while none is open).
-  int fd() const { return channel_.link().fd(); }
+  int fd() const { return transport_->fd(); }
 
   /// True while a Ground Station is connected.
-  bool connected() const { return channel_.link().connected(); }
+  bool connected() const { return transport_->connected(); }
   const GsCounters& counters() const { return counters_; }
   /// Rejected-packet counters of the stream decoder.
-  const wire::gs::DecoderStats& decoder_stats() const { return channel_.decoder_stats(); }
+  const wire::gs::DecoderStats& decoder_stats() const { return transport_->decoder_stats(); }
   /// Connection counters of the listener (newcomers dropped, connections refused).
-  const wire::LinkStats& link_stats() const { return channel_.link().stats(); }
+  const wire::LinkStats& link_stats() const { return transport_->link_stats(); }
   /// True when the link is signed.
-  bool keyed() const { return channel_.keyed(); }
+  bool keyed() const { return transport_->keyed(); }
 
   /// One line for events.log when packets were rejected by a signature rule, the rate
   /// cap or the peer rules since the last line, at most once per report_period_s of
@@ -110,11 +118,12 @@ class GsClient {
  private:
   int64_t VehicleToGsUs(int64_t t_vehicle_us) const;
   double GsToVehicleS(int64_t stamp_gs_us) const;
-  bool SendPacket(const wire::gs::Packet& packet);
+  bool SendPacket(double t_s, const wire::gs::Packet& packet);
 
   CameraConfig camera_;
   GsLinkConfig link_;
-  wire::gs::PacketChannel channel_;
+  std::unique_ptr<GsTransport> transport_;
+  ChannelTransport* live_ = nullptr;  // transport_ when made from a URL
   std::deque<std::pair<uint32_t, int64_t>> outstanding_sync_;  // sent requests: sequence, t1
   std::vector<uint64_t> reported_;  // counters at the last RejectReport line
   double last_report_t_s_ = -1e300;
@@ -129,7 +138,6 @@ class GsClient {
   bool trigger_sent_ = false;
   double next_trigger_t_s_ = 0.0;
   GsCounters counters_;
-  const wire::SimClockReader* lockstep_clock_ = nullptr;  // see UseLockstepByteCount
 };
 
 }  // namespace hexsim::fsw

@@ -59,12 +59,14 @@ const char* RunLog::CameraHeader() {
   return "t_s,seq,stamp_gs_s,t_img_s,delay_s,n_m,e_m,d_m,psi_rad,status";
 }
 
-RunLog::RunLog(const std::string& dir, const RunLogParams& params) : dir_(dir), params_(params) {
+RunLog::RunLog(const std::string& dir, const RunLogParams& params, bool fsync)
+    : dir_(dir), params_(params), fsync_(fsync) {
   HEXSIM_CHECK(params.flush_period_s > 0.0 && params.fsync_period_s > 0.0);
   MakeDirectories(dir_);
   Open(&estimate_, "estimate.csv");
   Open(&control_, "control.csv");
   Open(&camera_, "camera.csv");
+  Open(&inputs_, "inputs.log");
   Open(&events_, "events.log");
   // Room for events.log's lines when the disk fills: blocks taken beyond its end
   // (its size stays 0). A file system that cannot do it just has no reserve.
@@ -78,7 +80,7 @@ RunLog::RunLog(const std::string& dir, const RunLogParams& params) : dir_(dir), 
   }
   if (!ok) {
     const std::string why = std::strerror(errno);
-    for (File* file : {&estimate_, &control_, &camera_, &events_}) std::fclose(file->fp);
+    for (File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) std::fclose(file->fp);
     closed_ = true;
     throw std::runtime_error("log directory " + dir_ + ": cannot write the CSV headers: " + why);
   }
@@ -94,7 +96,7 @@ void RunLog::Open(File* file, const std::string& name) {
   file->fp = std::fopen(path.c_str(), "w");
   if (!file->fp) {
     const std::string why = std::strerror(errno);
-    for (File* other : {&estimate_, &control_, &camera_, &events_}) {
+    for (File* other : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
       if (other != file && other->fp) std::fclose(other->fp);
     }
     closed_ = true;
@@ -148,15 +150,15 @@ void RunLog::MaybeFlush(double t_s) {
 }
 
 void RunLog::Flush() {
-  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+  for (File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
     if (file->fp && !file->failed) Check(file, std::fflush(file->fp) == 0, last_t_s_, "flush");
   }
 }
 
 void RunLog::Sync(double t_s) {
-  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+  for (File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
     if (!file->fp || file->failed) continue;
-    Check(file, std::fflush(file->fp) == 0 && ::fsync(::fileno(file->fp)) == 0, t_s, "fsync");
+    Check(file, std::fflush(file->fp) == 0 && (!fsync_ || ::fsync(::fileno(file->fp)) == 0), t_s, "fsync");
   }
 }
 
@@ -165,16 +167,18 @@ bool RunLog::Close(double t_s) {
   Sync(t_s);
   if (lost()) {
     std::string counts;
-    for (const File* file : {&estimate_, &control_, &camera_, &events_}) {
+    for (const File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
       if (!file->failed) continue;
       counts += (counts.empty() ? "" : ", ") + file->name + " " + std::to_string(file->rows_lost);
     }
     Event(t_s, EventLevel::kError, "log", "rows lost since the write errors: " + counts);
-    if (!events_.failed) Check(&events_, std::fflush(events_.fp) == 0 && ::fsync(::fileno(events_.fp)) == 0,
-                               t_s, "fsync");
+    if (!events_.failed) {
+      Check(&events_, std::fflush(events_.fp) == 0 && (!fsync_ || ::fsync(::fileno(events_.fp)) == 0), t_s,
+            "fsync");
+    }
   }
   // The CSV files first, events.log last (a failure to close is still reported there).
-  for (File* file : {&estimate_, &control_, &camera_, &events_}) {
+  for (File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
     const bool was_failed = file->failed;
     const bool ok = std::fclose(file->fp) == 0;
     file->fp = nullptr;
@@ -188,11 +192,11 @@ bool RunLog::Close(double t_s) {
 }
 
 bool RunLog::lost() const {
-  return estimate_.failed || control_.failed || camera_.failed || events_.failed;
+  return estimate_.failed || control_.failed || camera_.failed || inputs_.failed || events_.failed;
 }
 
 uint64_t RunLog::rows_lost(const std::string& name) const {
-  for (const File* file : {&estimate_, &control_, &camera_, &events_}) {
+  for (const File* file : {&estimate_, &control_, &camera_, &inputs_, &events_}) {
     if (file->name == name) return file->rows_lost;
   }
   return 0;
@@ -245,6 +249,13 @@ void RunLog::Camera(const CameraRow& row) {
   line_.Text(row.status);
   WriteLine(&camera_, row.t_s);
   MaybeFlush(row.t_s);
+}
+
+void RunLog::Input(double t_s, const uint8_t* data, size_t size) {
+  if (Skip(&inputs_)) return;
+  Check(&inputs_, std::fwrite(data, 1, size, inputs_.fp) == size, t_s, "write");
+  if (inputs_.failed) ++inputs_.rows_lost;
+  MaybeFlush(t_s);
 }
 
 void RunLog::Event(double t_s, EventLevel level, const std::string& source,

@@ -1,8 +1,9 @@
 // hexfsw's run logs in the --log directory: estimate.csv, control.csv, camera.csv and
-// events.log, with the columns of docs/run_outputs.md, plus the effective
-// configuration (fsw.yaml). Times are vehicle seconds (the configured clock).
+// events.log, with the columns of docs/run_outputs.md, inputs.log (everything hexfsw
+// received, fsw/inputs_log.h), plus the effective configuration (fsw.yaml). Times are
+// vehicle seconds (the configured clock).
 //
-// Flushing: events.log is flushed after every line; the CSV files whenever
+// Flushing: events.log is flushed after every line; the CSV files and inputs.log whenever
 // `flush_period_s` of vehicle time has passed since their last flush (checked on every
 // row), and by Flush() and Close(), so that every exit path leaves complete files and a
 // crash of hexfsw (even SIGKILL) loses at most the last period: every row up to the
@@ -83,12 +84,14 @@ enum class EventLevel { kInfo, kWarn, kError };
 /// The open log files of one run. Not copyable.
 class RunLog {
  public:
-  /// Creates `dir` (and its parents) when missing, creates the four files (truncating
+  /// Creates `dir` (and its parents) when missing, creates the five files (truncating
   /// old ones), reserves events.log's space and writes the CSV headers. Throws
   /// std::runtime_error naming the directory or file and the system error on failure
   /// (also when the headers cannot be written). Precondition (checked, aborts):
-  /// flush_period_s > 0 and fsync_period_s > 0.
-  RunLog(const std::string& dir, const RunLogParams& params);
+  /// flush_period_s > 0 and fsync_period_s > 0. With `fsync` false the files are only
+  /// flushed where they would be fsync'd (a replay's logs, which a power cut cannot
+  /// lose: they can be made again); their content is the same.
+  RunLog(const std::string& dir, const RunLogParams& params, bool fsync = true);
   /// Closes the files as Close() does, when it was not called.
   ~RunLog();
   RunLog(const RunLog&) = delete;
@@ -100,6 +103,9 @@ class RunLog {
   void Control(const ControlRow& row);
   /// Appends a row to camera.csv.
   void Camera(const CameraRow& row);
+  /// Appends `size` bytes (one whole inputs.log record, or its header) to inputs.log;
+  /// `t_s` is the record's time, for the flush rule. A record counts as a row.
+  void Input(double t_s, const uint8_t* data, size_t size);
   /// Appends "t_s LEVEL source: message" to events.log and flushes it; also echoes the
   /// line to `echo` when set (e.g. stderr for warnings).
   void Event(double t_s, EventLevel level, const std::string& source, const std::string& message);
@@ -115,8 +121,8 @@ class RunLog {
   bool Close(double t_s);
   /// True when a write, flush or fsync of any log file failed: rows were lost.
   bool lost() const;
-  /// Rows (lines) not written to `name` (estimate.csv, control.csv, camera.csv,
-  /// events.log) since its first write error; 0 for another name.
+  /// Rows (lines, records) not written to `name` (estimate.csv, control.csv, camera.csv,
+  /// events.log, inputs.log) since its first write error; 0 for another name.
   uint64_t rows_lost(const std::string& name) const;
 
   /// Where Event() echoes lines of `min_level` and above (nullptr: nowhere).
@@ -148,12 +154,13 @@ class RunLog {
 
   std::string dir_;
   RunLogParams params_;
+  bool fsync_ = true;
   double last_flush_t_s_ = 0.0;
   double last_sync_t_s_ = 0.0;
   double last_t_s_ = 0.0;  // the newest time written
   bool flushed_once_ = false;
   bool closed_ = false;
-  File estimate_, control_, camera_, events_;
+  File estimate_, control_, camera_, inputs_, events_;
   std::FILE* echo_ = nullptr;
   EventLevel echo_level_ = EventLevel::kWarn;
   wire::CsvLine line_;  // the row being formatted

@@ -34,8 +34,12 @@ void InstallSignalHandlers() {
 int main(int argc, char** argv) {
   hexsim::fsw::FswOptions options;
   CLI::App app{"hexfsw: HexaKopter flight software (EKF + flatness/LQR control)"};
-  app.add_option("--serial", options.serial_device, "serial device of the FlightCtrl (e.g. /dev/ttyUSB0)")
-      ->required();
+  app.add_option("--replay", options.replay_path,
+                 "run on a recorded flight's inputs (RUN_DIR/inputs.log) instead of the devices, as "
+                 "fast as possible; --serial, --gs and --clock are then not used")
+      ->check(CLI::ExistingFile);
+  app.add_option("--serial", options.serial_device,
+                 "serial device of the FlightCtrl (e.g. /dev/ttyUSB0); required unless --replay");
   app.add_option("--baud", options.baud, "serial baud rate")
       ->check(CLI::Validator(
           [](std::string& text) {
@@ -50,8 +54,8 @@ int main(int argc, char** argv) {
           },
           "BAUD"))
       ->capture_default_str();
-  app.add_option("--gs", options.gs_url, "Ground Station listen URL, tcp://HOST:PORT or udp://HOST:PORT")
-      ->required();
+  app.add_option("--gs", options.gs_url,
+                 "Ground Station listen URL, tcp://HOST:PORT or udp://HOST:PORT; required unless --replay");
   app.add_option("--gs-key", options.gs_key_path,
                  "Ground Station link key (32 bytes, mode 0600; `hexgs keygen FILE`): sign and "
                  "require signed packets");
@@ -66,6 +70,10 @@ int main(int argc, char** argv) {
   app.add_option("--set", options.overrides, "override one config value, KEY.PATH=VALUE (repeatable)");
   try {
     app.parse(argc, argv);
+    if (options.replay_path.empty()) {
+      if (options.serial_device.empty()) throw CLI::RequiredError("--serial");
+      if (options.gs_url.empty()) throw CLI::RequiredError("--gs");
+    }
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

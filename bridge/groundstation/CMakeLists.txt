@@ -5,9 +5,10 @@ add_library(hexsim_gs_stage STATIC
   cortex_sample.cc
   dirty_derivative.cc
   ground_station.cc
+  mocap_csv.cc
   random.cc
 )
-hexsim_headers(hexsim_gs_stage cortex_sample.h dirty_derivative.h ground_station.h random.h)
+hexsim_headers(hexsim_gs_stage cortex_sample.h dirty_derivative.h ground_station.h mocap_csv.h random.h)
 target_link_libraries(hexsim_gs_stage PUBLIC hexsim_param_schema hexsim_wire Eigen3::Eigen)
 
 # hexsim_groundstation: the Ground Station emulator (Cortex stage on simulator truth +

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bridge/groundstation/mocap_csv.h"
 #include "bridge/hexgs/hexgs_config.h"
 #include "bridge/hexgs/mocap_pose.h"
 #include "bridge/hexgs/relay.h"
@@ -75,24 +76,6 @@ int64_t WallSigningClockUs() {
 
 double MonotonicS() { return hexsim::wire::MonotonicClock().NowUs() * 1e-6; }
 
-// The NED samples the relay used, in Ground Station time: the flight's MoCap truth.
-class SampleLog {
- public:
-  explicit SampleLog(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
-    if (out_ == nullptr) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
-    std::fputs("t_s,seq,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad\n", out_);
-  }
-  ~SampleLog() { std::fclose(out_); }
-  void Write(const hexsim::groundstation::CortexSample& s, uint64_t seq) {
-    std::fprintf(out_, "%.6f,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t_s, static_cast<unsigned long long>(seq),
-                 s.p_ned_m.x(), s.p_ned_m.y(), s.p_ned_m.z(), s.euler_rad.x(), s.euler_rad.y(), s.euler_rad.z());
-  }
-  void Flush() { std::fflush(out_); }
-
- private:
-  std::FILE* out_;
-};
-
 class Hexgs {
  public:
   Hexgs(const Options& o, const hexsim::hexgs::RelayParams& params) : o_(o), relay_(params) {}
@@ -120,7 +103,7 @@ class Hexgs {
   std::unique_ptr<hexsim::wire::gs::Signer> signer_;
   std::unique_ptr<hexsim::wire::PacketLink> gs_;
   std::unique_ptr<hexsim::wire::PacketLink> mocap_;
-  std::unique_ptr<SampleLog> log_;
+  std::unique_ptr<hexsim::groundstation::MocapCsvWriter> log_;  // mocap.csv: the samples used
   std::unique_ptr<hexsim::hexgs::PoseCsvWriter> record_;
   std::vector<MocapPose> replay_;
   size_t replay_next_ = 0;
@@ -232,7 +215,7 @@ int Hexgs::Run() {
     gs_ = hexsim::wire::ConnectLink(o_.gs_url, connect);
     if (!o_.log_dir.empty()) {
       ::mkdir(o_.log_dir.c_str(), 0755);
-      log_ = std::make_unique<SampleLog>(o_.log_dir + "/mocap.csv");
+      log_ = std::make_unique<hexsim::groundstation::MocapCsvWriter>(o_.log_dir + "/mocap.csv");
     }
     if (!o_.record_path.empty()) record_ = std::make_unique<hexsim::hexgs::PoseCsvWriter>(o_.record_path);
   } catch (const std::invalid_argument& e) {

@@ -24,6 +24,8 @@ add_library(hexsim_app STATIC
   report_command.cc
   bench_command.cc
   render_command.cc
+  replay.cc
+  replay_command.cc
   fc_emulator_command.cc
   gs_emulator_command.cc
 )

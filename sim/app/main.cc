@@ -7,6 +7,7 @@
 #include "sim/app/fc_emulator_command.h"
 #include "sim/app/gs_emulator_command.h"
 #include "sim/app/render_command.h"
+#include "sim/app/replay_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
 #include "sim/app/sweep_command.h"
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep_cmd = SetupSweep(app, &sweep);
   ExportOptions export_options;
   CLI::App* export_cmd = SetupExport(app, &export_options);
+  ReplayOptions replay;
+  CLI::App* replay_cmd = SetupReplay(app, &replay);
 
   try {
     app.parse(argc, argv);
@@ -52,5 +55,6 @@ int main(int argc, char** argv) {
   if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
   if (*sweep_cmd) return RunSweepCommand(sweep);
   if (*export_cmd) return RunExport(export_options);
+  if (*replay_cmd) return RunReplay(replay);
   return 2;
 }

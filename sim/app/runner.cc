@@ -15,6 +15,7 @@
 
 #include "bridge/flightctrl/flightctrl_emulator.h"
 #include "bridge/groundstation/gs_emulator.h"
+#include "bridge/groundstation/mocap_csv.h"
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
@@ -98,6 +99,8 @@ class LockstepRun {
   std::unique_ptr<ChildProcess> fsw_;
   std::unique_ptr<EventLog> events_;
   std::unique_ptr<TruthLog> truth_;
+  std::unique_ptr<groundstation::MocapCsvWriter> mocap_;  // mocap.csv: what the GS stage reads
+  uint64_t mocap_samples_ = 0;
   double next_cortex_s_ = 0.0;
   double next_flush_s_ = 1.0;
   ProgressPacer progress_pacer_{0.25};  // a progress line every 0.25 s of wall time
@@ -156,6 +159,7 @@ void LockstepRun::Start() {
   clock_->Publish(0);
   clock_->PublishGsBytesSent(0);  // hexsim is the Ground Station: it keeps the count
   truth_ = std::make_unique<TruthLog>(out + "/truth.csv");
+  mocap_ = std::make_unique<groundstation::MocapCsvWriter>(out + "/mocap.csv");
   const std::string fsw_stdout = out + "/hexfsw.stdout";
   const std::string fsw_stderr = out + "/hexfsw.stderr";
   std::remove(fsw_stdout.c_str());
@@ -377,13 +381,16 @@ void LockstepRun::StepOnce() {
     const sim::TruthState truth = world_->Truth();
     const groundstation::CortexSample ned = groundstation::ToNed(truth);
     truth_->Write(truth, ned);
-    gs_->OnCortexTruth(ned);
+    if (const std::optional<groundstation::CortexSample> sample = gs_->OnCortexTruth(ned)) {
+      mocap_->Write(*sample, mocap_samples_++);
+    }
   }
   // hexfsw only ever sends in answer to a frame (docs/lockstep.md), so its bytes are
   // read while an answer is awaited, never polled for on every step.
   DeliverDue(t);
   if (t >= next_flush_s_) {
     truth_->Flush();
+    mocap_->Flush();
     next_flush_s_ += 1.0;
   }
 }
@@ -513,6 +520,7 @@ RunOutcome LockstepRun::Run() {
     }
   }
   if (truth_) truth_->Close();  // Finish() reads it
+  mocap_.reset();
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
 

@@ -32,7 +32,7 @@ add_dependencies(fsw_hexfsw_stop_test hexfsw)
 
 # The hexfsw command line: --help names every option, an unknown flag is exit code 2.
 hexsim_cli_test(cli_hexfsw_help COMMAND $<TARGET_FILE:hexfsw> --help
-  OUTPUT "Usage: .*hexfsw \\[OPTIONS\\]" "--serial TEXT REQUIRED" "--baud " "--gs TEXT REQUIRED"
+  OUTPUT "Usage: .*hexfsw \\[OPTIONS\\]" "--replay TEXT:FILE" "--serial TEXT" "--baud " "--gs TEXT"
          "--gs-key " "--insecure-gs" "--config TEXT:FILE REQUIRED" "--log TEXT REQUIRED" "--clock " "--set ")
 hexsim_cli_test(cli_hexfsw_bad_flag
   COMMAND $<TARGET_FILE:hexfsw> --serial /dev/null --gs tcp://127.0.0.1:0
@@ -40,6 +40,14 @@ hexsim_cli_test(cli_hexfsw_bad_flag
           --no-such-flag
   EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
 
+hexsim_cli_test(cli_hexfsw_no_serial
+  COMMAND $<TARGET_FILE:hexfsw> --gs tcp://127.0.0.1:0
+          --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
+  EXIT_CODE 2 OUTPUT "--serial is required")
+hexsim_cli_test(cli_hexfsw_replay_missing_file
+  COMMAND $<TARGET_FILE:hexfsw> --replay ${CMAKE_CURRENT_BINARY_DIR}/no_such_inputs.log
+          --config ${HEXSIM_SOURCE_DIR}/fsw/config/default.yaml --log ${CMAKE_CURRENT_BINARY_DIR}/unused
+  EXIT_CODE 2 OUTPUT "--replay: File does not exist")
 # The Ground Station link key: a listener beyond loopback needs one (or --insecure-gs),
 # and a key file others may read is refused; both exit code 2, saying why.
 hexsim_cli_test(cli_hexfsw_no_key_beyond_loopback

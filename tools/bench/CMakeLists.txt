@@ -25,3 +25,8 @@ hexsim_bench(physics_bench SOURCES physics_bench.cc LIBS hexsim_core)
 
 # FlightCtrl emulator: per-IMU-frame cost (sensor model + D encode + pty write).
 hexsim_bench(flightctrl_bench SOURCES flightctrl_bench.cc LIBS hexsim_flightctrl)
+
+# Flight replay: a 10-minute flight recorded, then hexfsw --replay and hexsim replay
+# timed on it (inputs.log size per minute, replay wall time).
+hexsim_bench(replay_bench SOURCES replay_bench.cc LIBS hexsim_app)
+add_dependencies(replay_bench hexsim hexfsw)

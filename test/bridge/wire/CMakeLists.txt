@@ -2,6 +2,7 @@ hexsim_gtest(wire_check_test SOURCES check_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_clock_test SOURCES clock_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_csv_line_test SOURCES csv_line_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_log_text_test SOURCES log_text_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_inputs_log_test SOURCES inputs_log_test.cc LIBS hexsim_wire)
 
 # MikroKopter protocol and serial transports.
 hexsim_gtest(wire_mk_frame_test SOURCES mk_frame_test.cc LIBS hexsim_wire)

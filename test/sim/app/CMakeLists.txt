@@ -32,6 +32,9 @@ hexsim_gtest(app_sweep_command_test SOURCES sweep_command_test.cc LIBS hexsim_ap
 # the suite runner.
 hexsim_gtest(app_runner_test SOURCES runner_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_runner_test hexsim hexfsw)
+# Flight replay: hexfsw --replay and hexsim replay on short recorded flights.
+hexsim_gtest(app_replay_test SOURCES replay_test.cc LIBS hexsim_app LABELS flight)
+add_dependencies(app_replay_test hexsim hexfsw)
 hexsim_gtest(app_suite_test SOURCES suite_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_suite_test hexsim hexfsw)
 # Flights through MoCap outages (scenarios/failsafe/): a completed plan or a landing.
@@ -107,7 +110,7 @@ file(MAKE_DIRECTORY ${cli_out})
 
 hexsim_cli_test(cli_help COMMAND ${hexsim_exe} --help
   OUTPUT "Usage: .*hexsim \\[OPTIONS\\] SUBCOMMAND" "  run  " "  test  " "  report  " "  render  "
-         "  bench  " "  fc-emulator  " "  gs-emulator  " "  export  ")
+         "  bench  " "  fc-emulator  " "  gs-emulator  " "  export  " "  replay  ")
 hexsim_cli_test(cli_no_subcommand COMMAND ${hexsim_exe} EXIT_CODE 2
   OUTPUT "A subcommand is required")
 
@@ -172,6 +175,25 @@ hexsim_cli_test(cli_export COMMAND ${hexsim_exe} export ${cli_run_dir} --out ${c
   OUTPUT "mcap: ${cli_out}/flight.mcap \\(20 channels, [0-9]+ messages, [0-9]+ chunks, [0-9.]+ MB, 4.0 s of log time\\)"
   FILES ${cli_out}/flight.mcap
   LABELS flight FIXTURES_REQUIRED cli_run_dir FIXTURES_SETUP cli_mcap)
+hexsim_cli_test(cli_replay_help COMMAND ${hexsim_exe} replay --help
+  OUTPUT "Usage: .*hexsim replay \\[OPTIONS\\] run_dir" "--out TEXT REQUIRED" "--camera-rate " "--camera-delay "
+         "--camera-delay-std " "--processing-delay " "--camera-noise " "--heading-noise " "--keep-one-in "
+         "--noise-std-as-variance " "--seed " "--resynthesize " "--set " "--mocap " "--mocap-clock-offset "
+         "--fsw " "--quiet ")
+hexsim_cli_test(cli_replay_bad_flag
+  COMMAND ${hexsim_exe} replay ${CMAKE_CURRENT_BINARY_DIR} --out ${cli_out}/unused --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_replay_no_record COMMAND ${hexsim_exe} replay ${cli_out}/no_logs --out ${cli_out}/unused
+  EXIT_CODE 2 OUTPUT "hexsim replay: .*/no_logs: no inputs.log")
+hexsim_cli_test(cli_replay_bad_set
+  COMMAND ${hexsim_exe} replay ${cli_run_dir} --out ${cli_out}/unused --set world.timestep_s=0.002
+  EXIT_CODE 2 OUTPUT "--set world.timestep_s=0.002: a replay can change fsw.\\*, ground_station.\\* and metrics.\\* keys only"
+  LABELS flight FIXTURES_REQUIRED cli_run_dir)
+hexsim_cli_test(cli_replay COMMAND ${hexsim_exe} replay ${cli_run_dir} --out ${cli_out}/replay_5hz --camera-rate 5
+  OUTPUT "replay of ${cli_run_dir}, camera at 5 Hz made again: [0-9.]+ s wall"
+         "  n: estimation error mean [-+][0-9.]+ std [0-9.]+" "camera fused [0-9]+, out directory: ${cli_out}/replay_5hz"
+  FILES ${cli_out}/replay_5hz/estimate.csv ${cli_out}/replay_5hz/inputs.log ${cli_out}/replay_5hz/metrics.json
+  LABELS flight FIXTURES_REQUIRED cli_run_dir)
 hexsim_cli_test(cli_run_mcap
   COMMAND ${hexsim_exe} run ${cli_scenario} --out ${cli_out}/run_mcap --quiet --mcap
   OUTPUT "hover_short: PASS" "mcap: ${cli_out}/run_mcap/flight.mcap \\(20 channels, "

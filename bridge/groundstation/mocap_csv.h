@@ -1,0 +1,41 @@
+// mocap.csv: the raw MoCap stream a Ground Station stage was fed, every Cortex sample
+// at its full rate with its time, so that the stage can be run again on it later
+// (`hexsim replay`). Written by hexsim (the samples the emulated stage reads) and by
+// hexgs (the samples its relay makes from the MoCap system's poses); columns
+//   t_s,seq,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad
+// (sample time on the stage's clock, the sample's number, NED position, ZYX Euler
+// angles), see docs/run_outputs.md.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "bridge/groundstation/cortex_sample.h"
+
+namespace hexsim::groundstation {
+
+/// Writes mocap.csv. Not copyable.
+class MocapCsvWriter {
+ public:
+  /// Creates `path` and writes the header. Throws std::runtime_error naming the path and
+  /// the system error when it cannot.
+  explicit MocapCsvWriter(const std::string& path);
+  /// Flushes and closes the file.
+  ~MocapCsvWriter();
+  MocapCsvWriter(const MocapCsvWriter&) = delete;
+  MocapCsvWriter& operator=(const MocapCsvWriter&) = delete;
+
+  /// Appends one sample, numbered `seq`.
+  void Write(const CortexSample& sample, uint64_t seq);
+  /// Hands the rows written so far to the operating system.
+  void Flush();
+
+  /// The header line, without newline.
+  static const char* Header();
+
+ private:
+  std::FILE* out_ = nullptr;
+};
+
+}  // namespace hexsim::groundstation

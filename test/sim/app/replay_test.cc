@@ -1,0 +1,305 @@
+// Flight replay end to end: short simulated flights recorded by the real hexfsw, then
+// `hexfsw --replay` (byte-identical logs with the recorded configuration, another
+// estimate with another one, bad records refused by offset) and `hexsim replay` (camera
+// packets made again at another rate, compared with a closed-loop flight at that rate).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "bridge/wire/inputs_log.h"
+#include "sim/app/child_process.h"
+#include "sim/app/metrics.h"
+#include "sim/app/replay.h"
+#include "sim/app/runner.h"
+#include "sim/app/scenario.h"
+#include "test/timeout_scale.h"
+
+namespace hexsim::app {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kHexsim = HEXSIM_BIN_DIR "/hexsim";
+const std::string kHexfsw = HEXSIM_BIN_DIR "/hexfsw";
+
+// Take off and hover with the 10 Hz camera and the report's delays and noise.
+constexpr const char* kHover = R"(name: replay_hover
+duration_s: 12
+seed: 11
+initial: {position_ned_m: [0.0, 0.0, 0.0], on_floor: true}
+rc: {arm_s: 0.5, throttle_unit: 220}
+fsw:
+  flight:
+    trajectory:
+      - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}
+      - {type: hover, duration_s: 3600.0}
+      - {type: land}
+metrics: {start_s: 6}
+)";
+
+// The same with faults on the way: a MoCap outage, a serial stall (bytes lost both
+// ways) and an IMU hiccup.
+constexpr const char* kFaults = R"(name: replay_faults
+duration_s: 14
+seed: 12
+initial: {position_ned_m: [0.0, 0.0, 0.0], on_floor: true}
+rc: {arm_s: 0.5, throttle_unit: 220}
+fsw:
+  flight:
+    trajectory:
+      - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}
+      - {type: hover, duration_s: 3600.0}
+      - {type: land}
+faults:
+  - {type: mocap_outage, t_s: 7.0, duration_s: 1.5}
+  - {type: serial_stall, t_s: 10.0, duration_s: 0.3}
+  - {type: imu_hiccup, t_s: 11.5, duration_s: 0.1}
+metrics: {start_s: 6}
+)";
+
+std::string Scratch() {
+  static const std::string dir = [] {
+    const std::string d = std::string(::testing::TempDir()) + "hexsim_replay_test_" + std::to_string(::getpid());
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+// Flies `yaml` (with `set` overrides) into Scratch()/name; returns the run directory.
+std::string Fly(const std::string& name, const std::string& yaml, const std::vector<std::string>& set = {}) {
+  const Scenario scenario = LoadScenarioText(yaml, name, set);
+  RunConfig config;
+  config.out_dir = Scratch() + "/" + name;
+  config.fsw_path = kHexfsw;
+  config.fsw_config_path = DefaultFswConfigPath();
+  config.room_model_path = sim::DefaultRoomModelPath();
+  config.answer_timeout_s = 10.0 * HEXSIM_TIMEOUT_SCALE;
+  const RunOutcome outcome = RunScenario(scenario, config);
+  EXPECT_TRUE(outcome.message.empty()) << outcome.message;
+  return config.out_dir;
+}
+
+// One finished child process: its exit and stderr.
+struct Finished {
+  ChildExit exit;
+  std::string err;
+  int code() const { return exit.exited ? exit.code : 128 + exit.signal; }
+};
+
+Finished RunProcess(const std::string& tag, const std::vector<std::string>& argv) {
+  const std::string out = Scratch() + "/" + tag + ".stdout";
+  const std::string err = Scratch() + "/" + tag + ".stderr";
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  Finished done;
+  {
+    ChildProcess child(argv, out, err);
+    if (!child.Wait(120.0 * HEXSIM_TIMEOUT_SCALE, &done.exit)) done.exit = child.Terminate(SIGKILL, 1.0);
+  }
+  done.err = ReadBytes(err);
+  return done;
+}
+
+// hexfsw --replay RUN/inputs.log (or `inputs`) with the run's own config file.
+Finished ReplayFsw(const std::string& run, const std::string& out, const std::vector<std::string>& extra = {},
+                   const std::string& inputs = "") {
+  std::vector<std::string> argv = {kHexfsw, "--replay", inputs.empty() ? run + "/inputs.log" : inputs,
+                                   "--config", run + "/fsw_config.yaml", "--log", out};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return RunProcess(fs::path(out).filename().string(), argv);
+}
+
+class ReplayTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    hover_ = new std::string(Fly("hover", kHover));
+    faults_ = new std::string(Fly("faults", kFaults));
+  }
+  static void TearDownTestSuite() {
+    delete hover_;
+    delete faults_;
+  }
+  static std::string* hover_;
+  static std::string* faults_;
+};
+std::string* ReplayTest::hover_ = nullptr;
+std::string* ReplayTest::faults_ = nullptr;
+
+// Every log file of a replay equals the flight's.
+void ExpectSameLogs(const std::string& flight, const std::string& replay) {
+  for (const char* name : {"estimate.csv", "control.csv", "camera.csv", "events.log", "fsw.yaml", "inputs.log"}) {
+    const std::string a = ReadBytes(flight + "/" + name);
+    const std::string b = ReadBytes(replay + "/" + name);
+    EXPECT_GT(a.size(), 0u) << name;
+    EXPECT_TRUE(a == b) << name << " differs: " << a.size() << " bytes in flight, " << b.size() << " in the replay";
+  }
+}
+
+TEST_F(ReplayTest, SimFlightReplaysByteForByte) {
+  // GIVEN a recorded hover WHEN hexfsw replays it with the recorded configuration
+  const std::string out = Scratch() + "/hover_replay";
+  const Finished replay = ReplayFsw(*hover_, out);
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  // THEN every log it writes is the flight's, byte for byte
+  ExpectSameLogs(*hover_, out);
+  EXPECT_GT(ReadBytes(out + "/estimate.csv").size(), 100000u);
+}
+
+TEST_F(ReplayTest, FaultFlightReplaysByteForByte) {
+  // GIVEN a flight through a MoCap outage, lost serial bytes and an IMU hiccup
+  const nlohmann::json flown = nlohmann::json::parse(ReadBytes(*faults_ + "/metrics.json"));
+  ASSERT_GT(flown["counts"]["frames_dropped_by_faults"].get<int>(), 5) << "the faults left no trace";
+  // WHEN it is replayed THEN the logs are the flight's, byte for byte
+  const std::string out = Scratch() + "/faults_replay";
+  const Finished replay = ReplayFsw(*faults_, out);
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  ExpectSameLogs(*faults_, out);
+}
+
+TEST_F(ReplayTest, AnotherConfigGivesAnotherSaneEstimate) {
+  // GIVEN the hover WHEN hexsim replay runs it with a camera trusted 25 times less
+  const std::string out = Scratch() + "/hover_other_config";
+  const Finished replay = RunProcess("other_config", {kHexsim, "replay", *hover_, "--out", out, "--quiet", "--set",
+                                                      "fsw.estimator.R_cam_var=[0.01, 0.01, 0.01, 0.007]"});
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  // THEN the estimate differs from the flight's, and still follows the truth
+  EXPECT_NE(ReadBytes(out + "/estimate.csv"), ReadBytes(*hover_ + "/estimate.csv"));
+  EXPECT_NE(ReadBytes(out + "/events.log").find("R_cam_var: [0.01, 0.01, 0.01, 0.007]"), std::string::npos);
+  const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+  const nlohmann::json flown = nlohmann::json::parse(ReadBytes(*hover_ + "/metrics.json"));
+  for (const char* axis : {"n", "e", "d"}) {
+    const double replayed = m["estimation"][axis]["std"].get<double>();
+    EXPECT_LT(replayed, 0.1) << axis;
+    EXPECT_GT(replayed, 0.0) << axis;
+    EXPECT_NE(replayed, flown["estimation"][axis]["std"].get<double>()) << axis;
+  }
+  EXPECT_FALSE(m["replay"]["camera_resynthesized"].get<bool>());
+  EXPECT_GT(m["counts"]["camera_fused"].get<int>(), 40);
+}
+
+TEST_F(ReplayTest, TruncatedRecordReplaysToItsLastWholeRecord) {
+  // GIVEN the hover's inputs.log cut 7 bytes into a record, as a killed hexfsw leaves it
+  const std::string whole = ReadBytes(*hover_ + "/inputs.log");
+  const std::string cut_path = Scratch() + "/truncated.log";
+  const size_t keep = whole.size() * 2 / 3;
+  WriteBytes(cut_path, whole.substr(0, keep));
+  // WHEN it is replayed
+  const std::string out = Scratch() + "/truncated_replay";
+  const Finished replay = ReplayFsw(*hover_, out, {}, cut_path);
+  // THEN it ends cleanly with a warning naming where the record ends, before the frame
+  // whose inputs were cut, and every estimate row it wrote is the flight's
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  EXPECT_NE(replay.err.find("ends inside a record at byte"), std::string::npos) << replay.err;
+  const std::string flown = ReadBytes(*hover_ + "/estimate.csv");
+  const std::string replayed = ReadBytes(out + "/estimate.csv");
+  ASSERT_GT(replayed.size(), 1000u);
+  EXPECT_LT(replayed.size(), flown.size());
+  EXPECT_EQ(flown.compare(0, replayed.size(), replayed), 0);
+}
+
+TEST_F(ReplayTest, CorruptRecordIsBadInputNamingTheOffset) {
+  // GIVEN the hover's inputs.log with one record's type byte overwritten mid-file
+  std::string bytes = ReadBytes(*hover_ + "/inputs.log");
+  wire::InputLogReader reader(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+  ASSERT_TRUE(reader.ok()) << reader.error();
+  wire::InputRecord record;
+  for (int i = 0; i < 500 && reader.Peek(&record); ++i) reader.Consume();
+  ASSERT_TRUE(reader.Peek(&record));
+  bytes[record.offset] = static_cast<char>(0x77);
+  const std::string path = Scratch() + "/corrupt.log";
+  WriteBytes(path, bytes);
+  // WHEN it is replayed THEN exit code 2, naming the record's byte offset
+  const Finished corrupt = ReplayFsw(*hover_, Scratch() + "/corrupt_replay", {}, path);
+  EXPECT_EQ(corrupt.code(), 2) << corrupt.err;
+  EXPECT_NE(corrupt.err.find("byte " + std::to_string(record.offset) + ": unknown record type 119"),
+            std::string::npos)
+      << corrupt.err;
+  // AND a file that is no inputs.log at all is refused at byte 0
+  const std::string junk = Scratch() + "/junk.log";
+  WriteBytes(junk, "t_s,n_m,e_m\n0.0,1.0,2.0\n");
+  const Finished not_inputs = ReplayFsw(*hover_, Scratch() + "/junk_replay", {}, junk);
+  EXPECT_EQ(not_inputs.code(), 2) << not_inputs.err;
+  EXPECT_NE(not_inputs.err.find("byte 0: not an inputs.log"), std::string::npos) << not_inputs.err;
+}
+
+TEST_F(ReplayTest, CameraMadeAgainAtAnotherRateMatchesAFlightAtThatRate) {
+  // GIVEN the 10 Hz hover WHEN hexsim replay makes its camera again at 4 Hz
+  const std::string out = Scratch() + "/hover_4hz_replay";
+  const Finished replay =
+      RunProcess("rate", {kHexsim, "replay", *hover_, "--out", out, "--quiet", "--camera-rate", "4"});
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+  ASSERT_TRUE(m["replay"]["camera_resynthesized"].get<bool>());
+  EXPECT_GT(m["replay"]["splice"]["poses_dropped"].get<int>(), 80);
+  EXPECT_GT(m["replay"]["splice"]["other_kept"].get<int>(), 5);  // time-sync replies
+  // AND a closed-loop flight at 4 Hz
+  const std::string flight = Fly("hover_4hz", kHover, {"ground_station.sampling.rate_hz=4"});
+  const nlohmann::json f = nlohmann::json::parse(ReadBytes(flight + "/metrics.json"));
+  // THEN the camera fixes are 4 Hz ones, as many as the flight fused, and the estimate
+  // is as good as the flight's, loosely (other draws, a vehicle flown on 10 Hz fixes)
+  const double fused = m["counts"]["camera_fused"].get<double>();
+  const double flown_fused = f["counts"]["camera_fused"].get<double>();
+  EXPECT_NEAR(fused, flown_fused, 0.15 * flown_fused);
+  EXPECT_LT(fused, 0.5 * nlohmann::json::parse(ReadBytes(*hover_ + "/metrics.json"))["counts"]["camera_fused"]
+                             .get<double>());
+  for (const char* axis : {"n", "e", "d"}) {
+    const double replayed = m["estimation"][axis]["std"].get<double>();
+    const double flown = f["estimation"][axis]["std"].get<double>();
+    EXPECT_LT(replayed, 2.0 * flown + 0.005) << axis;
+    EXPECT_GT(replayed, 0.5 * flown - 0.005) << axis;
+  }
+}
+
+TEST_F(ReplayTest, SpliceAtTheRecordedSettingsKeepsTheRecordButThePoses) {
+  // GIVEN the hover's record and MoCap stream
+  const std::string bytes = ReadBytes(*hover_ + "/inputs.log");
+  const std::vector<uint8_t> inputs(bytes.begin(), bytes.end());
+  const Scenario scenario = LoadScenario(*hover_ + "/scenario.yaml");
+  CameraResynthesisParams params;
+  params.stage = scenario.ground_station.ground_station;
+  // WHEN the camera packets are made again at the recorded settings
+  SpliceCounts counts;
+  const std::vector<uint8_t> spliced =
+      SpliceCameraPackets(inputs, ReadMocapCsv(*hover_ + "/mocap.csv"), params, &counts);
+  // THEN as many poses come back as went out (within the few the record's end cuts
+  // off), and every record but the Ground Station receives is the same
+  EXPECT_NEAR(static_cast<double>(counts.poses_added), static_cast<double>(counts.poses_dropped), 5.0);
+  wire::InputLogReader a(inputs), b(spliced);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.header(), b.header());
+  wire::InputRecord ra, rb;
+  size_t records = 0;
+  while (a.Peek(&ra)) {
+    ASSERT_TRUE(b.Peek(&rb));
+    ASSERT_EQ(ra.type, rb.type);
+    ASSERT_EQ(ra.t_us, rb.t_us);
+    if (ra.type != wire::InputRecordType::kGsReceive) {
+      ASSERT_EQ(std::vector<uint8_t>(ra.payload, ra.payload + ra.size),
+                std::vector<uint8_t>(rb.payload, rb.payload + rb.size));
+    }
+    a.Consume();
+    b.Consume();
+    ++records;
+  }
+  EXPECT_FALSE(b.Peek(&rb));
+  EXPECT_GT(records, 1000u);
+}
+
+}  // namespace
+}  // namespace hexsim::app
