@@ -782,7 +782,9 @@ McapExportResult ExportRunToMcap(const std::string& run_dir, const std::string& 
   // hexgs's mocap.csv (a real flight's ground log, copied beside hexfsw's): Ground
   // Station time, put on hexfsw's clock by the offset hexfsw had estimated at the
   // nearest camera fix (stamp_gs_s -> t_img_s), then on sim time like hexfsw's files.
-  if (has("mocap.csv")) {
+  // A simulated run's mocap.csv (the Ground Station stage's input, for `hexsim replay`)
+  // is the truth.csv stream as the Cortex stage passed it on: not exported again.
+  if (has("mocap.csv") && !has("truth.csv")) {
     Table mocap = ReadTable(path("mocap.csv"), 0.0, params, &result);
     std::vector<std::pair<double, double>> offsets;  // (stamp_gs_s, t_img_s - stamp_gs_s)
     if (tables.count("camera.csv")) {

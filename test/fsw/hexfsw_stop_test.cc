@@ -190,7 +190,7 @@ TEST(HexfswFullDiskTest, FlightGoesOnOneEventLineAndExitCodeSaysLogsWereLost) {
     ++failures;
   }
   EXPECT_GE(failures, 1u);
-  EXPECT_LE(failures, 3u) << events;  // at most the three CSV files, each once
+  EXPECT_LE(failures, 4u) << events;  // at most the three CSV files and inputs.log, each once
   EXPECT_THAT(events, HasSubstr("ERROR log: rows lost since the write errors: estimate.csv "));
   std::istringstream lines(events);
   for (std::string line; std::getline(lines, line);) {

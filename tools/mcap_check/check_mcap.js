@@ -205,7 +205,11 @@ async function main() {
   }
 
   // Channels: those the run's files call for, with their schemas.
-  const present = (file) => fs.existsSync(path.join(runDir, file));
+  // A simulated run's mocap.csv (the Ground Station stage's input, beside truth.csv) is
+  // not exported; hexgs's, in a real flight's directory, is.
+  const present = (file) =>
+    fs.existsSync(path.join(runDir, file)) &&
+    !(file === "mocap.csv" && fs.existsSync(path.join(runDir, "truth.csv")));
   const expected = {};
   for (const [file, topics] of Object.entries(kChannelsByFile)) {
     if (!present(file)) continue;
