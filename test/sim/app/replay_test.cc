@@ -82,9 +82,11 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 }
 
 // Flies `yaml` (with `set` overrides) into Scratch()/name; returns the run directory.
-std::string Fly(const std::string& name, const std::string& yaml, const std::vector<std::string>& set = {}) {
+std::string Fly(const std::string& name, const std::string& yaml, const std::vector<std::string>& set = {},
+                bool realtime = false) {
   const Scenario scenario = LoadScenarioText(yaml, name, set);
   RunConfig config;
+  config.realtime = realtime;
   config.out_dir = Scratch() + "/" + name;
   config.fsw_path = kHexfsw;
   config.fsw_config_path = DefaultFswConfigPath();
@@ -170,6 +172,22 @@ TEST_F(ReplayTest, FaultFlightReplaysByteForByte) {
   const Finished replay = ReplayFsw(*faults_, out);
   ASSERT_EQ(replay.code(), 0) << replay.err;
   ExpectSameLogs(*faults_, out);
+}
+
+TEST_F(ReplayTest, VehicleModeFlightReplaysByteForByte) {
+  // GIVEN a short flight with the vehicle's settings: CLOCK_MONOTONIC, Ground Station
+  // packets read on arrival, the scheduler deciding when bytes move (--realtime)
+  const std::string run = Fly("realtime", kHover, {"duration_s=3"}, /*realtime=*/true);
+  const std::string inputs = ReadBytes(run + "/inputs.log");
+  wire::InputLogReader reader(std::vector<uint8_t>(inputs.begin(), inputs.end()));
+  ASSERT_TRUE(reader.ok()) << reader.error();
+  EXPECT_EQ(reader.HeaderValue("clock"), "monotonic");
+  EXPECT_EQ(reader.HeaderValue("gs_read"), "on_arrival");
+  // WHEN it is replayed THEN the logs are the flight's, byte for byte
+  const std::string out = Scratch() + "/realtime_replay";
+  const Finished replay = ReplayFsw(run, out);
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  ExpectSameLogs(run, out);
 }
 
 TEST_F(ReplayTest, AnotherConfigGivesAnotherSaneEstimate) {
