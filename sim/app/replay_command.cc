@@ -148,7 +148,7 @@ int RunReplay(const ReplayOptions& o) {
     // The run's scenario (a simulated flight), or the defaults (a real one).
     const bool simulated = fs::exists(run + "/scenario.yaml");
     scenario = simulated ? LoadScenario(run + "/scenario.yaml", scenario_set)
-                         : LoadScenarioText("name: recorded_flight\n", "recorded flight", scenario_set);
+                         : LoadScenarioText("name: recorded_flight\nduration_s: 1\n", "recorded flight", scenario_set);
     fs::create_directories(out);
     inputs_path = run + "/inputs.log";
     stage = scenario.ground_station.ground_station;
@@ -246,6 +246,7 @@ int RunReplay(const ReplayOptions& o) {
     if (resynthesize) std::snprintf(camera, sizeof(camera), ", camera at %g Hz made again", stage.sampling.rate_hz);
     std::printf("replay of %s%s: %.2f s wall\n", run.c_str(), camera, m["replay"]["wall_time_s"].get<double>());
     for (const std::string axis : {"n", "e", "d", "psi"}) {
+      if (!m.contains("estimation")) break;  // no truth.csv: a real flight
       double mean = NAN, std = NAN;
       LookupMetric(m, "estimation." + axis + ".mean", &mean);
       LookupMetric(m, "estimation." + axis + ".std", &std);

@@ -284,6 +284,28 @@ TEST_F(ReplayTest, CameraMadeAgainAtAnotherRateMatchesAFlightAtThatRate) {
   }
 }
 
+TEST_F(ReplayTest, RealFlightDirectoryReplaysOnHexgsClockFromTheTimeSync) {
+  // GIVEN what a real flight leaves: hexfsw's inputs.log and fsw.yaml, hexgs's mocap.csv,
+  // no scenario and no truth
+  const std::string real = Scratch() + "/real_flight";
+  fs::create_directories(real);
+  for (const char* name : {"inputs.log", "fsw.yaml", "mocap.csv"}) {
+    fs::copy_file(*hover_ + "/" + name, real + "/" + name, fs::copy_options::overwrite_existing);
+  }
+  // WHEN hexsim replay makes its camera again at 5 Hz
+  const std::string out = Scratch() + "/real_flight_5hz";
+  const Finished replay = RunProcess("real", {kHexsim, "replay", real, "--out", out, "--quiet", "--camera-rate", "5"});
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  // THEN the poses are placed on hexfsw's clock by the recorded time sync and fused, and
+  // metrics.json has the counts but no estimation error (nothing to compare with)
+  const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+  EXPECT_FALSE(m.contains("estimation"));
+  const double fused = m["counts"]["camera_fused"].get<double>();
+  const double added = m["replay"]["splice"]["poses_added"].get<double>();
+  EXPECT_GT(added, 50.0);
+  EXPECT_GT(fused, 0.9 * added);
+}
+
 TEST_F(ReplayTest, SpliceAtTheRecordedSettingsKeepsTheRecordButThePoses) {
   // GIVEN the hover's record and MoCap stream
   const std::string bytes = ReadBytes(*hover_ + "/inputs.log");
