@@ -14,6 +14,7 @@
 #include "bridge/hexgs/mocap_pose.h"
 #include "bridge/wire/gs_packet.h"
 #include "bridge/wire/gs_signing.h"
+#include "bridge/wire/inputs_log.h"
 #include "bridge/wire/mk_frame.h"
 
 namespace {
@@ -141,6 +142,35 @@ void GsSeeds(const fs::path& root) {
   WriteSeed(root, "time_sync", "steady_exchanges", exchanges);
 }
 
+// inputs_log: a short record of every type, as hexfsw writes one (a D frame read, the
+// clock, a receive with a pose and the verdict counters, failures, the stop).
+void InputsLogSeeds(const fs::path& root) {
+  namespace wire = hexsim::wire;
+  Bytes file = wire::EncodeInputsHeader({{"hexfsw_version", "0.1.0"}, {"config", "log: {flush_period_s: 0.5}\n"},
+                                          {"gs_read", "lockstep"}, {"t0_us", "0"}});
+  const Bytes debug = MkFrame(mk::kFcAddress, 'D', Bytes(66, 7));
+  wire::AppendInputRecord(wire::InputRecordType::kClock, 0, nullptr, 0, &file);
+  wire::AppendInputRecord(wire::InputRecordType::kSerialRx, 22'000, debug.data(), debug.size(), &file);
+  wire::GsReceiveRecord receive;
+  receive.connected = true;
+  receive.has_verdicts = true;
+  receive.verdicts.counts.assign(16, 0);
+  receive.verdicts.counts[9] = 2;
+  receive.packets = {gs::Encode(gs::Packet{3, Pose()})};
+  Bytes payload;
+  wire::AppendGsReceivePayload(receive, &payload);
+  wire::AppendInputRecord(wire::InputRecordType::kGsReceive, 22'000, payload.data(), payload.size(), &file);
+  const Bytes wake = {1};
+  wire::AppendInputRecord(wire::InputRecordType::kGsWake, 22'000, wake.data(), wake.size(), &file);
+  const Bytes tx_failed = {5, 0, 0, 0, 0, 0, 0, 0, 1};
+  wire::AppendInputRecord(wire::InputRecordType::kGsTxFailed, 22'000, tx_failed.data(), tx_failed.size(), &file);
+  const Bytes rx_failed = {2, 5, 0, 0, 0};
+  wire::AppendInputRecord(wire::InputRecordType::kSerialRxFailed, 44'000, rx_failed.data(), rx_failed.size(), &file);
+  const Bytes stop = {15, 0, 0, 0};
+  wire::AppendInputRecord(wire::InputRecordType::kStop, 44'000, stop.data(), stop.size(), &file);
+  WriteSeed(root, "inputs_log", "short_flight", file);
+}
+
 void HexgsSeeds(const fs::path& root) {
   WriteSeed(root, "pose_datagram", "tracked", hexgs::FormatPoseDatagram(Mocap(41, 12.5, true)));
   WriteSeed(root, "pose_datagram", "stream",
@@ -220,6 +250,7 @@ int main(int argc, char** argv) {
   const fs::path root = argv[1];
   MkSeeds(root);
   GsSeeds(root);
+  InputsLogSeeds(root);
   HexgsSeeds(root);
   YamlSeeds(root);
   return 0;
