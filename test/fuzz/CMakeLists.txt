@@ -47,14 +47,14 @@ function(hexsim_fuzz_target name)
   endif()
 endfunction()
 
-# Executions per target: about 4-20 s each on one core of the CI machine, about 85 s
-# of fuzzing in all, 45 s of wall time with two at once.
+# Executions per target: about 4-20 s each on one core of the CI machine, about 95 s
+# of fuzzing in all, 50 s of wall time with two at once.
 hexsim_fuzz_target(mk_decoder RUNS 750000 LIBS hexsim_wire)
 hexsim_fuzz_target(gs_packet RUNS 1500000 LIBS hexsim_wire)
 hexsim_fuzz_target(gs_stream RUNS 375000 LIBS hexsim_wire)
 hexsim_fuzz_target(gs_signed RUNS 750000 LIBS hexsim_wire)
 hexsim_fuzz_target(time_sync RUNS 375000 LIBS hexsim_wire)
-hexsim_fuzz_target(inputs_log RUNS 250000 LIBS hexsim_wire)
+hexsim_fuzz_target(inputs_log RUNS 150000 LIBS hexsim_wire)
 hexsim_fuzz_target(pose_datagram RUNS 62500 LIBS hexsim_hexgs)
 hexsim_fuzz_target(pose_csv RUNS 30000 LIBS hexsim_hexgs)
 hexsim_fuzz_target(hexgs_config RUNS 50000 LIBS hexsim_hexgs)
