@@ -188,6 +188,12 @@ struct FailsafeConfig {
   /// the camera is back (fixes fused within camera_lost_hold_s after dead reckoning)
   /// starts again where the vehicle is, once per landing.
   double land_rebase_m = 0.5;
+  /// A failsafe landing on dead reckoning (no fix fused within camera_lost_hold_s)
+  /// commands at most this tilt [rad]: a velocity estimate gone wrong then accelerates
+  /// the vehicle sideways by at most g tan(this), and it meets the floor slowly enough
+  /// not to tip over on its legs (it did, sliding at 1 m/s after a 13 deg command on a
+  /// wrong velocity, in a 6 s outage).
+  double dead_reckoning_max_tilt_rad = 0.1;
   double failsafe_descent_m_s = 0.3;  ///< descent rate of a failsafe landing
   double failsafe_touchdown_m_s = 0.1;  ///< its speed at the floor (at most the descent rate)
   /// A landing (the plan's or a failsafe one) whose time runs out without a touchdown
@@ -359,6 +365,7 @@ template <class V>
 void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("camera_lost_hold_s", x.camera_lost_hold_s, 0.05, 600);
   v.Num("camera_lost_land_s", x.camera_lost_land_s, 0.05, 600);
+  v.Num("dead_reckoning_max_tilt_rad", x.dead_reckoning_max_tilt_rad, 0.0, 1.0);
   v.Num("camera_regained_s", x.camera_regained_s, 0.0, 600);
   v.Num("camera_regained_max_gap_s", x.camera_regained_max_gap_s, 0.01, 10);
   using F = FailsafeConfig;

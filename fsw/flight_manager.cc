@@ -9,6 +9,16 @@
 namespace hexsim::fsw {
 namespace {
 
+// Scales the commanded roll and pitch down so that the tilt (small angles: their root
+// sum square) is at most `max_tilt_rad`.
+void LimitTilt(double max_tilt_rad, AttitudeCommand* command) {
+  const double tilt_rad = std::hypot(command->phi_rad, command->theta_rad);
+  if (!(tilt_rad > max_tilt_rad)) return;
+  const double scale = max_tilt_rad / tilt_rad;
+  command->phi_rad *= scale;
+  command->theta_rad *= scale;
+}
+
 // The reference that holds the estimated position and heading (used while waiting).
 TrajectorySample HoldSample(const EstimatorOutput& estimate) {
   TrajectorySample sample;
@@ -625,6 +635,7 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
       }
       const double t_rel = t_s - phase_t0_s_;
       out = Fly(t_s, estimate, landing_->At(t_rel), FlightMode::kFailsafe);
+      if (!camera_fresh) LimitTilt(fs.dead_reckoning_max_tilt_rad, &out.command);
       // As the plan's landing: idle on the floor's push, or at rest with the camera fresh;
       // the time out without either is a slow descent, never motors to idle in the air.
       if (!touchdown_.empty() ||

@@ -115,6 +115,12 @@ class App {
   GroundAnchorState anchor_state_;
   double last_fix_t_img_s_ = -1.0;    // image time of the newest fix in time (CameraInTime), -1: none
   double thrust_scale_ = 1.0;         // the estimator's latest thrust scale (kept when it is lost)
+  // The rotor speeds the motors have reached by the latest frame, eq. (15) with each
+  // frame's setpoints held until the next (the board reports setpoints, not speeds), and
+  // those setpoints and their frame's time (-1: no frame yet).
+  RotorVec rotor_speed_lagged_ = RotorVec::Zero();
+  RotorVec rotor_setpoint_held_ = RotorVec::Zero();
+  double rotor_lag_t_s_ = -1.0;
   FlightManager flight_;
   std::vector<uint8_t> tx_;
   std::vector<mk::Frame> rx_frames_;
@@ -245,9 +251,20 @@ std::string App::UseCamera(double t_s, const CameraMeasurement& m) {
 void App::AfterAnswer(double t_s) {
   // The frame's IMU sample; while resting on the floor the filter then restarts where
   // the vehicle rests, on that floor (ground anchor).
-  // The body-z specific force the motors' thrust alone gives, with the learned scale.
+  // The body-z specific force the motors' thrust alone gives, with the learned scale, at
+  // the speeds the motors have reached: when the setpoints fall (after a braking spike,
+  // or when a landing's estimate meets the floor) the motors stay above them for about
+  // 1 / k_m, and the setpoints' thrust would read the difference as the floor's push.
+  if (rotor_lag_t_s_ < 0.0 || !(t_s > rotor_lag_t_s_)) {
+    rotor_speed_lagged_ = frame_imu_.motors;
+  } else {
+    const double decay = std::exp(-config_.vehicle.k_m_per_s * (t_s - rotor_lag_t_s_));
+    rotor_speed_lagged_ = rotor_setpoint_held_ + (rotor_speed_lagged_ - rotor_setpoint_held_) * decay;
+  }
+  rotor_setpoint_held_ = frame_imu_.motors;
+  rotor_lag_t_s_ = t_s;
   const double f_z_thrust_m_s2 = -thrust_scale_ * config_.vehicle.k_F_N_per_unit2 /
-                                 config_.vehicle.mass_kg * frame_imu_.motors.squaredNorm();
+                                 config_.vehicle.mass_kg * rotor_speed_lagged_.squaredNorm();
   const FlightManager::LiftoffNote note =
       flight_.NoteSpecificForce(t_s, frame_imu_.f_body_m_s2[2], f_z_thrust_m_s2);
   if (!note.event.empty()) Event(t_s, EventLevel::kInfo, "flight", note.event);

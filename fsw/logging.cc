@@ -46,8 +46,8 @@ const char* LevelName(EventLevel level) {
 
 const char* RunLog::EstimateHeader() {
   return "t_s,n_m,e_m,d_m,u_m_s,v_m_s,w_m_s,phi_rad,theta_rad,psi_rad,bx_rad_s,by_rad_s,"
-         "bz_rad_s,thrust_scale,P_n,P_e,P_d,P_u,P_v,P_w,P_phi,P_theta,P_psi,P_bx,P_by,P_bz,"
-         "P_thrust_scale,innov_acc_x,innov_acc_y,cam_age_s";
+         "bz_rad_s,thrust_scale,acc_bias_x_m_s2,acc_bias_y_m_s2,P_n,P_e,P_d,P_u,P_v,P_w,P_phi,P_theta,P_psi,P_bx,P_by,P_bz,"
+         "P_thrust_scale,P_acc_bias_x,P_acc_bias_y,innov_acc_x,innov_acc_y,cam_age_s";
 }
 
 const char* RunLog::ControlHeader() {

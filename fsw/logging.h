@@ -31,9 +31,10 @@ namespace hexsim::fsw {
 /// One row of estimate.csv: the filter output at an IMU frame.
 struct EstimateRow {
   double t_s = 0.0;                ///< vehicle time of the IMU frame
-  /// n e d [m], u v w [m/s], phi theta psi [rad], bx by bz [rad/s], thrust scale [1]
-  std::array<double, 13> x{};
-  std::array<double, 13> P_diag{}; ///< covariance diagonal, same order, SI squared
+  /// n e d [m], u v w [m/s], phi theta psi [rad], bx by bz [rad/s], thrust scale [1],
+  /// accelerometer biases ax ay [m/s^2]
+  std::array<double, 15> x{};
+  std::array<double, 15> P_diag{}; ///< covariance diagonal, same order, SI squared
   double innov_acc_x = 0.0;        ///< last accelerometer innovation, body x [m/s^2]
   double innov_acc_y = 0.0;        ///< last accelerometer innovation, body y [m/s^2]
   double cam_age_s = -1.0;         ///< time since the last fused camera, -1 before any

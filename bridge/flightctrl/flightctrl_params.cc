@@ -31,6 +31,7 @@ void ValidateFlightCtrlParams(const FlightCtrlParams& p) {
   RequireFiniteNonNegative(p.angle_integral_gain_unit_per_rad_s, "FlightCtrlParams.angle_integral_gain_unit_per_rad_s");
   RequireFiniteNonNegative(p.angle_integral_limit_unit, "FlightCtrlParams.angle_integral_limit_unit");
   RequireFiniteNonNegative(p.attitude_limit_unit, "FlightCtrlParams.attitude_limit_unit");
+  RequireFiniteNonNegative(p.dynamic_stability, "FlightCtrlParams.dynamic_stability");
   RequireFiniteNonNegative(p.yaw_rate_gain_unit_per_rad_s, "FlightCtrlParams.yaw_rate_gain_unit_per_rad_s");
   RequireFiniteNonNegative(p.yaw_rate_integral_gain_unit_per_rad, "FlightCtrlParams.yaw_rate_integral_gain_unit_per_rad");
   RequireFiniteNonNegative(p.yaw_limit_unit, "FlightCtrlParams.yaw_limit_unit");

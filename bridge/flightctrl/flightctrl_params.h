@@ -59,6 +59,12 @@ struct FlightCtrlParams {
   double angle_integral_limit_unit = 10.0;
   /// Limit of each of delta_phi and delta_theta of eq. (16) [motor units].
   double attitude_limit_unit = 40.0;
+  /// Dynamic_Stability: delta_phi and delta_theta are also limited to this / 64 times
+  /// the gas in use, so that the axis control never has more thrust than the throttle
+  /// gives it (64: as much as the gas; MikroKopter wiki MK-Parameter/Gyro: "Sport" 100,
+  /// "Normal" 75, "Beginner" 50). At idle gas the board cannot tip a landed vehicle over
+  /// by fighting a tilt the floor imposes.
+  double dynamic_stability = 75.0;
   /// Gyro_Gier_P: gain on the yaw-rate error [motor units per rad/s].
   double yaw_rate_gain_unit_per_rad_s = 60.0;
   /// Gyro_Gier_I: gain on the integral of the yaw-rate error (heading hold) [units per rad].
@@ -109,6 +115,7 @@ void VisitParams(V& v, FlightCtrlParams& p) {
   v.Num("angle_integral_gain_unit_per_rad_s", p.angle_integral_gain_unit_per_rad_s, 0, kBig);
   v.Num("angle_integral_limit_unit", p.angle_integral_limit_unit, 0, 255);
   v.Num("attitude_limit_unit", p.attitude_limit_unit, 0, 255);
+  v.Num("dynamic_stability", p.dynamic_stability, 0, 255);
   v.Num("yaw_rate_gain_unit_per_rad_s", p.yaw_rate_gain_unit_per_rad_s, 0, kBig);
   v.Num("yaw_rate_integral_gain_unit_per_rad", p.yaw_rate_integral_gain_unit_per_rad, 0, kBig);
   v.Num("yaw_limit_unit", p.yaw_limit_unit, 0, 255);

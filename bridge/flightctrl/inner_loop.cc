@@ -96,12 +96,15 @@ const sim::RotorArray& InnerLoop::Step(const ImuReading& imu, const StickSetpoin
   } else {
     roll_integral_unit_ = nick_integral_unit_ = 0.0;
   }
+  // The axis control's share of the thrust: at most Dynamic_Stability / 64 of the gas.
+  const double attitude_limit_unit =
+      std::min(P.attitude_limit_unit, P.dynamic_stability / 64.0 * gas_in_use_unit_);
   delta_phi_unit_ = Clamp(P.angle_gain_unit_per_rad * e_roll - P.rate_gain_unit_per_rad_s * imu.w_frd_rad_s.x() +
                               roll_integral_unit_,
-                          P.attitude_limit_unit);
+                          attitude_limit_unit);
   delta_theta_unit_ = Clamp(P.angle_gain_unit_per_rad * e_nick - P.rate_gain_unit_per_rad_s * imu.w_frd_rad_s.y() +
                                 nick_integral_unit_,
-                            P.attitude_limit_unit);
+                            attitude_limit_unit);
 
   // Yaw: PI on the yaw-rate error (Gyro_Gier_P, Gyro_Gier_I).
   const double e_r = r_sp_rad_s - imu.w_frd_rad_s.z();

@@ -45,18 +45,16 @@ serial:
   startup_timeout_s: 10.0      # give up the start-up handshake after this
   confirm_timeout_frames: 5    # a `B` not seen within this many later `b` frames is missing
 
-estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz s
-                               # (s: thrust scale, thrust per omega^2 per mass = s k_F / m)
-  P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01]   # SI^2
-  Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05]   # SI^2 / s
+estimator:                     # EKF, eq. (17)-(23); states n e d u v w phi theta psi bx by bz s ax ay
+                               # (s: thrust scale, thrust per omega^2 per mass = s k_F / m;
+                               # ax, ay: accelerometer x/y biases beyond alpha_x, alpha_y)
+  P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01, 0.01, 0.01]   # SI^2
+  Q_diag_psd: [0.0, 0.0, 0.0, 0.003, 0.003, 0.003, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05, 2.5e-07, 2.5e-07]   # SI^2 / s
   G_diag_psd: [2e-05, 2e-05, 2e-05, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1]   # p q r (rad/s)^2 s, m1..m6 unit^2 s
   R_acc_var_m2_s4: [0.05, 0.05, 0.05]   # accelerometer x y z variances (z: in the air, or traditional)
   R_cam_var: [0.0004, 0.0004, 0.0004, 0.000289]   # camera n e d [m^2], psi [rad^2], eq. (23)
   alpha_x_m_s2: 0.0            # predetermined accelerometer bias, body x, eq. (21)
   alpha_y_m_s2: 0.0            # predetermined accelerometer bias, body y, eq. (21)
-  accel_bias_tau_s: 0.0        # alpha_x, alpha_y learned from the drag innovation with the camera, time constant (0: off)
-  accel_bias_camera_age_s: 0.5 # ... while a fix was fused at most this long ago
-  accel_bias_max_m_s2: 0.5     # ... within this of the predetermined values
   gyro_bias_init_rad_s: [0.0, 0.0, 0.0]   # initial gyro bias when not taken from the mean
   substeps: 10                 # prediction sub-steps per IMU interval
   accel_model: rotor_drag      # rotor_drag (eq. 21-22) | traditional
@@ -156,6 +154,7 @@ failsafe:
   rejoin_speed_m_s: 0.3        # the rejoin: minimum jerk from the hold point to the paused
   rejoin_min_s: 2.0            # plan's state at this peak speed, at least this long
   land_rebase_m: 0.5           # a failsafe landing this far from the estimate: land where it is
+  dead_reckoning_max_tilt_rad: 0.1   # a failsafe landing on dead reckoning commands at most this tilt
   failsafe_descent_m_s: 0.3    # descent rate of a failsafe landing
   failsafe_touchdown_m_s: 0.1  # its speed at the floor (at most the descent rate)
   slow_descent_thrust_fraction: 0.95   # a landing's time out with no touchdown seen nor the camera's

@@ -73,7 +73,6 @@ bool CameraInTime(CameraStatus status) {
 
 Estimator::Estimator(const EstimatorParams& params)
     : params_(Validated(params)),
-      accel_params_(params_),
       model_(params_),
       history_(HistoryCapacity(params_),
                static_cast<std::size_t>(params_.max_cameras_in_horizon)) {
@@ -393,21 +392,6 @@ void Estimator::NoteFirstCameraResult(CameraRecord* cam, const Eigen::Vector4d& 
   }
 }
 
-void Estimator::LearnAccelBias(double dt_s, const Eigen::Vector3d& innovation) {
-  const double tau_s = params_.accel_bias_tau_s;
-  if (tau_s <= 0.0 || params_.accel_model != AccelModel::kRotorDrag || !any_camera_fused_ ||
-      t_now_s_ - last_fused_t_img_s_ > params_.accel_bias_camera_age_s || !(dt_s > 0.0)) {
-    return;
-  }
-  // With the camera's velocity the x/y innovation's mean is the bias eq. (21) left out.
-  const double gain = std::min(1.0, dt_s / tau_s);
-  const double max_m_s2 = params_.accel_bias_max_m_s2;
-  accel_params_.alpha_x_m_s2 = std::clamp(accel_params_.alpha_x_m_s2 + gain * innovation[0],
-                                          params_.alpha_x_m_s2 - max_m_s2, params_.alpha_x_m_s2 + max_m_s2);
-  accel_params_.alpha_y_m_s2 = std::clamp(accel_params_.alpha_y_m_s2 + gain * innovation[1],
-                                          params_.alpha_y_m_s2 - max_m_s2, params_.alpha_y_m_s2 + max_m_s2);
-}
-
 void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
   const std::size_t last = history_.size() - 1;
   const ImuRecord& start = history_.at(k);
@@ -461,11 +445,11 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
     UpdateResult result;
     Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
     if (params_.accel_model == AccelModel::kRotorDrag && HeldAt(t_end)) {
-      const Linearized<2> m = LinearizeRotorDragAccel(accel_params_, x, omega_now, next.f_body_m_s2);
+      const Linearized<2> m = LinearizeRotorDragAccel(params_, x, omega_now, next.f_body_m_s2);
       innovation.head<2>() = m.innovation;
       result = KalmanUpdate(m, params_.acc_gate_chi2, &x, &P, nullptr);
     } else if (params_.accel_model == AccelModel::kRotorDrag) {
-      const Linearized<3> m = LinearizeRotorDragThrustAccel(accel_params_, x, omega_now, next.f_body_m_s2);
+      const Linearized<3> m = LinearizeRotorDragThrustAccel(params_, x, omega_now, next.f_body_m_s2);
       innovation = m.innovation;
       result = KalmanUpdate(m, params_.acc_gate_chi2, &x, &P, nullptr);
     } else {
@@ -475,10 +459,6 @@ void Estimator::ReplayFrom(std::size_t k, bool count_newest_imu) {
     }
     if (j + 1 == last) {
       innov_acc_ = innovation;
-      // In the air only: on the floor its reaction adds g sin(tilt) to x and y.
-      if (count_newest_imu && result == UpdateResult::kFused && !HeldAt(t_end)) {
-        LearnAccelBias(t_end - rec.t_s, innovation);
-      }
       if (count_newest_imu) {
         if (result == UpdateResult::kFused) ++counters_.acc_fused;
         if (result == UpdateResult::kGated) ++counters_.acc_gated;

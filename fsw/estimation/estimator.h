@@ -242,17 +242,10 @@ class Estimator {
   bool HeldAt(double t_s) const { return t_s >= hold_from_s_ && t_s < hold_until_s_; }
   UpdateResult FuseCamera(CameraRecord* cam, StateVec* x, StateCov* P,
                           Eigen::Vector4d* innovation) const;
-  // After the newest accelerometer update (fused, `dt_s` after the record before it):
-  // with a fix fused within accel_bias_camera_age_s, moves accel_params_'s alpha_x,
-  // alpha_y towards the x/y innovation by dt_s / accel_bias_tau_s.
-  void LearnAccelBias(double dt_s, const Eigen::Vector3d& innovation);
   void ReplayFrom(std::size_t k, bool count_newest_imu);
   void NoteFirstCameraResult(CameraRecord* cam, const Eigen::Vector4d& innovation);
 
   EstimatorParams params_;
-  // params_ with alpha_x, alpha_y as learned in flight (accel_bias_tau_s): what the
-  // accelerometer updates use.
-  EstimatorParams accel_params_;
   StateModel model_;
   HistoryBuffer history_;
 

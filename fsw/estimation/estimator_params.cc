@@ -13,9 +13,6 @@ void ValidateEstimatorParams(const EstimatorParams& p) {
   RequireFiniteNonNegative(p.lambda1_y_N_per_unit_m_s, "EstimatorParams.lambda1_y_N_per_unit_m_s");
   RequireFinite(p.alpha_x_m_s2, "EstimatorParams.alpha_x_m_s2");
   RequireFinite(p.alpha_y_m_s2, "EstimatorParams.alpha_y_m_s2");
-  RequireFiniteNonNegative(p.accel_bias_tau_s, "EstimatorParams.accel_bias_tau_s");
-  RequireFiniteNonNegative(p.accel_bias_camera_age_s, "EstimatorParams.accel_bias_camera_age_s");
-  RequireFiniteNonNegative(p.accel_bias_max_m_s2, "EstimatorParams.accel_bias_max_m_s2");
   RequireFinitePositive(p.k_m_per_s, "EstimatorParams.k_m_per_s");
 
   // Filter tuning: initial and measurement variances positive, PSDs non-negative.

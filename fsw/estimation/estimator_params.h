@@ -12,13 +12,13 @@ namespace hexsim::fsw {
 /// Which accelerometer measurement model the IMU update uses.
 enum class AccelModel {
   /// Eq. (21)-(22): body x/y specific force is the rotor drag -lambda_1/m (sum omega) u,v
-  /// plus the predetermined biases alpha_x, alpha_y; in the air (not held on the floor)
+  /// plus the predetermined biases alpha_x, alpha_y and the bias states; in the air (not held on the floor)
   /// acc_z measures the thrust per mass, -s k_F (sum omega^2) / m (docs/estimator.md).
   kRotorDrag,
   /// The "traditional" model of the report's Section II-C2 and of Beard and McLain [4]:
   /// the vehicle's linear acceleration is taken as zero, so the three body accelerometers
   /// measure rotated gravity, f_body = (g sin theta, -g cos theta sin phi,
-  /// -g cos theta cos phi) (+ alpha_x, alpha_y on x and y). All three axes are used
+  /// -g cos theta cos phi) (+ the biases on x and y). All three axes are used
   /// because the k_b axis alone has a zero gradient in phi and theta at level attitude
   /// and could not correct them.
   kTraditional,
@@ -48,18 +48,19 @@ struct EstimatorParams {
   double k_m_per_s = 20.0;                    ///< eq. (15) motor rate (kFirstOrderLag only)
 
   // --- filter tuning, eq. (17), (21), (23) ---
-  /// Initial covariance diagonal P0, state order [n e d u v w phi theta psi bx by bz s]
-  /// (s: the thrust scale, whose initial value is 1).
-  Eigen::Matrix<double, 13, 1> P0_diag =
-      (Eigen::Matrix<double, 13, 1>() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003,
-       0.01, 1e-4, 1e-4, 1e-4, 0.01).finished();
+  /// Initial covariance diagonal P0, state order [n e d u v w phi theta psi bx by bz s ax
+  /// ay] (s: the thrust scale, whose initial value is 1; ax, ay: the accelerometer x/y
+  /// biases beyond alpha_x, alpha_y, initially 0).
+  Eigen::Matrix<double, 15, 1> P0_diag =
+      (Eigen::Matrix<double, 15, 1>() << 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003,
+       0.01, 1e-4, 1e-4, 1e-4, 0.01, 0.01, 0.01).finished();
   /// Process noise PSD diagonal Q (same order). The report left all but the bias entries
   /// 0; the velocity entries stand for the accelerations the model leaves out (wind, a
   /// moved centre of mass, drag beyond eq. (3)), the thrust-scale entry lets s follow a
-  /// battery's sag.
-  Eigen::Matrix<double, 13, 1> Q_diag_psd =
-      (Eigen::Matrix<double, 13, 1>() << 0, 0, 0, 3e-3, 3e-3, 3e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
-       1e-5).finished();
+  /// battery's sag, the accelerometer-bias entries are the bias random walk.
+  Eigen::Matrix<double, 15, 1> Q_diag_psd =
+      (Eigen::Matrix<double, 15, 1>() << 0, 0, 0, 3e-3, 3e-3, 3e-3, 0, 0, 0, 1e-7, 1e-7, 1e-7,
+       1e-5, 2.5e-7, 2.5e-7).finished();
   /// Input noise PSD diagonal G, order [p q r m1..m6]: (rad/s)^2 s and unit^2 s.
   Eigen::Matrix<double, 9, 1> G_diag_psd =
       (Eigen::Matrix<double, 9, 1>() << 2e-5, 2e-5, 2e-5, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
@@ -68,19 +69,6 @@ struct EstimatorParams {
   Eigen::Vector3d R_acc_var_m2_s4 = Eigen::Vector3d(0.05, 0.05, 0.05);
   /// Camera noise variances for n, e, d [m^2] and psi [rad^2], eq. (23).
   Eigen::Vector4d R_cam_var = Eigen::Vector4d(4e-4, 4e-4, 4e-4, 2.89e-4);
-  /// The accelerometer x/y biases of eq. (21) learned in flight: while a camera fix was
-  /// fused within accel_bias_camera_age_s, alpha_x, alpha_y follow the mean of the
-  /// rotor-drag innovation with this time constant [s] (0: the predetermined biases
-  /// only, as the report). The drag term is small (lambda_1 sum(omega) / m = 0.042 /s
-  /// at hover), so an unlearned bias of 0.1 m/s^2 reads as 2.4 m/s of velocity once the
-  /// camera is gone; with the camera the fixes hide it. Off by default: in a hover the
-  /// innovation's mean is not all accelerometer bias (regression fault_mocap_outage:
-  /// estimation e std 0.14 -> 0.28 m with 5 s), in a circle it is (below, docs).
-  double accel_bias_tau_s = 0.0;
-  /// Newest fused fix at most this old [s]: the velocity is the camera's, the bias learned.
-  double accel_bias_camera_age_s = 0.5;
-  /// The learned biases are kept within +- this [m/s^2] of the predetermined ones.
-  double accel_bias_max_m_s2 = 0.5;
   /// Initial gyro bias estimate (used when init_gyro_bias_from_mean is false) [rad/s].
   Eigen::Vector3d gyro_bias_init_rad_s = Eigen::Vector3d::Zero();
   /// Euler sub-steps per prediction interval (the report's hard-coded 10 and 5).
@@ -145,9 +133,6 @@ void VisitParams(V& v, EstimatorParams& x) {
   v.Nums("R_cam_var", x.R_cam_var, 1e-12, 1e6);
   v.Num("alpha_x_m_s2", x.alpha_x_m_s2, -5, 5);
   v.Num("alpha_y_m_s2", x.alpha_y_m_s2, -5, 5);
-  v.Num("accel_bias_tau_s", x.accel_bias_tau_s, 0, 1e6);
-  v.Num("accel_bias_camera_age_s", x.accel_bias_camera_age_s, 0, 10);
-  v.Num("accel_bias_max_m_s2", x.accel_bias_max_m_s2, 0, 5);
   v.Nums("gyro_bias_init_rad_s", x.gyro_bias_init_rad_s, -1, 1);
   v.Int("substeps", x.substeps, 1, 1000);
   v.Choice("accel_model", x.accel_model,

@@ -54,16 +54,18 @@ template UpdateResult KalmanUpdate<4>(const Linearized<4>&, double, StateVec*, S
 Linearized<2> LinearizeRotorDragAccel(const EstimatorParams& params, const StateVec& x,
                                       const RotorVec& omega,
                                       const Eigen::Vector3d& f_body_m_s2) {
-  // Eq. (22), plus the predetermined biases of eq. (21).
+  // Eq. (22), plus the predetermined biases of eq. (21) and the bias states.
   const double sum_omega = omega.sum();
   const double cx = -params.lambda1_x_N_per_unit_m_s / params.mass_kg * sum_omega;
   const double cy = -params.lambda1_y_N_per_unit_m_s / params.mass_kg * sum_omega;
   Linearized<2> m;
-  m.innovation << f_body_m_s2[0] - (cx * x[kU] + params.alpha_x_m_s2),
-      f_body_m_s2[1] - (cy * x[kV] + params.alpha_y_m_s2);
+  m.innovation << f_body_m_s2[0] - (cx * x[kU] + params.alpha_x_m_s2 + x[kAccBiasX]),
+      f_body_m_s2[1] - (cy * x[kV] + params.alpha_y_m_s2 + x[kAccBiasY]);
   m.H.setZero();
   m.H(0, kU) = cx;
   m.H(1, kV) = cy;
+  m.H(0, kAccBiasX) = 1.0;
+  m.H(1, kAccBiasY) = 1.0;
   m.R_var = params.R_acc_var_m2_s4.head<2>();
   return m;
 }
@@ -89,8 +91,8 @@ Linearized<3> LinearizeGravityAccel(const EstimatorParams& params, const StateVe
   const double g = params.gravity_m_s2;
   const double sphi = std::sin(x[kPhi]), cphi = std::cos(x[kPhi]);
   const double sth = std::sin(x[kTheta]), cth = std::cos(x[kTheta]);
-  const Eigen::Vector3d h(g * sth + params.alpha_x_m_s2, -g * cth * sphi + params.alpha_y_m_s2,
-                          -g * cth * cphi);
+  const Eigen::Vector3d h(g * sth + params.alpha_x_m_s2 + x[kAccBiasX],
+                          -g * cth * sphi + params.alpha_y_m_s2 + x[kAccBiasY], -g * cth * cphi);
   Linearized<3> m;
   m.innovation = f_body_m_s2 - h;
   m.H.setZero();
@@ -99,6 +101,8 @@ Linearized<3> LinearizeGravityAccel(const EstimatorParams& params, const StateVe
   m.H(1, kTheta) = g * sth * sphi;
   m.H(2, kPhi) = g * cth * sphi;
   m.H(2, kTheta) = g * sth * cphi;
+  m.H(0, kAccBiasX) = 1.0;
+  m.H(1, kAccBiasY) = 1.0;
   m.R_var = params.R_acc_var_m2_s4;
   return m;
 }

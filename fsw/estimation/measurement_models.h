@@ -35,7 +35,8 @@ UpdateResult KalmanUpdate(const Linearized<M>& m, double gate_chi2, StateVec* x,
                           double* nis);
 
 /// Rotor-drag accelerometer model, eq. (21)-(22): predicted body x/y specific force
-/// [-lambda1_x/m (sum omega) u + alpha_x, -lambda1_y/m (sum omega) v + alpha_y], linearised
+/// [-lambda1_x/m (sum omega) u + alpha_x + ax, -lambda1_y/m (sum omega) v + alpha_y + ay]
+/// (alpha: the predetermined biases, ax, ay: the bias states), linearised
 /// at (x, omega) against the measured x/y specific force `f_body_m_s2` [m/s^2, FRD].
 Linearized<2> LinearizeRotorDragAccel(const EstimatorParams& params, const StateVec& x,
                                       const RotorVec& omega,
@@ -51,7 +52,8 @@ Linearized<3> LinearizeRotorDragThrustAccel(const EstimatorParams& params, const
                                             const Eigen::Vector3d& f_body_m_s2);
 
 /// Traditional accelerometer model (AccelModel::kTraditional): zero linear acceleration,
-/// so f_body = (g sin theta + alpha_x, -g cos theta sin phi + alpha_y, -g cos theta cos phi),
+/// so f_body = (g sin theta + alpha_x + ax, -g cos theta sin phi + alpha_y + ay,
+/// -g cos theta cos phi),
 /// linearised at x against the measured three-axis `f_body_m_s2` [m/s^2, FRD].
 Linearized<3> LinearizeGravityAccel(const EstimatorParams& params, const StateVec& x,
                                     const Eigen::Vector3d& f_body_m_s2);

@@ -67,9 +67,11 @@ StateVec DerivativeAt(const EstimatorParams& params, const Point& t) {
   f[kPhi] = t.p + (t.sphi * t.q + t.cphi * t.r) * t.tth;
   f[kTheta] = t.cphi * t.q - t.sphi * t.r;
   f[kPsi] = (t.sphi * t.q + t.cphi * t.r) / t.cth;
-  // Eq. (20): constant gyro biases; the thrust scale is constant too.
+  // Eq. (20): constant gyro biases; the thrust scale and accelerometer biases too.
   f.segment<3>(kBx).setZero();
   f[kThrustScale] = 0.0;
+  f[kAccBiasX] = 0.0;
+  f[kAccBiasY] = 0.0;
   return f;
 }
 
@@ -213,16 +215,17 @@ void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec*
     x += h * f;
 
     // Eq. (17): P += h (A P + P A^T + B G B^T + Q). A is zero outside rows 0-8 and
-    // columns 3-12, and B outside rows 3-8, so only those blocks are multiplied. A P is
-    // formed as (P A^T) with P symmetric: column i is the sum of a_ik times column k of
-    // P, contiguous state vectors, over the nonzero a_ik only (about 55 % of the block).
+    // columns 3 to kLastDynamicState, and B outside rows 3-8, so only those blocks are
+    // multiplied. A P is formed as (P A^T) with P symmetric: column i is the sum of a_ik
+    // times column k of P, contiguous state vectors, over the nonzero a_ik only (about
+    // 55 % of the block).
     if (P_io != nullptr) {
       JacobiansAt(params_, t, omega, &A, &B);
       StateCov& P = *P_io;
       Eigen::Matrix<double, kStateDim, 9> PAt;
       for (int i = 0; i < 9; ++i) {
         StateVec column = StateVec::Zero();  // summed in registers, stored once
-        for (int k = 0; k < kStateDim - kU; ++k) {
+        for (int k = 0; k <= kLastDynamicState - kU; ++k) {
           const double a = A(i, kU + k);
           if (a != 0.0) column += a * P.col(kU + k);
         }

@@ -1,5 +1,5 @@
 // The EKF's process model (report Section II-C1): the state of eq. (18) plus a thrust
-// scale, the input of eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20)
+// scale and the accelerometer x/y biases, the input of eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20)
 // with the gyros corrected by the bias states and the thrust of eq. (11) multiplied by
 // the thrust scale, its analytic Jacobians, and the covariance prediction of eq. (17)
 // integrated over sub-steps.
@@ -11,13 +11,17 @@
 
 namespace hexsim::fsw {
 
-/// Number of states: the twelve of eq. (18) and the thrust scale.
-inline constexpr int kStateDim = 13;
+/// Number of states: the twelve of eq. (18), the thrust scale and two accelerometer biases.
+inline constexpr int kStateDim = 15;
 /// State eq. (18): [n e d] NED position [m], [u v w] body FRD velocity [m/s],
 /// [phi theta psi] ZYX Euler angles of FRD w.r.t. NED [rad], [bx by bz] gyro biases
 /// [rad/s]; then the thrust scale s [1]: the vehicle's thrust per omega^2 per mass is
 /// s k_F / m (1 when the vehicle is the one configured; it absorbs a mass or propeller
-/// difference and the thrust lost as the battery sags, as PX4's hover-thrust estimate does).
+/// difference and the thrust lost as the battery sags, as PX4's hover-thrust estimate does);
+/// then the accelerometer biases [ax ay] body x/y [m/s^2], added to the predetermined
+/// alpha_x, alpha_y of eq. (21) (random walks, as PX4 EKF2's delta-velocity biases: the
+/// rotor-drag term is small, so an accelerometer error left out of the model reads as a
+/// large velocity once the camera is gone; docs/estimator.md).
 using StateVec = Eigen::Matrix<double, kStateDim, 1>;
 /// State covariance.
 using StateCov = Eigen::Matrix<double, kStateDim, kStateDim>;
@@ -33,12 +37,16 @@ using JacobianB = Eigen::Matrix<double, kStateDim, 9>;
 /// Indices into StateVec.
 enum StateIndex : int {
   kN = 0, kE, kD, kU, kV, kW, kPhi, kTheta, kPsi, kBx, kBy, kBz, kThrustScale,
+  kAccBiasX, kAccBiasY,
 };
+/// The last state the process model's derivative depends on: the accelerometer biases
+/// enter the measurement only, so A = df/dx is zero in their columns (and rows).
+inline constexpr int kLastDynamicState = kThrustScale;
 /// Indices into InputVec.
 enum InputIndex : int { kP = 0, kQ, kR, kM1 };
 
 /// The state of the configured vehicle at rest at the NED origin, level, heading
-/// north, no gyro bias: every state 0 but the thrust scale, which is 1.
+/// north, no gyro or accelerometer bias: every state 0 but the thrust scale, which is 1.
 StateVec ConfiguredVehicleAtRest();
 
 /// Wraps an angle to [-pi, pi); `angle_rad` must be finite.
@@ -46,7 +54,8 @@ double WrapPi(double angle_rad);
 
 /// The continuous process model f(x, u) and its Jacobians, eq. (11), (13), (14), (20),
 /// with the thrust term of eq. (11) multiplied by the thrust-scale state, which (like the
-/// biases of eq. (20)) is constant in the model and moves only by its process noise.
+/// biases of eq. (20) and the accelerometer biases) is constant in the model and moves
+/// only by its process noise.
 /// Pure functions of const parameters; the motor-lag state lives with the caller.
 class StateModel {
  public:

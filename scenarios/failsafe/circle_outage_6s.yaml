@@ -3,14 +3,11 @@ description: >
   Two turns of a 1 m circle at 0.5 m/s at 1 m height; at t = 15 s, in the first
   turn, the MoCap loses the vehicle for 6.0 s: hold on dead reckoning 1 s after the
   last fix, failsafe landing at 3 s. The y accelerometer reads about 0.1 m/s^2 off
-  (its turn-on bias, seed 22), which the rotor-drag model (0.042 /s at hover) takes
-  for 2.4 m/s of side velocity once the fixes are gone; with the biases learned from
-  the drag innovation while the camera is there (estimator.accel_bias_tau_s) the
-  side-velocity error after 5 s of dead reckoning is 0.41 m/s instead of 1.9, the
-  returning fixes are fused (2.3 m from the landing's point: it starts again where
-  the vehicle is) and it lands upright about 3.5 m from the take-off point. Without
-  the learning the estimate reached the floor 0.9 m up; a landing on dead reckoning
-  now never idles the motors in the air (failsafe.slow_descent_*).
+  (its turn-on bias, seed 22), which the rotor-drag model (0.042 /s at hover) would
+  take for 2.4 m/s of side velocity once the fixes are gone; the estimator's
+  accelerometer-bias states learn it while the camera is there (+0.099 against the
+  board's +0.097 m/s^2), the side-velocity error after 5 s of dead reckoning is
+  0.2 m/s, and the vehicle lands upright about 2.6 m from the take-off point.
 duration_s: 60
 seed: 22
 initial:
@@ -20,8 +17,6 @@ rc:
   arm_s: 0.5
   throttle_unit: 220
 fsw:
-  estimator:
-    accel_bias_tau_s: 5.0
   flight:
     trajectory:
       - {type: takeoff, height_m: 1.0, max_climb_speed_m_s: 0.5}

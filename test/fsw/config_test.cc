@@ -44,7 +44,7 @@ TEST(ConfigTest, DumpParsesBackToTheSameValues) {
   const std::string text = R"(
 vehicle: {mass_kg: 2.25, lambda_1: 0.00012}
 estimator: {accel_model: traditional, delay_compensation: false, substeps: 7,
-            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.4]}
+            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]}
 camera: {mode: trigger, rate_hz: 4, clock_offset: fixed, fixed_offset_s: -0.25, gs_read: on_arrival}
 failsafe: {tilt_failure_rad: 0.9, tilt_failure_s: 0.5}
 control: {lqr: {use_integrator: true}}
@@ -93,8 +93,8 @@ TEST(ConfigTest, ThrustScaleAndLiftoffKeysLoadAndAreDumped) {
   // GIVEN a config setting the thrust scale's bounds, P0 and Q and the liftoff detection
   const std::string text = R"(
 estimator: {thrust_scale_min: 0.6, thrust_scale_max: 1.7,
-            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.04],
-            Q_diag_psd: [0, 0, 0, 0.002, 0.002, 0.002, 0, 0, 0, 1e-7, 1e-7, 1e-7, 3e-6]}
+            P0_diag: [1, 2, 3, 4, 5, 6, 7, 8, 9, 0.1, 0.2, 0.3, 0.04, 0.05, 0.06],
+            Q_diag_psd: [0, 0, 0, 0.002, 0.002, 0.002, 0, 0, 0, 1e-7, 1e-7, 1e-7, 3e-6, 1e-7, 2e-7]}
 flight: {liftoff_height_m: 0.08, liftoff_fixes: 3, liftoff_accel_m_s2: 0.7,
          liftoff_accel_samples: 8}
 )";
@@ -141,8 +141,8 @@ TEST(ConfigTest, ThrustScaleAndLiftoffKeysAreRangeChecked) {
               HasSubstr("test.yaml:2: key 'flight.liftoff_accel_m_s2': value 25"));
   EXPECT_THAT(ErrorOf("flight:\n  liftoff_accel_samples: 1001\n"),
               HasSubstr("test.yaml:2: key 'flight.liftoff_accel_samples': value 1001"));
-  EXPECT_THAT(ErrorOf("estimator:\n  P0_diag: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"),
-              HasSubstr("key 'estimator.P0_diag': expected a list of 13 numbers, got a list of 12"));
+  EXPECT_THAT(ErrorOf("estimator:\n  P0_diag: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"),
+              HasSubstr("key 'estimator.P0_diag': expected a list of 15 numbers, got a list of 14"));
   EXPECT_THAT(ErrorOf("", {"flight.liftoff_fixes=-2"}),
               HasSubstr("--set flight.liftoff_fixes=-2: key 'flight.liftoff_fixes': value"));
 }

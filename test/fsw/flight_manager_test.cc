@@ -615,6 +615,31 @@ TEST_F(HoveringTest, ALandingOnDeadReckoningWithTheVehicleStillUpNeverIdlesInThe
   EXPECT_LT(t - touch_s, 3.0);
 }
 
+TEST_F(HoveringTest, AFailsafeLandingOnDeadReckoningTiltsAtMostItsLimit) {
+  // GIVEN the hover at 1 m and the camera lost at 6 s, until the failsafe landing
+  const double camera_stop_s = 6.0;
+  for (; t < 20.0 && !(step.mode == FlightMode::kFailsafe && step.event.find("failsafe landing") != std::string::npos);
+       t += kDt) {
+    step = manager.Step(t, vehicle.estimate, true, std::min(t, camera_stop_s) - 0.3);
+    vehicle.Follow(step);
+  }
+  ASSERT_EQ(step.mode, FlightMode::kFailsafe);
+  // WHEN the dead-reckoned velocity goes wrong by 1 m/s north during the descent
+  const double max_tilt_rad = config.failsafe.dead_reckoning_max_tilt_rad;
+  double max_commanded_rad = 0.0;
+  for (int i = 0; i < 100; ++i, t += kDt) {
+    vehicle.estimate.x[kU] = 1.0;
+    step = manager.Step(t, vehicle.estimate, true, camera_stop_s - 0.3);
+    ASSERT_TRUE(step.motors_on);
+    // THEN no command tilts more than failsafe.dead_reckoning_max_tilt_rad
+    const double tilt_rad = std::hypot(step.command.phi_rad, step.command.theta_rad);
+    ASSERT_LE(tilt_rad, max_tilt_rad + 1e-12) << i;
+    max_commanded_rad = std::max(max_commanded_rad, tilt_rad);
+  }
+  // AND the limit is what holds it: the controller asks for it in full
+  EXPECT_NEAR(max_commanded_rad, max_tilt_rad, 1e-12);
+}
+
 TEST_F(HoveringTest, TheLandingsTimeOutIsASlowDescentNotMotorsToIdle) {
   // GIVEN the plan's landing with the camera lost at its start and an estimate that
   // hangs 0.5 m above the floor (the vehicle and its estimate both up)

@@ -125,6 +125,25 @@ TEST(InnerLoopTest, ClampsToGasMinGasMaxInStepsOfTheMotorResolution) {
   for (double v : loop.Step(Level(), sp, true, kLoopDt_s)) EXPECT_EQ(v, p.gas_min_unit);
 }
 
+TEST(InnerLoopTest, AxisControlIsLimitedToDynamicStabilityOver64OfTheGas) {
+  // GIVEN a vehicle tilted 34 deg nose down and rolled 34 deg right (as the floor can
+  // hold a landed one) with level setpoints
+  const FlightCtrlParams p;
+  const ImuReading tilted = Tilted(0.6, -0.6);
+  for (double gas : {p.gas_min_unit, 20.0, 140.0}) {
+    InnerLoop loop(p);
+    StickSetpoint sp;
+    sp.gas_unit = gas;
+    // WHEN the loop has settled on the tilt (its attitude filter converged)
+    for (int i = 0; i < 5000; ++i) loop.Step(tilted, sp, true, kLoopDt_s);
+    // THEN each correction is at most dynamic_stability / 64 of the gas (and the fixed
+    // limit), and reaches it: the error asks for more
+    const double limit = std::min(p.attitude_limit_unit, p.dynamic_stability / 64.0 * gas);
+    EXPECT_NEAR(std::abs(loop.delta_phi_unit()), limit, 1e-9) << "gas " << gas;
+    EXPECT_NEAR(std::abs(loop.delta_theta_unit()), limit, 1e-9) << "gas " << gas;
+  }
+}
+
 TEST(InnerLoopTest, IntegratorsHeldBelowTheMinimumGas) {
   FlightCtrlParams p;
   p.angle_gain_unit_per_rad = 0.0;

@@ -42,7 +42,8 @@ Eigen::MatrixXd NumericH(F innovation_of, const StateVec& x, int rows) {
 }
 
 TEST(RotorDragAccel, MatchesEq22AndItsJacobian) {
-  // GIVEN a state with body velocity, hover rotors and predetermined biases alpha
+  // GIVEN a state with body velocity and accelerometer-bias states, hover rotors and
+  // predetermined biases alpha
   EstimatorParams p;
   p.lambda1_y_N_per_unit_m_s = 0.00012;
   p.alpha_x_m_s2 = 0.05;
@@ -53,9 +54,13 @@ TEST(RotorDragAccel, MatchesEq22AndItsJacobian) {
   const Eigen::Vector3d z(0.1, -0.2, -9.8);
   // WHEN linearised
   const Linearized<2> m = LinearizeRotorDragAccel(p, x, omega, z);
-  // THEN the innovation is z - (-lambda1/m sum(omega) [u v] + alpha), eq. (21)-(22)
-  EXPECT_NEAR(m.innovation[0], 0.1 - (-0.0001 / 2.0 * 834.0 * x[kU] + 0.05), 1e-12);
-  EXPECT_NEAR(m.innovation[1], -0.2 - (-0.00012 / 2.0 * 834.0 * x[kV] - 0.03), 1e-12);
+  // THEN the innovation is z - (-lambda1/m sum(omega) [u v] + alpha + [ax ay]), eq. (21)-(22)
+  ASSERT_NE(x[kAccBiasX], 0.0);
+  EXPECT_NEAR(m.innovation[0], 0.1 - (-0.0001 / 2.0 * 834.0 * x[kU] + 0.05 + x[kAccBiasX]), 1e-12);
+  EXPECT_NEAR(m.innovation[1], -0.2 - (-0.00012 / 2.0 * 834.0 * x[kV] - 0.03 + x[kAccBiasY]), 1e-12);
+  // AND the bias states enter with unit gain
+  EXPECT_EQ(m.H(0, kAccBiasX), 1.0);
+  EXPECT_EQ(m.H(1, kAccBiasY), 1.0);
   // AND H matches numerical differentiation
   const Eigen::MatrixXd Hn = NumericH(
       [&](const StateVec& xx) -> Eigen::VectorXd {
@@ -111,13 +116,15 @@ TEST(GravityAccel, MatchesRotatedGravityAndItsJacobian) {
   EstimatorParams p;
   std::mt19937_64 rng(4);
   for (int trial = 0; trial < 50; ++trial) {
-    const StateVec x = RandomState(rng);
+    StateVec x = RandomState(rng);
     const Eigen::Vector3d z(0.3, 0.1, -9.7);
     // WHEN linearised
     const Linearized<3> m = LinearizeGravityAccel(p, x, z);
-    // THEN h is -R_body_ned g k_i (norm g) and H matches numerical differentiation
+    // THEN h is -R_body_ned g k_i (norm g) plus the bias states on x and y, and H matches
+    // numerical differentiation
     const Eigen::Vector3d h = z - m.innovation;
-    EXPECT_NEAR(h.norm(), 9.81, 1e-12);
+    const Eigen::Vector3d bias(x[kAccBiasX], x[kAccBiasY], 0.0);
+    EXPECT_NEAR((h - bias).norm(), 9.81, 1e-12);
     const Eigen::MatrixXd Hn = NumericH(
         [&](const StateVec& xx) -> Eigen::VectorXd {
           return LinearizeGravityAccel(p, xx, z).innovation;

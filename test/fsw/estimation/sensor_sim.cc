@@ -60,13 +60,13 @@ void SensorSim::MakeImuSample() {
   Eigen::Vector3d f_true;
   if (m.accel_model == AccelModel::kRotorDrag) {
     const double s = omega_true_.sum();
-    f_true << -m.lambda1_x_N_per_unit_m_s / m.mass_kg * s * x_[kU] + m.alpha_x_m_s2,
-        -m.lambda1_y_N_per_unit_m_s / m.mass_kg * s * x_[kV] + m.alpha_y_m_s2,
+    f_true << -m.lambda1_x_N_per_unit_m_s / m.mass_kg * s * x_[kU] + m.alpha_x_m_s2 + x_[kAccBiasX],
+        -m.lambda1_y_N_per_unit_m_s / m.mass_kg * s * x_[kV] + m.alpha_y_m_s2 + x_[kAccBiasY],
         -x_[kThrustScale] * m.k_F_N_per_unit2 / m.mass_kg * omega_true_.squaredNorm();
   } else {
     const double g = m.gravity_m_s2;
-    f_true << g * std::sin(x_[kTheta]) + m.alpha_x_m_s2,
-        -g * std::cos(x_[kTheta]) * std::sin(x_[kPhi]) + m.alpha_y_m_s2,
+    f_true << g * std::sin(x_[kTheta]) + m.alpha_x_m_s2 + x_[kAccBiasX],
+        -g * std::cos(x_[kTheta]) * std::sin(x_[kPhi]) + m.alpha_y_m_s2 + x_[kAccBiasY],
         -g * std::cos(x_[kTheta]) * std::cos(x_[kPhi]);
   }
   for (int i = 0; i < 3; ++i) {
