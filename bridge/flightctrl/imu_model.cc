@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "bridge/wire/check.h"
 #include "bridge/wire/constants.h"
 
@@ -31,6 +33,9 @@ void ValidateImuParams(const ImuParams& p) {
   RequireFiniteNonNegative(p.acc_lsb_m_s2, "ImuParams.acc_lsb_m_s2");
   RequireFiniteNonNegative(p.gyro_lowpass_hz, "ImuParams.gyro_lowpass_hz");
   RequireFiniteNonNegative(p.acc_lowpass_hz, "ImuParams.acc_lowpass_hz");
+  RequireEach(p.acc_bias_frd_m_s2, "ImuParams.acc_bias_frd_m_s2", RequireFinite);
+  RequireEach(p.mounting_rpy_rad, "ImuParams.mounting_rpy_rad",
+              [](double v, const std::string& f) { RequireWithin(v, -0.5, 0.5, f); });
 }
 
 ImuParams NoiseFreeImuParams(const ImuParams& base) {
@@ -49,9 +54,20 @@ ImuParams NoiseFreeImuParams(const ImuParams& base) {
 
 ImuModel::ImuModel(const ImuParams& params, uint64_t seed) : params_(params), rng_(seed) {
   ValidateImuParams(params_);
-  // Turn-on biases: what remains after the board's calibration at power-up.
+  // Turn-on biases: what remains after the board's calibration at power-up, on top of
+  // the build's fixed accelerometer residual.
   for (int i = 0; i < 3; ++i) gyro_bias_[i] = params_.gyro_bias_turn_on_std_rad_s * normal_(rng_);
-  for (int i = 0; i < 3; ++i) acc_bias_[i] = params_.acc_bias_turn_on_std_m_s2 * normal_(rng_);
+  for (int i = 0; i < 3; ++i) {
+    acc_bias_[i] = params_.acc_bias_frd_m_s2[i] + params_.acc_bias_turn_on_std_m_s2 * normal_(rng_);
+  }
+  // The board's axes from the body's: R_board_body = (Rz(yaw) Ry(pitch) Rx(roll))^T,
+  // the transpose of the board's attitude in the body frame.
+  const Eigen::Vector3d& rpy = params_.mounting_rpy_rad;
+  const Eigen::Matrix3d R_body_board = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                                        Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                                        Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+                                           .toRotationMatrix();
+  R_board_body_ = R_body_board.transpose();
 }
 
 double ImuModel::Digitise(double value, double range, double lsb) {
@@ -60,11 +76,14 @@ double ImuModel::Digitise(double value, double range, double lsb) {
   return v;
 }
 
-const ImuReading& ImuModel::Update(const Eigen::Vector3d& w_frd_rad_s,
-                                   const Eigen::Vector3d& f_frd_m_s2,
+const ImuReading& ImuModel::Update(const Eigen::Vector3d& w_body_frd_rad_s,
+                                   const Eigen::Vector3d& f_body_frd_m_s2,
                                    const sim::RotorArray& omega_unit, double dt_s) {
   HEXSIM_CHECK(dt_s > 0.0);
   const ImuParams& p = params_;
+  // The body's rate and specific force in the board's axes (its mounting).
+  const Eigen::Vector3d w_frd_rad_s = R_board_body_ * w_body_frd_rad_s;
+  const Eigen::Vector3d f_frd_m_s2 = R_board_body_ * f_body_frd_m_s2;
   const double sqrt_dt = std::sqrt(dt_s);
 
   // White noise of a density sampled over dt: std = density / sqrt(dt); vibration

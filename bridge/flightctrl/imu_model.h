@@ -35,10 +35,19 @@ struct ImuParams {
   double acc_lsb_m_s2 = 0.02;        ///< ADC step after the board's oversampling; 0 = no quantisation
   double gyro_lowpass_hz = 100.0;    ///< board low-pass cut-off on the gyros; 0 = no filter
   double acc_lowpass_hz = 30.0;      ///< board low-pass cut-off on the accelerometers; 0 = no filter
+  /// Accelerometer bias every board of this build has, on top of the turn-on draw: a
+  /// calibration residual in board axes FRD x y z [m/s^2] (not random, so kept by
+  /// NoiseFreeImuParams).
+  Eigen::Vector3d acc_bias_frd_m_s2 = Eigen::Vector3d::Zero();
+  /// How the board sits on the frame: roll, pitch, yaw [rad] (FRD, applied yaw, then
+  /// pitch, then roll) of the board's axes against the body axes. The sensors measure
+  /// the body's rate and specific force in the board's axes, so the board's attitude
+  /// filter (and any estimator reading the board) levels the board, not the body.
+  Eigen::Vector3d mounting_rpy_rad = Eigen::Vector3d::Zero();
 };
 
 /// Throws hexsim::InputError naming the first negative or non-finite field (or a zero
-/// range) and its value.
+/// range, a non-finite fixed bias or a mounting angle outside [-0.5, 0.5] rad) and its value.
 void ValidateImuParams(const ImuParams& params);
 
 /// The schema of ImuParams (bridge/schema/schema.h): a scenario's `imu:` keys. The
@@ -57,6 +66,8 @@ void VisitParams(V& v, ImuParams& p) {
   v.Num("acc_lsb_m_s2", p.acc_lsb_m_s2, 0, kBig);
   v.Num("gyro_lowpass_hz", p.gyro_lowpass_hz, 0, kBig);
   v.Num("acc_lowpass_hz", p.acc_lowpass_hz, 0, kBig);
+  v.Nums("acc_bias_frd_m_s2", p.acc_bias_frd_m_s2, -2.0, 2.0);
+  v.Nums("mounting_rpy_rad", p.mounting_rpy_rad, -0.5, 0.5);
 }
 
 /// Returns `base` with every random or quantising error source off (noise, biases,
@@ -76,7 +87,8 @@ class ImuModel {
   ImuModel(const ImuParams& params, uint64_t seed);
 
   /// Samples the sensors once over an ADC interval `dt_s` > 0 (checked, aborts):
-  /// true rate and specific force in body FRD, motor speeds in motor units (for the
+  /// true rate and specific force in body FRD (turned into the board's axes by
+  /// params.mounting_rpy_rad), motor speeds in motor units (for the
   /// vibration). Advances the bias random walks by dt_s; returns the filtered reading.
   /// The board filter starts settled on the first sample's noise-free value.
   const ImuReading& Update(const Eigen::Vector3d& w_frd_rad_s, const Eigen::Vector3d& f_frd_m_s2,
@@ -86,7 +98,7 @@ class ImuModel {
   const ImuReading& reading() const { return out_; }
   /// The current gyro bias (turn-on plus random walk) [rad/s].
   const Eigen::Vector3d& gyro_bias_rad_s() const { return gyro_bias_; }
-  /// The current accelerometer bias (turn-on plus random walk) [m/s^2].
+  /// The current accelerometer bias (fixed, turn-on and random walk) [m/s^2].
   const Eigen::Vector3d& acc_bias_m_s2() const { return acc_bias_; }
   /// Number of Update calls so far.
   uint64_t samples() const { return samples_; }
@@ -98,6 +110,7 @@ class ImuModel {
   static double Digitise(double value, double range, double lsb);
 
   ImuParams params_;
+  Eigen::Matrix3d R_board_body_ = Eigen::Matrix3d::Identity();  // body FRD -> board axes
   std::mt19937_64 rng_;
   sim::StandardNormal normal_;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();

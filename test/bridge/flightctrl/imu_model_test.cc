@@ -136,6 +136,44 @@ TEST(ImuModelTest, TurnOnBiasShowsInTheReading) {
   EXPECT_GT(imu.gyro_bias_rad_s().norm(), 0.0);
 }
 
+TEST(ImuModelTest, FixedAccBiasAddsToTheTurnOnDraw) {
+  // GIVEN the same seed with and without a fixed accelerometer bias.
+  ImuParams p = Quiet();
+  p.acc_bias_turn_on_std_m_s2 = 0.05;
+  ImuModel plain(p, 4);
+  p.acc_bias_frd_m_s2 = Eigen::Vector3d(0.1, -0.2, 0.05);
+  ImuModel biased(p, 4);
+  // THEN the bias and the reading differ by exactly the fixed part.
+  EXPECT_LT((biased.acc_bias_m_s2() - plain.acc_bias_m_s2() - p.acc_bias_frd_m_s2).norm(), 1e-12);
+  const Eigen::Vector3d a = plain.Update(Eigen::Vector3d::Zero(), kRestF, {}, kDt_s).f_frd_m_s2;
+  const Eigen::Vector3d b = biased.Update(Eigen::Vector3d::Zero(), kRestF, {}, kDt_s).f_frd_m_s2;
+  EXPECT_LT((b - a - p.acc_bias_frd_m_s2).norm(), 1e-12);
+  // AND a noise-free IMU keeps it (it is not a random error).
+  EXPECT_EQ(NoiseFreeImuParams(p).acc_bias_frd_m_s2, p.acc_bias_frd_m_s2);
+}
+
+TEST(ImuModelTest, TiltedMountingTurnsGravityAndRatesIntoTheBoardAxes) {
+  // GIVEN a board rolled by +0.02 rad and pitched by -0.03 rad on a level body at rest.
+  ImuParams p = Quiet();
+  p.mounting_rpy_rad = Eigen::Vector3d(0.02, -0.03, 0.0);
+  ImuModel imu(p, 1);
+  const ImuReading& r = imu.Update(Eigen::Vector3d::Zero(), kRestF, {}, kDt_s);
+  // THEN the board reads gravity as a board rolled phi, pitched theta would (FRD:
+  // f = -g (-sin theta, sin phi cos theta, cos phi cos theta)).
+  const double phi = 0.02, theta = -0.03, g = 9.81;
+  EXPECT_NEAR(r.f_frd_m_s2.x(), -g * -std::sin(theta), 1e-12);
+  EXPECT_NEAR(r.f_frd_m_s2.y(), -g * std::sin(phi) * std::cos(theta), 1e-12);
+  EXPECT_NEAR(r.f_frd_m_s2.z(), -g * std::cos(phi) * std::cos(theta), 1e-12);
+  // AND a yaw offset of the board turns a body roll rate into its x and y gyros.
+  ImuParams q = Quiet();
+  q.mounting_rpy_rad = Eigen::Vector3d(0.0, 0.0, 0.1);
+  ImuModel yawed(q, 1);
+  const ImuReading& w = yawed.Update(Eigen::Vector3d(1.0, 0.0, 0.0), kRestF, {}, kDt_s);
+  EXPECT_NEAR(w.w_frd_rad_s.x(), std::cos(0.1), 1e-12);
+  EXPECT_NEAR(w.w_frd_rad_s.y(), -std::sin(0.1), 1e-12);
+  EXPECT_NEAR(w.w_frd_rad_s.norm(), 1.0, 1e-12);
+}
+
 TEST(ImuModelTest, VibrationGrowsWithMotorSpeedSquared) {
   // GIVEN only vibration, motors at hover speed and at twice hover speed.
   ImuParams p = Quiet();
@@ -232,6 +270,17 @@ TEST(ImuModelTest, RejectsNegativeOrNonFiniteParameters) {
   }
   p = ImuParams{};
   p.gyro_lowpass_hz = NAN;
+  EXPECT_THROW(ImuModel(p, 1), std::invalid_argument);
+  p = ImuParams{};
+  p.mounting_rpy_rad[1] = 0.6;
+  try {
+    ImuModel imu(p, 1);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mounting_rpy_rad[1]"), std::string::npos) << e.what();
+  }
+  p = ImuParams{};
+  p.acc_bias_frd_m_s2[2] = INFINITY;
   EXPECT_THROW(ImuModel(p, 1), std::invalid_argument);
 }
 
