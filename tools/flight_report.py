@@ -378,7 +378,46 @@ img{max-width:100%;display:block;margin:0.5em 0}
 </style>"""
 
 
-def run_report(run, out_path):
+def paper_section(paper):
+    """The "Compared with the report" section: this run's figures beside the report's
+    tables and findings (the JSON `hexsim report` writes for a paper scenario's run)."""
+    parts = ["<h2>Compared with the report</h2>",
+             "<p>This run is the paper run <b>%s</b> (one seed; docs/paper_results.md has "
+             "several). Ratio: this run's std over the report's; a row agrees within a "
+             "factor of 2.</p>" % html.escape(str(paper.get("run", "")))]
+    for table in paper.get("tables", []):
+        parts.append("<h3>%s: %s</h3>" % (html.escape(str(table.get("source", ""))),
+                                          html.escape(str(table.get("title", "")))))
+        parts.append("<table><tr><th>state</th><th>report mean</th><th>report std</th>"
+                     "<th>ours mean</th><th>ours std</th><th>ratio (std)</th><th>verdict</th></tr>")
+        for row in table.get("rows", []):
+            ratio = row.get("std_ratio")
+            cls = "pass" if isinstance(ratio, (int, float)) and 0.5 <= ratio <= 2.0 else "fail"
+            parts.append("<tr><td>%s [%s]</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>"
+                         "<td>%s</td><td class=%s>%s</td></tr>" % (
+                             html.escape(str(row.get("label"))), html.escape(str(row.get("unit"))),
+                             fmt(row.get("report_mean")), fmt(row.get("report_std")),
+                             fmt(row.get("ours_mean")), fmt(row.get("ours_std")),
+                             "-" if ratio is None else "%.2f" % ratio, cls,
+                             html.escape(str(row.get("verdict")))))
+        parts.append("</table>")
+    findings = paper.get("findings", [])
+    if findings:
+        parts.append("<h3>Findings</h3><table><tr><th>finding</th><th>report</th><th>ours</th>"
+                     "<th>holds when</th><th>verdict</th></tr>")
+        for f in findings:
+            verdict = str(f.get("verdict"))
+            parts.append("<tr><td style='text-align:left'><b>%s</b> (%s): %s</td><td>%s</td>"
+                         "<td>%s</td><td>%s</td><td class=%s>%s</td></tr>" % (
+                             html.escape(str(f.get("name"))), html.escape(str(f.get("source"))),
+                             html.escape(str(f.get("claim"))), fmt(f.get("report")),
+                             fmt(f.get("ours")), html.escape(str(f.get("holds_when"))),
+                             "pass" if verdict == "holds" else "fail", html.escape(verdict)))
+        parts.append("</table>")
+    return "\n".join(parts)
+
+
+def run_report(run, out_path, paper=None):
     out_dir = os.path.dirname(os.path.abspath(out_path))
     images = all_plots(run, out_dir)
     parts = ["<!DOCTYPE html><html><head><meta charset='utf-8'><title>hexsim flight report: "
@@ -396,6 +435,8 @@ def run_report(run, out_path):
                              "Estimation error (estimate - truth), as Tables I and III"))
     parts.append(stats_table(run, "tracking", [t[0] for t in TRACKED],
                              "Tracking error (truth - reference), as Table II"))
+    if paper:
+        parts.append(paper_section(paper))
     counts = run.metrics.get("counts", {})
     if counts:
         parts.append("<h2>Counts</h2><table>")
@@ -468,6 +509,8 @@ def main(argv):
     parser.add_argument("run_dir", nargs="?", help="run directory")
     parser.add_argument("--compare", nargs=2, metavar=("RUN_A", "RUN_B"))
     parser.add_argument("--out", help="output HTML file (default RUN_DIR/report.html)")
+    parser.add_argument("--paper", help="JSON of this run beside the report's tables "
+                        "(written by hexsim report for a paper scenario's run)")
     args = parser.parse_args(argv)
     if args.compare:
         for d in args.compare:
@@ -489,7 +532,15 @@ def main(argv):
         for problem in run.problems():
             print("report: %s: %s" % (os.path.join(run.dir, problem.split(":")[0]), problem),
                   file=sys.stderr)
-        run_report(run, out)
+        paper = None
+        if args.paper:
+            try:
+                with open(args.paper) as f:
+                    paper = json.load(f)
+            except (OSError, ValueError) as e:
+                print("report: %s: %s" % (args.paper, e), file=sys.stderr)
+                return 2
+        run_report(run, out, paper)
     print(out)
     return 0
 

@@ -22,6 +22,8 @@ add_library(hexsim_app STATIC
   run_command.cc
   test_command.cc
   report_command.cc
+  paper.cc
+  paper_command.cc
   bench_command.cc
   render_command.cc
   fc_emulator_command.cc

@@ -6,6 +6,7 @@
 #include "sim/app/export_command.h"
 #include "sim/app/fc_emulator_command.h"
 #include "sim/app/gs_emulator_command.h"
+#include "sim/app/paper_command.h"
 #include "sim/app/render_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep_cmd = SetupSweep(app, &sweep);
   ExportOptions export_options;
   CLI::App* export_cmd = SetupExport(app, &export_options);
+  PaperOptions paper;
+  CLI::App* paper_cmd = SetupPaper(app, &paper);
 
   try {
     app.parse(argc, argv);
@@ -52,5 +55,6 @@ int main(int argc, char** argv) {
   if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
   if (*sweep_cmd) return RunSweepCommand(sweep);
   if (*export_cmd) return RunExport(export_options);
+  if (*paper_cmd) return RunPaper(paper);
   return 2;
 }

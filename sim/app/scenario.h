@@ -118,6 +118,17 @@ inline bool IsSweepFile(const std::string& path) {
   return path.size() >= kLength && path.compare(path.size() - kLength, kLength, kSuffix) == 0;
 }
 
+/// True for a YAML file that lives among scenarios but is not one: a sweep file, a
+/// replay spec (`*.replay.yaml`, sim/app/paper.h) or a data file (`*.values.yaml`, such
+/// as scenarios/paper/report.values.yaml). Searches for scenario files skip them.
+inline bool IsScenarioCompanionFile(const std::string& path) {
+  for (const char* suffix : {".sweep.yaml", ".replay.yaml", ".values.yaml"}) {
+    const std::string s(suffix);
+    if (path.size() >= s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0) return true;
+  }
+  return false;
+}
+
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
 /// applied to the YAML tree before validation (`hexsim run --set`). Its `dispersions:`
 /// (sim/app/dispersion.h) are then drawn for its seed and put in place, scaling the

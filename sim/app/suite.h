@@ -77,7 +77,7 @@ struct SuiteOptions {
   bool verbose = false;            ///< print every metric's statistical comparison
 };
 
-/// Finds the scenario files (*.yaml but not *.sweep.yaml) under `paths`, sorted. Throws InputError for a
+/// Finds the scenario files (*.yaml but not IsScenarioCompanionFile) under `paths`, sorted. Throws InputError for a
 /// path that does not exist.
 std::vector<std::string> FindScenarios(const std::vector<std::string>& paths);
 

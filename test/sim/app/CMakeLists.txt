@@ -81,6 +81,15 @@ hexsim_gtest(app_paper_findings_test SOURCES paper_findings_test.cc LIBS hexsim_
 add_dependencies(app_paper_findings_test hexsim hexfsw)
 target_compile_definitions(app_paper_findings_test PRIVATE
                            HEXSIM_PAPER_RUNS_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_findings")
+# The report's Table I flight as flown (4.5 minutes, scenarios/paper/table1_as_flown.yaml)
+# and its offline re-run, through `hexsim paper` with two seeds: label `paper`, which
+# tools/test runs and the sanitizer presets (label unit|flight) leave out.
+hexsim_gtest(app_paper_as_flown_test SOURCES paper_as_flown_test.cc LIBS hexsim_app LABELS paper)
+add_dependencies(app_paper_as_flown_test hexsim hexfsw)
+target_compile_definitions(app_paper_as_flown_test PRIVATE
+                           HEXSIM_PAPER_RUNS_DIR="${CMAKE_CURRENT_BINARY_DIR}/paper_as_flown")
+# The report-values file, the comparison over seeds and the generated page.
+hexsim_gtest(app_paper_test SOURCES paper_test.cc LIBS hexsim_app)
 hexsim_gtest(app_run_video_test SOURCES run_video_test.cc LABELS flight)
 
 # The flight report on a short real flight (hexsim run --report).
@@ -107,7 +116,7 @@ file(MAKE_DIRECTORY ${cli_out})
 
 hexsim_cli_test(cli_help COMMAND ${hexsim_exe} --help
   OUTPUT "Usage: .*hexsim \\[OPTIONS\\] SUBCOMMAND" "  run  " "  test  " "  report  " "  render  "
-         "  bench  " "  fc-emulator  " "  gs-emulator  " "  export  ")
+         "  bench  " "  fc-emulator  " "  gs-emulator  " "  export  " "  paper  ")
 hexsim_cli_test(cli_no_subcommand COMMAND ${hexsim_exe} EXIT_CODE 2
   OUTPUT "A subcommand is required")
 
@@ -147,13 +156,41 @@ hexsim_cli_test(cli_render COMMAND ${hexsim_exe} render ${cli_run_dir} --out ${c
 
 hexsim_cli_test(cli_report_help COMMAND ${hexsim_exe} report --help
   OUTPUT "Usage: .*hexsim report \\[OPTIONS\\] \\[run_dir\\]" "--compare TEXT:DIR x 2" "--out "
-         "--python " "--script ")
+         "--python " "--script " "--paper-values " "--paper-run ")
 hexsim_cli_test(cli_report_bad_flag
   COMMAND ${hexsim_exe} report ${CMAKE_CURRENT_BINARY_DIR} --no-such-flag
   EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
 hexsim_cli_test(cli_report COMMAND ${hexsim_exe} report ${cli_run_dir}
   OUTPUT "${cli_run_dir}/report.html" FILES ${cli_run_dir}/report.html ${cli_run_dir}/path.png
   LABELS flight FIXTURES_REQUIRED cli_run_dir)
+
+# hexsim paper on a miniature paper folder (paper_cli/: one 4 s hover, its values), and
+# the flight report of one of its runs with the "Compared with the report" section.
+set(paper_cli_dir ${CMAKE_CURRENT_SOURCE_DIR}/paper_cli)
+hexsim_cli_test(cli_paper_help COMMAND ${hexsim_exe} paper --help
+  OUTPUT "Usage: .*hexsim paper \\[OPTIONS\\]" "--out TEXT REQUIRED" "--seeds " "--first-seed " "-j,--jobs "
+         "--runs " "--paper-dir " "--run " "--fsw ")
+hexsim_cli_test(cli_paper_bad_flag COMMAND ${hexsim_exe} paper --out ${cli_out}/unused.md --no-such-flag
+  EXIT_CODE 2 OUTPUT "not expected: --no-such-flag")
+hexsim_cli_test(cli_paper_bad_run
+  COMMAND ${hexsim_exe} paper --paper-dir ${paper_cli_dir} --out ${cli_out}/unused.md --run no_such_run
+  EXIT_CODE 2 OUTPUT "hexsim paper: --run no_such_run: no such scenario or replay spec in ")
+hexsim_cli_test(cli_paper
+  COMMAND ${hexsim_exe} paper --paper-dir ${paper_cli_dir} --seeds 2 --jobs 2 --runs ${cli_out}/paper_runs
+          --out ${cli_out}/paper/paper_results.md
+  OUTPUT "hexsim paper: 2 flights, 0 replays, 2 at once" "hover_short_paper +seed 1 +[0-9.]+ s  ok"
+         "Table I \\(hover_short_paper, 2 seeds\\)" "  n +report std +0.0371  ours +[0-9.]+ \\+- +[0-9.]+  ratio"
+         "finding fused_camera +holds" "page: ${cli_out}/paper/paper_results.md" "wall time: [0-9.]+ s"
+  FILES ${cli_out}/paper/paper_results.md ${cli_out}/paper_runs/paper_results.json
+        ${cli_out}/paper_runs/hover_short_paper/seed_2/metrics.json
+  LABELS flight FIXTURES_SETUP cli_paper_runs)
+hexsim_cli_test(cli_report_paper
+  COMMAND ${hexsim_exe} report ${cli_out}/paper_runs/hover_short_paper/seed_1
+          --paper-values ${paper_cli_dir}/report.values.yaml
+  OUTPUT "seed_1/report.html"
+  FILES ${cli_out}/paper_runs/hover_short_paper/seed_1/paper_comparison.json
+        ${cli_out}/paper_runs/hover_short_paper/seed_1/report.html
+  LABELS flight FIXTURES_REQUIRED cli_paper_runs)
 
 hexsim_cli_test(cli_export_help COMMAND ${hexsim_exe} export --help
   OUTPUT "Usage: .*hexsim export \\[OPTIONS\\] run_dir" "--out " "--model " "--allow-truncated "
