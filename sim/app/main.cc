@@ -8,6 +8,7 @@
 #include "sim/app/gs_emulator_command.h"
 #include "sim/app/paper_command.h"
 #include "sim/app/render_command.h"
+#include "sim/app/replay_command.h"
 #include "sim/app/report_command.h"
 #include "sim/app/run_command.h"
 #include "sim/app/sweep_command.h"
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
   CLI::App* export_cmd = SetupExport(app, &export_options);
   PaperOptions paper;
   CLI::App* paper_cmd = SetupPaper(app, &paper);
+  ReplayOptions replay;
+  CLI::App* replay_cmd = SetupReplay(app, &replay);
 
   try {
     app.parse(argc, argv);
@@ -56,5 +59,6 @@ int main(int argc, char** argv) {
   if (*sweep_cmd) return RunSweepCommand(sweep);
   if (*export_cmd) return RunExport(export_options);
   if (*paper_cmd) return RunPaper(paper);
+  if (*replay_cmd) return RunReplay(replay);
   return 2;
 }

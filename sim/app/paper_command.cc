@@ -156,7 +156,7 @@ CLI::App* SetupPaper(CLI::App& app, PaperOptions* options) {
   cmd->add_option("--paper-dir", options->paper_dir, "The paper scenarios, replay specs and report values")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--run", options->only, "Only this run (and the flights its replay reads); repeatable");
-  cmd->add_option("--fsw", options->fsw_path, "hexfsw executable for the flights")->check(CLI::ExistingFile);
+  cmd->add_option("--fsw", options->fsw_path, "hexfsw executable for the flights and replays")->check(CLI::ExistingFile);
   cmd->callback([options] {
     options->hexsim_path = SelfExecutablePath();
     if (options->paper_dir.empty()) options->paper_dir = DefaultPaperDir();
@@ -218,6 +218,10 @@ int RunPaper(const PaperOptions& options) {
       const std::string record = options.runs_dir + "/" + spec.of + "/seed_" + std::to_string(job.seed);
       job.argv = {options.hexsim_path, "replay", record, "--out", job.dir};
       job.argv.insert(job.argv.end(), spec.args.begin(), spec.args.end());
+      if (!options.fsw_path.empty()) {
+        job.argv.push_back("--fsw");
+        job.argv.push_back(options.fsw_path);
+      }
       replays.push_back(job);
     }
   }

@@ -1,9 +1,12 @@
 // The report's Table I reproduced as it was flown (scenarios/paper/table1_as_flown.yaml:
-// 4.5 minutes, both Ground Station bugs, the tilted board, soft gains): `hexsim paper`
-// flies it with two seeds and the test reads the figures it wrote
+// 4.5 minutes, both Ground Station bugs, the tilted board, soft gains) and its Table III,
+// the offline re-run of that record with a 10 Hz camera
+// (scenarios/paper/table3_offline_10hz.replay.yaml): `hexsim paper` flies the first with
+// two seeds, replays each, and the tests read the figures it wrote
 // (RUNS/paper_results.json). The bounds are the report's own: each of n, e, d and psi
-// error std within a factor of 2 of Table I's (the mean over the seeds), and Table I's
-// orderings of the velocities. Every figure compared is printed.
+// error std within a factor of 2 of the report's (the mean over the seeds), Table I's
+// orderings of the velocities, and Table III's position error below Table I's. Every
+// figure compared is printed.
 #include <sys/wait.h>
 
 #include <cmath>
@@ -21,10 +24,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Runs `hexsim paper --run RUN --seeds 2` into a fresh folder under the build tree and
-// returns its paper_results.json (null, with a failure, when there is none).
+// Runs `hexsim paper --run RUN --seeds 2` into a fresh folder under the build tree, one
+// per test (ctest runs each test as its own process, in parallel), and returns its
+// paper_results.json (null, with a failure, when there is none).
 nlohmann::json RunPaper(const std::string& run) {
-  const fs::path out = fs::path(HEXSIM_PAPER_RUNS_DIR) / run;
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path out = fs::path(HEXSIM_PAPER_RUNS_DIR) / (test != nullptr ? test->name() : "none") / run;
   fs::remove_all(out);
   fs::create_directories(out);
   const std::string command = std::string("'") + HEXSIM_BIN_DIR + "/hexsim' paper --run " + run +
@@ -63,9 +68,10 @@ double ReportStd(const nlohmann::json& table, const char* state) {
   return table["rows"][state]["report_std"].get<double>();
 }
 
-// The two flights of Table I as flown (two seeds) that every test below reads, flown once.
+// The two flights of Table I as flown (two seeds) and their offline re-runs at 10 Hz
+// (Table III) that every test below reads, made once.
 const nlohmann::json& TableOneResults() {
-  static const nlohmann::json results = RunPaper("table1_as_flown");
+  static const nlohmann::json results = RunPaper("table3_offline_10hz");
   return results;
 }
 
@@ -108,6 +114,29 @@ TEST(PaperAsFlown, DISABLED_TableOneEastDownPsiWithinTwiceTheReportAndWWorst) {
   std::printf("Table I velocity std: u %.4f  v %.4f  w %.4f m/s (report 0.0789 0.1233 0.2765)\n", u, v, w);
   EXPECT_GT(w, v);
   EXPECT_GT(w, u);
+}
+
+// Table III offline: n, e, d, psi within 2x of the report, and a smaller position error
+// than the online flight it re-runs (the report: 0.079 against 0.227 m, summed std).
+TEST(PaperAsFlown, TableThreeOfflineWithinTwiceTheReportAndBelowTableOne) {
+  const nlohmann::json table3 = Table(TableOneResults(), "table3");
+  const nlohmann::json table1 = Table(TableOneResults(), "table1");
+  ASSERT_FALSE(table3.is_null());
+  ASSERT_FALSE(table1.is_null());
+  EXPECT_EQ(table3["seeds"].get<int>(), 2) << table3["gap"];
+  for (const char* s : {"n", "e", "d", "psi"}) {
+    const double ours = OursStd(table3, s), report = ReportStd(table3, s);
+    std::printf("Table III %s std: report %.4f  ours %.4f  ratio %.2f\n", s, report, ours, ours / report);
+    EXPECT_GE(ours, report / 2.0) << s;
+    EXPECT_LE(ours, report * 2.0) << s;
+  }
+  double offline = 0.0, online = 0.0;
+  for (const char* s : {"n", "e", "d"}) {
+    offline += OursStd(table3, s);
+    online += OursStd(table1, s);
+  }
+  std::printf("position std (n + e + d): Table III offline %.4f  Table I online %.4f m\n", offline, online);
+  EXPECT_LT(offline, online);
 }
 
 }  // namespace
