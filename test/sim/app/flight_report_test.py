@@ -108,6 +108,36 @@ with tempfile.TemporaryDirectory() as d:
     check("%.4g" % 0.0321 in text, "tracking std in table")
     check("camera_fused" in text and "180" in text, "counts table")
 
+    # A paper run: the "Compared with the report" section with the given figures.
+    paper = {"run": "table1_as_flown", "tables": [{
+        "name": "table1", "title": "Estimation error", "source": "Section IV, Table I",
+        "section": "estimation", "gap": "", "rows": [
+            {"state": "n", "label": "n", "unit": "m", "report_mean": 0.0048, "report_std": 0.0371,
+             "ours_mean": -0.0097, "ours_std": 0.0186, "std_ratio": 0.5013,
+             "verdict": "agrees (within 2x)"},
+            {"state": "d", "label": "d", "unit": "m", "report_mean": -0.053, "report_std": 0.12,
+             "ours_mean": None, "ours_std": None, "std_ratio": None, "verdict": "not measured"}]}],
+        "findings": [{"name": "table1_v_worse_than_u", "source": "Table I", "claim": "v <worse> than u",
+                      "unit": "", "report": 1.5627, "ours": 1.31, "holds_when": ">= 1",
+                      "verdict": "holds"}]}
+    paper_path = os.path.join(d, "paper_comparison.json")
+    with open(paper_path, "w") as f:
+        json.dump(paper, f)
+    r = subprocess.run(["/usr/bin/python3", TOOL, d, "--paper", paper_path], capture_output=True, text=True)
+    check(r.returncode == 0, "report of a paper run exits 0: " + r.stderr)
+    text = open(html_path).read()
+    check("<h2>Compared with the report</h2>" in text, "paper section present")
+    check("0.0371" in text and "0.0186" in text and "0.50" in text, "paper row: report, ours, ratio")
+    check("not measured" in text, "a row without our figure is marked")
+    check("v &lt;worse&gt; than u" in text and "1.563" in text, "finding escaped, with the report's value")
+    with open(paper_path, "w") as f:
+        f.write("{broken")
+    r = subprocess.run(["/usr/bin/python3", TOOL, d, "--paper", paper_path], capture_output=True, text=True)
+    check(r.returncode == 2 and "paper_comparison.json" in r.stderr, "unreadable paper JSON is exit 2")
+    os.remove(paper_path)
+    r = subprocess.run(["/usr/bin/python3", TOOL, d], capture_output=True, text=True)
+    check("Compared with the report" not in open(html_path).read(), "no paper section without --paper")
+
     # A truncated estimate.csv and a missing camera.csv: named, marked, rest renders.
     with open(os.path.join(d, "estimate.csv"), "a") as f:
         f.write("19.99,1.5,")
