@@ -82,9 +82,11 @@ void WriteBytes(const std::string& path, const std::string& bytes) {
 }
 
 // Flies `yaml` (with `set` overrides) into Scratch()/name; returns the run directory.
-std::string Fly(const std::string& name, const std::string& yaml, const std::vector<std::string>& set = {}) {
+std::string Fly(const std::string& name, const std::string& yaml, const std::vector<std::string>& set = {},
+                bool realtime = false) {
   const Scenario scenario = LoadScenarioText(yaml, name, set);
   RunConfig config;
+  config.realtime = realtime;
   config.out_dir = Scratch() + "/" + name;
   config.fsw_path = kHexfsw;
   config.fsw_config_path = DefaultFswConfigPath();
@@ -170,6 +172,22 @@ TEST_F(ReplayTest, FaultFlightReplaysByteForByte) {
   const Finished replay = ReplayFsw(*faults_, out);
   ASSERT_EQ(replay.code(), 0) << replay.err;
   ExpectSameLogs(*faults_, out);
+}
+
+TEST_F(ReplayTest, VehicleModeFlightReplaysByteForByte) {
+  // GIVEN a short flight with the vehicle's settings: CLOCK_MONOTONIC, Ground Station
+  // packets read on arrival, the scheduler deciding when bytes move (--realtime)
+  const std::string run = Fly("realtime", kHover, {"duration_s=3"}, /*realtime=*/true);
+  const std::string inputs = ReadBytes(run + "/inputs.log");
+  wire::InputLogReader reader(std::vector<uint8_t>(inputs.begin(), inputs.end()));
+  ASSERT_TRUE(reader.ok()) << reader.error();
+  EXPECT_EQ(reader.HeaderValue("clock"), "monotonic");
+  EXPECT_EQ(reader.HeaderValue("gs_read"), "on_arrival");
+  // WHEN it is replayed THEN the logs are the flight's, byte for byte
+  const std::string out = Scratch() + "/realtime_replay";
+  const Finished replay = ReplayFsw(run, out);
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  ExpectSameLogs(run, out);
 }
 
 TEST_F(ReplayTest, AnotherConfigGivesAnotherSaneEstimate) {
@@ -264,6 +282,28 @@ TEST_F(ReplayTest, CameraMadeAgainAtAnotherRateMatchesAFlightAtThatRate) {
     EXPECT_LT(replayed, 2.0 * flown + 0.005) << axis;
     EXPECT_GT(replayed, 0.5 * flown - 0.005) << axis;
   }
+}
+
+TEST_F(ReplayTest, RealFlightDirectoryReplaysOnHexgsClockFromTheTimeSync) {
+  // GIVEN what a real flight leaves: hexfsw's inputs.log and fsw.yaml, hexgs's mocap.csv,
+  // no scenario and no truth
+  const std::string real = Scratch() + "/real_flight";
+  fs::create_directories(real);
+  for (const char* name : {"inputs.log", "fsw.yaml", "mocap.csv"}) {
+    fs::copy_file(*hover_ + "/" + name, real + "/" + name, fs::copy_options::overwrite_existing);
+  }
+  // WHEN hexsim replay makes its camera again at 5 Hz
+  const std::string out = Scratch() + "/real_flight_5hz";
+  const Finished replay = RunProcess("real", {kHexsim, "replay", real, "--out", out, "--quiet", "--camera-rate", "5"});
+  ASSERT_EQ(replay.code(), 0) << replay.err;
+  // THEN the poses are placed on hexfsw's clock by the recorded time sync and fused, and
+  // metrics.json has the counts but no estimation error (nothing to compare with)
+  const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+  EXPECT_FALSE(m.contains("estimation"));
+  const double fused = m["counts"]["camera_fused"].get<double>();
+  const double added = m["replay"]["splice"]["poses_added"].get<double>();
+  EXPECT_GT(added, 50.0);
+  EXPECT_GT(fused, 0.9 * added);
 }
 
 TEST_F(ReplayTest, SpliceAtTheRecordedSettingsKeepsTheRecordButThePoses) {
