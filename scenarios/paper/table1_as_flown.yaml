@@ -44,7 +44,9 @@
 #   fig3_no_delay.yaml does). hexfsw's thrust-scale state stays (its process noise, the
 #   13th Q entry, kept): without it the report's k_F, which holds at the pack's nominal
 #   voltage, leaves a full pack's extra thrust unexplained, and the flight climbed 2 m
-#   above its hover point (d estimation error +0.53 m, seeds 1 and 2);
+#   above its hover point (d estimation error +0.53 m, seeds 1 and 2); its
+#   accelerometer-bias states do not (held at 0: the report's alpha_y was predetermined
+#   and the flight flew with the bias it had not yet found);
 # - the statistics over the whole flight from the takeoff (Fig. 22: "for the whole
 #   flight"; Fig. 24: "it took awhile for the estimates to settle"), metrics.start_s 0
 #   (the estimation error counts from the takeoff, the tracking error in the hover).
@@ -77,7 +79,10 @@ ground_station:
   faults: {keep_one_in_n: 5, noise_std_as_variance: true}
 fsw:
   estimator:                   # as the report's filter (above)
-    Q_diag_psd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05]
+    # hexfsw's accelerometer-bias states held at 0 (P0 1e-12, no process noise): the
+    # report's alpha_y was predetermined, as flown
+    P0_diag: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.003, 0.003, 0.01, 0.0001, 0.0001, 0.0001, 0.01, 1e-12, 1e-12]
+    Q_diag_psd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-07, 1e-07, 1e-07, 1e-05, 0.0, 0.0]
     R_acc_var_m2_s4: [0.05, 0.05, 1000000.0]   # z: unused
     cam_gate_chi2: 0
     acc_gate_chi2: 0
