@@ -36,10 +36,20 @@ target_link_libraries(hexsim_app PUBLIC
   PkgConfig::ZSTD)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 
+# hexsim_tune: `hexsim tune`, the tuning studies. Apart from hexsim_app because it reads
+# hexfsw's configuration schema (hexfsw_app) to check the tuned keys.
+add_library(hexsim_tune STATIC
+  tune.cc
+  tune_command.cc
+)
+target_link_libraries(hexsim_tune PUBLIC hexsim_app hexfsw_app)
+target_compile_definitions(hexsim_tune PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}"
+                           HEXSIM_PYTHON_DIR="${CMAKE_BINARY_DIR}/python")
+
 # The one user-facing command line tool.
 add_executable(hexsim main.cc)
 if(HEXSIM_SANITIZE)
   # Its renderer's OSMesa driver keeps allocations until exit (see the file).
   target_sources(hexsim PRIVATE ${HEXSIM_SOURCE_DIR}/sim/render/lsan_suppressions.cc)
 endif()
-target_link_libraries(hexsim PRIVATE hexsim_app)
+target_link_libraries(hexsim PRIVATE hexsim_app hexsim_tune)

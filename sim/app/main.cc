@@ -11,6 +11,7 @@
 #include "sim/app/run_command.h"
 #include "sim/app/sweep_command.h"
 #include "sim/app/test_command.h"
+#include "sim/app/tune_command.h"
 
 int main(int argc, char** argv) {
   using namespace hexsim::app;
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   CLI::App* sweep_cmd = SetupSweep(app, &sweep);
   ExportOptions export_options;
   CLI::App* export_cmd = SetupExport(app, &export_options);
+  TuneOptions tune;
+  CLI::App* tune_cmd = SetupTune(app, &tune);
 
   try {
     app.parse(argc, argv);
@@ -52,5 +55,6 @@ int main(int argc, char** argv) {
   if (*gs_emulator_cmd) return RunGsEmulator(gs_emulator);
   if (*sweep_cmd) return RunSweepCommand(sweep);
   if (*export_cmd) return RunExport(export_options);
+  if (*tune_cmd) return RunTuneCommand(tune);
   return 2;
 }

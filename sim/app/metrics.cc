@@ -274,6 +274,45 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     }
     out["tracking"][axis.name] = ToJson(ComputeStats(errors));
   }
+
+  // The position error's length over the same rows: its rms is the root of the three
+  // axes' mean squares summed, the one number a tuning is judged by.
+  {
+    const std::vector<double>& ref_n = control.Column("ref_n_m");
+    const std::vector<double>& ref_e = control.Column("ref_e_m");
+    const std::vector<double>& ref_d = control.Column("ref_d_m");
+    std::vector<double> lengths;
+    size_t hints[3] = {0, 0, 0};
+    for (size_t i = 0; i < t_ctl.size(); ++i) {
+      if (t_ctl[i] < options.start_s || t_ctl[i] > options.end_s || t_ctl[i] > t_truth.back()) continue;
+      if (std::find(options.tracking_modes.begin(), options.tracking_modes.end(), mode[i]) ==
+          options.tracking_modes.end()) {
+        continue;
+      }
+      const double en = Interpolate(t_truth, truth.Column("n_m"), t_ctl[i], &hints[0]) - ref_n[i];
+      const double ee = Interpolate(t_truth, truth.Column("e_m"), t_ctl[i], &hints[1]) - ref_e[i];
+      const double ed = Interpolate(t_truth, truth.Column("d_m"), t_ctl[i], &hints[2]) - ref_d[i];
+      lengths.push_back(std::sqrt(en * en + ee * ee + ed * ed));
+    }
+    out["tracking"]["position"] = ToJson(ComputeStats(lengths));
+  }
+
+  // The largest tilt (angle between body down and NED down, acos(cos phi cos theta))
+  // of the truth rows in the metrics window.
+  {
+    const std::vector<double>& phi = truth.Column("phi_rad");
+    const std::vector<double>& theta = truth.Column("theta_rad");
+    double max_tilt_rad = 0.0;
+    size_t rows = 0;
+    for (size_t i = 0; i < t_truth.size(); ++i) {
+      if (t_truth[i] < options.start_s || t_truth[i] > options.end_s) continue;
+      const double c = std::clamp(std::cos(phi[i]) * std::cos(theta[i]), -1.0, 1.0);
+      max_tilt_rad = std::max(max_tilt_rad, std::acos(c));
+      ++rows;
+    }
+    out["attitude"]["max_tilt_rad"] =
+        rows > 0 ? max_tilt_rad : std::numeric_limits<double>::quiet_NaN();
+  }
   return out;
 }
 

@@ -59,7 +59,11 @@ void WriteFswClock(const std::string& run_dir, double fsw_time_at_sim_zero_s);
 double FswTimeAtSimZero_s(const std::string& run_dir);
 
 /// Reads truth.csv, estimate.csv and control.csv of `run_dir` and returns the
-/// "estimation", "nees", "modes", "touchdown" and "tracking" sections of metrics.json.
+/// "estimation", "nees", "modes", "touchdown", "tracking" and "attitude" sections of
+/// metrics.json. "tracking" holds n, e, d and psi (truth minus reference) and
+/// "position", the statistics of the position error's length (its rms is
+/// sqrt(n.rms^2 + e.rms^2 + d.rms^2)); "attitude" holds max_tilt_rad, the largest angle
+/// between body down and NED down in truth.csv over the metrics window.
 /// "modes" holds the seconds spent in each control.csv mode (wait, takeoff, hover, track,
 /// land, idle, failsafe, always present). "nees" holds, for the
 /// position (n e d) and the body velocity (u v w), the filter's normalised estimation

@@ -267,3 +267,24 @@ add_test(NAME gs_link_attack
 # A --realtime hover (30 s of wall time, so that the attacks span the flight), run alone.
 set_tests_properties(gs_link_attack PROPERTIES LABELS realtime RUN_SERIAL TRUE TIMEOUT 120)
 add_dependencies(gs_attacker hexsim hexfsw)
+
+# Tune files, the validation comparison and the workers' Slurm script (hexsim tune).
+hexsim_gtest(app_tune_test SOURCES tune_test.cc LIBS hexsim_tune)
+
+# hexsim tune: its flags, a bad tune file (exit 2 naming file, line and key), and, with
+# the Python module built, the detuned-LQR study end to end.
+hexsim_cli_test(cli_tune_help COMMAND ${hexsim_exe} tune --help
+  OUTPUT "Usage: .*hexsim tune \\[OPTIONS\\] tune" "--out TEXT REQUIRED" "--trials " "-j,--jobs " "--slurm "
+         "--python " "--python-path " "--alpha " "--partition " "--max-parallel " "--dry-run ")
+hexsim_cli_test(cli_tune_bad_key
+  COMMAND ${hexsim_exe} tune ${CMAKE_CURRENT_SOURCE_DIR}/tune/bad_key.tune.yaml --out ${cli_out}/tune_bad
+  EXIT_CODE 2
+  OUTPUT "bad_key.tune.yaml:4: key 'parameters.control.lqr.q_position_per_m2': not a key of hexfsw's configuration"
+  LABELS unit python)
+if(HEXSIM_PYTHON)
+  add_test(NAME tune_detuned_study
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tune_study_test.py $<TARGET_FILE:hexsim>
+            ${HEXSIM_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tune_detuned)
+  set_tests_properties(tune_detuned_study PROPERTIES LABELS "python;flight" TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "tune_study_test: PASS")
+endif()

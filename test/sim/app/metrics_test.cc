@@ -143,6 +143,43 @@ TEST_F(MetricsTest, TrackingCountsOnlyTrackingModes) {
   EXPECT_NEAR(m["tracking"]["n"]["mean"].get<double>(), 0.2, 1e-9);
 }
 
+TEST_F(MetricsTest, PositionErrorLengthIsTheRootOfTheAxesMeanSquares) {
+  // GIVEN the reference 0.2 m behind in n and, here, 0.1 m off in e on the hover rows
+  std::ofstream ctl(dir_ + "/control.csv");
+  ctl << "t_s,ref_n_m,ref_e_m,ref_d_m,ref_psi_rad,mode\n";
+  for (int i = 0; i < 400; ++i) {
+    const double t = 0.0123 + i * 0.025;
+    ctl << t << "," << 0.1 * t - 0.2 << "," << (i % 2 ? 0.1 : -0.1) << ",-1,3.0," << (i < 100 ? "takeoff" : "hover") << "\n";
+  }
+  ctl.close();
+  // WHEN the metrics are computed THEN the length's rms is sqrt(0.2^2 + 0.1^2) on the same rows
+  const nlohmann::json m = ComputeErrorMetrics(dir_, {});
+  const auto rms = [&m](const char* axis) { return m["tracking"][axis]["rms"].get<double>(); };
+  EXPECT_EQ(m["tracking"]["position"]["samples"].get<size_t>(), 300u);
+  EXPECT_NEAR(rms("position"), std::sqrt(0.2 * 0.2 + 0.1 * 0.1), 1e-9);
+  EXPECT_NEAR(rms("position"), std::sqrt(rms("n") * rms("n") + rms("e") * rms("e") + rms("d") * rms("d")), 1e-12);
+}
+
+TEST_F(MetricsTest, MaxTiltIsTheLargestAngleFromLevelInTheWindow) {
+  // GIVEN roll 0.02 t and pitch -0.01 t (t to 10 s) in truth
+  std::ofstream truth(dir_ + "/truth.csv");
+  truth.precision(12);
+  truth << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s\n";
+  for (int i = 0; i <= 2000; ++i) {
+    const double t = i * 0.005;
+    truth << t << "," << 0.1 * t << ",0,-1," << 0.02 * t << "," << -0.01 * t << ",3.0,0.1,0,0\n";
+  }
+  truth.close();
+  // WHEN the window ends at 5 s THEN the tilt is the one at 5 s, acos(cos 0.1 cos 0.05)
+  MetricsOptions options;
+  options.end_s = 5.0;
+  const nlohmann::json m = ComputeErrorMetrics(dir_, options);
+  EXPECT_NEAR(m["attitude"]["max_tilt_rad"].get<double>(), std::acos(std::cos(0.1) * std::cos(0.05)), 1e-12);
+  // AND over the whole flight, the one at 10 s
+  EXPECT_NEAR(ComputeErrorMetrics(dir_, {})["attitude"]["max_tilt_rad"].get<double>(),
+              std::acos(std::cos(0.2) * std::cos(0.1)), 1e-12);
+}
+
 TEST_F(MetricsTest, EstimationCountsOnlyFlightModes) {
   MetricsOptions options;
   options.flight_modes = {"hover"};
