@@ -125,7 +125,7 @@ int RunSlurmWorkers(const TuneOptions& options, const std::string& dir, const st
   }
   if (options.dry_run) {
     std::printf("%s: %d workers as an array job: sbatch %s\n", name.c_str(), options.jobs, script_path.c_str());
-    return -1;
+    return 0;
   }
   const std::string sbatch = FindOnPath("sbatch");
   if (sbatch.empty()) {
@@ -289,6 +289,11 @@ int RunTuneCommand(const TuneOptions& options) {
     const std::string joined = python_path + (old_path != nullptr && *old_path != '\0' ? ":" + std::string(old_path) : "");
     ::setenv("PYTHONPATH", joined.c_str(), 1);
 
+    if (options.slurm && options.dry_run) {
+      RunSlurmWorkers(options, dir, spec.name, python_path);
+      return kTuneDone;
+    }
+
     // The study: created once, the start configuration its first trial.
     const std::string driver_log = dir + "/driver.log";
     const double start_s = WallNow_s();
@@ -304,7 +309,6 @@ int RunTuneCommand(const TuneOptions& options) {
     std::fflush(stdout);
     if (options.slurm) {
       const int code = RunSlurmWorkers(options, dir, spec.name, python_path);
-      if (code < 0) return kTuneDone;  // --dry-run
       if (code != 0) return code;
     } else if (!RunLocalWorkers(options, dir)) {
       std::cerr << "hexsim tune: a worker failed; the trials that finished are kept in " << dir << "\n";

@@ -14,3 +14,13 @@ add_test(NAME sweep_on_slurm
           ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(sweep_on_slurm PROPERTIES
   LABELS cluster TIMEOUT 600 PASS_REGULAR_EXPRESSION "sweep_on_slurm_test: PASS")
+
+# hexsim tune --slurm on such a cluster: six trials of the detuned study from two array
+# tasks sharing the study's journal, then the validation and the report.
+if(HEXSIM_PYTHON)
+  add_test(NAME tune_on_slurm
+    COMMAND bash ${HEXSIM_SOURCE_DIR}/test/cluster/tune_on_slurm_test.sh ${HEXSIM_SOURCE_DIR}
+            ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  set_tests_properties(tune_on_slurm PROPERTIES
+    LABELS "cluster;python" TIMEOUT 600 PASS_REGULAR_EXPRESSION "tune_on_slurm_test: PASS")
+endif()

@@ -288,3 +288,8 @@ if(HEXSIM_PYTHON)
   set_tests_properties(tune_detuned_study PROPERTIES LABELS "python;flight" TIMEOUT 600
     PASS_REGULAR_EXPRESSION "tune_study_test: PASS")
 endif()
+hexsim_cli_test(cli_tune_slurm_dry_run
+  COMMAND ${hexsim_exe} tune ${HEXSIM_SOURCE_DIR}/scenarios/tuning/lqr_detuned.tune.yaml --out ${cli_out}/tune_slurm
+          --slurm --dry-run --jobs 3 --max-parallel 2
+  OUTPUT "lqr_detuned: 3 workers as an array job: sbatch .*/tune_slurm/workers/tune.sbatch"
+  FILES ${cli_out}/tune_slurm/workers/tune.sbatch ${cli_out}/tune_slurm/study.json)
