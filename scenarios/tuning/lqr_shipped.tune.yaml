@@ -3,18 +3,20 @@
 name: lqr_shipped
 description: >
   The shipped LQR weights (fsw/config/default.yaml) searched within a factor of four
-  either way, each trial on four 10 s line flights with the real-vehicle dispersions
+  either way, each trial on four seeds of the 10 s line, the regression hover (30 s)
+  and the regression figure-eight (40 s, 1 m/s), with the real-vehicle dispersions
   of scenarios/sweeps/hover_dispersed.sweep.yaml (mass and k_F +-10 %, each motor 2 %,
   the pack 70-100 % charged, IMU noise and biases 0.5-2 x, the link's delays, a
-  0.3 m/s wind, a random heading). The best and the shipped tuning then fly twenty
-  fresh seeds each.
+  0.3 m/s wind, a random heading); the regression flights keep their expect bounds, so
+  a tuning that breaks one pays the failure penalty. The best and the shipped tuning
+  then fly twenty fresh seeds of each flight.
 parameters:
   control.lqr.q_pos_per_m2: {scale: [0.25, 4]}
   control.lqr.q_vel_per_m2_s2: {scale: [0.25, 4]}
   control.lqr.q_int_per_m2_s2: {scale: [0.25, 4]}
   control.lqr.r_acc_per_m2_s4: {scale: [0.25, 4]}
 evaluation:
-  scenarios: [line_10s.yaml]
+  scenarios: [line_10s.yaml, ../regression/hover.yaml, ../regression/figure8.yaml]
   seeds: [1, 4]
   dispersions:
     vehicle.mass_kg: {uniform: {scale: [0.9, 1.1]}}
@@ -41,4 +43,4 @@ constraints:
   min_success_rate: 0.75
   max_tilt_rad: 0.6
 sampler: {kind: tpe, seed: 7, startup_trials: 8}
-trials: 24
+trials: 40
