@@ -190,6 +190,18 @@ def judge(spec, frame):
 # ---------------------------------------------------------------------------------
 # Steps.
 
+FLIGHT_LOGS = ("truth.csv", "estimate.csv", "control.csv", "camera.csv")
+
+
+def drop_flight_logs(sweep_dir):
+    """Deletes the flight logs of a trial's runs (megabytes each), keeping the records,
+    metrics, events and case files: every run can be flown again with its command."""
+    for folder, _, files in os.walk(os.path.join(sweep_dir, "runs")):
+        for name in files:
+            if name in FLIGHT_LOGS:
+                os.remove(os.path.join(folder, name))
+
+
 def cmd_init(directory):
     spec = load_json(os.path.join(directory, "study.json"))
     optuna = import_optuna()
@@ -197,7 +209,7 @@ def cmd_init(directory):
     for t in study.get_trials(deepcopy=False):
         # A trial still running now was left by a killed earlier invocation.
         if t.state == optuna.trial.TrialState.RUNNING:
-            study._storage.set_trial_state_values(t._trial_id, optuna.trial.TrialState.FAIL)
+            study.tell(t.number, state=optuna.trial.TrialState.FAIL)
     if not study.get_trials(deepcopy=False):
         study.enqueue_trial(start_params(spec), user_attrs={"start": True})
     complete = sum(1 for t in study.get_trials(deepcopy=False)
@@ -228,6 +240,8 @@ def cmd_worker(directory, worker):
                               out, jobs=1)
         frame = result[0] if isinstance(result, tuple) else result
         value, attrs = judge(spec, frame)
+        if not spec["keep_trial_logs"]:
+            drop_flight_logs(out)
         attrs["wall_s"] = time.monotonic() - start_s
         attrs["worker"] = worker
         for key, attr in attrs.items():
@@ -239,7 +253,9 @@ def cmd_worker(directory, worker):
         return value
 
     if quota > 0:
-        study.optimize(objective, n_trials=quota, catch=(Exception,), gc_after_trial=False)
+        # A failed run is a result (the sweep records it); an exception is not, and ends
+        # the worker at once instead of failing every trial the same way.
+        study.optimize(objective, n_trials=quota, gc_after_trial=False)
     return 0
 
 

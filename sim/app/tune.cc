@@ -97,6 +97,7 @@ void VisitTune(V& v, TuneFields& f) {
     v.Int("startup_trials", s.startup_trials, 0, 100000);
   });
   v.Int("trials", s.trials, 1, 100000);
+  v.Bool("keep_trial_logs", s.keep_trial_logs);
 }
 
 bool IsSafeName(const std::string& name) {
@@ -428,6 +429,7 @@ nlohmann::json StudyJson(const TuneSpec& spec) {
             {"penalty", spec.constraint_penalty}}},
           {"sampler", {{"kind", spec.sampler}, {"seed", spec.sampler_seed}, {"startup_trials", spec.startup_trials}}},
           {"trials", spec.trials},
+          {"keep_trial_logs", spec.keep_trial_logs},
           {"metrics", metrics}};
 }
 

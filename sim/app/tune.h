@@ -70,6 +70,9 @@ struct TuneSpec {
   uint64_t sampler_seed = 1;
   int startup_trials = 8;          ///< random trials before the sampler models (TPE)
   int trials = 32;                 ///< trials of the study (`--trials` overrides)
+  /// Keep each trial's flight logs (truth, estimate, control and camera CSVs); by default
+  /// a trial keeps its sweep's results, records, metrics and case files only.
+  bool keep_trial_logs = false;
 };
 
 /// Reads and checks a tune file, resolving each key against hexfsw's base
