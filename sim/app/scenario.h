@@ -110,12 +110,16 @@ void VisitExpectBounds(V& v, std::vector<ExpectBound>& expect) {
   });
 }
 
-/// True for the name of a sweep file (`*.sweep.yaml`, sim/app/sweep.h), which lives among
-/// scenarios but is not one: searches for scenario files skip it.
-inline bool IsSweepFile(const std::string& path) {
-  constexpr const char kSuffix[] = ".sweep.yaml";
-  constexpr size_t kLength = sizeof(kSuffix) - 1;
-  return path.size() >= kLength && path.compare(path.size() - kLength, kLength, kSuffix) == 0;
+/// True for the name of a sweep file (`*.sweep.yaml`, sim/app/sweep.h) or a tune file
+/// (`*.tune.yaml`, sim/app/tune.h), which live among scenarios but are not ones:
+/// searches for scenario files skip them.
+inline bool IsSweepOrTuneFile(const std::string& path) {
+  for (const std::string suffix : {".sweep.yaml", ".tune.yaml"}) {
+    if (path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return true;
+    }
+  }
+  return false;
 }
 
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings

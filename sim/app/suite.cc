@@ -228,7 +228,7 @@ std::vector<std::string> FindScenarios(const std::vector<std::string>& paths) {
       found.push_back(p);
     } else if (fs::is_directory(p)) {
       for (const auto& entry : fs::recursive_directory_iterator(p)) {
-        if (entry.is_regular_file() && entry.path().extension() == ".yaml" && !IsSweepFile(entry.path().string())) {
+        if (entry.is_regular_file() && entry.path().extension() == ".yaml" && !IsSweepOrTuneFile(entry.path().string())) {
           found.push_back(entry.path().string());
         }
       }

@@ -36,7 +36,7 @@ TEST(ScenarioTest, EveryShippedScenarioLoads) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(HEXSIM_SOURCE_DIR "/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
-    if (IsSweepFile(entry.path().string())) continue;
+    if (IsSweepOrTuneFile(entry.path().string())) continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(LoadScenario(entry.path().string()));
     ++count;
@@ -135,7 +135,7 @@ TEST(ScenarioTest, EffectiveDumpReadsBackToTheSameScenario) {
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(HEXSIM_SOURCE_DIR "/scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
-    if (IsSweepFile(entry.path().string())) continue;
+    if (IsSweepOrTuneFile(entry.path().string())) continue;
     SCOPED_TRACE(entry.path().string());
     const Scenario original = LoadScenario(entry.path().string());
     const std::string dump = DumpScenario(original);
