@@ -347,7 +347,11 @@ def cmd_finish(directory, study_seconds):
     with open(os.path.join(directory, "best.yaml"), "w") as f:
         f.write(overlay_yaml(best_values, header))
 
-    minutes = study_seconds / 60.0 if study_seconds > 0 else math.nan
+    # Trials per minute from the journal's times: the first start to the last end of the
+    # complete trials (a resumed study counts its earlier trials at their own times).
+    span_s = ((max(t.datetime_complete for t in complete) - min(t.datetime_start for t in complete)).total_seconds()
+              if complete else 0.0)
+    minutes = span_s / 60.0
     summary = {
         "study": spec["name"],
         "trials": len(trials),
@@ -355,7 +359,8 @@ def cmd_finish(directory, study_seconds):
         "feasible": len(feasible),
         "workers": int(spec["workers"]),
         "study_seconds": study_seconds,
-        "trials_per_minute": len(complete) / minutes if minutes == minutes and minutes > 0 else None,
+        "trials_seconds": span_s,
+        "trials_per_minute": len(complete) / minutes if minutes > 0 else None,
         "start_trial": start.number if start else -1,
         "start_objective": start.value if start else None,
         "best_trial": best.number,
@@ -409,7 +414,7 @@ def cmd_report(directory):
     parts = [f"<h1>Tuning study {html_escape(spec['name'])}</h1>",
              f"<p>{html_escape(spec.get('description', ''))}</p>",
              f"<p>{best['complete']} complete trials of {best['trials']} with {best['workers']} workers in "
-             f"{number(best['study_seconds'] / 60, 3)} min ({number(best['trials_per_minute'], 3)} trials/min); "
+             f"{number(best['trials_seconds'] / 60, 3)} min ({number(best['trials_per_minute'], 3)} trials/min); "
              f"each trial {len(spec['evaluation']['scenarios'])} scenario(s) x seeds "
              f"{spec['evaluation']['seeds'][0]}..{spec['evaluation']['seeds'][1]}. Objective: "
              f"{spec['objective']['statistic']} of {html_escape(metric)} over the runs + "
