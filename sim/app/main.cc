@@ -13,6 +13,7 @@
 #include "sim/app/run_command.h"
 #include "sim/app/sweep_command.h"
 #include "sim/app/test_command.h"
+#include "sim/app/tune_command.h"
 
 int main(int argc, char** argv) {
   using namespace hexsim::app;
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   CLI::App* paper_cmd = SetupPaper(app, &paper);
   ReplayOptions replay;
   CLI::App* replay_cmd = SetupReplay(app, &replay);
+  TuneOptions tune;
+  CLI::App* tune_cmd = SetupTune(app, &tune);
 
   try {
     app.parse(argc, argv);
@@ -60,5 +63,6 @@ int main(int argc, char** argv) {
   if (*export_cmd) return RunExport(export_options);
   if (*paper_cmd) return RunPaper(paper);
   if (*replay_cmd) return RunReplay(replay);
+  if (*tune_cmd) return RunTuneCommand(tune);
   return 2;
 }

@@ -110,19 +110,12 @@ void VisitExpectBounds(V& v, std::vector<ExpectBound>& expect) {
   });
 }
 
-/// True for the name of a sweep file (`*.sweep.yaml`, sim/app/sweep.h), which lives among
-/// scenarios but is not one: searches for scenario files skip it.
-inline bool IsSweepFile(const std::string& path) {
-  constexpr const char kSuffix[] = ".sweep.yaml";
-  constexpr size_t kLength = sizeof(kSuffix) - 1;
-  return path.size() >= kLength && path.compare(path.size() - kLength, kLength, kSuffix) == 0;
-}
-
-/// True for a YAML file that lives among scenarios but is not one: a sweep file, a
+/// True for a YAML file that lives among scenarios but is not one: a sweep file
+/// (`*.sweep.yaml`, sim/app/sweep.h), a tune file (`*.tune.yaml`, sim/app/tune.h), a
 /// replay spec (`*.replay.yaml`, sim/app/paper.h) or a data file (`*.values.yaml`, such
 /// as scenarios/paper/report.values.yaml). Searches for scenario files skip them.
 inline bool IsScenarioCompanionFile(const std::string& path) {
-  for (const char* suffix : {".sweep.yaml", ".replay.yaml", ".values.yaml"}) {
+  for (const char* suffix : {".sweep.yaml", ".tune.yaml", ".replay.yaml", ".values.yaml"}) {
     const std::string s(suffix);
     if (path.size() >= s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0) return true;
   }

@@ -101,6 +101,7 @@ TEST(PaperValuesTest, ReplaySpecsAndDataFilesAreNoScenarios) {
   EXPECT_TRUE(IsScenarioCompanionFile("scenarios/paper/report.values.yaml"));
   EXPECT_TRUE(IsScenarioCompanionFile("scenarios/paper/table3_offline_10hz.replay.yaml"));
   EXPECT_TRUE(IsScenarioCompanionFile("scenarios/sweeps/hover_dispersed.sweep.yaml"));
+  EXPECT_TRUE(IsScenarioCompanionFile("scenarios/tuning/lqr_detuned.tune.yaml"));
   EXPECT_FALSE(IsScenarioCompanionFile("scenarios/paper/table1_as_flown.yaml"));
   EXPECT_TRUE(IsReplaySpecFile("a/b.replay.yaml"));
   EXPECT_FALSE(IsReplaySpecFile("a/replay.yaml"));
