@@ -210,8 +210,6 @@ struct FailsafeConfig {
   /// slow_descent_thrust_fraction g or more (the vehicle not falling): motors to idle.
   double slow_descent_touchdown_fraction = 0.75;
   double d_frame_silence_s = 0.5;     ///< no `D` frame for this long -> link lost
-  double blind_thrust_fraction = 0.9; ///< estimator lost in flight: level descent at this x m g
-  double blind_descent_max_s = 8.0;   ///< ... for at most this long, then motors to idle
   /// Attitude failure (a tumble, e.g. after a motor failure): estimated tilt (the angle
   /// between body down and NED down) above this for tilt_failure_s in the air -> motors off.
   double tilt_failure_rad = 1.05;
@@ -385,8 +383,6 @@ void VisitParams(V& v, FailsafeConfig& x) {
   v.Num("slow_descent_thrust_fraction", x.slow_descent_thrust_fraction, 0.5, 0.99);
   v.Num("slow_descent_gain_per_s", x.slow_descent_gain_per_s, 0.1, 50);
   v.Num("slow_descent_touchdown_fraction", x.slow_descent_touchdown_fraction, 0.1, 0.95);
-  v.Num("blind_thrust_fraction", x.blind_thrust_fraction, 0.5, 1.0);
-  v.Num("blind_descent_max_s", x.blind_descent_max_s, 0.1, 600);
   v.Num("tilt_failure_rad", x.tilt_failure_rad, 0.2, 3.2);
   v.Num("tilt_failure_s", x.tilt_failure_s, 0.0, 10);
   v.Num("low_battery_V", x.low_battery_V, 0, 60);

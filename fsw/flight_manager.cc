@@ -118,7 +118,7 @@ FlightManager::LiftoffNote FlightManager::NoteSpecificForce(double t_s, double f
   if (!std::isfinite(f_z_body_m_s2) || !std::isfinite(t_s)) return note;
   // Landing: the floor pushes (body z down: a more negative f_z than the thrust's).
   // The slow descent: the measured force alone (SlowDescentStep).
-  if (phase_ == Phase::kFailsafeLand && slow_descent_) {
+  if ((phase_ == Phase::kFailsafeLand && slow_descent_) || phase_ == Phase::kBlind) {
     recent_lift_m_s2_.push_back(-f_z_body_m_s2);
     if (recent_lift_m_s2_.size() > static_cast<std::size_t>(config_.flight.touchdown_accel_samples)) {
       recent_lift_m_s2_.pop_front();
@@ -196,6 +196,11 @@ void FlightManager::StartSlowDescent(double t_s, const EstimatorOutput& estimate
         why + ", slow descent at " + Format(fs.slow_descent_thrust_fraction) +
             " g of measured lift until the floor carries the vehicle",
         step);
+  StartBlindDescent(t_s, estimate);
+}
+
+void FlightManager::StartBlindDescent(double t_s, const EstimatorOutput& estimate) {
+  const FailsafeConfig& fs = config_.failsafe;
   slow_descent_ = true;
   slow_hold_ = HoldSample(estimate);
   slow_thrust_N_ = fs.slow_descent_thrust_fraction * config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
@@ -458,11 +463,16 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
     }
   }
 
-  // The estimator lost in the air: level blind descent, whatever the phase.
+  // The estimator lost in the air: level blind descent, whatever the phase: the slow
+  // descent's, on the accelerometers alone, until the floor carries the vehicle.
   if (!estimate.initialized && (phase_ == Phase::kFlying || phase_ == Phase::kHold ||
                                 phase_ == Phase::kRejoin || phase_ == Phase::kFailsafeLand)) {
+    const bool descending = slow_descent_;
+    const double thrust_N = slow_thrust_N_;
     Enter(Phase::kBlind, FlightMode::kFailsafe, t_s, "estimator lost, level blind descent", &step);
     event = step.event;
+    StartBlindDescent(t_s, estimate);
+    if (descending) slow_thrust_N_ = thrust_N;  // a slow descent goes on where it was
   }
 
   switch (phase_) {
@@ -664,14 +674,12 @@ FlightStep FlightManager::Step(double t_s, const EstimatorOutput& estimate, bool
         event = step.event;
         break;
       }
-      if (t_s - phase_t0_s_ > fs.blind_descent_max_s) {
-        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "blind descent over, motors to idle", &step);
+      out = SlowDescentStep(t_s);
+      if (!touchdown_.empty()) {
+        Enter(Phase::kIdle, FlightMode::kIdle, t_s, "blind descent done, " + touchdown_, &step);
         event = step.event;
-        break;
+        out = FlightStep{};
       }
-      out.mode = FlightMode::kFailsafe;
-      out.motors_on = true;
-      out.command.thrust_N = fs.blind_thrust_fraction * config_.vehicle.mass_kg * config_.vehicle.g_m_s2;
       break;
     }
     default:

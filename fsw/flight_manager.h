@@ -111,6 +111,9 @@ class FlightManager {
   // ("WHY, slow descent until the floor carries the vehicle").
   void StartSlowDescent(double t_s, const EstimatorOutput& estimate, const std::string& why,
                         FlightStep* step);
+  // Sets the slow descent going from slow_descent_thrust_fraction of the weight (the
+  // slow descent of a landing, and the blind descent with the estimator lost).
+  void StartBlindDescent(double t_s, const EstimatorOutput& estimate);
   // One step of the slow descent: level (attitude 0 to the board), the thrust integrated
   // on the measured specific force's error; sets touchdown_ when the floor carries it.
   FlightStep SlowDescentStep(double t_s);

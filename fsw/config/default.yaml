@@ -163,8 +163,6 @@ failsafe:
   slow_descent_touchdown_fraction: 0.75   # thrust below this x m g with the specific force still
                                # at the descent's: the floor carries the vehicle, motors to idle
   d_frame_silence_s: 0.5       # no D frame this long: link lost, exit code 5
-  blind_thrust_fraction: 0.9   # estimator lost in flight: level descent at this fraction of m g
-  blind_descent_max_s: 8.0     # ... for at most this long, then motors to idle
   tilt_failure_rad: 1.05       # estimated tilt above this (60 deg) in the air: a tumble...
   tilt_failure_s: 0.3          # ... for this long: motors off (flight termination)
   low_battery_V: 13.2          # board voltage below this (4S at 3.3 V/cell, the FlightCtrl's

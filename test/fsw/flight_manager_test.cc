@@ -159,19 +159,50 @@ TEST(FlightManagerTest, CameraLossHoldsThenLands) {
   EXPECT_TRUE(saw_land);
 }
 
-TEST_F(HoveringTest, EstimatorLossGivesLevelBlindDescentThenIdle) {
+TEST_F(HoveringTest, EstimatorLossGivesALevelBlindDescentUntilTheFloorCarriesTheVehicle) {
+  // GIVEN the hover at 1 m, the estimator lost, and a vehicle with 10 % more thrust than
+  // the manager thinks it commands (a full pack): an open-loop descent at a fraction of
+  // the weight would hover or climb
   vehicle.estimate.initialized = false;
-  step = manager.Step(t, vehicle.estimate, true, t - 0.3);
-  EXPECT_EQ(step.mode, FlightMode::kFailsafe);
-  EXPECT_TRUE(step.motors_on);
-  EXPECT_NEAR(step.command.thrust_N, 0.9 * 2.0 * 9.81, 1e-9);
-  EXPECT_EQ(step.command.phi_rad, 0.0);
-  EXPECT_EQ(step.command.theta_rad, 0.0);
-  for (t += kDt; t < 6.0 + config.failsafe.blind_descent_max_s + 0.1; t += kDt) {
+  const double mass_kg = 2.0, g = 9.81, scale = 1.1;
+  double height_m = 1.0, vd_m_s = 0.0, impact_m_s = -1.0, touch_s = -1.0;
+  bool first = true;
+  for (; t < 60.0 && step.mode != FlightMode::kIdle; t += kDt) {
     step = manager.Step(t, vehicle.estimate, true, -1.0);
+    if (first) {
+      // THEN it descends level, from slow_descent_thrust_fraction of the weight
+      EXPECT_EQ(step.mode, FlightMode::kFailsafe);
+      EXPECT_NE(step.event.find("estimator lost, level blind descent"), std::string::npos) << step.event;
+      EXPECT_NEAR(step.command.thrust_N, config.failsafe.slow_descent_thrust_fraction * mass_kg * g, 1e-9);
+      first = false;
+    }
+    EXPECT_EQ(step.command.phi_rad, 0.0);
+    EXPECT_EQ(step.command.theta_rad, 0.0);
+    // AND the motors stay on while the vehicle is above the floor, however long it takes
+    if (height_m > 0.0) {
+      ASSERT_TRUE(step.motors_on) << t << " at " << height_m << " m";
+    }
+    const double lift_m_s2 = step.motors_on ? scale * step.command.thrust_N / mass_kg : 0.0;
+    if (height_m > 0.0) {
+      vd_m_s += (g - lift_m_s2) * kDt;
+      height_m -= vd_m_s * kDt;
+      if (height_m <= 0.0) {
+        impact_m_s = vd_m_s;
+        touch_s = t;
+      }
+    }
+    manager.NoteSpecificForce(t, height_m > 0.0 ? -lift_m_s2 : -g, -step.command.thrust_N / mass_kg);
   }
-  EXPECT_EQ(step.mode, FlightMode::kIdle);
+  // AND it ends on the floor, told by the thrust falling below slow_descent_touchdown_fraction
+  // of the weight with the lift still g, within 3 s of a contact at about the speed of a
+  // (1 - 0.95) g descent from 1 m (1 m/s)
+  ASSERT_EQ(step.mode, FlightMode::kIdle);
   EXPECT_FALSE(step.motors_on);
+  EXPECT_LE(height_m, 0.0);
+  EXPECT_NE(step.event.find("blind descent done, touchdown: thrust"), std::string::npos) << step.event;
+  EXPECT_GT(impact_m_s, 0.3);
+  EXPECT_LT(impact_m_s, 1.2);
+  EXPECT_LT(t - touch_s, 3.0);
 }
 
 TEST_F(HoveringTest, TumbleStopsTheMotorsButABriefTiltDoesNot) {
