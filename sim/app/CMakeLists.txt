@@ -14,6 +14,7 @@ add_library(hexsim_app STATIC
   suite.cc
   sweep.cc
   sweep_command.cc
+  slurm_script.cc
   dispersion.cc
   statistics.cc
   scenario.cc

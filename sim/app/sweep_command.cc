@@ -14,6 +14,7 @@
 #include "bridge/wire/check.h"
 #include "sim/app/child_process.h"
 #include "sim/app/runner.h"
+#include "sim/app/slurm_script.h"
 #include "sim/app/sweep.h"
 
 namespace hexsim::app {
@@ -21,34 +22,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string DefaultSweepReportScript() { return HEXSIM_SOURCE_DIR "/tools/sweep_report.py"; }
-
-// Single-quoted for bash.
-std::string ShellQuote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-// Throws InputError when `text` holds a character that an #SBATCH line cannot carry in
-// double quotes (sbatch splits such lines at spaces): a quote, a backslash, a newline, or
-// % (the start of Slurm's file name patterns).
-void RequireSbatchValue(const std::string& what, const std::string& text) {
-  HEXSIM_REQUIRE(text.find_first_of("\"\\%\n") == std::string::npos,
-                 what + " '" + text + "' holds \", \\, % or a newline, which an #SBATCH line cannot carry");
-}
-
-// The executable `name` in the first folder of PATH that holds one, or "" when none does.
-std::string FindOnPath(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::istringstream folders(path != nullptr ? path : "");
-  std::string folder;
-  while (std::getline(folders, folder, ':')) {
-    const std::string candidate = (folder.empty() ? std::string(".") : folder) + "/" + name;
-    std::error_code ignored;
-    if (fs::is_regular_file(candidate, ignored) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
-}
 
 // The first line of a file ("" when there is none).
 std::string ReadFirstLine(const std::string& path) {
@@ -228,21 +201,12 @@ std::string SlurmScript(const std::string& sweep_name, const std::string& hexsim
                         const std::string& sweep_path, const std::string& out_dir, int tasks,
                         int max_parallel, const std::string& partition,
                         const std::vector<std::string>& run_flags) {
-  RequireSbatchValue("the sweep directory", out_dir);
-  RequireSbatchValue("--partition", partition);
   std::ostringstream s;
-  s << "#!/bin/bash\n"
-    << "# Sweep " << sweep_name << ": one array task per shard; written by hexsim sweep --slurm.\n"
-    << "# The sweep directory must be on a file system every node shares.\n"
-    << "#SBATCH --job-name=hexsim-" << sweep_name << "\n"
-    << "#SBATCH --array=0-" << (tasks - 1) << (max_parallel > 0 ? "%" + std::to_string(max_parallel) : "") << "\n"
-    << "#SBATCH --ntasks=1\n"
-    << "#SBATCH --cpus-per-task=1\n"
-    << "#SBATCH --chdir=\"" << out_dir << "\"\n"
-    << "#SBATCH --output=\"" << out_dir << "/slurm/task_%a.out\"\n";
-  if (!partition.empty()) s << "#SBATCH --partition=\"" << partition << "\"\n";
-  s << "set -euo pipefail\n"
-    << "exec " << ShellQuote(hexsim_path) << " sweep " << ShellQuote(sweep_path) << " --out " << ShellQuote(out_dir)
+  s << SbatchArrayHead({"Sweep " + sweep_name + ": one array task per shard; written by hexsim sweep --slurm.\n"
+                        "The sweep directory must be on a file system every node shares.",
+                        "hexsim-" + sweep_name, tasks, max_parallel, out_dir, "the sweep directory",
+                        "slurm/task_%a.out", partition});
+  s << "exec " << ShellQuote(hexsim_path) << " sweep " << ShellQuote(sweep_path) << " --out " << ShellQuote(out_dir)
     << " --shard auto/" << tasks << " --jobs 1";
   for (const std::string& flag : run_flags) s << " " << (flag.rfind("--", 0) == 0 ? flag : ShellQuote(flag));
   s << "\n";

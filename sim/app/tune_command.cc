@@ -13,6 +13,7 @@
 #include "bridge/wire/check.h"
 #include "sim/app/child_process.h"
 #include "sim/app/runner.h"
+#include "sim/app/slurm_script.h"
 #include "sim/app/tune.h"
 #include "sim/app/wall_clock.h"
 
@@ -23,31 +24,11 @@ namespace {
 std::string DriverScript() { return HEXSIM_SOURCE_DIR "/tools/tune_study.py"; }
 std::string DefaultPythonPath() { return HEXSIM_PYTHON_DIR; }
 
-// Single-quoted for bash.
-std::string ShellQuote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// The executable `name` in the first folder of PATH that holds one, or "".
-std::string FindOnPath(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::istringstream folders(path != nullptr ? path : "");
-  std::string folder;
-  while (std::getline(folders, folder, ':')) {
-    const std::string candidate = (folder.empty() ? std::string(".") : folder) + "/" + name;
-    std::error_code ignored;
-    if (fs::is_regular_file(candidate, ignored) && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return "";
 }
 
 // Prints the lines beginning with "trial " that the workers' logs gained since the last
@@ -194,25 +175,12 @@ void PrintResult(const nlohmann::json& best, const nlohmann::json& comparison, c
 std::string TuneSlurmScript(const std::string& study_name, const std::string& python, const std::string& driver,
                             const std::string& python_path, const std::string& out_dir, int workers,
                             int max_parallel, const std::string& partition) {
-  for (const auto& [what, text] : {std::pair<std::string, std::string>{"the study directory", out_dir},
-                                   {"--partition", partition},
-                                   {"the module folder", python_path}}) {
-    HEXSIM_REQUIRE(text.find_first_of("\"\\%'\n") == std::string::npos,
-                   what + " '" + text + "' holds \", \\, %, ' or a newline, which an #SBATCH line cannot carry");
-  }
   std::ostringstream s;
-  s << "#!/bin/bash\n"
-    << "# Study " << study_name << ": one Optuna worker per array task; written by hexsim tune --slurm.\n"
-    << "# The study directory (its journal) must be on a file system every node shares.\n"
-    << "#SBATCH --job-name=hexsim-tune-" << study_name << "\n"
-    << "#SBATCH --array=0-" << (workers - 1) << (max_parallel > 0 ? "%" + std::to_string(max_parallel) : "") << "\n"
-    << "#SBATCH --ntasks=1\n"
-    << "#SBATCH --cpus-per-task=1\n"
-    << "#SBATCH --chdir=\"" << out_dir << "\"\n"
-    << "#SBATCH --output=\"" << out_dir << "/workers/slurm_%a.out\"\n";
-  if (!partition.empty()) s << "#SBATCH --partition=\"" << partition << "\"\n";
-  s << "set -euo pipefail\n"
-    << "export PYTHONPATH='" << python_path << "'${PYTHONPATH:+:$PYTHONPATH}\n"
+  s << SbatchArrayHead({"Study " + study_name + ": one Optuna worker per array task; written by hexsim tune --slurm.\n"
+                        "The study directory (its journal) must be on a file system every node shares.",
+                        "hexsim-tune-" + study_name, workers, max_parallel, out_dir, "the study directory",
+                        "workers/slurm_%a.out", partition});
+  s << "export PYTHONPATH=" << ShellQuote(python_path) << "${PYTHONPATH:+:$PYTHONPATH}\n"
     << "exec " << ShellQuote(python) << " " << ShellQuote(driver) << " worker " << ShellQuote(out_dir) << "\n";
   return s.str();
 }

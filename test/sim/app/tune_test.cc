@@ -203,7 +203,10 @@ TEST(TuneSlurmScript, OneWorkerPerArrayTaskWithTheModuleOnPythonPath) {
   EXPECT_THAT(script, HasSubstr("#SBATCH --partition=\"batch\"\n"));
   EXPECT_THAT(script, HasSubstr("export PYTHONPATH='/build/python'${PYTHONPATH:+:$PYTHONPATH}\n"));
   EXPECT_THAT(script, HasSubstr("exec '/usr/bin/python3' '/src/tools/tune_study.py' worker '/shared/study'\n"));
-  EXPECT_THROW(TuneSlurmScript("s", "p", "d", "/a'b", "/shared", 1, 0, ""), InputError);
+  // A module folder with a quote is quoted for bash, a study directory with one refused
+  EXPECT_THAT(TuneSlurmScript("s", "p", "d", "/a'b", "/shared", 1, 0, ""),
+              HasSubstr("export PYTHONPATH='/a'\\''b'${PYTHONPATH:+:$PYTHONPATH}\n"));
+  EXPECT_THROW(TuneSlurmScript("s", "p", "d", "/build/python", "/sha\"red", 1, 0, ""), InputError);
   EXPECT_THROW(TuneSlurmScript("s", "p", "d", "/a", "/sh%ared", 1, 0, ""), InputError);
 }
 
