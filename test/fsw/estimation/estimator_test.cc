@@ -25,7 +25,7 @@ using testsupport::StateError;
 // The report's hover point, heading 0.3 rad, small gyro biases.
 StateVec HoverTruth() {
   StateVec x = ConfiguredVehicleAtRest();
-  x << 1.5, -0.5, -0.5, 0, 0, 0, 0, 0, 0.3, 0.01, -0.02, 0.005, 1.0;
+  x << 1.5, -0.5, -0.5, 0, 0, 0, 0, 0, 0.3, 0.01, -0.02, 0.005, 1.0, 0.0, 0.0;
   return x;
 }
 
