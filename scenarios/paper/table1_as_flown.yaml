@@ -54,7 +54,7 @@
 # Nothing here is fitted to the report's numbers; docs/paper_results.md
 # (`hexsim paper`) sets this flight's statistics beside Tables I and II, and
 # table3_offline_10hz (the same record re-run offline with a 10 Hz camera) beside
-# Table III.
+# Table III. docs/paper_table1.md gives what moves them (table1_sensitivity.sweep.yaml).
 name: table1_as_flown
 description: Table I as flown, 4.5 min hover, 10 Hz GS with both bugs, tilted board, soft gains, no integrator.
 duration_s: 275

@@ -96,11 +96,12 @@ TEST(PaperAsFlown, TableOneNorthWithinTwiceTheReportAndVWorseThanU) {
   }
 }
 
-// Table I as flown, what the twin does not reproduce yet (docs/paper_results.md): e, d
-// and psi within 2x of the report, and w the worst of the velocities. With hexfsw's
-// estimator today the simulated flight estimates e, d and psi 3x, 7x and 5x better than
-// the report's vehicle did and w better than v. Disabled until the twin (or the
-// estimator) closes that gap; the bounds are the report's and stay so.
+// Table I as flown, what the twin does not reproduce (docs/paper_table1.md): e, d and
+// psi within 2x of the report, and w the worst of the velocities. The simulated flight
+// estimates e, d and psi 3x, 7x and 5x better than the report's vehicle did and w
+// better than v; no cause the report names or the twin can measure moves them there
+// (scenarios/paper/table1_sensitivity.sweep.yaml). Disabled until a cause is found;
+// the bounds are the report's and stay so.
 TEST(PaperAsFlown, DISABLED_TableOneEastDownPsiWithinTwiceTheReportAndWWorst) {
   const nlohmann::json table1 = Table(TableOneResults(), "table1");
   ASSERT_FALSE(table1.is_null());

@@ -138,6 +138,26 @@ expect:
   EXPECT_EQ(text.find(Scratch()), std::string::npos);
 }
 
+// GIVEN every sweep file shipped in scenarios/ WHEN it is read and planned THEN it has
+// runs, and every case it would fly (each scenario at each point) loads as a scenario:
+// a key a point sets that no scenario has fails here, not part way through a sweep.
+TEST(SweepPlanTest, EveryShippedSweepFilePlansAndEachOfItsCasesLoads) {
+  int sweeps = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(HEXSIM_SOURCE_DIR "/scenarios")) {
+    const std::string path = entry.path().string();
+    if (path.size() < 11 || path.compare(path.size() - 11, 11, ".sweep.yaml") != 0) continue;
+    SCOPED_TRACE(path);
+    const SweepPlan plan = PlanSweep(ReadSweep(path));
+    EXPECT_FALSE(plan.runs.empty());
+    ASSERT_EQ(plan.case_texts.size(), plan.scenario_names.size() * plan.points.size());
+    for (size_t i = 0; i < plan.case_texts.size(); ++i) {
+      EXPECT_NO_THROW(LoadScenarioText(plan.case_texts[i], plan.case_files[i], {"seed=1"})) << plan.case_files[i];
+    }
+    ++sweeps;
+  }
+  EXPECT_GE(sweeps, 2);
+}
+
 TEST(SweepPlanTest, PointValuesWrittenInBlockStyleBecomeOneLineOfFlowYaml) {
   // GIVEN a point whose value is a block-style list (as a YAML emitter writes one)
   const std::string dir = Scratch() + "/block";
