@@ -15,6 +15,17 @@ double WrapPi(double angle_rad) {
   return a >= kPi ? -kPi : a;
 }
 
+Eigen::Matrix3d RotationNedFromBody(const Eigen::Vector3d& euler_rad) {
+  const double cf = std::cos(euler_rad[0]), sf = std::sin(euler_rad[0]);
+  const double ct = std::cos(euler_rad[1]), st = std::sin(euler_rad[1]);
+  const double cp = std::cos(euler_rad[2]), sp = std::sin(euler_rad[2]);
+  Eigen::Matrix3d R;
+  R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
+       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
+       -st, sf * ct, cf * ct;
+  return R;
+}
+
 // R = Rz(psi) Ry(theta) Rx(phi): R20 = -sin(theta), R21 = cos(theta) sin(phi),
 // R22 = cos(theta) cos(phi), R10 = cos(theta) sin(psi), R00 = cos(theta) cos(psi).
 Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R) {

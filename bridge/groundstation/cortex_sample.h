@@ -19,6 +19,10 @@ struct CortexSample {
 /// Wraps an angle to [-pi, pi).
 double WrapPi(double angle_rad);
 
+/// The rotation R_ned_frd (body FRD to NED) of ZYX Euler angles `euler_rad` (phi,
+/// theta, psi): R = Rz(psi) Ry(theta) Rx(phi), the matrix of eq. (14).
+Eigen::Matrix3d RotationNedFromBody(const Eigen::Vector3d& euler_rad);
+
 /// ZYX Euler angles (phi, theta, psi) of a rotation matrix R_ned_frd (body FRD to
 /// NED): R = Rz(psi) Ry(theta) Rx(phi); theta in [-pi/2, pi/2], psi in [-pi, pi).
 Eigen::Vector3d EulerZyxFromRotation(const Eigen::Matrix3d& R_ned_frd);

@@ -30,18 +30,6 @@ void ValidateDelay(const LinkDelayParams& d, const std::string& name) {
 
 std::array<double, 3> ToArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-// R_ned_frd = Rz(psi) Ry(theta) Rx(phi), eq. (14).
-Eigen::Matrix3d RotationNedFromBody(const Eigen::Vector3d& euler) {
-  const double cf = std::cos(euler[0]), sf = std::sin(euler[0]);
-  const double ct = std::cos(euler[1]), st = std::sin(euler[1]);
-  const double cp = std::cos(euler[2]), sp = std::sin(euler[2]);
-  Eigen::Matrix3d R;
-  R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-       -st, sf * ct, cf * ct;
-  return R;
-}
-
 }  // namespace
 
 void Validate(const GroundStationParams& p) {

@@ -28,6 +28,23 @@ double InterpolateAngle(const std::vector<double>& t, const std::vector<double>&
   return WrapPi(a[i] + w * WrapPi(a[i + 1] - a[i]));
 }
 
+// For each time of `tq`: whether the truth at `t` covers it, i.e. it lies between two
+// truth rows at most `max_gap_s` apart (all true when max_gap_s is infinite: the
+// truth is gapless, and a time past its last row is left to the callers' own check).
+std::vector<bool> CoveredByTruth(const std::vector<double>& t, const std::vector<double>& tq, double max_gap_s) {
+  std::vector<bool> covered(tq.size(), true);
+  if (!std::isfinite(max_gap_s)) return covered;
+  for (size_t k = 0; k < tq.size(); ++k) {
+    const auto after = std::lower_bound(t.begin(), t.end(), tq[k]);
+    if (after == t.end()) {
+      covered[k] = false;
+    } else if (*after != tq[k]) {
+      covered[k] = after != t.begin() && *after - *(after - 1) <= max_gap_s;
+    }
+  }
+  return covered;
+}
+
 nlohmann::json ToJson(const ErrorStats& s) {
   return {{"mean", s.mean}, {"std", s.std}, {"rms", s.rms}, {"samples", s.samples}};
 }
@@ -118,6 +135,8 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
   };
   const std::vector<double> t_est = on_sim_time(estimate.Column("t_s"));
   const std::vector<double> t_ctl = on_sim_time(control.Column("t_s"));
+  const std::vector<bool> est_has_truth = CoveredByTruth(t_truth, t_est, options.truth_max_gap_s);
+  const std::vector<bool> ctl_has_truth = CoveredByTruth(t_truth, t_ctl, options.truth_max_gap_s);
 
   // Which estimate rows fall in flight: the control mode in force at their time.
   const std::vector<std::string>& mode = control.TextColumn("mode");
@@ -136,7 +155,7 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> errors;
     size_t hint = 0;
     for (size_t i = 0; i < t_est.size(); ++i) {
-      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
+      if (!in_flight[i] || !est_has_truth[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
           t_est[i] > t_truth.back()) {
         continue;
       }
@@ -184,7 +203,7 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
       var[k] = &estimate.Column(g.variance[k]);
     }
     for (size_t i = 0; i < t_est.size(); ++i) {
-      if (!in_flight[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
+      if (!in_flight[i] || !est_has_truth[i] || t_est[i] < options.start_s || t_est[i] > options.end_s ||
           t_est[i] > t_truth.back()) {
         continue;
       }
@@ -221,7 +240,8 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
         }
       }
     }
-    if (contact < d.size()) {
+    // A truth without the motor setpoints (one made from a MoCap record) has no touchdown.
+    if (contact < d.size() && truth.Has("omega_des_1")) {
       std::vector<const std::vector<double>*> setpoints;
       for (int k = 1; k <= 6; ++k) setpoints.push_back(&truth.Column("omega_des_" + std::to_string(k)));
       double climb_m = 0.0;
@@ -261,7 +281,8 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> errors;
     size_t hint = 0;
     for (size_t i = 0; i < t_ctl.size(); ++i) {
-      if (t_ctl[i] < options.start_s || t_ctl[i] > options.end_s || t_ctl[i] > t_truth.back()) {
+      if (!ctl_has_truth[i] || t_ctl[i] < options.start_s || t_ctl[i] > options.end_s ||
+          t_ctl[i] > t_truth.back()) {
         continue;
       }
       if (std::find(options.tracking_modes.begin(), options.tracking_modes.end(), mode[i]) ==
@@ -284,7 +305,10 @@ nlohmann::json ComputeErrorMetrics(const std::string& run_dir, const MetricsOpti
     std::vector<double> lengths;
     size_t hints[3] = {0, 0, 0};
     for (size_t i = 0; i < t_ctl.size(); ++i) {
-      if (t_ctl[i] < options.start_s || t_ctl[i] > options.end_s || t_ctl[i] > t_truth.back()) continue;
+      if (!ctl_has_truth[i] || t_ctl[i] < options.start_s || t_ctl[i] > options.end_s ||
+          t_ctl[i] > t_truth.back()) {
+        continue;
+      }
       if (std::find(options.tracking_modes.begin(), options.tracking_modes.end(), mode[i]) ==
           options.tracking_modes.end()) {
         continue;

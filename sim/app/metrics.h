@@ -40,6 +40,11 @@ struct MetricsOptions {
   /// Modes in which the estimation error counts (the vehicle is flying): an estimate
   /// row counts when the latest control.csv row at or before it has one of these.
   std::vector<std::string> flight_modes = {"takeoff", "hover", "track", "land", "failsafe"};
+  /// Truth rows farther apart than this leave the time between them without truth: an
+  /// estimate or control row there (or before the first truth row) does not count [s].
+  /// Infinite for the simulator's truth.csv, which has no gaps; finite for a truth made
+  /// from a MoCap record, whose outages leave gaps.
+  double truth_max_gap_s = std::numeric_limits<double>::infinity();
 };
 
 /// The run-directory file of a --realtime run that places hexfsw's log times on sim

@@ -1,6 +1,9 @@
 #include "sim/app/replay.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <variant>
 
@@ -63,6 +66,45 @@ std::vector<groundstation::CortexSample> ReadMocapCsv(const std::string& path) {
     samples[i].euler_rad = {phi[i], theta[i], psi[i]};
   }
   return samples;
+}
+
+std::vector<groundstation::CortexSample> TruthFromMocap(const std::vector<groundstation::CortexSample>& mocap,
+                                                        double mocap_minus_fsw_s, const MocapTruthParams& params) {
+  const double window_s = params.velocity_window_s;
+  HEXSIM_REQUIRE(std::isfinite(window_s) && window_s > 0.0,
+                 "MocapTruthParams.velocity_window_s must be positive, not " + std::to_string(window_s));
+  std::vector<groundstation::CortexSample> rows;
+  rows.reserve(mocap.size());
+  size_t first = 0, last = 0;  // the window's samples: [first, last]
+  for (size_t i = 0; i < mocap.size(); ++i) {
+    const double t = mocap[i].t_s;
+    while (mocap[first].t_s < t - 0.5 * window_s) ++first;
+    if (last < i) last = i;
+    while (last + 1 < mocap.size() && mocap[last + 1].t_s <= t + 0.5 * window_s) ++last;
+    const double before_s = t - mocap[first].t_s, after_s = mocap[last].t_s - t;
+    if (before_s < 0.25 * window_s || after_s < 0.25 * window_s) continue;
+    groundstation::CortexSample row = mocap[i];
+    row.t_s = t - mocap_minus_fsw_s;
+    const Eigen::Vector3d v_ned = (mocap[last].p_ned_m - mocap[first].p_ned_m) / (before_s + after_s);
+    row.v_frd_m_s = groundstation::RotationNedFromBody(row.euler_rad).transpose() * v_ned;
+    row.w_frd_rad_s.setZero();
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void WriteMocapTruthCsv(const std::vector<groundstation::CortexSample>& rows, const std::string& path) {
+  std::ofstream out(path, std::ios::trunc);
+  out << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s\n";
+  char line[320];
+  for (const groundstation::CortexSample& r : rows) {
+    std::snprintf(line, sizeof(line), "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s, r.p_ned_m.x(),
+                  r.p_ned_m.y(), r.p_ned_m.z(), r.euler_rad.x(), r.euler_rad.y(), r.euler_rad.z(), r.v_frd_m_s.x(),
+                  r.v_frd_m_s.y(), r.v_frd_m_s.z());
+    out << line;
+  }
+  out.close();
+  HEXSIM_REQUIRE(!out.fail(), path + ": cannot write the truth made from the MoCap record");
 }
 
 std::vector<uint8_t> SpliceCameraPackets(const std::vector<uint8_t>& inputs,

@@ -54,6 +54,29 @@ std::vector<uint8_t> SpliceCameraPackets(const std::vector<uint8_t>& inputs,
                                          const std::vector<groundstation::CortexSample>& mocap,
                                          const CameraResynthesisParams& params, SpliceCounts* counts);
 
+/// How a flight without a simulator's truth (a real one) gets its truth from the MoCap
+/// record, as the report's did ("We utilize the information from our motion capture
+/// system as truth", Section II-C).
+struct MocapTruthParams {
+  /// The body velocities u, v, w are the central difference of the MoCap position over
+  /// this window centred on each sample, rotated into the body by the sample's attitude
+  /// [s]. A sample whose window does not reach at least a quarter of it on both sides
+  /// (the record's ends, a MoCap outage's edges) has no velocity and no truth row.
+  double velocity_window_s = 0.05;
+};
+
+/// The truth rows of `mocap` (ReadMocapCsv) on hexfsw's clock: each sample's time less
+/// `mocap_minus_fsw_s`, its position and attitude, and v_frd_m_s, u, v, w as
+/// MocapTruthParams says (w_frd_rad_s is left zero). Throws InputError when the window
+/// is not positive and finite.
+std::vector<groundstation::CortexSample> TruthFromMocap(const std::vector<groundstation::CortexSample>& mocap,
+                                                        double mocap_minus_fsw_s, const MocapTruthParams& params);
+
+/// Writes `rows` (TruthFromMocap) as `path` with the truth.csv columns they hold:
+/// t_s, n_m, e_m, d_m, phi_rad, theta_rad, psi_rad, u_m_s, v_m_s, w_m_s
+/// (docs/run_outputs.md). Throws InputError naming the file when it cannot be written.
+void WriteMocapTruthCsv(const std::vector<groundstation::CortexSample>& rows, const std::string& path);
+
 /// The Ground Station clock minus hexfsw's clock [s] from the time-sync replies of
 /// `inputs` (the median of their NTP offsets ((t2 - t1) + (t3 - t4)) / 2, t4 the
 /// receive's time); false when it holds none. Throws InputError as SpliceCameraPackets.

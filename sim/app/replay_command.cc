@@ -122,6 +122,10 @@ CLI::App* SetupReplay(CLI::App& app, ReplayOptions* o) {
   cmd->add_option("--mocap-clock-offset", o->mocap_offset_s,
                   "MoCap record's clock minus hexfsw's [s] (default: 0 for a simulated run, else estimated "
                   "from the recorded time-sync replies)");
+  cmd->add_option("--mocap-velocity-window", o->mocap_truth.velocity_window_s,
+                  "A run without truth.csv (a real flight) is scored against its MoCap record; its u, v, w "
+                  "are the central difference of the MoCap position over this window [s]")
+      ->check(CLI::Range(0.001, 10.0));
   cmd->add_option("--fsw", o->fsw_path, "hexfsw executable (default: next to hexsim)")->check(CLI::ExistingFile);
   cmd->add_flag("--quiet", o->quiet, "No summary");
   return cmd;
@@ -206,9 +210,13 @@ int RunReplay(const ReplayOptions& o) {
     return exit.exited && exit.code == 2 ? kReplayBadInput : kReplayFswFailed;
   }
 
-  // Metrics against the flight's truth, when it has one.
+  // Metrics against the flight's truth: the simulator's, or (a real flight) the MoCap
+  // record's, when it has one.
   nlohmann::json m;
+  std::string truth_source = "none";
   try {
+    const std::string mocap_path = o.mocap_path.empty() ? run + "/mocap.csv" : o.mocap_path;
+    fs::remove(fs::path(out) / "truth.csv");
     if (fs::exists(run + "/truth.csv")) {
       for (const char* name : {"truth.csv", kFswClockFile}) {
         const fs::path from = fs::absolute(fs::path(run) / name);
@@ -217,6 +225,22 @@ int RunReplay(const ReplayOptions& o) {
         if (fs::exists(from)) fs::create_symlink(from, to);
       }
       m = ComputeErrorMetrics(out, scenario.metrics);
+      truth_source = "truth.csv";
+    } else if (fs::exists(mocap_path)) {
+      double mocap_minus_fsw_s = 0.0;
+      if (o.mocap_offset_s) {
+        mocap_minus_fsw_s = *o.mocap_offset_s;
+      } else {
+        HEXSIM_REQUIRE(EstimateGsClockOffset(ReadBytes(run + "/inputs.log"), &mocap_minus_fsw_s),
+                       run + "/inputs.log holds no time-sync reply to place the MoCap record " + mocap_path +
+                           " on hexfsw's clock for the metrics: give --mocap-clock-offset");
+      }
+      WriteMocapTruthCsv(TruthFromMocap(ReadMocapCsv(mocap_path), mocap_minus_fsw_s, o.mocap_truth),
+                         out + "/truth.csv");
+      MetricsOptions options = scenario.metrics;
+      options.truth_max_gap_s = o.mocap_truth.velocity_window_s;
+      m = ComputeErrorMetrics(out, options);
+      truth_source = "mocap.csv";
     }
     nlohmann::json counts_json = CountCameraStatuses(out + "/camera.csv");
     counts_json.update(ReadFswCounters(out + "/events.log"));
@@ -228,6 +252,7 @@ int RunReplay(const ReplayOptions& o) {
   m["scenario"] = scenario.name;
   m["seed"] = scenario.seed;
   m["replay"] = {{"run_dir", run},
+                 {"truth", truth_source},
                  {"camera_resynthesized", resynthesize},
                  {"fsw_set", fsw_set},
                  {"wall_time_s", WallNow_s() - wall_start_s}};
@@ -246,7 +271,7 @@ int RunReplay(const ReplayOptions& o) {
     if (resynthesize) std::snprintf(camera, sizeof(camera), ", camera at %g Hz made again", stage.sampling.rate_hz);
     std::printf("replay of %s%s: %.2f s wall\n", run.c_str(), camera, m["replay"]["wall_time_s"].get<double>());
     for (const std::string axis : {"n", "e", "d", "psi"}) {
-      if (!m.contains("estimation")) break;  // no truth.csv: a real flight
+      if (!m.contains("estimation")) break;  // no truth
       double mean = NAN, std = NAN;
       LookupMetric(m, "estimation." + axis + ".mean", &mean);
       LookupMetric(m, "estimation." + axis + ".std", &std);

@@ -1,7 +1,8 @@
 // `hexsim replay RUN_DIR --out DIR`: the unchanged hexfsw run again on a recorded
 // flight's inputs (`hexfsw --replay`), with its camera packets made again from the
 // flight's MoCap record at another rate, delay, noise or bug setting when asked, and
-// metrics.json computed against the flight's truth (sim/app/replay.h, docs/replay.md).
+// metrics.json computed against the flight's truth: the simulator's truth.csv, or on a
+// real flight its MoCap record (sim/app/replay.h, docs/replay.md).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,11 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "sim/app/replay.h"
+
 namespace hexsim::app {
 
 /// Exit codes of `hexsim replay`.
 enum ReplayExitCode : int {
-  kReplayOk = 0,         ///< replayed, metrics written (when the run has truth.csv)
+  kReplayOk = 0,         ///< replayed, metrics written (error metrics when the run has a truth)
   kReplayBadInput = 2,   ///< bad flag, run directory, inputs.log, mocap.csv or --set
   kReplayFswFailed = 3,  ///< hexfsw --replay failed
 };
@@ -40,6 +43,9 @@ struct ReplayOptions {
   std::vector<std::string> set;
   std::string mocap_path;                   ///< --mocap: default RUN_DIR/mocap.csv
   std::optional<double> mocap_offset_s;     ///< --mocap-clock-offset: MoCap clock minus hexfsw's [s]
+  /// --mocap-velocity-window: the truth made from the MoCap record when the run has no
+  /// truth.csv (a real flight).
+  MocapTruthParams mocap_truth;
   std::string fsw_path;                     ///< --fsw: default hexfsw next to hexsim
   bool quiet = false;                       ///< --quiet: no summary
 };

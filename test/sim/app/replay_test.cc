@@ -297,13 +297,135 @@ TEST_F(ReplayTest, RealFlightDirectoryReplaysOnHexgsClockFromTheTimeSync) {
   const Finished replay = RunProcess("real", {kHexsim, "replay", real, "--out", out, "--quiet", "--camera-rate", "5"});
   ASSERT_EQ(replay.code(), 0) << replay.err;
   // THEN the poses are placed on hexfsw's clock by the recorded time sync and fused, and
-  // metrics.json has the counts but no estimation error (nothing to compare with)
+  // the estimate is scored against the MoCap record
   const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
-  EXPECT_FALSE(m.contains("estimation"));
+  EXPECT_EQ(m["replay"]["truth"], "mocap.csv");
+  EXPECT_GT(m["estimation"]["n"]["samples"].get<double>(), 100.0);
   const double fused = m["counts"]["camera_fused"].get<double>();
   const double added = m["replay"]["splice"]["poses_added"].get<double>();
   EXPECT_GT(added, 50.0);
   EXPECT_GT(fused, 0.9 * added);
+}
+
+// A directory like a real flight's (hexfsw's inputs.log and fsw.yaml, hexgs's
+// mocap.csv, no scenario, no truth) made from the simulated run `run`.
+std::string RealFlightDirectory(const std::string& run, const std::string& name) {
+  const std::string real = Scratch() + "/" + name;
+  fs::create_directories(real);
+  for (const char* file : {"inputs.log", "fsw.yaml", "mocap.csv"}) {
+    fs::copy_file(run + "/" + file, real + "/" + file, fs::copy_options::overwrite_existing);
+  }
+  return real;
+}
+
+TEST_F(ReplayTest, RealFlightIsScoredAgainstItsMocapRecordAsTheFlightWasAgainstTruth) {
+  for (const std::string* run : {hover_, faults_}) {
+    SCOPED_TRACE(*run);
+    // GIVEN a flight's record without its truth WHEN hexsim replay replays it as recorded
+    const std::string real = RealFlightDirectory(*run, fs::path(*run).filename().string() + "_as_real");
+    const std::string out = real + "_replay";
+    // (a real flight has no scenario: its metrics window is given as the flight's was)
+    const Finished replay =
+        RunProcess("as_real", {kHexsim, "replay", real, "--out", out, "--quiet", "--set", "metrics.start_s=6"});
+    ASSERT_EQ(replay.code(), 0) << replay.err;
+    // THEN its estimate is the flight's, scored against the MoCap record (placed on
+    // hexfsw's clock by the recorded time sync, velocities differenced from its positions)
+    EXPECT_EQ(ReadBytes(out + "/estimate.csv"), ReadBytes(*run + "/estimate.csv"));
+    const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+    const nlohmann::json f = nlohmann::json::parse(ReadBytes(*run + "/metrics.json"));
+    EXPECT_EQ(m["replay"]["truth"], "mocap.csv");
+    // AND no touchdown verdict: the MoCap record has no motor setpoints
+    EXPECT_FALSE(m.contains("touchdown"));
+    const double samples = m["estimation"]["n"]["samples"].get<double>();
+    const double flown_samples = f["estimation"]["n"]["samples"].get<double>();
+    if (run == faults_) {
+      // AND a MoCap outage (the fault flight's 1.5 s at t = 7 s, 45 estimate rows a
+      // second) leaves its time out of the statistics instead of interpolating across it
+      EXPECT_NEAR(flown_samples - samples, 1.5 * 45.0, 10.0);
+      continue;
+    }
+    // AND without an outage the error is the flight's against the simulator's truth: the
+    // MoCap stream is that truth, sampled by the Cortex stage (no jitter by default),
+    // off by the time sync's error (a few ms: the link's asymmetry), which shows in
+    // the fast attitude more than in the position
+    EXPECT_NEAR(samples, flown_samples, 3.0);
+    const struct {
+      const char* section;
+      const char* axis;
+      double relative;
+      double absolute;
+    } kBands[] = {{"estimation", "n", 0.02, 2e-4},   {"estimation", "e", 0.02, 2e-4},
+                  {"estimation", "d", 0.02, 2e-4},   {"estimation", "phi", 0.1, 2e-4},
+                  {"estimation", "theta", 0.1, 2e-4}, {"estimation", "psi", 0.1, 2e-4},
+                  {"estimation", "u", 0.1, 2e-3},    {"estimation", "v", 0.1, 2e-3},
+                  {"estimation", "w", 0.1, 2e-3},    {"tracking", "n", 0.02, 2e-4},
+                  {"tracking", "e", 0.02, 2e-4},     {"tracking", "d", 0.02, 2e-4},
+                  {"tracking", "psi", 0.1, 2e-4}};
+    for (const auto& b : kBands) {
+      const double flown = f[b.section][b.axis]["std"].get<double>();
+      EXPECT_NEAR(m[b.section][b.axis]["std"].get<double>(), flown, b.relative * flown + b.absolute)
+          << b.section << "." << b.axis;
+    }
+  }
+}
+
+TEST_F(ReplayTest, RealFlightWithoutTimeSyncNeedsTheMocapClockOffsetForItsMetrics) {
+  // GIVEN a real flight's directory WHEN the MoCap clock offset is given THEN the
+  // record is placed by it: 0.2 s off, the position error grows with the vehicle's speed
+  const std::string real = RealFlightDirectory(*hover_, "offset_flight");
+  const std::string out = real + "_replay";
+  const Finished shifted =
+      RunProcess("offset", {kHexsim, "replay", real, "--out", out, "--quiet", "--mocap-clock-offset", "0.2"});
+  ASSERT_EQ(shifted.code(), 0) << shifted.err;
+  const nlohmann::json m = nlohmann::json::parse(ReadBytes(out + "/metrics.json"));
+  const nlohmann::json f = nlohmann::json::parse(ReadBytes(*hover_ + "/metrics.json"));
+  // (the takeoff climbs at up to 0.5 m/s: 0.2 s of it is up to 0.1 m of d)
+  EXPECT_GT(m["estimation"]["d"]["std"].get<double>(), 1.5 * f["estimation"]["d"]["std"].get<double>());
+  // AND a bad window is refused by name
+  const Finished bad = RunProcess("window", {kHexsim, "replay", real, "--out", out + "_bad", "--quiet",
+                                             "--mocap-velocity-window", "0"});
+  EXPECT_EQ(bad.code(), 2);
+  EXPECT_NE(bad.err.find("--mocap-velocity-window"), std::string::npos) << bad.err;
+}
+
+TEST(MocapTruthTest, VelocitiesAreTheBodyFrameCentralDifferenceAndGapsLeaveNoRows) {
+  // GIVEN 2 s of 200 Hz MoCap of a vehicle moving at a constant NED velocity in a fixed
+  // attitude, with no samples from 1.0 to 1.5 s
+  const Eigen::Vector3d v_ned(1.0, -0.5, 0.2);
+  const Eigen::Vector3d euler(0.1, -0.2, 2.5);
+  std::vector<groundstation::CortexSample> mocap;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 10.0 + 0.005 * k;
+    if (t > 11.0 && t < 11.5) continue;
+    groundstation::CortexSample s;
+    s.t_s = t;
+    s.p_ned_m = Eigen::Vector3d(1.0, 2.0, -1.0) + v_ned * (t - 10.0);
+    s.euler_rad = euler;
+    mocap.push_back(s);
+  }
+  // WHEN made into truth with a 0.05 s window, the MoCap clock 10 s ahead of hexfsw's
+  MocapTruthParams params;
+  params.velocity_window_s = 0.05;
+  const std::vector<groundstation::CortexSample> rows = TruthFromMocap(mocap, 10.0, params);
+  // THEN each row is its sample on hexfsw's clock, with u, v, w = R^T v_ned
+  const Eigen::Vector3d v_frd = groundstation::RotationNedFromBody(euler).transpose() * v_ned;
+  ASSERT_FALSE(rows.empty());
+  for (const groundstation::CortexSample& r : rows) {
+    EXPECT_NEAR((r.v_frd_m_s - v_frd).norm(), 0.0, 1e-9) << r.t_s;
+    EXPECT_NEAR((r.p_ned_m - (Eigen::Vector3d(1.0, 2.0, -1.0) + v_ned * r.t_s)).norm(), 0.0, 1e-9) << r.t_s;
+  }
+  EXPECT_NEAR(rows.front().t_s, 0.015, 1e-9);  // the first sample with a quarter window before it
+  // AND the samples within a quarter window (0.0125 s) of an end or the gap have none
+  size_t in_gap_edges = 0;
+  for (const groundstation::CortexSample& r : rows) {
+    in_gap_edges += (r.t_s > 0.9875 && r.t_s < 1.5125) || r.t_s < 0.0125 || r.t_s > 1.9875;
+  }
+  EXPECT_EQ(in_gap_edges, 0u);
+  // 401 samples, 99 in the gap, 3 at each end and 3 at each of the gap's edges
+  EXPECT_EQ(rows.size(), 401u - 99u - 12u);
+  // AND a window that is not positive is refused
+  params.velocity_window_s = 0.0;
+  EXPECT_THROW(TruthFromMocap(mocap, 0.0, params), InputError);
 }
 
 TEST_F(ReplayTest, SpliceAtTheRecordedSettingsKeepsTheRecordButThePoses) {
