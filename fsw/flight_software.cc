@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -20,6 +19,7 @@
 #include "fsw/board_units.h"
 #include "fsw/config.h"
 #include "fsw/estimation/ground_anchor.h"
+#include "fsw/estimation/state_model.h"
 #include "fsw/fc_session.h"
 #include "fsw/flight_manager.h"
 #include "fsw/gs_client.h"
@@ -280,8 +280,8 @@ void App::AfterAnswer(double t_s) {
   if (rotor_lag_t_s_ < 0.0 || !(t_s > rotor_lag_t_s_)) {
     rotor_speed_lagged_ = frame_imu_.motors;
   } else {
-    const double decay = std::exp(-config_.vehicle.k_m_per_s * (t_s - rotor_lag_t_s_));
-    rotor_speed_lagged_ = rotor_setpoint_held_ + (rotor_speed_lagged_ - rotor_setpoint_held_) * decay;
+    rotor_speed_lagged_ = RotorSpeedsAfterLag(rotor_speed_lagged_, rotor_setpoint_held_,
+                                              config_.vehicle.k_m_per_s, t_s - rotor_lag_t_s_);
   }
   rotor_setpoint_held_ = frame_imu_.motors;
   rotor_lag_t_s_ = t_s;

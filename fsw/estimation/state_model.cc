@@ -173,6 +173,12 @@ double WrapPi(double angle_rad) {
   return wrapped;
 }
 
+// Eq. (15) solved over the interval with `omega_des` constant.
+RotorVec RotorSpeedsAfterLag(const RotorVec& omega, const RotorVec& omega_des, double k_m_per_s,
+                             double h_s) {
+  return omega_des + (omega - omega_des) * std::exp(-k_m_per_s * h_s);
+}
+
 StateModel::StateModel(const EstimatorParams& params)
     : params_(params), G_psd_(params.G_diag_psd), Q_psd_(params.Q_diag_psd) {}
 
@@ -201,7 +207,6 @@ void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec*
   const RotorVec motors = u.tail<6>();
   const double h = dt_s / substeps;
   const bool lag = params_.motor_model == MotorModel::kFirstOrderLag;
-  const double lag_decay = lag ? std::exp(-params_.k_m_per_s * h) : 0.0;
   if (!lag) omega_lag = motors;
 
   JacobianA A = JacobianA::Zero();  // JacobiansAt writes the same entries every time
@@ -240,7 +245,7 @@ void StateModel::Predict(double dt_s, int substeps, const InputVec& u, StateVec*
     }
 
     // Eq. (15), exact for a held setpoint over the sub-step.
-    if (lag) omega_lag = motors + (omega_lag - motors) * lag_decay;
+    if (lag) omega_lag = RotorSpeedsAfterLag(omega_lag, motors, params_.k_m_per_s, h);
   }
   x[kPsi] = WrapPi(x[kPsi]);
   if (P_io != nullptr) *P_io = 0.5 * (*P_io + P_io->transpose()).eval();

@@ -1,8 +1,8 @@
 // The EKF's process model (report Section II-C1): the state of eq. (18) plus a thrust
 // scale and the accelerometer x/y biases, the input of eq. (19), the nonlinear prediction of eq. (11), (13), (14), (20)
 // with the gyros corrected by the bias states and the thrust of eq. (11) multiplied by
-// the thrust scale, its analytic Jacobians, and the covariance prediction of eq. (17)
-// integrated over sub-steps.
+// the thrust scale, its analytic Jacobians, the covariance prediction of eq. (17)
+// integrated over sub-steps, and the exact step of the motor lag of eq. (15).
 #pragma once
 
 #include <Eigen/Core>
@@ -52,6 +52,16 @@ StateVec ConfiguredVehicleAtRest();
 /// Wraps an angle to [-pi, pi); `angle_rad` must be finite.
 double WrapPi(double angle_rad);
 
+/// The rotor speeds `h_s` seconds after `omega` under the first-order motor lag of
+/// eq. (15), omega_dot = k_m (omega_des - omega), with the setpoints `omega_des` held over
+/// the interval: the exact solution omega_des + (omega - omega_des) e^{-k_m h}, so h = 0
+/// leaves `omega` and a long interval reaches `omega_des` (motor units throughout).
+/// The one discretisation of eq. (15), for the EKF's prediction and for the flight
+/// software's thrust at the speeds the motors have reached. Preconditions: `k_m_per_s`
+/// > 0 and `h_s` >= 0, both finite.
+RotorVec RotorSpeedsAfterLag(const RotorVec& omega, const RotorVec& omega_des, double k_m_per_s,
+                             double h_s);
+
 /// The continuous process model f(x, u) and its Jacobians, eq. (11), (13), (14), (20),
 /// with the thrust term of eq. (11) multiplied by the thrust-scale state, which (like the
 /// biases of eq. (20) and the accelerometer biases) is constant in the model and moves
@@ -77,7 +87,8 @@ class StateModel {
 
   /// Predicts (x, P, omega_lag) over `dt_s` >= 0 with input `u` held, in `substeps` >= 1
   /// Euler steps of x += h f and eq. (17) P += h (A P + P A^T + B G B^T + Q); the motor lag
-  /// (eq. (15)) is integrated exactly per sub-step. psi stays wrapped to [-pi, pi) and P
+  /// (eq. (15)) is stepped exactly per sub-step by RotorSpeedsAfterLag (for
+  /// kSetpointIsSpeed `omega_lag` becomes the setpoints). psi stays wrapped to [-pi, pi) and P
   /// symmetric. With P null only x and omega_lag are predicted (the same x).
   void Predict(double dt_s, int substeps, const InputVec& u, StateVec* x, StateCov* P,
                RotorVec* omega_lag) const;

@@ -254,6 +254,80 @@ TEST(StateModel, MotorLagFollowsEq15) {
   EXPECT_EQ(model.RotorSpeeds(omega, u.tail<6>()), omega);
 }
 
+// Euler integration of eq. (15), omega_dot = k_m (omega_des - omega), over `h_s` in `steps`.
+RotorVec EulerIntegratedLag(RotorVec omega, const RotorVec& omega_des, double k_m_per_s,
+                            double h_s, int steps) {
+  const double dt = h_s / steps;
+  for (int s = 0; s < steps; ++s) omega += dt * k_m_per_s * (omega_des - omega);
+  return omega;
+}
+
+TEST(RotorSpeedsAfterLag, MatchesTheClosedFormOfEq15) {
+  // GIVEN rotors rising, falling, at their setpoint, from rest and towards zero, each with
+  // its own setpoint, k_m and interval, and omega_des + (omega0 - omega_des) e^{-k_m h}
+  // evaluated beforehand (motor units)
+  struct Case {
+    double omega0, omega_des, k_m_per_s, h_s, closed_form;
+  };
+  const Case cases[] = {
+      {100.0, 150.0, 20.0, 0.05, 131.6060279414279},   // one time constant: 1 - 1/e of the step
+      {160.0, 120.0, 20.0, 0.025, 144.26122638850535},
+      {139.0, 139.0, 20.0, 0.3, 139.0},
+      {0.0, 140.0, 5.0, 0.1, 55.08570764023132},
+      {180.0, 0.0, 50.0, 0.01, 109.17551874827402},
+  };
+  for (const Case& c : cases) {
+    // WHEN one rotor is stepped over the interval
+    const RotorVec omega = RotorSpeedsAfterLag(RotorVec::Constant(c.omega0), RotorVec::Constant(c.omega_des),
+                                               c.k_m_per_s, c.h_s);
+    // THEN every entry is the closed form
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(omega[i], c.closed_form, 1e-12) << "omega0 " << c.omega0;
+  }
+}
+
+TEST(RotorSpeedsAfterLag, NoTimeLeavesTheSpeedsAndALongTimeReachesTheSetpoints) {
+  // GIVEN six rotors away from six different setpoints
+  RotorVec omega0, omega_des;
+  omega0 << 100.0, 180.0, 139.0, 0.0, 150.0, 120.0;
+  omega_des << 150.0, 120.0, 139.0, 140.0, 0.0, 121.0;
+  // WHEN no time passes THEN the speeds are unchanged, exactly
+  EXPECT_EQ(RotorSpeedsAfterLag(omega0, omega_des, 20.0, 0.0), omega0);
+  // WHEN 10 s pass, 200 time constants THEN the speeds are the setpoints
+  EXPECT_LT((RotorSpeedsAfterLag(omega0, omega_des, 20.0, 10.0) - omega_des).cwiseAbs().maxCoeff(), 1e-12);
+  // AND after 5 time constants 1 - e^-5 (99.3 %) of each step is covered, no more
+  const RotorVec omega5 = RotorSpeedsAfterLag(omega0, omega_des, 20.0, 0.25);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(omega5[i] - omega0[i], (omega_des[i] - omega0[i]) * (1.0 - std::exp(-5.0)), 1e-12) << i;
+  }
+}
+
+TEST(RotorSpeedsAfterLag, AgreesWithAFineEulerIntegrationOfEq15) {
+  // GIVEN seeded random rotor speeds, setpoints, rates k_m and intervals
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> speed(0.0, 200.0), rate(5.0, 50.0), interval(0.0, 0.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    RotorVec omega0, omega_des;
+    for (int i = 0; i < 6; ++i) {
+      omega0[i] = speed(rng);
+      omega_des[i] = speed(rng);
+    }
+    const double k_m = rate(rng);
+    const double h = interval(rng);
+    // WHEN stepped exactly and integrated in 10^5 Euler steps
+    const RotorVec exact = RotorSpeedsAfterLag(omega0, omega_des, k_m, h);
+    const RotorVec euler = EulerIntegratedLag(omega0, omega_des, k_m, h, 100000);
+    // THEN they agree to the Euler error, (k_m h)^2 e^{-k_m h} / (2 steps) of the step,
+    // at most 2 e^-2 / steps = 2.7e-6 of it
+    const double step = (omega_des - omega0).cwiseAbs().maxCoeff();
+    EXPECT_LT((exact - euler).cwiseAbs().maxCoeff(), 5e-6 * step) << "trial " << trial;
+    // AND halving the interval twice is the same as stepping it once (eq. (15) is
+    // time invariant for a held setpoint)
+    const RotorVec half = RotorSpeedsAfterLag(omega0, omega_des, k_m, 0.5 * h);
+    EXPECT_LT((RotorSpeedsAfterLag(half, omega_des, k_m, 0.5 * h) - exact).cwiseAbs().maxCoeff(), 1e-11)
+        << "trial " << trial;
+  }
+}
+
 TEST(StateModel, SetpointModelUsesSetpointsAsSpeeds) {
   // GIVEN the report's setpoint-is-speed model
   EstimatorParams params;
