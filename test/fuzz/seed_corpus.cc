@@ -238,6 +238,14 @@ dispersions:
   ground_station.mode: {choice: [push, trigger]}
 )");
   WriteSeed(root, "csv_table", "truth", "t_s,n_m,e_m,mode\n0.0,0.5,-1,track\n0.01,0.51,-1.5,track\n0.02,0.52,-2,hold\n0.03,0.5");
+  // runs.csv of a grid whose key takes lists: quoted commas, doubled quotes, an empty
+  // quoted cell, a quoted newline, numbers beside them.
+  WriteSeed(root, "csv_table", "runs_quoted",
+            "run,point,fsw.control.lqr.q_pos_per_m2,description,tracking.n.std,pass,exit\n"
+            "0,p0,\"[4, 4, 6]\",\"a \"\"quoted\"\", described hover\",0.012,1,0\n"
+            "1,p1,\"[8, 8, 12]\",\"\",0.0305,0,signal 9\n"
+            "2,p1,\"[8, 8, 12]\",\"two\nlines\",nan,0,timeout\n");
+  WriteSeed(root, "csv_table", "quote_never_closed", "s,x\n\"a,b\",1\n\"c,2\n3,4\n");
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "bridge/wire/check.h"
 #include "sim/app/child_process.h"
+#include "sim/app/csv_table.h"
 #include "test/sim/app/scratch_files.h"
 #include "sim/app/scenario.h"
 #include "test/timeout_scale.h"
@@ -278,6 +279,37 @@ TEST(SweepMergeTest, RunsCsvAndSummaryFromTheRecords) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(record + ": malformed run record (no pass)"), std::string::npos) << e.what();
   }
+}
+
+TEST(SweepMergeTest, RunsCsvOfListValuedGridKeysReadsBackCellForCell) {
+  // GIVEN a grid whose values hold commas and quotes (runs.csv quotes those cells)
+  const std::string dir = Scratch() + "/merge_quoted";
+  const SweepPlan plan = SmallPlan(dir, 1,
+                                   "grid:\n"
+                                   "  fsw.control.lqr.q_pos_per_m2: [[4, 4, 6], [8, 8, 12]]\n"
+                                   "  description: ['a \"quoted\", described hover', '']\n");
+  const std::string out = dir + "/out";
+  ASSERT_EQ(plan.runs.size(), 4u);
+  std::vector<double> tracking;
+  for (size_t i = 0; i < plan.runs.size(); ++i) {
+    tracking.push_back(0.01 * static_cast<double>(i + 1));
+    FakeRun(plan, out, i, tracking.back(), true, 0);
+  }
+  // WHEN the records are merged and runs.csv is read back
+  ASSERT_TRUE(MergeSweep(out).complete);
+  const std::string csv = ReadBytes(out + "/runs.csv");
+  EXPECT_NE(csv.find(",\"[4, 4, 6]\",\"a \"\"quoted\"\", described hover\","), std::string::npos) << csv;
+  const CsvTable table = CsvTable::Read(out + "/runs.csv");
+  // THEN every cell is the value the grid gave, and the metrics stay numbers
+  ASSERT_EQ(table.rows(), 4u);
+  EXPECT_EQ(table.TextColumn("fsw.control.lqr.q_pos_per_m2"),
+            (std::vector<std::string>{"[4, 4, 6]", "[4, 4, 6]", "[8, 8, 12]", "[8, 8, 12]"}));
+  // (a point's value is its YAML text: the empty string is "", in runs.csv """""")
+  EXPECT_NE(csv.find(",\"\"\"\"\"\","), std::string::npos) << csv;
+  EXPECT_EQ(table.TextColumn("description"), (std::vector<std::string>{"a \"quoted\", described hover", "\"\"",
+                                                                       "a \"quoted\", described hover", "\"\""}));
+  EXPECT_EQ(table.Column("tracking.n.std"), tracking);  // written with round-trip digits
+  EXPECT_EQ(table.Column("pass"), (std::vector<double>{1, 1, 1, 1}));
 }
 
 // --- Real sweeps -------------------------------------------------------------------
