@@ -21,7 +21,7 @@ struct Record {
   bool ended = true;
 };
 
-// Reads the records of a CSV file one at a time, unquoting cells as the header
+// Reads the records of a CSV file one at a time, unquoting cells as csv_table.h
 // describes (RFC 4180, as runs.csv is written).
 class RecordReader {
  public:
