@@ -10,7 +10,7 @@ description: >
   failure: what follows is a tumble whose error statistics change with any small
   change anywhere, which would make a golden band meaningless. The bounds check
   that the flight ran to its end, came down, and that the thrust was cut.
-  (scenarios/faults/motor_failure_fly_on.yaml asks for more: flying on.)
+  (scenarios/faults/motor_failure_rolls_over.yaml bounds the tumble itself.)
 duration_s: 30
 seed: 9
 initial:

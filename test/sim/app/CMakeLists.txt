@@ -40,6 +40,10 @@ add_dependencies(app_suite_test hexsim hexfsw)
 # Flights through MoCap outages (scenarios/failsafe/): a completed plan or a landing.
 hexsim_gtest(app_failsafe_flight_test SOURCES failsafe_flight_test.cc LIBS hexsim_app LABELS flight)
 add_dependencies(app_failsafe_flight_test hexsim hexfsw)
+# A motor lost at hover (scenarios/faults/motor_failure_rolls_over.yaml): the vehicle
+# rolls over and the attitude-failure detector stops the motors.
+hexsim_gtest(app_motor_failure_flight_test SOURCES motor_failure_flight_test.cc LIBS hexsim_app LABELS flight)
+add_dependencies(app_motor_failure_flight_test hexsim hexfsw)
 
 # An 8 s hover with --realtime against the same hover in lockstep. It flies on the wall
 # clock, so it runs alone (a machine busy with other flights would disturb the flight);
