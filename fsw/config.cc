@@ -26,10 +26,11 @@ void CopyVehicleConstants(FswConfig* c) {
   c->control.vehicle.gravity_m_s2 = c->vehicle.g_m_s2;
 }
 
-// Checks that need more than one value; errors point at the first key named.
-void CheckConsistency(const FswConfig& c, const YamlReader& reader) {
+// Checks that need more than one value; errors point at the first key named (under
+// `prefix`, the path of the configuration's section in the file read).
+void CheckConsistency(const FswConfig& c, const YamlReader& reader, const std::string& prefix) {
   auto fail = [&](const std::string& key, const std::string& problem) {
-    throw reader.ErrorFor(key, problem);
+    throw reader.ErrorFor(prefix + key, problem);
   };
   if (c.vehicle.motor_min_unit >= c.vehicle.motor_max_unit) {
     fail("vehicle.motor_min_unit", "must be below vehicle.motor_max_unit");
@@ -80,6 +81,26 @@ void CheckConsistency(const FswConfig& c, const YamlReader& reader) {
   }
 }
 
+// Reads the configuration from `root`, or from its key `section` when not empty.
+FswConfig Read(const YAML::Node& root, const std::string& section, const std::string& name,
+               const std::map<std::string, std::string>& origins) {
+  FswConfig config;
+  const YamlReader reader = schema::ReadParams(root, name, origins, config, [&](YamlReader& v, FswConfig& c) {
+    if (section.empty()) {
+      VisitParams(v, c);
+    } else {
+      v.Section(section.c_str(), [&] { VisitParams(v, c); });
+    }
+  });
+  const std::string prefix = section.empty() ? "" : section + ".";
+  // Rotor drag per axis defaults to the one physical constant.
+  if (!reader.Given(prefix + "vehicle.lam1x")) config.vehicle.lam1x = config.vehicle.lambda_1;
+  if (!reader.Given(prefix + "vehicle.lam1y")) config.vehicle.lam1y = config.vehicle.lambda_1;
+  CopyVehicleConstants(&config);
+  CheckConsistency(config, reader, prefix);
+  return config;
+}
+
 FswConfig Parse(YAML::Node root, const std::string& name, const std::vector<std::string>& overrides) {
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   std::map<std::string, std::string> applied;
@@ -87,15 +108,7 @@ FswConfig Parse(YAML::Node root, const std::string& name, const std::vector<std:
     if (!root.IsMap()) break;  // the reader reports a non-map top level
     applied.insert(schema::ApplyOverride(root, text));
   }
-  FswConfig config;
-  const YamlReader reader = schema::ReadParams(
-      root, name, applied, config, [](YamlReader& v, FswConfig& c) { VisitParams(v, c); });
-  // Rotor drag per axis defaults to the one physical constant.
-  if (!reader.Given("vehicle.lam1x")) config.vehicle.lam1x = config.vehicle.lambda_1;
-  if (!reader.Given("vehicle.lam1y")) config.vehicle.lam1y = config.vehicle.lambda_1;
-  CopyVehicleConstants(&config);
-  CheckConsistency(config, reader);
-  return config;
+  return Read(root, "", name, applied);
 }
 
 }  // namespace
@@ -107,6 +120,11 @@ FswConfig ParseConfig(const std::string& yaml_text, const std::string& name,
 
 FswConfig LoadConfig(const std::string& path, const std::vector<std::string>& overrides) {
   return Parse(schema::LoadYamlFile(path), path, overrides);
+}
+
+FswConfig ReadConfigSection(const YAML::Node& root, const std::string& section, const std::string& name,
+                            const std::map<std::string, std::string>& origins) {
+  return Read(root, section, name, origins);
 }
 
 std::string DumpConfig(const FswConfig& config) {

@@ -20,6 +20,10 @@
 #include "fsw/estimation/estimator_params.h"
 #include "fsw/logging.h"
 
+namespace YAML {
+class Node;
+}  // namespace YAML
+
 namespace hexsim::fsw {
 
 /// Bad configuration input. what() is "FILE:LINE: key 'a.b.c': problem" (or names the
@@ -440,6 +444,16 @@ FswConfig LoadConfig(const std::string& path, const std::vector<std::string>& ov
 /// of a file name. Throws ConfigError like LoadConfig.
 FswConfig ParseConfig(const std::string& yaml_text, const std::string& name,
                       const std::vector<std::string>& overrides = {});
+
+/// Reads the configuration from `root`, a YAML mapping whose one key `section` holds it
+/// (a scenario's `fsw:` section merged into a base configuration), or that is the
+/// configuration itself when `section` is empty, with every check of LoadConfig.
+/// Messages name each key by its path in `root` ("fsw.estimator.R_cam_var")
+/// and say where its value came from by `origins`: the longest key path in it that is
+/// the key or one of its parents maps to the origin text (YamlReader's overrides), and a
+/// key no entry covers is located at `name` and its node's line. Throws ConfigError.
+FswConfig ReadConfigSection(const YAML::Node& root, const std::string& section, const std::string& name,
+                            const std::map<std::string, std::string>& origins);
 
 /// Writes the effective configuration, every value, as YAML that ParseConfig reads back
 /// to the same values.

@@ -462,13 +462,19 @@ InputError YamlReader::Error(const std::string& key, const std::string& problem)
 
 InputError YamlReader::ErrorAt(const YAML::Node& node, const std::string& path,
                                const std::string& problem) const {
-  // A value that came from an override is reported against the override.
+  // A value that came from an override is reported against the override: the most
+  // specific one, when one overrides a part of another's value.
+  const std::string* origin = nullptr;
+  size_t origin_length = 0;
   for (const auto& [override_path, text] : overrides_) {
-    if (path == override_path || path.rfind(override_path + ".", 0) == 0 ||
-        path.rfind(override_path + "[", 0) == 0) {
-      return InputError(text + ": key '" + path + "': " + problem);
+    if ((path == override_path || path.rfind(override_path + ".", 0) == 0 ||
+         path.rfind(override_path + "[", 0) == 0) &&
+        (origin == nullptr || override_path.size() > origin_length)) {
+      origin = &text;
+      origin_length = override_path.size();
     }
   }
+  if (origin != nullptr) return InputError(*origin + ": key '" + path + "': " + problem);
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
   return InputError(Located(file_, mark) + ": key '" + path + "': " + problem);
 }

@@ -64,7 +64,8 @@ class YamlReader {
   /// Reads from `root` (a mapping, or null/undefined for an empty file). `file` names
   /// the source in messages; `overrides` maps each overridden key path to where its
   /// value came from (ApplyOverride's "--set a.b=value", or any such origin text), so
-  /// that an error about it reads "ORIGIN: key 'a.b': problem".
+  /// that an error about it reads "ORIGIN: key 'a.b': problem" (an error about a.b.c
+  /// takes the origin of a.b.c when both are given).
   /// Throws InputError when `root` is neither a mapping nor empty.
   YamlReader(YAML::Node root, std::string file, std::map<std::string, std::string> overrides = {});
 

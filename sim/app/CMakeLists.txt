@@ -1,5 +1,6 @@
 # hexsim_app: scenario loading, the lockstep runner, metrics, child-process management
-# and the subcommands of the hexsim CLI.
+# and the subcommands of the hexsim CLI. It links hexfsw_app for hexfsw's configuration
+# reader, which checks a scenario's `fsw:` overrides when the scenario loads.
 add_library(hexsim_app STATIC
   csv_table.cc
   mcap_writer.cc
@@ -36,13 +37,13 @@ hexsim_folder_headers(app_headers)
 hexsim_headers(hexsim_app ${app_headers})
 target_link_libraries(hexsim_app PUBLIC
   hexsim_hexgs hexsim_render hexsim_flightctrl hexsim_groundstation hexsim_core hexsim_schema
-  hexsim_wire
+  hexsim_wire hexfsw_app
   yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen CLI11::CLI11 Threads::Threads
   PkgConfig::ZSTD)
 target_compile_definitions(hexsim_app PRIVATE HEXSIM_SOURCE_DIR="${HEXSIM_SOURCE_DIR}")
 
-# hexsim_tune: `hexsim tune`, the tuning studies. Apart from hexsim_app because it reads
-# hexfsw's configuration schema (hexfsw_app) to check the tuned keys.
+# hexsim_tune: `hexsim tune`, the tuning studies, which check the tuned keys against
+# hexfsw's configuration schema (hexfsw_app).
 add_library(hexsim_tune STATIC
   tune.cc
   tune_command.cc

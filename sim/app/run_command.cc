@@ -57,8 +57,11 @@ int RunRun(const RunOptions& options) {
   if (options.seed >= 0) set.push_back("seed=" + std::to_string(options.seed));
   const std::string room_model_path =
       options.model_path.empty() ? sim::DefaultRoomModelPath() : options.model_path;
+  const std::string fsw_config_path =
+      options.fsw_config_path.empty() ? DefaultFswConfigPath() : options.fsw_config_path;
   try {
-    scenario = LoadScenario(options.scenario_path, set, room_model_path);
+    // The scenario's fsw: overrides are checked over the config the run flies with.
+    scenario = LoadScenario(options.scenario_path, set, room_model_path, fsw_config_path);
   } catch (const InputError& e) {
     std::cerr << "hexsim run: " << e.what() << "\n";
     return kRunBadInput;
@@ -69,8 +72,7 @@ int RunRun(const RunOptions& options) {
   RunConfig config;
   config.out_dir = options.out_dir;
   config.fsw_path = options.fsw_path.empty() ? DefaultFswPath() : options.fsw_path;
-  config.fsw_config_path =
-      options.fsw_config_path.empty() ? DefaultFswConfigPath() : options.fsw_config_path;
+  config.fsw_config_path = fsw_config_path;
   config.room_model_path = room_model_path;
   config.realtime = options.realtime;
   config.answer_timeout_s = options.timeout_s;

@@ -582,8 +582,6 @@ void PlaceVehicle(const Scenario& scenario, sim::World* world) {
   }
 }
 
-std::string DefaultFswConfigPath() { return HEXSIM_SOURCE_DIR "/fsw/config/default.yaml"; }
-
 std::string SelfExecutablePath() {
   char self[4096];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
@@ -598,8 +596,7 @@ std::string DefaultFswPath() {
 
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path) {
-  YAML::Node config = schema::LoadYamlFile(base_config_path);
-  schema::MergeYaml(config, scenario.fsw);
+  const YAML::Node config = EffectiveFswConfig(scenario, base_config_path);
   std::ofstream out(out_path);
   out << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
       << base_config_path << " with the scenario's fsw overrides.\n"

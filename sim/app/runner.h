@@ -84,8 +84,8 @@ struct RunOutcome {
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);
 
 /// Writes `scenario`'s flight-software overrides merged into the base config at
-/// `base_config_path` to `out_path`. Throws InputError naming the base file when it is
-/// unreadable.
+/// `base_config_path` to `out_path` (EffectiveFswConfig, sim/app/scenario.h). Throws
+/// InputError as EffectiveFswConfig does, or naming `out_path` when it cannot be written.
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path);
 
@@ -93,8 +93,6 @@ void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_c
 /// air at hover speed (scenario.initial, NED, converted to MuJoCo's world).
 void PlaceVehicle(const Scenario& scenario, sim::World* world);
 
-/// Source-tree default of the flight-software config, used when none is given.
-std::string DefaultFswConfigPath();
 /// The running executable's path (/proc/self/exe).
 std::string SelfExecutablePath();
 /// hexfsw next to the running hexsim executable.

@@ -1,9 +1,12 @@
 #include "sim/app/scenario.h"
 
 #include <cmath>
+#include <filesystem>
+#include <mutex>
 
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/constants.h"
+#include "fsw/config.h"
 #include "sim/frames.h"
 #include "sim/model_params.h"
 
@@ -243,9 +246,138 @@ std::string DrawnKeyPath(const std::string& key) {
   return path;
 }
 
+// "FILE:LINE:COLUMN" of `mark` (just FILE for a node that was not read from it).
+std::string Located(const std::string& file, const YAML::Mark& mark) {
+  if (mark.line < 0) return file;
+  return file + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+// The value of `key` in mapping `map`, undefined when absent (never adds the key).
+YAML::Node ChildNode(const YAML::Node& map, const std::string& key) {
+  if (map.IsMap()) {
+    for (const auto& kv : map) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == key) return kv.second;
+    }
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+// Where the value `node` at key path `path` and everything in it came from, into
+// `origins`: the override or dispersion that gave it (`applied`), else its place in
+// `file`, at its key `key_mark` (a list element at itself); a mapping that an override
+// made on its way is that override's.
+void RecordFswOrigins(const YAML::Node& node, const YAML::Mark& key_mark, const std::string& path,
+                      const std::string& file, const std::map<std::string, std::string>& applied,
+                      std::map<std::string, std::string>* origins) {
+  const auto given = applied.find(path);
+  if (given != applied.end()) {
+    origins->emplace(path, given->second);
+    return;
+  }
+  const YAML::Mark& mark = key_mark;
+  if (mark.line < 0) {
+    // Not read from the file: a mapping an override created on its way to its key.
+    for (const auto& [key, origin] : applied) {
+      if (key.rfind(path + ".", 0) == 0) {
+        origins->emplace(path, origin);
+        break;
+      }
+    }
+  }
+  origins->emplace(path, Located(file, mark));
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar()) {
+        RecordFswOrigins(kv.second, kv.first.Mark(), path + "." + kv.first.Scalar(), file, applied, origins);
+      }
+    }
+  } else if (node.IsSequence()) {
+    // The reader names an element of a list of mappings "a.0", a number of a row "a[0]".
+    for (size_t i = 0; i < node.size(); ++i) {
+      const std::string element = path + "." + std::to_string(i);
+      RecordFswOrigins(node[i], node[i].Mark(), element, file, applied, origins);
+      origins->emplace(path + "[" + std::to_string(i) + "]", origins->at(element));
+    }
+  }
+}
+
+// The same for the base config's values the scenario's `fsw` tree `over` leaves in
+// place (`over` undefined below a key it does not give): what `over` replaces is not
+// in the merged config, and what it gives has its own origin.
+void RecordBaseOrigins(const YAML::Node& base, const YAML::Mark& key_mark, const YAML::Node& over,
+                       const std::string& path, const std::string& file,
+                       std::map<std::string, std::string>* origins) {
+  if (over.IsDefined() && !(over.IsMap() && base.IsMap())) return;
+  if (!over.IsDefined()) origins->emplace(path, Located(file, key_mark));
+  if (base.IsMap()) {
+    for (const auto& kv : base) {
+      if (!kv.first.IsScalar()) continue;
+      const YAML::Node child = over.IsDefined() ? ChildNode(over, kv.first.Scalar())
+                                                : YAML::Node(YAML::NodeType::Undefined);
+      RecordBaseOrigins(kv.second, kv.first.Mark(), child, path + "." + kv.first.Scalar(), file, origins);
+    }
+  } else if (base.IsSequence()) {
+    for (size_t i = 0; i < base.size(); ++i) {
+      origins->emplace(path + "[" + std::to_string(i) + "]", Located(file, base[i].Mark()));
+      RecordBaseOrigins(base[i], base[i].Mark(), YAML::Node(YAML::NodeType::Undefined),
+                        path + "." + std::to_string(i), file, origins);
+    }
+  }
+}
+
+// A base config file as parsed and checked, and the file's time and size then.
+struct BaseConfig {
+  YAML::Node tree;
+  std::filesystem::file_time_type write_time;
+  uintmax_t size = 0;
+};
+
+// Each base config file is parsed once per process while it is unchanged (a sweep plan
+// or a Python session loads many scenarios over the same one; yaml-cpp takes most of a
+// scenario load to parse it). The trees are only read, under the lock.
+std::mutex g_base_configs_mutex;
+std::map<std::string, BaseConfig> g_base_configs;
+
+// The base config at `path`, parsed and checked by hexfsw's reader alone (its own
+// problems read as hexfsw reports them). The caller holds g_base_configs_mutex.
+const YAML::Node& CheckedBaseConfig(const std::string& path) {
+  std::error_code time_error, size_error;
+  const auto write_time = std::filesystem::last_write_time(path, time_error);
+  const uintmax_t size = std::filesystem::file_size(path, size_error);
+  const auto cached = g_base_configs.find(path);
+  if (cached != g_base_configs.end() && !time_error && !size_error && cached->second.write_time == write_time &&
+      cached->second.size == size) {
+    return cached->second.tree;
+  }
+  const YAML::Node tree = schema::LoadYamlFile(path);
+  fsw::ReadConfigSection(tree, "", path, {});
+  BaseConfig& entry = g_base_configs[path];
+  entry = BaseConfig{tree, write_time, size};
+  return entry.tree;
+}
+
+// The origins of the scenario's `fsw` keys in the file's tree `root` (where the reader
+// took s.fsw from, with the overrides and drawn values `applied` in place).
+std::map<std::string, std::string> FswOrigins(const YAML::Node& root, const std::string& path,
+                                              const std::map<std::string, std::string>& applied) {
+  std::map<std::string, std::string> origins;
+  if (root.IsMap()) {
+    for (const auto& kv : root) {
+      if (kv.first.IsScalar() && kv.first.Scalar() == "fsw") {
+        RecordFswOrigins(kv.second, kv.first.Mark(), "fsw", path, applied, &origins);
+      }
+    }
+  }
+  // An override the tree walk did not reach still names itself.
+  for (const auto& [key, origin] : applied) {
+    if (key == "fsw" || key.rfind("fsw.", 0) == 0) origins.emplace(key, origin);
+  }
+  return origins;
+}
+
 // LoadScenario and LoadScenarioText from the file's YAML tree.
-Scenario LoadScenarioTree(YAML::Node root, const std::string& path,
-                          const std::vector<std::string>& set_overrides, const std::string& room_model_path) {
+Scenario LoadScenarioTree(YAML::Node root, const std::string& path, const std::vector<std::string>& set_overrides,
+                          const std::string& room_model_path, const std::string& fsw_config_path) {
   if (root.IsNull()) throw InputError(path + ": scenario file is empty");
   std::map<std::string, std::string> applied;
   for (const std::string& assignment : set_overrides) {
@@ -268,7 +400,17 @@ Scenario LoadScenarioTree(YAML::Node root, const std::string& path,
     DeriveSeeds(&s);
     return s;
   };
-  if (dispersions.empty()) return read(root);
+  // The flight software's overrides, located in the file's tree (a copy has no lines),
+  // are checked now as hexfsw will read them.
+  auto check_fsw = [&](Scenario* s) {
+    s->fsw_origins = FswOrigins(root, path, applied);
+    if (s->fsw.IsMap() && s->fsw.size() > 0) EffectiveFswConfig(*s, fsw_config_path);
+  };
+  if (dispersions.empty()) {
+    Scenario s = read(root);
+    check_fsw(&s);
+    return s;
+  }
   const Scenario nominal_scenario = read(YAML::Clone(root));
   const std::vector<DrawnValue> drawn = DrawDispersions(
       dispersions, nominal_scenario.seed, NominalTree(nominal_scenario, dispersions, room_model_path), &root);
@@ -287,19 +429,51 @@ Scenario LoadScenarioTree(YAML::Node root, const std::string& path,
   }
   Scenario s = read(root);
   s.dispersed = drawn;
+  check_fsw(&s);
   return s;
 }
 
 }  // namespace
 
+std::string DefaultFswConfigPath() { return HEXSIM_SOURCE_DIR "/fsw/config/default.yaml"; }
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides,
-                      const std::string& room_model_path) {
-  return LoadScenarioTree(schema::LoadYamlFile(path), path, set_overrides, room_model_path);
+                      const std::string& room_model_path, const std::string& fsw_config_path) {
+  return LoadScenarioTree(schema::LoadYamlFile(path), path, set_overrides, room_model_path, fsw_config_path);
 }
 
 Scenario LoadScenarioText(const std::string& text, const std::string& name,
-                          const std::vector<std::string>& set_overrides, const std::string& room_model_path) {
-  return LoadScenarioTree(schema::ParseYamlText(text, name), name, set_overrides, room_model_path);
+                          const std::vector<std::string>& set_overrides, const std::string& room_model_path,
+                          const std::string& fsw_config_path) {
+  return LoadScenarioTree(schema::ParseYamlText(text, name), name, set_overrides, room_model_path,
+                          fsw_config_path);
+}
+
+YAML::Node EffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path) {
+  // Every value of the merged config has an origin: the scenario's, else the base's.
+  std::map<std::string, std::string> origins = scenario.fsw_origins;
+  YAML::Node merged;
+  {
+    const std::lock_guard<std::mutex> lock(g_base_configs_mutex);
+    const YAML::Node& base = CheckedBaseConfig(base_config_path);
+    if (base.IsMap()) {
+      const YAML::Node over = scenario.fsw.IsMap() ? scenario.fsw : YAML::Node(YAML::NodeType::Undefined);
+      for (const auto& kv : base) {
+        if (!kv.first.IsScalar()) continue;
+        const YAML::Node child = over.IsDefined() ? ChildNode(over, kv.first.Scalar())
+                                                  : YAML::Node(YAML::NodeType::Undefined);
+        RecordBaseOrigins(kv.second, kv.first.Mark(), child, "fsw." + kv.first.Scalar(), base_config_path,
+                          &origins);
+      }
+    }
+    merged = YAML::Clone(base);
+  }
+  schema::MergeYaml(merged, scenario.fsw);
+  // hexfsw's reader, on the merged config under the key the scenario gives it.
+  YAML::Node root(YAML::NodeType::Map);
+  root["fsw"] = merged;
+  fsw::ReadConfigSection(root, "fsw", scenario.file, origins);
+  return merged;
 }
 
 std::string DumpScenario(const Scenario& scenario) {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,10 @@ struct Scenario {
   double mocap_rate_hz = 200.0;                 ///< Cortex stage rate (also truth.csv)
   groundstation::GroundStationEmulatorParams ground_station;
   YAML::Node fsw;                               ///< overrides merged into the hexfsw config
+  /// Where each key path of `fsw` ("fsw.estimator.R_cam_var", its maps and list elements
+  /// included) came from, for messages: "FILE:LINE:COLUMN" in the scenario file, or the
+  /// `--set` argument or the dispersion that gave its value.
+  std::map<std::string, std::string> fsw_origins;
   std::vector<FaultSpec> faults;
   std::vector<ExpectBound> expect;
   MetricsOptions metrics;
@@ -122,21 +127,39 @@ inline bool IsScenarioCompanionFile(const std::string& path) {
   return false;
 }
 
+/// Source-tree default of the flight-software config, used when none is given.
+std::string DefaultFswConfigPath();
+
 /// Reads and validates a scenario file. `set_overrides` are "key.path=value" strings
 /// applied to the YAML tree before validation (`hexsim run --set`). Its `dispersions:`
 /// (sim/app/dispersion.h) are then drawn for its seed and put in place, scaling the
 /// vehicle model `room_model_path`'s values where the scenario leaves a `vehicle:` or
-/// `battery:` key to it. Throws InputError naming the file, line and key (or the override,
-/// or the dispersion that drew it) for any unknown key, wrong type or bad value, and
-/// sim::ModelError when the model a dispersion needs cannot be read.
+/// `battery:` key to it. Its `fsw:` overrides are checked by hexfsw's own reader, merged
+/// into the hexfsw config at `fsw_config_path` (EffectiveFswConfig). Throws InputError
+/// naming the file, line and key (or the override, or the dispersion that drew it) for
+/// any unknown key, wrong type or bad value, and sim::ModelError when the model a
+/// dispersion needs cannot be read.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& set_overrides = {},
-                      const std::string& room_model_path = sim::DefaultRoomModelPath());
+                      const std::string& room_model_path = sim::DefaultRoomModelPath(),
+                      const std::string& fsw_config_path = DefaultFswConfigPath());
 
 /// LoadScenario for a scenario given as YAML `text`; `name` stands for the file in
 /// messages.
 Scenario LoadScenarioText(const std::string& text, const std::string& name,
                           const std::vector<std::string>& set_overrides = {},
-                          const std::string& room_model_path = sim::DefaultRoomModelPath());
+                          const std::string& room_model_path = sim::DefaultRoomModelPath(),
+                          const std::string& fsw_config_path = DefaultFswConfigPath());
+
+/// The hexfsw configuration `scenario` flies: the config file at `base_config_path` with
+/// the scenario's `fsw:` overrides merged in (mappings key by key, anything else
+/// replaced), as the YAML tree hexfsw is given, after hexfsw's own reader
+/// (fsw::ReadConfigSection) has checked it. Throws InputError for an unknown key, wrong
+/// type, value out of range or values that do not go together: a problem of the base
+/// file alone as hexfsw reports it ("BASE:LINE: key 'estimator.x': ..."), any other
+/// naming the key as the scenario writes it ("fsw.estimator.x") and where its value came
+/// from (scenario.fsw_origins: "FILE:LINE:COLUMN", the `--set` argument or the
+/// dispersion; "BASE:LINE:COLUMN" for a base value that does not go with the scenario's).
+YAML::Node EffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path);
 
 /// Writes the effective scenario, every value (defaults included, non-finite "never"
 /// times left out, dispersed values as drawn and listed in a leading comment, no

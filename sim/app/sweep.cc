@@ -397,7 +397,17 @@ SweepPlan PlanSweep(const SweepSpec& spec) {
         text = CaseText(spec, spec.scenarios[s], point);
         LoadScenarioText(text, file, {"seed=" + std::to_string(spec.first_seed)});
       } catch (const std::exception& e) {
-        throw InputError(spec.file + ": scenario " + spec.scenarios[s] + " at point " + point.name + ": " + e.what());
+        // The case text is written anew: an error the scenario file itself has with the
+        // point's values is told of that file, at its line.
+        std::string problem = e.what();
+        std::vector<std::string> set = {"seed=" + std::to_string(spec.first_seed)};
+        for (const auto& [key, value] : point.set) set.push_back(key + "=" + value);
+        try {
+          LoadScenario(spec.scenarios[s], set);
+        } catch (const std::exception& own) {
+          problem = own.what();
+        }
+        throw InputError(spec.file + ": scenario " + spec.scenarios[s] + " at point " + point.name + ": " + problem);
       }
       plan.case_files.push_back(file);
       plan.case_texts.push_back(text);

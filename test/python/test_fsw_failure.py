@@ -74,15 +74,13 @@ def test_a_killed_hexfsw_raises_flight_software_error(tmp_path, short_hover_path
     assert len(hexsim.load_run(run_dir).truth) >= 400
 
 
-def test_hexfsw_rejecting_its_config_raises_with_its_exit_code_and_message(tmp_path, short_hover_path):
-    # The fsw: block is checked by hexfsw itself: it exits 2 at start-up, naming the key.
-    scenario = hexsim.Scenario.load(short_hover_path).set("fsw.control.lqr.q_pos_per_m3", [1, 1, 1])
-    with pytest.raises(hexsim.FlightSoftwareError) as error:
-        hexsim.run(scenario, tmp_path / "bad_config")
-    assert error.value.exit_code == 2
-    assert error.value.signal is None
-    assert "q_pos_per_m3" in error.value.stderr_tail
-    assert "hexfsw exited during start-up (exit code 2)" in str(error.value)
+def test_a_bad_fsw_override_is_refused_when_set_naming_the_override_and_the_key(tmp_path, short_hover_path):
+    # The fsw: block is checked by hexfsw's own reader when the scenario loads: no flight
+    # starts, and the error names the override and the key as the scenario writes it.
+    with pytest.raises(hexsim.ScenarioError) as error:
+        hexsim.Scenario.load(short_hover_path).set("fsw.control.lqr.q_pos_per_m3", [1, 1, 1])
+    assert "--set fsw.control.lqr.q_pos_per_m3=" in str(error.value)
+    assert "key 'fsw.control.lqr.q_pos_per_m3': unknown key" in str(error.value)
 
 
 def test_sigint_ends_the_run_with_keyboard_interrupt_and_gives_pythons_handler_back(tmp_path, short_hover_path):

@@ -491,19 +491,54 @@ TEST(RunnerTest, SetOverrideTypeErrorIsExitCode2NamingTheKey) {
   EXPECT_NE(run.err().find("gust_std_m_s"), std::string::npos) << run.err();
 }
 
-TEST(RunnerTest, BadFswOverrideIsReportedWithHexfswsMessage) {
-  // The fsw: block is checked by hexfsw itself; hexsim reports its start-up exit with
-  // the stderr tail, which names the key.
+TEST(RunnerTest, BadFswOverrideIsExitCode2NamingTheScenarioLineBeforeHexfswStarts) {
+  // GIVEN a scenario whose fsw: block (line 9) has a key hexfsw does not know
   std::string text = kFlight;
   text.replace(text.find("fsw:\n"), 5, "fsw:\n  control: {lqr: {q_pos_per_m3: [1, 1, 1]}}\n");
   const std::string scenario = WriteFile("fsw_error.yaml", text);
   const std::string dir = Scratch() + "/fsw_error";
   HexsimRun run = RunHexsim("fsw_error", {"run", scenario, "--out", dir, "--quiet"});
-  EXPECT_EQ(run.code(), kRunFswFailed);
+  // THEN hexsim run refuses it as bad input, naming the scenario's line, column and key
+  // path, and no flight starts
+  EXPECT_EQ(run.code(), kRunBadInput);
   const std::string err = run.err();
-  EXPECT_NE(err.find("hexfsw exited during start-up (exit code 2)"), std::string::npos) << err;
-  EXPECT_NE(err.find("q_pos_per_m3"), std::string::npos) << err;
+  EXPECT_NE(err.find("hexsim run: " + scenario + ":9:19: key 'fsw.control.lqr.q_pos_per_m3': unknown key"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("fsw_config.yaml"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/truth.csv"));
   EXPECT_TRUE(ProcessesMentioning(dir).empty());
+}
+
+TEST(RunnerTest, BadFswSetArgumentIsExitCode2NamingTheArgument) {
+  const std::string scenario = WriteFile("fsw_set_error.yaml", kFlight);
+  const std::string dir = Scratch() + "/fsw_set_error";
+  HexsimRun run = RunHexsim("fsw_set_error", {"run", scenario, "--out", dir, "--quiet", "--set",
+                                              "fsw.control.lqr.q_pos_per_m2=[-1, 1, 1]"});
+  EXPECT_EQ(run.code(), kRunBadInput);
+  EXPECT_NE(run.err().find("hexsim run: --set fsw.control.lqr.q_pos_per_m2=[-1, 1, 1]: key "
+                           "'fsw.control.lqr.q_pos_per_m2[0]': value -1.0 is outside [0.0, "),
+            std::string::npos)
+      << run.err();
+  EXPECT_FALSE(fs::exists(dir + "/truth.csv"));
+}
+
+TEST(RunnerTest, AnOverrideThatDoesNotGoWithTheFswConfigGivenIsRefusedAgainstThatConfig) {
+  // GIVEN a scenario landing after 2 s without the camera, fine over the shipped
+  // config (hold 1 s), and a base config that holds 2.5 s
+  std::string text = kFlight;
+  text.replace(text.find("fsw:\n"), 5, "fsw:\n  failsafe: {camera_lost_land_s: 2.0}\n");
+  const std::string scenario = WriteFile("fsw_pair.yaml", text);
+  const std::string base = WriteFile("fsw_pair_base.yaml", "failsafe:\n  camera_lost_hold_s: 2.5\n");
+  const std::string dir = Scratch() + "/fsw_pair";
+  HexsimRun run = RunHexsim("fsw_pair", {"run", scenario, "--out", dir, "--quiet", "--fsw-config", base});
+  // THEN the run is refused against the config it would fly with
+  EXPECT_EQ(run.code(), kRunBadInput);
+  EXPECT_NE(run.err().find(base + ":2:3: key 'fsw.failsafe.camera_lost_hold_s': must not exceed "
+                                  "failsafe.camera_lost_land_s"),
+            std::string::npos)
+      << run.err();
+  EXPECT_FALSE(fs::exists(dir + "/truth.csv"));
 }
 
 // --- Failsafe outcomes of the regression flights -----------------------------

@@ -354,5 +354,112 @@ TEST(ScenarioTest, NonScalarKeyAnywhereNamesFileLineAndKey) {
       << fsw;
 }
 
+// --- The fsw: overrides, checked by hexfsw's reader when the scenario loads ---------
+
+// The message LoadScenario throws for the scenario file `path` with `set` overrides.
+std::string LoadErrorAt(const std::string& path, const std::vector<std::string>& set = {}) {
+  try {
+    LoadScenario(path, set);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioFswTest, WrongLengthNamesScenarioLineColumnKeyAndExpectedLength) {
+  // GIVEN an estimator override with 2 camera variances where hexfsw takes 4
+  const std::string path = WriteScenario("fsw_length",
+                                         "name: x\n"
+                                         "duration_s: 5\n"
+                                         "fsw:\n"
+                                         "  estimator:\n"
+                                         "    R_cam_var: [1, 2]\n");
+  // THEN the scenario load refuses it at the key, as the scenario writes the key
+  EXPECT_EQ(LoadErrorAt(path),
+            path + ":5:5: key 'fsw.estimator.R_cam_var': expected a list of 4 numbers, got a list of 2");
+}
+
+TEST(ScenarioFswTest, OutOfRangeNamesTheElementAndTheRange) {
+  const std::string path = WriteScenario("fsw_range",
+                                         "name: x\n"
+                                         "duration_s: 5\n"
+                                         "fsw: {control: {lqr: {q_pos_per_m2: [-1, 1, 1]}}}\n");
+  const std::string e = LoadErrorAt(path);
+  EXPECT_EQ(e.rfind(path + ":3:38: key 'fsw.control.lqr.q_pos_per_m2[0]': value -1.0 is outside [0.0, ", 0), 0u)
+      << e;
+}
+
+TEST(ScenarioFswTest, UnknownSectionNamesItsKey) {
+  const std::string path = WriteScenario("fsw_unknown", "name: x\nduration_s: 5\nfsw: {estimatr: {}}\n");
+  EXPECT_EQ(LoadErrorAt(path), path + ":3:7: key 'fsw.estimatr': unknown key");
+  // ... and an unknown key deep in a known section, block style.
+  const std::string deep = WriteScenario("fsw_unknown_deep",
+                                         "name: x\nduration_s: 5\nfsw:\n  camera:\n    rate_hz: 5\n    mod: push\n");
+  EXPECT_EQ(LoadErrorAt(deep), deep + ":6:5: key 'fsw.camera.mod': unknown key");
+}
+
+TEST(ScenarioFswTest, BadValueFromASetArgumentNamesTheArgument) {
+  const std::string path = WriteScenario("fsw_set", "name: x\nduration_s: 5\nfsw: {camera: {rate_hz: 5}}\n");
+  EXPECT_EQ(LoadErrorAt(path, {"fsw.estimator.R_cam_var=[1, 2]"}),
+            "--set fsw.estimator.R_cam_var=[1, 2]: key 'fsw.estimator.R_cam_var': expected a list of 4 numbers, "
+            "got a list of 2");
+  EXPECT_EQ(LoadErrorAt(path, {"fsw.estimatr.x=1"}), "--set fsw.estimatr.x=1: key 'fsw.estimatr': unknown key");
+  // A --set that replaces one value of the file's section leaves the others located.
+  EXPECT_EQ(LoadErrorAt(path, {"fsw.camera.mode=sideways"}),
+            "--set fsw.camera.mode=sideways: key 'fsw.camera.mode': expected one of {push, trigger}, got 'sideways'");
+}
+
+TEST(ScenarioFswTest, ValuesThatDoNotGoTogetherNameTheKeyHexfswNames) {
+  // GIVEN the camera-lost landing set earlier than the base config's hold
+  const std::string path = WriteScenario("fsw_pair",
+                                         "name: x\nduration_s: 5\nfsw:\n  failsafe:\n"
+                                         "    camera_lost_hold_s: 2.0\n    camera_lost_land_s: 1.5\n");
+  // THEN hexfsw's check across keys is reported at the key it names
+  EXPECT_EQ(LoadErrorAt(path), path + ":5:5: key 'fsw.failsafe.camera_lost_hold_s': must not exceed "
+                                      "failsafe.camera_lost_land_s");
+}
+
+TEST(ScenarioFswTest, GoodOverridesLoadAndTheEffectiveConfigHoldsThem) {
+  const std::string path =
+      WriteScenario("fsw_good", "name: x\nduration_s: 5\nfsw: {estimator: {R_cam_var: [1e-4, 1e-4, 2e-4, 3e-4]}}\n");
+  const Scenario s = LoadScenario(path);
+  const YAML::Node config = EffectiveFswConfig(s, DefaultFswConfigPath());
+  EXPECT_DOUBLE_EQ(config["estimator"]["R_cam_var"][3].as<double>(), 3e-4);
+  // The base's other values stay: its mass and the estimator's other keys.
+  const YAML::Node base = YAML::LoadFile(DefaultFswConfigPath());
+  EXPECT_EQ(config["vehicle"]["mass_kg"].as<double>(), base["vehicle"]["mass_kg"].as<double>());
+  EXPECT_EQ(config["estimator"].size(), base["estimator"].size());
+}
+
+TEST(ScenarioFswTest, TheBaseConfigsOwnProblemIsReportedAsHexfswReportsIt) {
+  // GIVEN a base config with a mass out of range and a scenario that overrides the camera
+  const std::string base = WriteScenario("fsw_base", "vehicle:\n  mass_kg: 500\n");
+  const std::string path = WriteScenario("fsw_over_base", "name: x\nduration_s: 5\nfsw: {camera: {rate_hz: 5}}\n");
+  const Scenario s = LoadScenario(path);
+  try {
+    EffectiveFswConfig(s, base);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), base + ":2: key 'vehicle.mass_kg': value 500.0 is outside [0.1, 50.0]");
+  }
+  // WHEN the scenario loads over that base THEN the same message refuses it
+  EXPECT_THROW(LoadScenario(path, {}, sim::DefaultRoomModelPath(), base), InputError);
+}
+
+TEST(ScenarioFswTest, ABaseValueThatDoesNotGoWithTheScenariosIsLocatedInTheBase) {
+  // GIVEN a base whose camera-lost hold is 1 s and a scenario landing after 0.5 s
+  const std::string base = WriteScenario("fsw_hold_base", "failsafe:\n  camera_lost_hold_s: 1.0\n");
+  const std::string path =
+      WriteScenario("fsw_land", "name: x\nduration_s: 5\nfsw: {failsafe: {camera_lost_land_s: 0.5}}\n");
+  // THEN the load over that base names the hold where the base gives it
+  try {
+    LoadScenario(path, {}, sim::DefaultRoomModelPath(), base);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              base + ":2:3: key 'fsw.failsafe.camera_lost_hold_s': must not exceed failsafe.camera_lost_land_s");
+  }
+}
+
 }  // namespace
 }  // namespace hexsim::app

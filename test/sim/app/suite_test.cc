@@ -415,6 +415,28 @@ TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder
   EXPECT_FALSE(fs::exists(runs + "/0_good/left_by_hand.txt"));
 }
 
+TEST(SuiteRunTest, EachScenarioWithABadFswOverrideFailsNamingItsLineAndKey) {
+  // GIVEN two scenarios whose fsw: sections (line 7) hexfsw would refuse
+  const std::string dir = Scratch() + "/bad_fsw";
+  auto with_fsw = [](const std::string& name, const std::string& line) {
+    std::string text = TinyScenario(name, "  estimation.n.std: {max: 0.5}\n");
+    return text.replace(text.find("fsw:\n"), 5, "fsw:\n" + line);
+  };
+  const std::string length =
+      WriteFile(dir + "/length.yaml", with_fsw("length", "  estimator: {R_cam_var: [1, 2]}\n"));
+  const std::string unknown = WriteFile(dir + "/unknown.yaml", with_fsw("unknown", "  estimatr: {}\n"));
+  // WHEN the suite runs them
+  const SuiteRun run = RunHexsimTest("bad_fsw", {dir, "--jobs", "2", "--out", Scratch() + "/bad_fsw_runs"});
+  // THEN each fails with the scenario file's line, column and key path, and none flew
+  EXPECT_EQ(run.code, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("0 passed, 2 failed"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find(length + ":7:15: key 'fsw.estimator.R_cam_var': expected a list of 4 numbers, got a list of 2"),
+            std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find(unknown + ":7:3: key 'fsw.estimatr': unknown key"), std::string::npos) << run.out;
+  EXPECT_FALSE(fs::exists(Scratch() + "/bad_fsw_runs/0_length/truth.csv"));
+}
+
 TEST(SuiteRunTest, UpdateGoldenWritesPassingScenariosOnlyAndAMovedMetricFails) {
   const std::string dir = Scratch() + "/golden";
   const std::string good = WriteFile(dir + "/good.yaml", TinyScenario("good", "  estimation.n.std: {max: 0.5}\n"));

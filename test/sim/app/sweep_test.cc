@@ -177,6 +177,35 @@ points:
   EXPECT_EQ(flown.fsw["control"]["lqr"]["q_pos_per_m2"].size(), 3u);
 }
 
+// The message of the InputError that planning the sweep file `path` throws ("" when none).
+std::string PlanError(const std::string& path) {
+  try {
+    PlanSweep(ReadSweep(path));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SweepPlanTest, ABadFswOverrideIsRefusedWhenPlannedNamingWhereItIsWritten) {
+  // GIVEN a point that gives the estimator 2 camera variances where hexfsw takes 4
+  const std::string dir = Scratch() + "/bad_fsw";
+  const std::string point = PlanError(SweepFile(dir, "runs: 2\npoints:\n  short: {fsw.estimator.R_cam_var: [1, 2]}\n"));
+  // THEN the plan is refused, naming the scenario, the point and the value it sets
+  EXPECT_NE(point.find("s.sweep.yaml: scenario "), std::string::npos) << point;
+  EXPECT_NE(point.find(" at point short: --set fsw.estimator.R_cam_var=[1, 2]: key 'fsw.estimator.R_cam_var': "
+                       "expected a list of 4 numbers, got a list of 2"),
+            std::string::npos)
+      << point;
+  // GIVEN a scenario whose own fsw: section has a key hexfsw does not know (line 11)
+  std::string text = kHover;
+  text.replace(text.find("metrics:"), 0, "  estimatr: {}\n");
+  WriteFile(dir + "/typo.yaml", text);
+  const std::string file = PlanError(WriteFile(dir + "/t.sweep.yaml", "name: t\nscenarios: [typo.yaml]\nruns: 2\n"));
+  // THEN its file, line, column and key path are named
+  EXPECT_NE(file.find("typo.yaml:11:3: key 'fsw.estimatr': unknown key"), std::string::npos) << file;
+}
+
 TEST(SweepPlanTest, ADirectoryOfAnotherSweepIsRefused) {
   const std::string dir = Scratch() + "/other";
   WritePlan(PlanSweep(ReadSweep(SweepFile(dir, "runs: 2\n"))), dir + "/out");
