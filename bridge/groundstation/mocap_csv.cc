@@ -8,7 +8,7 @@ namespace hexsim::groundstation {
 
 const char* MocapCsvWriter::Header() { return "t_s,seq,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad"; }
 
-MocapCsvWriter::MocapCsvWriter(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
+MocapCsvWriter::MocapCsvWriter(const std::string& path) : out_(std::fopen(path.c_str(), "we")) {
   if (out_ == nullptr) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
   std::fprintf(out_, "%s\n", Header());
 }

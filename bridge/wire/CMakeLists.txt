@@ -22,8 +22,6 @@ target_sources(hexsim_wire PRIVATE
   pty.cc
   pty_answerer.cc
 )
-# openpty() lives in libutil.
-target_link_libraries(hexsim_wire PUBLIC util)
 
 # Ground Station packets and the socket transports.
 target_sources(hexsim_wire PRIVATE

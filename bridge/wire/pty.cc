@@ -1,7 +1,7 @@
 #include "bridge/wire/pty.h"
 
 #include <fcntl.h>
-#include <pty.h>
+#include <stdlib.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -21,39 +21,45 @@ void CloseFd(int* fd) {
   }
 }
 
-// Sets FD_CLOEXEC so child processes (e.g. the flight software) never inherit our
-// ends: otherwise closing the master here would not hang up the slave.
-bool SetCloexec(int fd) {
-  const int flags = ::fcntl(fd, F_GETFD);
-  return flags >= 0 && ::fcntl(fd, F_SETFD, flags | FD_CLOEXEC) == 0;
-}
-
-bool SetNonBlocking(int fd) {
-  const int flags = ::fcntl(fd, F_GETFL);
-  return flags >= 0 && ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) == 0;
-}
-
 }  // namespace
 
-// Create: openpty with raw slave termios, then make both our fds close-on-exec and
-// the master non-blocking.
+// Create: both ends are opened close-on-exec from the start (openpty() sets no such
+// flag, and a child process forked by another thread between the open and a later
+// fcntl() would inherit the fd and keep the line alive after we close it), the master
+// non-blocking, the slave in raw mode.
 PtyPair::PtyPair(const PtyParams& params) {
-  termios tio{};
-  ::cfmakeraw(&tio);
-  tio.c_cflag |= CREAD | CLOCAL;
-  ::cfsetispeed(&tio, B57600);
-  ::cfsetospeed(&tio, B57600);
-  char name[PATH_MAX] = {};
-  if (::openpty(&master_fd_, &slave_fd_, name, params.raw ? &tio : nullptr, nullptr) != 0) {
-    throw std::runtime_error(std::string("cannot create a pty pair (openpty): ") +
+  master_fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (master_fd_ < 0) {
+    throw std::runtime_error(std::string("cannot create a pty pair (posix_openpt): ") +
                              std::strerror(errno));
   }
-  slave_path_ = name;
-  if (!SetCloexec(master_fd_) || !SetCloexec(slave_fd_) || !SetNonBlocking(master_fd_)) {
+  char name[PATH_MAX] = {};
+  if (::grantpt(master_fd_) != 0 || ::unlockpt(master_fd_) != 0 ||
+      ::ptsname_r(master_fd_, name, sizeof(name)) != 0) {
     const int e = errno;
     CloseFd(&master_fd_);
-    CloseFd(&slave_fd_);
-    throw std::runtime_error("cannot configure pty '" + slave_path_ + "': " + std::strerror(e));
+    throw std::runtime_error(std::string("cannot create a pty pair (unlocking the slave): ") +
+                             std::strerror(e));
+  }
+  slave_path_ = name;
+  slave_fd_ = ::open(name, O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (slave_fd_ < 0) {
+    const int e = errno;
+    CloseFd(&master_fd_);
+    throw std::runtime_error("cannot open the pty slave '" + slave_path_ + "': " + std::strerror(e));
+  }
+  if (params.raw) {
+    termios tio{};
+    ::cfmakeraw(&tio);
+    tio.c_cflag |= CREAD | CLOCAL;
+    ::cfsetispeed(&tio, B57600);
+    ::cfsetospeed(&tio, B57600);
+    if (::tcsetattr(slave_fd_, TCSAFLUSH, &tio) != 0) {
+      const int e = errno;
+      CloseFd(&master_fd_);
+      CloseFd(&slave_fd_);
+      throw std::runtime_error("cannot configure pty '" + slave_path_ + "': " + std::strerror(e));
+    }
   }
   if (!params.keep_slave_open) CloseFd(&slave_fd_);
 }

@@ -1,4 +1,4 @@
-// A pseudo-terminal pair (openpty) for software-in-the-loop runs: the simulator holds
+// A pseudo-terminal pair (/dev/ptmx) for software-in-the-loop runs: the simulator holds
 // the master side, the flight software opens the slave path as if it were
 // /dev/ttyUSB0 (with SerialPort, termios and all).
 #pragma once
@@ -24,8 +24,9 @@ struct PtyParams {
 /// An owned pty pair; the master is non-blocking. Move-only.
 class PtyPair {
  public:
-  /// Creates the pair with openpty(). Throws std::runtime_error with the system error
-  /// when no pty is available.
+  /// Creates the pair (posix_openpt), both fds close-on-exec from the moment they are
+  /// opened, so that no child process started meanwhile by another thread holds them.
+  /// Throws std::runtime_error with the system error when no pty is available.
   explicit PtyPair(const PtyParams& params = {});
   ~PtyPair();
   PtyPair(PtyPair&& other) noexcept;

@@ -1,5 +1,6 @@
 #include "bridge/wire/pty_answerer.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,7 +41,7 @@ namespace {
 PtyAnswerer::PtyAnswerer(const std::string& slave_path, size_t request_bytes, std::vector<uint8_t> answer,
                          int count) {
   int ready[2];
-  if (::pipe(ready) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (::pipe2(ready, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   pid_ = ::fork();
   if (pid_ < 0) {
     const int error = errno;

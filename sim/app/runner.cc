@@ -88,7 +88,7 @@ struct RunAbort {
 // hexsim's own event log: one flushed line per event.
 class EventLog {
  public:
-  explicit EventLog(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
+  explicit EventLog(const std::string& path) : out_(std::fopen(path.c_str(), "we")) {
     if (out_ == nullptr) throw std::runtime_error("cannot write " + path);
   }
   ~EventLog() { std::fclose(out_); }
@@ -150,7 +150,9 @@ class LockstepRun {
   std::vector<uint8_t> tx_batch_;  // serial bytes due and not yet written
   bool tx_batch_due_ = false;      // tx_batch_ holds a frame that must go out now
   bool board_low_battery_ = false; // the board's low-battery flag, as last logged
-  std::ofstream gs_capture_;       // RunConfig::gs_capture_path, when set
+  // RunConfig::gs_capture_path, when set (stdio, not a std::ofstream, to open it
+  // close-on-exec: hexfsw must not hold it).
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> gs_capture_{nullptr, &std::fclose};
 };
 
 void LockstepRun::Start() {
@@ -185,8 +187,8 @@ void LockstepRun::Start() {
     gs_->SignWith(key, config_.gs_link_id);
   }
   if (!config_.gs_capture_path.empty()) {
-    gs_capture_.open(config_.gs_capture_path, std::ios::binary | std::ios::trunc);
-    HEXSIM_REQUIRE(gs_capture_.good(), "cannot create the link capture " + config_.gs_capture_path);
+    gs_capture_.reset(std::fopen(config_.gs_capture_path.c_str(), "wbe"));
+    HEXSIM_REQUIRE(gs_capture_ != nullptr, "cannot create the link capture " + config_.gs_capture_path);
   }
   for (const FaultSpec& f : faults_.faults()) {
     if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);
@@ -360,8 +362,8 @@ void LockstepRun::DeliverDue(double t_s) {
   while (gs_->PopDue(t_s, &packet)) {
     clock_->Publish(ToUs(t_s));
     if (gs_capture_) {
-      gs_capture_.write(reinterpret_cast<const char*>(packet.data()), static_cast<std::streamsize>(packet.size()));
-      gs_capture_.flush();
+      std::fwrite(packet.data(), 1, packet.size(), gs_capture_.get());
+      std::fflush(gs_capture_.get());
     }
     gs_link_->Send(packet.data(), packet.size());
     clock_->PublishGsBytesSent(gs_link_->stats().bytes_sent);

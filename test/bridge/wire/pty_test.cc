@@ -69,6 +69,15 @@ TEST(PtyTest, CreatesAUsableSlavePath) {
   EXPECT_NE(::fcntl(pty.slave_fd(), F_GETFD) & FD_CLOEXEC, 0);
 }
 
+TEST(PtyTest, AMasterAloneIsCloseOnExecAndNonBlocking) {
+  PtyParams params;
+  params.keep_slave_open = false;
+  PtyPair pty(params);
+  EXPECT_EQ(pty.slave_fd(), -1);
+  EXPECT_NE(::fcntl(pty.master_fd(), F_GETFD) & FD_CLOEXEC, 0);
+  EXPECT_NE(::fcntl(pty.master_fd(), F_GETFL) & O_NONBLOCK, 0);
+}
+
 TEST(PtyTest, EveryByteValuePassesUnchangedBothWays) {
   // Raw mode on both sides: no echo, no CR/LF translation, no ^C/^D/^S/^Q handling.
   PtyPair pty;

@@ -1,6 +1,7 @@
 #include "bridge/wire/socket.h"
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <poll.h>
 
 #include <memory>
@@ -233,6 +234,24 @@ TEST(SocketTest, SendWithoutPeerIsRefusedNotFatal) {
   auto udp = ListenLink("udp://127.0.0.1:0");
   EXPECT_FALSE(udp->connected());
   EXPECT_FALSE(udp->Send(&byte, 1));
+}
+
+TEST(SocketTest, EverySocketIsCloseOnExec) {
+  // A child process (hexfsw, started by hexsim) must not inherit the Ground Station's
+  // sockets: a listener, its accepted connection, a TCP client and both UDP ends.
+  std::vector<std::unique_ptr<PacketLink>> links;
+  links.push_back(ListenLink("tcp://127.0.0.1:0"));
+  ASSERT_GE(links[0]->fd(), 0);
+  EXPECT_NE(::fcntl(links[0]->fd(), F_GETFD) & FD_CLOEXEC, 0) << "the listening socket";
+  links.push_back(ConnectLink(links[0]->local_url()));
+  ASSERT_TRUE(links[1]->WaitConnected(2000));
+  ASSERT_TRUE(links[0]->WaitConnected(2000));
+  links.push_back(ListenLink("udp://127.0.0.1:0"));
+  links.push_back(ConnectLink(links[2]->local_url()));
+  for (size_t i = 0; i < links.size(); ++i) {
+    ASSERT_GE(links[i]->fd(), 0) << "link " << i;
+    EXPECT_NE(::fcntl(links[i]->fd(), F_GETFD) & FD_CLOEXEC, 0) << "link " << i;
+  }
 }
 
 TEST(SocketTest, UdpRoundTrip) {

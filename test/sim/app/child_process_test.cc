@@ -1,14 +1,22 @@
 #include "sim/app/child_process.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include "bridge/wire/pty.h"
 
 namespace hexsim::app {
 namespace {
@@ -124,6 +132,95 @@ TEST(ChildProcessTest, MissingProgramIsAClearError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/hexfsw"), std::string::npos);
   }
+}
+
+// The open fds of a child that ran `ls -l /proc/self/fd` into `listing`: fd -> target.
+std::map<int, std::string> ListedFds(const std::string& listing) {
+  std::map<int, std::string> fds;
+  std::ifstream in(listing);
+  std::string line;
+  const std::regex entry(R"( ([0-9]+) -> (.*)$)");
+  std::smatch match;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, match, entry)) fds[std::stoi(match[1].str())] = match[2].str();
+  }
+  return fds;
+}
+
+// Runs `ls -l /proc/self/fd` as a child and returns its fds.
+std::map<int, std::string> ChildFds(const std::string& out, const std::string& err) {
+  std::remove(out.c_str());
+  ChildProcess child({"/bin/ls", "-l", "/proc/self/fd"}, out, err);
+  ChildExit exit;
+  EXPECT_TRUE(child.Wait(30.0, &exit));
+  EXPECT_EQ(exit.code, 0) << child.StderrTail(5);
+  return ListedFds(out);
+}
+
+// The fds of this process that a child inherits (those not close-on-exec), e.g. ones
+// the test runner left open.
+std::set<int> OwnInheritableFds() {
+  std::set<int> fds;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    const int fd = std::stoi(entry.path().filename().string());
+    const int flags = ::fcntl(fd, F_GETFD);
+    if (flags >= 0 && (flags & FD_CLOEXEC) == 0) fds.insert(fd);
+  }
+  return fds;
+}
+
+TEST(ChildProcessTest, AChildHoldsItsOutputFilesOnlyAsStdinStdoutAndStderr) {
+  // GIVEN a child whose stdout and stderr go to files
+  const std::string out = Temp("fds_out"), err = Temp("fds_err");
+  const std::set<int> passed_on = OwnInheritableFds();
+  // WHEN it lists its open fds
+  const std::map<int, std::string> fds = ChildFds(out, err);
+  // THEN its output files and /dev/null are open as fds 0-2 and nowhere else (beyond
+  // what this process passes on anyway)
+  ASSERT_EQ(fds.count(1), 1u);
+  EXPECT_EQ(fds.at(1), out);
+  EXPECT_EQ(fds.at(2), err);
+  EXPECT_EQ(fds.at(0), "/dev/null");
+  for (const auto& [fd, target] : fds) {
+    if (fd <= 2 || passed_on.count(fd) > 0) continue;
+    EXPECT_NE(target, out) << "fd " << fd;
+    EXPECT_NE(target, err) << "fd " << fd;
+    EXPECT_NE(target, "/dev/null") << "fd " << fd;
+  }
+}
+
+// A pty's fds are close-on-exec from the instant they exist: a child forked by one
+// thread while another creates pty pairs holds none of them.
+TEST(ChildProcessTest, AChildStartedWhileAnotherThreadCreatesPtysHoldsNoneOfThem) {
+  auto pty_fds = [](const std::map<int, std::string>& fds) {
+    int n = 0;
+    for (const auto& [fd, target] : fds) {
+      if (target == "/dev/ptmx" || target.rfind("/dev/pts/", 0) == 0) ++n;
+    }
+    return n;
+  };
+  const std::string out = Temp("race_out"), err = Temp("race_err");
+  // GIVEN the pty fds a child gets from this process anyway (any the test runner left
+  // open), and a thread that creates and closes pty pairs without pause
+  const int inherited = pty_fds(ChildFds(out, err));
+  std::atomic<bool> stop{false};
+  std::atomic<int> pairs{0};
+  std::thread maker([&] {
+    while (!stop) {
+      wire::PtyPair pty;
+      ++pairs;
+    }
+  });
+  // WHEN 200 children are started meanwhile, one after the other
+  int leaked = 0;
+  for (int i = 0; i < 200; ++i) {
+    if (pty_fds(ChildFds(out, err)) > inherited) ++leaked;
+  }
+  stop = true;
+  maker.join();
+  // THEN none holds a pty fd of ours
+  EXPECT_GT(pairs.load(), 0);
+  EXPECT_EQ(leaked, 0) << "of 200 children (" << pairs.load() << " pty pairs made meanwhile)";
 }
 
 TEST(TailOfFileTest, KeepsLastLines) {

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -451,6 +452,55 @@ TEST(RunnerTest, InterruptEndsBothProcessesWithExitCode130AndFlushedLogs) {
   EXPECT_TRUE(ProcessesMentioning(dir).empty());
   EXPECT_GT(LineCount(dir + "/truth.csv"), 400u);
   EXPECT_GT(LineCount(dir + "/estimate.csv"), 50u);
+}
+
+// The targets of a running process's open fds (readlink of /proc/PID/fd/N): fd -> target.
+std::map<int, std::string> OpenFds(pid_t pid) {
+  std::map<int, std::string> fds;
+  for (const auto& entry : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd")) {
+    std::error_code error;
+    const fs::path target = fs::read_symlink(entry.path(), error);
+    if (!error) fds[std::stoi(entry.path().filename().string())] = target.string();
+  }
+  return fds;
+}
+
+TEST(RunnerTest, HexfswHoldsNoneOfHexsimsOwnFiles) {
+  // GIVEN a run in flight, with a Ground Station link capture
+  const std::string scenario = WriteFile("fds.yaml", kFlight);
+  const std::string dir = Scratch() + "/fds";
+  const std::string capture = Scratch() + "/fds_link.bin";
+  HexsimRun run = StartHexsim("fds", {"run", scenario, "--out", dir, "--quiet", "--gs-capture",
+                                      capture, "--set", "duration_s=600"});
+  const pid_t fsw = FindFswChild(run.process->pid(), 10.0);
+  ASSERT_GT(fsw, 0);
+  ASSERT_TRUE(WaitForTruthRows(dir, 200, 20.0));
+  // WHEN hexfsw's open fds are listed
+  const std::map<int, std::string> fds = OpenFds(fsw);
+  std::string serial;
+  {
+    std::string cmdline = ReadBytes("/proc/" + std::to_string(fsw) + "/cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    std::smatch match;
+    if (std::regex_search(cmdline, match, std::regex(" --serial ([^ ]+) "))) serial = match[1].str();
+  }
+  ASSERT_EQ(::kill(run.process->pid(), SIGINT), 0);
+  ASSERT_TRUE(run.Wait(20.0));
+  // THEN it holds its stdio and its own files, none of hexsim's: not hexsim's logs, not
+  // the capture, not the pty's master nor a second fd of its slave
+  ASSERT_FALSE(serial.empty());
+  int serial_fds = 0;
+  for (const auto& [fd, target] : fds) {
+    for (const char* name : {"/sim_events.log", "/truth.csv", "/mocap.csv", "/hexfsw.stdout",
+                             "/hexfsw.stderr", "/scenario.yaml"}) {
+      if (fd <= 2 && (std::string(name) == "/hexfsw.stdout" || std::string(name) == "/hexfsw.stderr")) continue;
+      EXPECT_NE(target, dir + name) << "fd " << fd;
+    }
+    EXPECT_NE(target, capture) << "fd " << fd;
+    EXPECT_NE(target, "/dev/ptmx") << "fd " << fd;
+    if (target == serial) ++serial_fds;
+  }
+  EXPECT_EQ(serial_fds, 1) << "hexfsw's own fd of " << serial;
 }
 
 // --- Bad input ---------------------------------------------------------------
