@@ -80,6 +80,10 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
     if (err >= 0) ::dup2(err, STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    // Nothing else goes with the program: every other fd is marked close-on-exec, also
+    // those opened without the flag (a std::ofstream's, an fd the parent was given).
+    // Linux 5.11 or later; on older kernels the flags the fds were opened with decide.
+    ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
     ::execv(args[0], args.data());
     const int code = errno;
     (void)!::write(error_pipe[1], &code, sizeof(code));

@@ -30,8 +30,9 @@ enum class OutputWait {
 /// One running child process.
 class ChildProcess {
  public:
-  /// Starts `argv[0]` with `argv`, stdout appended to `stdout_path` and stderr to
-  /// `stderr_path`. Throws std::runtime_error naming the program when it cannot be
+  /// Starts `argv[0]` with `argv`, stdin from /dev/null, stdout appended to
+  /// `stdout_path` and stderr to `stderr_path`; the child gets no other fd of this
+  /// process (Linux 5.11 or later; before, those opened close-on-exec). Throws std::runtime_error naming the program when it cannot be
   /// started (missing, not executable).
   ChildProcess(const std::vector<std::string>& argv, const std::string& stdout_path,
                const std::string& stderr_path);

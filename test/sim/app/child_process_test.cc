@@ -189,6 +189,19 @@ TEST(ChildProcessTest, AChildHoldsItsOutputFilesOnlyAsStdinStdoutAndStderr) {
   }
 }
 
+TEST(ChildProcessTest, AChildHoldsNoFileThatWasOpenedWithoutCloseOnExec) {
+  // GIVEN a file this process holds open without close-on-exec (a std::ofstream cannot
+  // ask for it), e.g. a log another thread is writing
+  const std::string log = Temp("open_log");
+  std::ofstream open_log(log);
+  ASSERT_TRUE(open_log.good());
+  // WHEN a child lists its open fds
+  const std::map<int, std::string> fds = ChildFds(Temp("ofs_out"), Temp("ofs_err"));
+  // THEN the file is not among them
+  ASSERT_FALSE(fds.empty());
+  for (const auto& [fd, target] : fds) EXPECT_NE(target, log) << "fd " << fd;
+}
+
 // A pty's fds are close-on-exec from the instant they exist: a child forked by one
 // thread while another creates pty pairs holds none of them.
 TEST(ChildProcessTest, AChildStartedWhileAnotherThreadCreatesPtysHoldsNoneOfThem) {
