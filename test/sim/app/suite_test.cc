@@ -4,10 +4,10 @@
 #include "sim/app/suite.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,7 +15,6 @@
 #include <iterator>
 #include <limits>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "sim/app/child_process.h"
@@ -342,11 +341,12 @@ expect:
 }
 
 struct SuiteRun {
-  int code = -1;
+  int code = -1;  ///< exit code, 128 + N for signal N, -1 when it did not end in time
   std::string out, err;
 };
 
-// Runs `hexsim test ARGS...` to its end.
+// Runs `hexsim test ARGS...` to its end. One still running at its deadline fails the
+// test and is ended (SIGTERM, SIGKILL after 2 s) and reaped before its output is read.
 SuiteRun RunHexsimTest(const std::string& tag, const std::vector<std::string>& args) {
   const std::string out = Scratch() + "/" + tag + ".stdout", err = Scratch() + "/" + tag + ".stderr";
   std::remove(out.c_str());
@@ -354,13 +354,16 @@ SuiteRun RunHexsimTest(const std::string& tag, const std::vector<std::string>& a
   std::vector<std::string> argv = {HEXSIM_BIN_DIR "/hexsim", "test"};
   argv.insert(argv.end(), args.begin(), args.end());
   ChildProcess process(argv, out, err);
-  ChildExit exit;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120 * HEXSIM_TIMEOUT_SCALE);
-  while (!process.Poll(&exit) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const double deadline_s = 120.0 * HEXSIM_TIMEOUT_SCALE;
   SuiteRun run;
-  run.code = exit.exited ? exit.code : 128 + exit.signal;
+  ChildExit exit;
+  if (process.Wait(deadline_s, &exit)) {
+    run.code = exit.exited ? exit.code : 128 + exit.signal;
+  } else {
+    const ChildExit ended = process.Terminate(SIGTERM, 2.0);
+    ADD_FAILURE() << "hexsim test (" << tag << ") still ran after " << deadline_s
+                  << " s of wall time; ended it: " << ended.Describe();
+  }
   run.out = ReadBytes(out);
   run.err = ReadBytes(err);
   return run;
