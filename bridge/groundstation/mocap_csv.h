@@ -15,13 +15,15 @@
 
 namespace hexsim::groundstation {
 
-/// Writes mocap.csv. Not copyable.
+/// Writes mocap.csv. A write, flush or close that fails (a full disk, an I/O error)
+/// ends the file there: error() names it, the rows before stay, no later row is
+/// written. Not copyable.
 class MocapCsvWriter {
  public:
   /// Creates `path` and writes the header. Throws std::runtime_error naming the path and
   /// the system error when it cannot.
   explicit MocapCsvWriter(const std::string& path);
-  /// Flushes and closes the file.
+  /// Close().
   ~MocapCsvWriter();
   MocapCsvWriter(const MocapCsvWriter&) = delete;
   MocapCsvWriter& operator=(const MocapCsvWriter&) = delete;
@@ -30,12 +32,23 @@ class MocapCsvWriter {
   void Write(const CortexSample& sample, uint64_t seq);
   /// Hands the rows written so far to the operating system.
   void Flush();
+  /// Flushes and closes the file; later Write/Flush calls are ignored. Idempotent.
+  void Close();
+  /// Empty while every row so far has been taken (after Flush or Close: has reached the
+  /// file); else "cannot write PATH: REASON" for the first failure, with the system
+  /// error as REASON.
+  const std::string& error() const { return error_; }
 
   /// The header line, without newline.
   static const char* Header();
 
  private:
+  // Keeps the first failure, with errno's text.
+  void Fail(int error);
+
+  std::string path_;
   std::FILE* out_ = nullptr;
+  std::string error_;
 };
 
 }  // namespace hexsim::groundstation

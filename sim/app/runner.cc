@@ -4,10 +4,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <memory>
 #include <mutex>
@@ -85,20 +86,45 @@ struct RunAbort {
   std::string message;
 };
 
-// hexsim's own event log: one flushed line per event.
+// "cannot write PATH: " and the text of `error` (an errno value).
+std::string WriteError(const std::string& path, int error) {
+  return "cannot write " + path + ": " + std::strerror(error);
+}
+
+// Writes `text` to `path` (replacing it) and closes it; returns "" or WriteError.
+std::string WriteTextFile(const std::string& path, const std::string& text) {
+  std::FILE* out = std::fopen(path.c_str(), "we");
+  if (out == nullptr) return WriteError(path, errno);
+  const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size() && std::fflush(out) == 0;
+  const int error = errno;
+  const bool closed = std::fclose(out) == 0;
+  if (!written) return WriteError(path, error);
+  if (!closed) return WriteError(path, errno);
+  return "";
+}
+
+// hexsim's own event log: one flushed line per event. The first write that fails ends
+// the file there; error() names it.
 class EventLog {
  public:
-  explicit EventLog(const std::string& path) : out_(std::fopen(path.c_str(), "we")) {
-    if (out_ == nullptr) throw std::runtime_error("cannot write " + path);
+  explicit EventLog(const std::string& path) : path_(path), out_(std::fopen(path.c_str(), "we")) {
+    if (out_ == nullptr) throw std::runtime_error(WriteError(path, errno));
   }
   ~EventLog() { std::fclose(out_); }
   void Write(double t_s, const char* level, const std::string& message) {
-    std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, wire::OneLine(message).c_str());
-    std::fflush(out_);
+    if (!error_.empty()) return;
+    if (std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, wire::OneLine(message).c_str()) < 0 ||
+        std::fflush(out_) != 0) {
+      error_ = WriteError(path_, errno);
+    }
   }
+  // "" while every line has reached the file.
+  const std::string& error() const { return error_; }
 
  private:
+  std::string path_;
   std::FILE* out_;
+  std::string error_;
 };
 
 // One closed-loop flight.
@@ -123,6 +149,10 @@ class LockstepRun {
   void WriteBatch(double t_s);
   void WaitForAnswer(double t_s, bool first_frame);
   void CheckFswAlive(double t_s);
+  // The first failure of hexsim's own logs ("" while none failed).
+  std::string LogError() const;
+  // Ends the run (kRunLogWriteFailed) once one of hexsim's own logs failed.
+  void CheckLogs() const;
   void PrintProgress(double t_s, double wall_s, bool final_line);
   nlohmann::json Finish(double wall_s);
 
@@ -153,6 +183,7 @@ class LockstepRun {
   // RunConfig::gs_capture_path, when set (stdio, not a std::ofstream, to open it
   // close-on-exec: hexfsw must not hold it).
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> gs_capture_{nullptr, &std::fclose};
+  std::string gs_capture_error_;  // the capture's first failed write, "" while none
 };
 
 void LockstepRun::Start() {
@@ -161,11 +192,15 @@ void LockstepRun::Start() {
   events_ = std::make_unique<EventLog>(out + "/sim_events.log");
 
   // Effective scenario and flight-software config, before anything can fail.
-  {
-    std::ofstream effective(out + "/scenario.yaml");
-    effective << DumpScenario(scenario_);
+  if (const std::string error = WriteTextFile(out + "/scenario.yaml", DumpScenario(scenario_));
+      !error.empty()) {
+    throw RunAbort{kRunLogWriteFailed, error};
   }
-  WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
+  try {
+    WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
+  } catch (const RunOutputError& e) {
+    throw RunAbort{kRunLogWriteFailed, e.what()};
+  }
 
   // The world and the two emulators.
   world_ = sim::World::Load(config_.room_model_path, scenario_.world);
@@ -361,9 +396,10 @@ void LockstepRun::DeliverDue(double t_s) {
   std::vector<uint8_t> packet;
   while (gs_->PopDue(t_s, &packet)) {
     clock_->Publish(ToUs(t_s));
-    if (gs_capture_) {
-      std::fwrite(packet.data(), 1, packet.size(), gs_capture_.get());
-      std::fflush(gs_capture_.get());
+    if (gs_capture_ && gs_capture_error_.empty() &&
+        (std::fwrite(packet.data(), 1, packet.size(), gs_capture_.get()) != packet.size() ||
+         std::fflush(gs_capture_.get()) != 0)) {
+      gs_capture_error_ = WriteError(config_.gs_capture_path, errno);
     }
     gs_link_->Send(packet.data(), packet.size());
     clock_->PublishGsBytesSent(gs_link_->stats().bytes_sent);
@@ -432,8 +468,23 @@ void LockstepRun::StepOnce() {
   if (t >= next_flush_s_) {
     truth_->Flush();
     mocap_->Flush();
+    CheckLogs();
     next_flush_s_ += 1.0;
   }
+}
+
+std::string LockstepRun::LogError() const {
+  std::string error = events_ ? events_->error() : "";
+  if (error.empty() && truth_) error = truth_->Error();
+  if (error.empty() && mocap_) error = mocap_->error();
+  if (error.empty()) error = gs_capture_error_;
+  return error;
+}
+
+void LockstepRun::CheckLogs() const {
+  // A run whose own logs are incomplete gets no verdict: its metrics would judge part
+  // of the flight.
+  if (std::string error = LogError(); !error.empty()) throw RunAbort{kRunLogWriteFailed, error};
 }
 
 void LockstepRun::PrintProgress(double t_s, double wall_s, bool final_line) {
@@ -503,7 +554,6 @@ nlohmann::json LockstepRun::Finish(double wall_s) {
   if (!scenario_.dispersed.empty()) m["dispersed"] = DispersedMetrics(scenario_.dispersed);
 
   AddExpectVerdict(scenario_.expect, &m);
-  std::ofstream(config_.out_dir + "/metrics.json") << std::setw(2) << m << "\n";
   return m;
 }
 
@@ -556,14 +606,33 @@ RunOutcome LockstepRun::Run() {
     }
   }
   if (truth_) truth_->Close();  // Finish() reads it
-  mocap_.reset();
+  if (mocap_) mocap_->Close();
+  gs_capture_.reset();
   stop_signals.reset();
+  // A log that failed only in its last second (or at its close) fails the run too; one
+  // that failed after another failure is named beside it.
+  if (const std::string error = LogError(); !error.empty() && outcome.message.find(error) == std::string::npos) {
+    if (outcome.exit_code == kRunPassed) {
+      outcome.exit_code = kRunLogWriteFailed;
+      outcome.message = error;
+    } else {
+      outcome.message += "\n" + error;
+    }
+  }
 
   outcome.wall_time_s = WallNow_s() - wall_start_s_;
   outcome.sim_time_s = world_ ? world_->time_s() : 0.0;
   if (outcome.exit_code == kRunPassed) {
     outcome.metrics = Finish(outcome.wall_time_s);
-    if (!outcome.metrics["pass"].get<bool>()) outcome.exit_code = kRunExpectFailed;
+    std::ostringstream text;
+    text << std::setw(2) << outcome.metrics << "\n";
+    if (const std::string error = WriteTextFile(config_.out_dir + "/metrics.json", text.str()); !error.empty()) {
+      outcome.exit_code = kRunLogWriteFailed;
+      outcome.message = error;
+      if (events_) events_->Write(outcome.sim_time_s, "ERROR", error);
+    } else if (!outcome.metrics["pass"].get<bool>()) {
+      outcome.exit_code = kRunExpectFailed;
+    }
   }
   return outcome;
 }
@@ -602,11 +671,11 @@ void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_c
                              const std::string& out_path) {
   YAML::Node config = schema::LoadYamlFile(base_config_path);
   schema::MergeYaml(config, scenario.fsw);
-  std::ofstream out(out_path);
-  out << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
-      << base_config_path << " with the scenario's fsw overrides.\n"
-      << config << "\n";
-  if (!out) throw InputError(out_path + ": cannot write");
+  std::ostringstream text;
+  text << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
+       << base_config_path << " with the scenario's fsw overrides.\n"
+       << config << "\n";
+  if (const std::string error = WriteTextFile(out_path, text.str()); !error.empty()) throw RunOutputError(error);
 }
 
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config) {

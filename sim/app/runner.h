@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ enum RunExitCode : int {
   kRunExpectFailed = 1,  ///< the flight completed but an expect bound failed
   kRunBadInput = 2,      ///< bad scenario, config or flag
   kRunFswFailed = 3,     ///< hexfsw exited, crashed or stopped answering
+  kRunLogWriteFailed = 4, ///< hexsim could not write a file of the run directory (full disk, I/O error)
   kRunInterrupted = 130, ///< Ctrl-C (SIGINT) or SIGTERM
 };
 
@@ -83,9 +85,16 @@ struct RunOutcome {
 /// sim::ModelError for bad input found before the flight starts.
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);
 
+/// A file of the run directory that could not be written; what() says "cannot write
+/// PATH: " and the system error.
+class RunOutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Writes `scenario`'s flight-software overrides merged into the base config at
 /// `base_config_path` to `out_path`. Throws InputError naming the base file when it is
-/// unreadable.
+/// unreadable, RunOutputError when `out_path` cannot be written.
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path);
 

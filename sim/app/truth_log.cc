@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -24,10 +26,20 @@ constexpr int kStateFirst = 1, kMotorFirst = 13, kForceFirst = 25;
 
 }  // namespace
 
-TruthLog::TruthLog(const std::string& path) : out_(std::fopen(path.c_str(), "we")) {
-  if (out_ == nullptr) throw std::runtime_error("cannot write " + path);
-  std::fputs(kHeader, out_);
+TruthLog::TruthLog(const std::string& path) : path_(path), out_(std::fopen(path.c_str(), "we")) {
+  if (out_ == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  if (std::fputs(kHeader, out_) < 0) Fail(errno);
   writer_ = std::thread([this] { WriterLoop(); });
+}
+
+void TruthLog::Fail(int error) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (error_.empty()) error_ = "cannot write " + path_ + ": " + std::strerror(error);
+}
+
+std::string TruthLog::Error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
 }
 
 TruthLog::~TruthLog() { Close(); }
@@ -74,7 +86,7 @@ void TruthLog::Close() {
   }
   wake_.notify_one();
   writer_.join();
-  std::fclose(out_);
+  if (std::fclose(out_) != 0) Fail(errno);
   out_ = nullptr;
 }
 
@@ -87,6 +99,7 @@ void TruthLog::WriterLoop() {
   pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
   wire::CsvLine line;
   std::vector<Row> rows;
+  bool failed = !Error().empty();  // after a failure nothing more is written
   for (;;) {
     bool closing = false;
     {
@@ -95,15 +108,22 @@ void TruthLog::WriterLoop() {
       std::swap(rows, handed_);
       closing = closing_;
     }
-    for (const Row& row : rows) {
+    for (size_t i = 0; i < rows.size() && !failed; ++i) {
+      const Row& row = rows[i];
       line.Fixed(row[0], 6);
       for (int c = kStateFirst; c < kMotorFirst; ++c) line.General(row[c], 9);
       for (int c = kMotorFirst; c < kForceFirst; ++c) line.General(row[c], 6);
       for (int c = kForceFirst; c < kColumns; ++c) line.General(row[c], 9);
-      line.WriteTo(out_);
+      if (!line.WriteTo(out_)) {
+        Fail(errno);
+        failed = true;
+      }
     }
     rows.clear();
-    std::fflush(out_);
+    if (!failed && std::fflush(out_) != 0) {
+      Fail(errno);
+      failed = true;
+    }
     if (closing) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (handed_.empty()) return;

@@ -7,7 +7,9 @@
 // to that thread without waiting (the loop calls it every simulated second, so a run
 // that fails keeps its truth up to then); Close() and the destructor write everything
 // before they return. The file is the same, byte for byte, as if each row were
-// written when it was taken.
+// written when it was taken. A write, flush or close that fails (a full disk, an I/O
+// error) ends the file there: Error() names it, the rows before stay, no later row is
+// written.
 #pragma once
 
 #include <array>
@@ -43,6 +45,10 @@ class TruthLog {
   /// Writes every row taken, flushes and closes the file; later Write/Flush calls are
   /// ignored. Idempotent.
   void Close();
+  /// Empty while every row handed to the writer so far has reached the file (after
+  /// Close(): every row); else "cannot write PATH: REASON" for the first write, flush or
+  /// close that failed, with the system error as REASON.
+  std::string Error() const;
 
   /// Columns of a row, in file order (t_s first).
   static constexpr int kColumns = 31;
@@ -50,13 +56,17 @@ class TruthLog {
  private:
   using Row = std::array<double, kColumns>;
   void WriterLoop();
+  // Keeps the first failure, with errno's text.
+  void Fail(int error);
 
+  std::string path_;
   std::FILE* out_ = nullptr;
   std::vector<Row> taken_;    // rows taken since the last Flush (loop thread only)
-  std::mutex mutex_;          // guards handed_, closing_
+  mutable std::mutex mutex_;  // guards handed_, closing_, error_
   std::condition_variable wake_;
   std::vector<Row> handed_;   // rows handed to the writer, not yet written
   bool closing_ = false;
+  std::string error_;
   std::thread writer_;
 };
 

@@ -118,13 +118,18 @@ INSTANTIATE_TEST_SUITE_P(
 
 // hexfsw's exit code 6 (log rows lost) at the end of a run: hexsim gives no verdict on
 // the incomplete logs (exit 3, saying why). The run directory is a 512 kB tmpfs, which
-// the flight's logs fill (root needed: the test fails, saying so, when the mount is
-// refused).
+// hexfsw's logs fill (root needed: the test fails, saying so, when the mount is
+// refused); hexsim's own logs are links to files beside it, so that they do not fail
+// first (that would end the run with exit code 4, runner_test.cc).
 TEST(HexsimVerdictTest, AFlightWhoseLogsFilledTheDiskIsExitCode3NotAVerdict) {
   const std::string dir = ScratchDir("hexsim_failsafe_flight_test") + "/full_disk";
   std::filesystem::create_directories(dir);
   ASSERT_EQ(::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=512k"), 0)
       << "cannot mount a tmpfs at " << dir << ": " << std::strerror(errno) << " (the test needs root)";
+  std::filesystem::create_directories(dir + "/run");
+  for (const char* file : {"truth.csv", "mocap.csv", "sim_events.log"}) {
+    std::filesystem::create_symlink(dir + "_" + file, dir + "/run/" + file);
+  }
   ChildExit exit;
   {
     ChildProcess run({kHexsim, "run", HEXSIM_SOURCE_DIR "/scenarios/failsafe/hover_outage_1_5s.yaml",
@@ -133,7 +138,7 @@ TEST(HexsimVerdictTest, AFlightWhoseLogsFilledTheDiskIsExitCode3NotAVerdict) {
     EXPECT_TRUE(run.Wait(240.0, &exit)) << "still runs";
   }
   const std::string events = ReadBytes(dir + "/run/events.log");
-  const std::string sim_events = ReadBytes(dir + "/run/sim_events.log");
+  const std::string sim_events = ReadBytes(dir + "_sim_events.log");
   ::umount2(dir.c_str(), MNT_DETACH);
   EXPECT_TRUE(exit.exited && exit.code == 3) << exit.Describe();
   EXPECT_NE(ReadBytes(dir + ".stderr").find("hexfsw lost log rows (exit code 6"), std::string::npos)

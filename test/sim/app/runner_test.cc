@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -501,6 +502,45 @@ TEST(RunnerTest, HexfswHoldsNoneOfHexsimsOwnFiles) {
     if (target == serial) ++serial_fds;
   }
   EXPECT_EQ(serial_fds, 1) << "hexfsw's own fd of " << serial;
+}
+
+// --- hexsim's own files on a full disk ------------------------------------------
+
+// A run into a directory where `file` is a link to /dev/full: every write to it fails
+// with ENOSPC.
+HexsimRun RunWithFullFile(const std::string& file, const std::string& dir) {
+  const std::string scenario = WriteFile("full.yaml", kFlight);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_symlink("/dev/full", dir + "/" + file);
+  return RunHexsim("full_" + file, {"run", scenario, "--out", dir, "--quiet", "--set", "duration_s=3"});
+}
+
+TEST(RunnerTest, AFailedWriteOfHexsimsOwnLogsFailsTheRunNamingTheFile) {
+  for (const std::string file : {"truth.csv", "mocap.csv", "sim_events.log", "scenario.yaml",
+                                 "fsw_config.yaml", "metrics.json"}) {
+    SCOPED_TRACE(file);
+    // GIVEN a run directory whose `file` cannot be written
+    const std::string dir = Scratch() + "/full_" + file;
+    // WHEN a run flies into it
+    const HexsimRun run = RunWithFullFile(file, dir);
+    // THEN the run fails with exit code 4, naming the file and the system error
+    EXPECT_EQ(run.code(), kRunLogWriteFailed) << run.err();
+    EXPECT_NE(run.err().find("cannot write " + dir + "/" + file + ": " + std::strerror(ENOSPC)),
+              std::string::npos)
+        << run.err();
+    // AND hexfsw is gone, and what was written elsewhere is kept
+    EXPECT_TRUE(ProcessesMentioning(dir).empty()) << "a process of run " << dir << " remains";
+    if (file == "truth.csv" || file == "mocap.csv" || file == "metrics.json") {
+      EXPECT_GT(LineCount(dir + "/estimate.csv"), 1u);
+      EXPECT_NE(ReadBytes(dir + "/sim_events.log").find(" ERROR hexsim: cannot write " + dir + "/" + file),
+                std::string::npos)
+          << ReadBytes(dir + "/sim_events.log");
+    }
+    if (file != "truth.csv" && file != "scenario.yaml" && file != "fsw_config.yaml") {
+      EXPECT_GT(LineCount(dir + "/truth.csv"), 100u);
+    }
+  }
 }
 
 // --- Bad input ---------------------------------------------------------------

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -126,6 +128,32 @@ TEST(TruthLogTest, TheDestructorWritesEveryRowAndCloseIsIdempotent) {
   log.Write(s.truth, s.ned);  // ignored after Close
   log.Flush();
   EXPECT_EQ(Lines(ReadAll(path2)), 2u);
+}
+
+TEST(TruthLogTest, AFailedWriteIsReportedNamingTheFileAndTheSystemError) {
+  // GIVEN a truth.csv that is a link to /dev/full (every write fails with ENOSPC)
+  const std::string path = TempPath("full.csv");
+  std::remove(path.c_str());
+  ASSERT_EQ(::symlink("/dev/full", path.c_str()), 0);
+  std::mt19937_64 rng(6);
+  TruthLog log(path);
+  EXPECT_EQ(log.Error(), "") << "nothing written yet";
+  // WHEN rows are taken and the file closed
+  TakeRows(&log, &rng, 50);
+  log.Close();
+  // THEN the failure names the file and the reason
+  EXPECT_EQ(log.Error(), "cannot write " + path + ": " + std::strerror(ENOSPC));
+  std::remove(path.c_str());
+}
+
+TEST(TruthLogTest, AWrittenFileHasNoError) {
+  const std::string path = TempPath("fine.csv");
+  std::mt19937_64 rng(7);
+  TruthLog log(path);
+  TakeRows(&log, &rng, 50);
+  log.Close();
+  EXPECT_EQ(log.Error(), "");
+  EXPECT_EQ(Lines(ReadAll(path)), 51u);
 }
 
 TEST(TruthLogTest, AnUnwritablePathThrowsNamingIt) {
