@@ -19,11 +19,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -451,6 +453,94 @@ TEST(RunnerTest, InterruptEndsBothProcessesWithExitCode130AndFlushedLogs) {
   EXPECT_TRUE(ProcessesMentioning(dir).empty());
   EXPECT_GT(LineCount(dir + "/truth.csv"), 400u);
   EXPECT_GT(LineCount(dir + "/estimate.csv"), 50u);
+}
+
+// The targets of a running process's open fds (readlink of /proc/PID/fd/N): fd -> target.
+std::map<int, std::string> OpenFds(pid_t pid) {
+  std::map<int, std::string> fds;
+  for (const auto& entry : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd")) {
+    std::error_code error;
+    const fs::path target = fs::read_symlink(entry.path(), error);
+    if (!error) fds[std::stoi(entry.path().filename().string())] = target.string();
+  }
+  return fds;
+}
+
+TEST(RunnerTest, HexfswHoldsNoneOfHexsimsOwnFiles) {
+  // GIVEN a run in flight, with a Ground Station link capture
+  const std::string scenario = WriteFile("fds.yaml", kFlight);
+  const std::string dir = Scratch() + "/fds";
+  const std::string capture = Scratch() + "/fds_link.bin";
+  HexsimRun run = StartHexsim("fds", {"run", scenario, "--out", dir, "--quiet", "--gs-capture",
+                                      capture, "--set", "duration_s=600"});
+  const pid_t fsw = FindFswChild(run.process->pid(), 10.0);
+  ASSERT_GT(fsw, 0);
+  ASSERT_TRUE(WaitForTruthRows(dir, 200, 20.0));
+  // WHEN hexfsw's open fds are listed
+  const std::map<int, std::string> fds = OpenFds(fsw);
+  std::string serial;
+  {
+    std::string cmdline = ReadBytes("/proc/" + std::to_string(fsw) + "/cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    std::smatch match;
+    if (std::regex_search(cmdline, match, std::regex(" --serial ([^ ]+) "))) serial = match[1].str();
+  }
+  ASSERT_EQ(::kill(run.process->pid(), SIGINT), 0);
+  ASSERT_TRUE(run.Wait(20.0));
+  // THEN it holds its stdio and its own files, none of hexsim's: not hexsim's logs, not
+  // the capture, not the pty's master nor a second fd of its slave
+  ASSERT_FALSE(serial.empty());
+  int serial_fds = 0;
+  for (const auto& [fd, target] : fds) {
+    for (const char* name : {"/sim_events.log", "/truth.csv", "/mocap.csv", "/hexfsw.stdout",
+                             "/hexfsw.stderr", "/scenario.yaml"}) {
+      if (fd <= 2 && (std::string(name) == "/hexfsw.stdout" || std::string(name) == "/hexfsw.stderr")) continue;
+      EXPECT_NE(target, dir + name) << "fd " << fd;
+    }
+    EXPECT_NE(target, capture) << "fd " << fd;
+    EXPECT_NE(target, "/dev/ptmx") << "fd " << fd;
+    if (target == serial) ++serial_fds;
+  }
+  EXPECT_EQ(serial_fds, 1) << "hexfsw's own fd of " << serial;
+}
+
+// --- hexsim's own files on a full disk ------------------------------------------
+
+// A run into a directory where `file` is a link to /dev/full: every write to it fails
+// with ENOSPC.
+HexsimRun RunWithFullFile(const std::string& file, const std::string& dir) {
+  const std::string scenario = WriteFile("full.yaml", kFlight);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_symlink("/dev/full", dir + "/" + file);
+  return RunHexsim("full_" + file, {"run", scenario, "--out", dir, "--quiet", "--set", "duration_s=3"});
+}
+
+TEST(RunnerTest, AFailedWriteOfHexsimsOwnLogsFailsTheRunNamingTheFile) {
+  for (const std::string file : {"truth.csv", "mocap.csv", "sim_events.log", "scenario.yaml",
+                                 "fsw_config.yaml", "metrics.json"}) {
+    SCOPED_TRACE(file);
+    // GIVEN a run directory whose `file` cannot be written
+    const std::string dir = Scratch() + "/full_" + file;
+    // WHEN a run flies into it
+    const HexsimRun run = RunWithFullFile(file, dir);
+    // THEN the run fails with exit code 4, naming the file and the system error
+    EXPECT_EQ(run.code(), kRunLogWriteFailed) << run.err();
+    EXPECT_NE(run.err().find("cannot write " + dir + "/" + file + ": " + std::strerror(ENOSPC)),
+              std::string::npos)
+        << run.err();
+    // AND hexfsw is gone, and what was written elsewhere is kept
+    EXPECT_TRUE(ProcessesMentioning(dir).empty()) << "a process of run " << dir << " remains";
+    if (file == "truth.csv" || file == "mocap.csv" || file == "metrics.json") {
+      EXPECT_GT(LineCount(dir + "/estimate.csv"), 1u);
+      EXPECT_NE(ReadBytes(dir + "/sim_events.log").find(" ERROR hexsim: cannot write " + dir + "/" + file),
+                std::string::npos)
+          << ReadBytes(dir + "/sim_events.log");
+    }
+    if (file != "truth.csv" && file != "scenario.yaml" && file != "fsw_config.yaml") {
+      EXPECT_GT(LineCount(dir + "/truth.csv"), 100u);
+    }
+  }
 }
 
 // --- Bad input ---------------------------------------------------------------
