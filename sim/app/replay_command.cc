@@ -74,6 +74,20 @@ bool AnyKnob(const ReplayOptions& o) {
          o.camera_noise_m || o.heading_noise_rad || o.keep_one_in_n || o.noise_std_as_variance || o.seed;
 }
 
+// The MoCap record's time minus hexfsw's clock [s]: --mocap-clock-offset when given; for a
+// simulated run (the record on sim time) minus hexfsw's log time at sim zero; else (a
+// real flight, hexgs's clock) the time-sync replies of `recorded` (the run's inputs.log).
+double MocapMinusFsw_s(const ReplayOptions& o, const std::string& run, bool simulated,
+                       const std::vector<uint8_t>& recorded) {
+  if (o.mocap_offset_s) return *o.mocap_offset_s;
+  if (simulated) return -FswTimeAtSimZero_s(run);
+  double offset_s = 0.0;
+  HEXSIM_REQUIRE(EstimateGsClockOffset(recorded, &offset_s),
+                 run + "/inputs.log holds no time-sync reply to place the MoCap record on hexfsw's clock: give "
+                       "--mocap-clock-offset");
+  return offset_s;
+}
+
 nlohmann::json StageJson(const groundstation::GroundStationParams& p) {
   return {{"rate_hz", p.sampling.rate_hz},
           {"processing_delay_s", p.link.processing_delay_s},
@@ -165,16 +179,7 @@ int RunReplay(const ReplayOptions& o) {
       for (const FaultSpec& f : scenario.faults) {
         if (f.type == FaultType::kGsClockStep) params.clock_steps.emplace_back(f.t_s, f.value_s);
       }
-      // The MoCap record's time axis against hexfsw's clock.
-      if (o.mocap_offset_s) {
-        params.mocap_minus_fsw_s = *o.mocap_offset_s;
-      } else if (simulated) {
-        params.mocap_minus_fsw_s = -FswTimeAtSimZero_s(run);
-      } else {
-        HEXSIM_REQUIRE(EstimateGsClockOffset(recorded, &params.mocap_minus_fsw_s),
-                       run + "/inputs.log holds no time-sync reply to place the MoCap record on hexfsw's "
-                             "clock: give --mocap-clock-offset");
-      }
+      params.mocap_minus_fsw_s = MocapMinusFsw_s(o, run, simulated, recorded);
       const std::string mocap_path = o.mocap_path.empty() ? run + "/mocap.csv" : o.mocap_path;
       const std::vector<groundstation::CortexSample> mocap = ReadMocapCsv(mocap_path);
       inputs_path = out + "/inputs.spliced.log";
@@ -227,14 +232,8 @@ int RunReplay(const ReplayOptions& o) {
       m = ComputeErrorMetrics(out, scenario.metrics);
       truth_source = "truth.csv";
     } else if (fs::exists(mocap_path)) {
-      double mocap_minus_fsw_s = 0.0;
-      if (o.mocap_offset_s) {
-        mocap_minus_fsw_s = *o.mocap_offset_s;
-      } else {
-        HEXSIM_REQUIRE(EstimateGsClockOffset(ReadBytes(run + "/inputs.log"), &mocap_minus_fsw_s),
-                       run + "/inputs.log holds no time-sync reply to place the MoCap record " + mocap_path +
-                           " on hexfsw's clock for the metrics: give --mocap-clock-offset");
-      }
+      // No truth.csv: not a simulated run.
+      const double mocap_minus_fsw_s = MocapMinusFsw_s(o, run, /*simulated=*/false, ReadBytes(run + "/inputs.log"));
       WriteMocapTruthCsv(TruthFromMocap(ReadMocapCsv(mocap_path), mocap_minus_fsw_s, o.mocap_truth),
                          out + "/truth.csv");
       MetricsOptions options = scenario.metrics;
