@@ -80,3 +80,6 @@ add_custom_target(tsan_tests DEPENDS app_truth_log_test video_writer_test)
 
 # The include graph of the tree against the table in docs/architecture.md.
 hexsim_gtest(include_graph_test SOURCES include_graph_test.cc LIBS)
+
+# The tests' scratch folders (test/scratch_dir.h): removed at the end, kept on failure.
+hexsim_gtest(scratch_dir_test SOURCES scratch_dir_test.cc LIBS)

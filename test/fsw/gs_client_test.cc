@@ -12,6 +12,7 @@
 #include "bridge/wire/clock.h"
 #include "bridge/wire/gs_stream.h"
 #include "bridge/wire/socket.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -102,8 +103,7 @@ TEST(GsClientTest, FixedOffsetMapsStampsAndFlagsDuplicates) {
 // Lockstep (docs/lockstep.md rule 5): the simulator's byte count in the clock page
 // decides whether Drain looks at the socket at all.
 TEST(GsClientTest, TheLockstepByteCountSkipsTheSocketOnlyWhenEverythingSentWasReceived) {
-  const std::string clock_path =
-      std::string(::testing::TempDir()) + "gs_client_clock_" + std::to_string(::getpid());
+  const std::string clock_path = scratch::Path("gs_client_test", "clock");
   wire::SimClockWriter writer(clock_path);
   wire::SimClockReader reader(clock_path);
   CameraConfig camera;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/app/child_process.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::fsw {
 namespace {
@@ -21,13 +22,6 @@ using ::testing::HasSubstr;
 
 const std::string kHexfsw = std::string(HEXSIM_BIN_DIR) + "/hexfsw";
 const std::string kDefaultConfig = std::string(HEXSIM_SOURCE_DIR) + "/fsw/config/default.yaml";
-
-std::string TempDir() {
-  char pattern[] = "/tmp/hexfsw_binary_test_XXXXXX";
-  const char* dir = mkdtemp(pattern);
-  EXPECT_NE(dir, nullptr);
-  return dir ? dir : "";
-}
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
@@ -41,7 +35,7 @@ std::string ReadFile(const std::string& path) {
 // the signal when one ended it) and what it printed in `*out` and `*err` when given.
 int RunToCompletion(const std::vector<std::string>& argv, int timeout_ms, std::string* out = nullptr,
                     std::string* err = nullptr) {
-  const std::string dir = TempDir();
+  const std::string dir = scratch::NewDir("hexfsw_binary_test");
   app::ChildExit exit;
   {
     app::ChildProcess child(argv, dir + "/stdout", dir + "/stderr");
@@ -88,7 +82,7 @@ TEST(HexfswBinaryTest, HelpExitsZero) {
 }
 
 TEST(HexfswBinaryTest, ConfigErrorsExitTwoNamingKeyAndLine) {
-  const std::string dir = TempDir();
+  const std::string dir = scratch::NewDir("hexfsw_binary_test");
   struct Case {
     const char* yaml;
     const char* message;
@@ -120,7 +114,7 @@ TEST(HexfswBinaryTest, ConfigErrorsExitTwoNamingKeyAndLine) {
 }
 
 TEST(HexfswBinaryTest, BadFlagsExitTwo) {
-  const std::string dir = TempDir();
+  const std::string dir = scratch::NewDir("hexfsw_binary_test");
   const std::vector<std::string> base = {kHexfsw, "--serial", "/dev/null", "--config", kDefaultConfig,
                                          "--log", dir};
   std::string err;
@@ -141,7 +135,7 @@ TEST(HexfswBinaryTest, BadFlagsExitTwo) {
 }
 
 TEST(HexfswBinaryTest, MissingDeviceOrClockFileExitsThree) {
-  const std::string dir = TempDir();
+  const std::string dir = scratch::NewDir("hexfsw_binary_test");
   std::string out, err;
   EXPECT_EQ(RunToCompletion({kHexfsw, "--serial", "/dev/ttyHEXFSW_MISSING", "--gs", "tcp://127.0.0.1:0",
                              "--config", kDefaultConfig, "--log", dir},

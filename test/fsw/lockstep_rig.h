@@ -27,6 +27,7 @@
 #include "sim/app/child_process.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
+#include "test/scratch_dir.h"
 #include "test/timeout_scale.h"
 
 namespace hexsim::fsw::testing {
@@ -60,7 +61,7 @@ class LockstepRig {
   /// Loads the room, puts the vehicle on the floor at the origin, and builds the board
   /// with `rc` (by default never armed) and noise-free sensors.
   explicit LockstepRig(const flightctrl::RcScript& rc = DisarmedScript())
-      : dir_(MakeTempDir()), clock_(dir_ + "/clock") {
+      : dir_(scratch::NewDir("hexfsw_lockstep")), clock_(dir_ + "/clock") {
     world_ = sim::World::Load(sim::DefaultRoomModelPath());
     world_->ResetOnFloor(0.0, 0.0, 0.0);
     emulator_ = std::make_unique<flightctrl::FlightCtrlEmulator>(
@@ -220,12 +221,6 @@ class LockstepRig {
   std::string failure;
 
  private:
-  static std::string MakeTempDir() {
-    char pattern[] = "/tmp/hexfsw_lockstep_XXXXXX";
-    const char* dir = mkdtemp(pattern);
-    return dir ? dir : "/tmp";
-  }
-
   // Reads what hexfsw writes and hands it to the board at sim time `t_s` until `done()`.
   template <class Done>
   bool ReadUntil(Done done, double t_s = 0.0) {

@@ -1,5 +1,6 @@
 // Tests of fsw/logging.cc: the CSV columns of docs/run_outputs.md and the flush rule.
 #include "fsw/logging.h"
+#include "test/scratch_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +14,6 @@
 
 namespace hexsim::fsw {
 namespace {
-
-// A fresh temporary directory for one test.
-std::string MakeTempDir() {
-  char pattern[] = "/tmp/hexfsw_logging_test_XXXXXX";
-  const char* dir = mkdtemp(pattern);
-  EXPECT_NE(dir, nullptr);
-  return dir ? dir : "";
-}
 
 // Reads the file's lines as they are on disk now.
 std::vector<std::string> Lines(const std::string& path) {
@@ -58,7 +51,7 @@ TEST(LoggingTest, HeadersAreTheDocumentedColumns) {
 }
 
 TEST(LoggingTest, RowsHaveOneValuePerColumn) {
-  const std::string dir = MakeTempDir() + "/nested/run";
+  const std::string dir = scratch::NewDir("hexfsw_logging_test") + "/nested/run";
   {
     RunLog log(dir, RunLogParams{});
     EstimateRow e;
@@ -106,7 +99,7 @@ TEST(LoggingTest, RowsHaveOneValuePerColumn) {
 
 TEST(LoggingTest, FlushedWithinOnePeriodOfVehicleTime) {
   // GIVEN a log flushed every 0.5 s of vehicle time
-  const std::string dir = MakeTempDir();
+  const std::string dir = scratch::NewDir("hexfsw_logging_test");
   RunLog log(dir, RunLogParams{});
   EstimateRow row;
   // WHEN rows arrive at 40 Hz for 0.4 s, the file may still lag

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "test/scratch_dir.h"
 #include "test/sim/mujoco_warning_guard.h"
 
 namespace hexsim::sim {
@@ -45,7 +46,7 @@ std::string ReplaceOnce(std::string text, const std::string& from, const std::st
 
 // The vehicle MJCF with one edit, written to a temporary file.
 std::string EditedVehicle(const std::string& name, const std::string& from, const std::string& to) {
-  const std::string path = ::testing::TempDir() + "/" + name + ".xml";
+  const std::string path = scratch::Path("model_params_test", name + ".xml");
   std::ofstream(path) << ReplaceOnce(ReadFile(DefaultVehicleModelPath()), from, to);
   return path;
 }
@@ -183,7 +184,7 @@ TEST_F(ModelParamsTest, MisnumberedRotorIsRejected) {
   text = ReplaceOnce(text, "<site name=\"rotor2\"", "<site name=\"rotorX\"");
   text = ReplaceOnce(text, "<site name=\"rotor6\"", "<site name=\"rotor2\"");
   text = ReplaceOnce(text, "<site name=\"rotorX\"", "<site name=\"rotor6\"");
-  const std::string path = ::testing::TempDir() + "/mirrored.xml";
+  const std::string path = scratch::Path("model_params_test", "mirrored.xml");
   std::ofstream(path) << text;
   const ModelPtr m = LoadOrDie(path);
   ASSERT_TRUE(m);

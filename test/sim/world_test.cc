@@ -17,6 +17,7 @@
 
 #include "bridge/wire/check.h"
 #include "sim/frames.h"
+#include "test/scratch_dir.h"
 #include "test/sim/mujoco_warning_guard.h"
 
 namespace hexsim::sim {
@@ -449,7 +450,7 @@ void ExpectModelError(F f, std::initializer_list<std::string> parts) {
 
 // A copy of the room in a temporary folder, with the vehicle file edited.
 std::string RoomWithVehicle(const std::string& dir_name, const std::string& vehicle_text) {
-  const std::string dir = ::testing::TempDir() + "/" + dir_name;
+  const std::string dir = scratch::Path("world_test", dir_name);
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/hexakopter.xml") << vehicle_text;
   std::ofstream(dir + "/mocap_room.xml") << ReadFile(DefaultRoomModelPath());
@@ -543,7 +544,7 @@ TEST(WorldLoadTest, APairOnAVisualOnlyGeomStillCollides) {
   const std::string first_pair = "<pair geom1=\"foot1\"";
   ASSERT_NE(room.find(first_pair), std::string::npos);
   room.replace(room.find(first_pair), first_pair.size(), "<pair geom1=\"stereo_camera\"");
-  const std::string dir = ::testing::TempDir() + "/camera_pair";
+  const std::string dir = scratch::Path("world_test", "camera_pair");
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/hexakopter.xml") << ReadFile(DefaultVehicleModelPath());
   std::ofstream(dir + "/mocap_room.xml") << room;
@@ -568,7 +569,7 @@ TEST(WorldLoadTest, ASingleCollisionGeomOffTheCentreOfMassStepsAsWritten) {
     ASSERT_NE(pair, std::string::npos) << foot;
     room.erase(pair, room.find('\n', pair) - pair);
   }
-  const std::string dir = ::testing::TempDir() + "/one_foot";
+  const std::string dir = scratch::Path("world_test", "one_foot");
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/hexakopter.xml") << vehicle;
   std::ofstream(dir + "/mocap_room.xml") << room;

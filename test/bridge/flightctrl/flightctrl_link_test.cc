@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bridge/wire/mk_debug_layout.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::flightctrl {
 namespace {
@@ -87,7 +88,7 @@ class PtyRig {
     return out;
   }
 
-  std::string clock_path = ::testing::TempDir() + "flightctrl_link_test_clock_" + std::to_string(::getpid());
+  std::string clock_path = scratch::NewDir("flightctrl_link_test") + "/clock";
   wire::SimClockWriter clock_writer{clock_path};
   std::unique_ptr<wire::SimClockReader> clock_reader = std::make_unique<wire::SimClockReader>(clock_path);
   FlightCtrlEmulator emu;

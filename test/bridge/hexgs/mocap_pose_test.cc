@@ -1,6 +1,7 @@
 // The MoCap pose datagram and CSV formats: exact round trips, LOST records, and bad
 // input rejected with a message naming the field, file and line.
 #include "bridge/hexgs/mocap_pose.h"
+#include "test/scratch_dir.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -91,10 +92,7 @@ TEST(MocapPoseTest, RandomBytesNeverCrashTheParser) {
 }
 
 std::string TempFile(const std::string& text) {
-  char path[] = "/tmp/hexgs_pose_csv_XXXXXX";
-  const int fd = mkstemp(path);
-  EXPECT_GE(fd, 0);
-  close(fd);
+  const std::string path = scratch::NewDir("hexgs_pose_csv") + "/poses.csv";
   std::ofstream(path) << text;
   return path;
 }

@@ -17,6 +17,7 @@
 #include "bridge/wire/gs_packet.h"
 #include "sim/model_params.h"
 #include "sim/world.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::hexgs {
 namespace {
@@ -31,12 +32,7 @@ struct Delivered {
   std::vector<uint8_t> bytes;
 };
 
-std::string TempPath(const std::string& name) {
-  char dir[] = "/tmp/hexgs_relay_test_XXXXXX";
-  const char* made = mkdtemp(dir);
-  EXPECT_NE(made, nullptr);
-  return std::string(made) + "/" + name;
-}
+std::string TempPath(const std::string& name) { return scratch::NewDir("hexgs_relay_test") + "/" + name; }
 
 // The vehicle's uplink: a time-sync request every 0.5 s and a camera trigger every 0.1 s.
 std::vector<uint8_t> VehicleBytesAt(int step, uint32_t* seq) {

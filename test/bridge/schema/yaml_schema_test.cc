@@ -3,6 +3,7 @@
 // the override), the writer's text reads back to the same struct, and the lister
 // gives the catalogue of keys with ranges and defaults.
 #include "bridge/schema/yaml_schema.h"
+#include "test/scratch_dir.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -217,7 +218,7 @@ TEST(MergeYamlTest, MapsMergeKeyByKeyAnythingElseReplaces) {
 }
 
 TEST(LoadYamlFileTest, MissingFileAndSyntaxErrorNameTheFile) {
-  const std::string path = std::string(::testing::TempDir()) + "schema_bad_syntax.yaml";
+  const std::string path = scratch::Path("yaml_schema_test", "bad_syntax.yaml");
   std::ofstream(path) << "a: 1\nb: [1, 2\nc: 3\n";
   try {
     LoadYamlFile(path);

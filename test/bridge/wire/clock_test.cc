@@ -1,4 +1,5 @@
 #include "bridge/wire/clock.h"
+#include "test/scratch_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,7 +12,7 @@ namespace hexsim::wire {
 namespace {
 
 std::string TempPath(const char* name) {
-  return std::string(::testing::TempDir()) + name + std::to_string(::getpid());
+  return scratch::Path("clock_test", name);
 }
 
 TEST(SimClockTest, ReaderSeesWhatWriterPublishes) {

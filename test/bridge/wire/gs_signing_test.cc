@@ -6,12 +6,12 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <string>
 
 #include "bridge/wire/check.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::wire::gs {
 namespace {
@@ -35,22 +35,6 @@ std::vector<uint8_t> Signed(Signer* signer, std::vector<uint8_t> packet, int64_t
   signer->Sign(&packet, clock_us);
   return packet;
 }
-
-// A scratch directory, removed with its files.
-class ScratchDir {
- public:
-  ScratchDir() {
-    char pattern[] = "/tmp/hexsim_gs_signing_XXXXXX";
-    const char* made = mkdtemp(pattern);
-    HEXSIM_CHECK(made != nullptr);
-    path_ = made;
-  }
-  ~ScratchDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
 
 void WriteBytes(const std::string& path, size_t size, mode_t mode) {
   std::ofstream(path, std::ios::binary) << std::string(size, 'k');
@@ -221,8 +205,8 @@ TEST(GsSigningTest, SimulationKeysRepeatPerSeedAndDifferAcrossSeeds) {
 }
 
 TEST(GsKeyFileTest, WrittenKeyReadsBackWithMode0600) {
-  ScratchDir dir;
-  const std::string path = dir.File("gs.key");
+  const std::string dir = scratch::NewDir("hexsim_gs_signing");
+  const std::string path = dir + "/gs.key";
   const SigningKey key = RandomKey();
   WriteKeyFile(path, key, false);
   struct stat st {};
@@ -233,8 +217,8 @@ TEST(GsKeyFileTest, WrittenKeyReadsBackWithMode0600) {
 }
 
 TEST(GsKeyFileTest, AnExistingFileIsReplacedOnlyWhenAsked) {
-  ScratchDir dir;
-  const std::string path = dir.File("gs.key");
+  const std::string dir = scratch::NewDir("hexsim_gs_signing");
+  const std::string path = dir + "/gs.key";
   WriteKeyFile(path, KeyOf(1), false);
   try {
     WriteKeyFile(path, KeyOf(2), false);
@@ -252,7 +236,7 @@ TEST(GsKeyFileTest, AnExistingFileIsReplacedOnlyWhenAsked) {
 // GIVEN key files readable by group or others, of the wrong size, or absent WHEN read
 // THEN the error names the file and what is wrong (the mode in octal).
 TEST(GsKeyFileTest, BadKeyFilesAreRefusedWithTheFileAndTheReason) {
-  ScratchDir dir;
+  const std::string dir = scratch::NewDir("hexsim_gs_signing");
   const auto message_of = [](const std::string& path) -> std::string {
     try {
       ReadKeyFile(path);
@@ -262,7 +246,7 @@ TEST(GsKeyFileTest, BadKeyFilesAreRefusedWithTheFileAndTheReason) {
     return "accepted";
   };
   for (mode_t mode : {0644, 0640, 0604, 0660, 0666}) {
-    const std::string path = dir.File("open" + std::to_string(mode) + ".key");
+    const std::string path = dir + "/open" + std::to_string(mode) + ".key";
     WriteBytes(path, 32, mode);
     const std::string message = message_of(path);
     EXPECT_THAT(message, HasSubstr(path));
@@ -270,14 +254,14 @@ TEST(GsKeyFileTest, BadKeyFilesAreRefusedWithTheFileAndTheReason) {
     std::snprintf(octal, sizeof octal, "%04o", static_cast<unsigned>(mode));
     EXPECT_THAT(message, HasSubstr(std::string("mode ") + octal));
   }
-  const std::string owner_only = dir.File("owner.key");
+  const std::string owner_only = dir + "/owner.key";
   WriteBytes(owner_only, 32, 0400);
   EXPECT_EQ(message_of(owner_only), "accepted");
-  const std::string short_key = dir.File("short.key");
+  const std::string short_key = dir + "/short.key";
   WriteBytes(short_key, 31, 0600);
   EXPECT_THAT(message_of(short_key), HasSubstr("holds 31 bytes"));
-  EXPECT_THAT(message_of(dir.File("absent.key")), HasSubstr("cannot open"));
-  EXPECT_THAT(message_of(dir.File("")), HasSubstr("not a regular file"));
+  EXPECT_THAT(message_of(dir + "/absent.key"), HasSubstr("cannot open"));
+  EXPECT_THAT(message_of(dir + "/"), HasSubstr("not a regular file"));
 }
 
 }  // namespace

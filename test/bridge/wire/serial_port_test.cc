@@ -13,6 +13,7 @@
 #include <string>
 
 #include "bridge/wire/pty.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::wire {
 namespace {
@@ -30,7 +31,7 @@ TEST(SerialPortTest, MissingDeviceNamesThePath) {
 }
 
 TEST(SerialPortTest, NonTtyIsRejectedWithThePath) {
-  const std::string path = std::string(::testing::TempDir()) + "serial_not_a_tty" + std::to_string(::getpid());
+  const std::string path = scratch::Path("serial_port_test", "not_a_tty");
   std::ofstream(path) << "plain file";
   try {
     SerialPort port(path);

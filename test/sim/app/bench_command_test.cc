@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "test/sim/app/parse_args.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -58,7 +59,7 @@ TEST(BenchCommandTest, ChecksNameTheOption) {
 
 TEST(BenchCommandTest, ABadScenarioIsExitCode2NamingTheFile) {
   const std::string path =
-      std::string(::testing::TempDir()) + "bench_command_test_" + std::to_string(::getpid()) + ".yaml";
+      scratch::Path("bench_command_test", "bad.yaml");
   std::ofstream(path) << "name: bench\nno_such_key: 1\n";
   BenchOptions o;
   o.scenario_path = path;

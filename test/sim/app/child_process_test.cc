@@ -17,11 +17,12 @@
 #include <vector>
 
 #include "bridge/wire/pty.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
 
-std::string Temp(const char* name) { return std::string(::testing::TempDir()) + name; }
+std::string Temp(const char* name) { return scratch::Path("child_process_test", name); }
 
 TEST(ChildProcessTest, ReportsExitCodeAndOutput) {
   ChildProcess child({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, Temp("c_out"),

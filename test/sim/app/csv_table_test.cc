@@ -8,12 +8,13 @@
 #include <vector>
 
 #include "bridge/wire/check.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = std::string(::testing::TempDir()) + name;
+  const std::string path = scratch::Path("csv_table_test", name);
   std::ofstream(path) << text;
   return path;
 }

@@ -13,6 +13,7 @@
 #include "bridge/wire/check.h"
 #include "sim/app/scenario.h"
 #include "sim/model_params.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -163,7 +164,7 @@ TEST(DispersionTest, DispersedMetricsNestByTheDotsOfEachName) {
 
 std::string WriteScenario(const std::string& name, const std::string& text) {
   const std::string path =
-      std::string(::testing::TempDir()) + name + std::to_string(::getpid()) + ".yaml";
+      scratch::Path("dispersion_test", name + ".yaml");
   std::ofstream(path) << text;
   return path;
 }

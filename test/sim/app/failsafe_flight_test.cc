@@ -25,7 +25,6 @@ namespace hexsim::app {
 namespace {
 
 using testing::ReadBytes;
-using testing::ScratchDir;
 
 const std::string kHexsim = HEXSIM_BIN_DIR "/hexsim";
 
@@ -60,7 +59,7 @@ class FailsafeFlightTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(FailsafeFlightTest, EndsInACompletedPlanOrALanding) {
   const Case& c = GetParam();
-  const std::string dir = ScratchDir("hexsim_failsafe_flight_test") + "/" + c.scenario;
+  const std::string dir = scratch::Dir("hexsim_failsafe_flight_test") + "/" + c.scenario;
   ChildExit exit;
   {
     ChildProcess run({kHexsim, "run", HEXSIM_SOURCE_DIR "/scenarios/failsafe/" + std::string(c.scenario) + ".yaml",
@@ -122,7 +121,7 @@ INSTANTIATE_TEST_SUITE_P(
 // refused); hexsim's own logs are links to files beside it, so that they do not fail
 // first (that would end the run with exit code 4, runner_test.cc).
 TEST(HexsimVerdictTest, AFlightWhoseLogsFilledTheDiskIsExitCode3NotAVerdict) {
-  const std::string dir = ScratchDir("hexsim_failsafe_flight_test") + "/full_disk";
+  const std::string dir = scratch::Dir("hexsim_failsafe_flight_test") + "/full_disk";
   std::filesystem::create_directories(dir);
   ASSERT_EQ(::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=512k"), 0)
       << "cannot mount a tmpfs at " << dir << ": " << std::strerror(errno) << " (the test needs root)";

@@ -14,6 +14,7 @@
 #include "bridge/hexgs/mocap_pose.h"
 #include "bridge/wire/socket.h"
 #include "test/sim/app/parse_args.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -65,7 +66,7 @@ TEST(GsEmulatorCommandTest, SendsOnePoseDatagramPerMocapFrame) {
   // GIVEN a UDP listener and a 0.2 s run of the room at 100 MoCap frames per second
   auto listener = wire::ListenLink("udp://127.0.0.1:0");
   const std::string record =
-      std::string(::testing::TempDir()) + "gs_emulator_command_test_" + std::to_string(::getpid()) + ".csv";
+      scratch::Path("gs_emulator_command_test", "mocap.csv");
   GsEmulatorOptions o;
   o.board.pty = true;
   o.board.duration_s = 0.2;

@@ -29,7 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::ReadBytes;
-using testing::ScratchDir;
 using testing::WriteFile;
 
 const std::string kRunDir = HEXSIM_CLI_RUN_DIR;
@@ -119,7 +118,7 @@ void ExpectNothingWritten(const std::string& dir) {
 }
 
 TEST(McapExport, CountsEveryRowAndLine) {
-  const std::string out = ScratchDir("mcap_export") + "/counts.mcap";
+  const std::string out = scratch::Dir("mcap_export") + "/counts.mcap";
   const McapExportResult r = ExportRunToMcap(kRunDir, out, McapExportParams{});
   const size_t truth = CsvTable::Read(kRunDir + "/truth.csv").rows();
   const size_t estimate = CsvTable::Read(kRunDir + "/estimate.csv").rows();
@@ -153,13 +152,13 @@ TEST(McapExport, CountsEveryRowAndLine) {
   }
   EXPECT_LT(r.written.file_size_bytes, 2 * csv_bytes);
   // The same logs give the same bytes.
-  const std::string again = ScratchDir("mcap_export") + "/counts_again.mcap";
+  const std::string again = scratch::Dir("mcap_export") + "/counts_again.mcap";
   ExportRunToMcap(kRunDir, again, McapExportParams{});
   EXPECT_EQ(ReadBytes(again), ReadBytes(out));
 }
 
 TEST(McapExport, CorruptedCsvNamesFileAndLine) {
-  const std::string dir = CopyRun(ScratchDir("mcap_export") + "/corrupt", kSimFiles);
+  const std::string dir = CopyRun(scratch::Dir("mcap_export") + "/corrupt", kSimFiles);
   // GIVEN estimate.csv whose line 10 lost a cell
   std::vector<std::string> lines = Lines(ReadBytes(dir + "/estimate.csv"));
   lines.at(9) = lines.at(9).substr(0, lines.at(9).rfind(','));
@@ -226,7 +225,7 @@ class FileSizeLimit {
 };
 
 TEST(McapExport, WriteFailureNamesTheFileAndLeavesNothing) {
-  const std::string dir = ScratchDir("mcap_export") + "/write_failure";
+  const std::string dir = scratch::Dir("mcap_export") + "/write_failure";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string out = dir + "/flight.mcap";
@@ -250,7 +249,7 @@ TEST(McapExport, WriteFailureNamesTheFileAndLeavesNothing) {
 }
 
 TEST(McapExport, NeverReplacesALogItReads) {
-  const std::string dir = CopyRun(ScratchDir("mcap_export") + "/out_is_input", kSimFiles);
+  const std::string dir = CopyRun(scratch::Dir("mcap_export") + "/out_is_input", kSimFiles);
   const std::string truth = ReadBytes(dir + "/truth.csv");
   // GIVEN an output path that is the run's truth.csv
   // WHEN exporting THEN bad input naming it, and truth.csv is as it was
@@ -274,7 +273,7 @@ TEST(McapExport, NeverReplacesALogItReads) {
 }
 
 TEST(McapExport, RejectsNegativeSpans) {
-  const std::string dir = ScratchDir("mcap_export") + "/negative_span";
+  const std::string dir = scratch::Dir("mcap_export") + "/negative_span";
   fs::remove_all(dir);
   fs::create_directories(dir);
   // GIVEN a reference window or a trail reaching back a negative time
@@ -294,7 +293,7 @@ TEST(McapExport, RejectsNegativeSpans) {
 }
 
 TEST(McapExport, CutShortLogFailsUnlessAllowed) {
-  const std::string dir = CopyRun(ScratchDir("mcap_export") + "/cut", kSimFiles);
+  const std::string dir = CopyRun(scratch::Dir("mcap_export") + "/cut", kSimFiles);
   // GIVEN control.csv cut in the middle of its last line (a killed run)
   const std::string text = ReadBytes(dir + "/control.csv");
   const size_t rows = CsvTable::Read(dir + "/control.csv").rows();
@@ -321,7 +320,7 @@ TEST(McapExport, CutShortLogFailsUnlessAllowed) {
 
 TEST(McapExport, RealTimeRunMapsFswTimesToSimTime) {
   const McapExportResult lockstep =
-      ExportRunToMcap(kRunDir, ScratchDir("mcap_export") + "/lockstep.mcap", McapExportParams{});
+      ExportRunToMcap(kRunDir, scratch::Dir("mcap_export") + "/lockstep.mcap", McapExportParams{});
   // GIVEN the run as a real-time run logs it: hexfsw's files on its monotonic clock
   const std::string dir = CopyRun(kExportDirs + "/realtime", kSimFiles);
   for (const char* f : {"estimate.csv", "control.csv", "camera.csv", "events.log"}) {

@@ -14,6 +14,7 @@
 
 #include "bridge/wire/check.h"
 #include "bridge/wire/constants.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -23,7 +24,7 @@ class MetricsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     // One directory per test process: ctest runs the tests of this file in parallel.
-    dir_ = std::string(::testing::TempDir()) + "metrics_run_" + std::to_string(::getpid());
+    dir_ = scratch::Dir("metrics_run");
     std::filesystem::create_directories(dir_);
     std::filesystem::remove(dir_ + "/fsw_clock.json");  // hexfsw's logs are on sim time
     std::ofstream truth(dir_ + "/truth.csv");
@@ -256,7 +257,7 @@ TEST_F(MetricsTest, FlightSoftwareTimesAreMappedOntoSimTimeByTheRunsFswClock) {
 }
 
 TEST(FswClockTest, NoRecordIsTheSimClockAndABadOneIsAnInputErrorNamingTheFile) {
-  const std::string dir = std::string(::testing::TempDir()) + "fsw_clock_" + std::to_string(::getpid());
+  const std::string dir = scratch::Dir("fsw_clock");
   std::filesystem::create_directories(dir);
   std::filesystem::remove(dir + "/fsw_clock.json");
   EXPECT_EQ(FswTimeAtSimZero_s(dir), 0.0);
@@ -325,8 +326,7 @@ TEST(MetricsExpectTest, NoBoundsPass) {
 
 // A file in the test's temporary directory with `text` in it.
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path =
-      std::string(::testing::TempDir()) + name + "_" + std::to_string(::getpid());
+  const std::string path = scratch::Path("metrics_test", name);
   std::ofstream(path) << text;
   return path;
 }

@@ -21,7 +21,6 @@ namespace hexsim::app {
 namespace {
 
 using testing::ReadBytes;
-using testing::ScratchDir;
 
 const std::string kHexsim = HEXSIM_BIN_DIR "/hexsim";
 constexpr double kFailure_s = 12.0;  // the scenario's motor_failure t_s
@@ -62,7 +61,7 @@ class MotorFailureFlightTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(MotorFailureFlightTest, RollsOverAndTheDetectorStopsTheMotorsOnTheFloor) {
   const int seed = GetParam();
-  const std::string dir = ScratchDir("hexsim_motor_failure_flight_test") + "/seed" + std::to_string(seed);
+  const std::string dir = scratch::Dir("hexsim_motor_failure_flight_test") + "/seed" + std::to_string(seed);
   // GIVEN the hover at 1 m that loses motor 3 at t = 12 s
   ChildExit exit;
   {

@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Write(const std::string& name, const std::string& text) {
-  return testing::WriteFile(testing::ScratchDir("hexsim_paper_test") + "/" + name, text);
+  return testing::WriteFile(scratch::Dir("hexsim_paper_test") + "/" + name, text);
 }
 
 // The message of the InputError `load` throws ("" when it throws none).

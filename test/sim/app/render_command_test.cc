@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "test/sim/app/parse_args.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -21,8 +22,7 @@ using testing::ParseSubcommand;
 
 // An empty directory of its own.
 std::string EmptyDir(const std::string& name) {
-  const std::string dir =
-      std::string(::testing::TempDir()) + "render_command_test_" + std::to_string(::getpid()) + "_" + name;
+  const std::string dir = scratch::Path("render_command_test", name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

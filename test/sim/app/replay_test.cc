@@ -20,6 +20,7 @@
 #include "sim/app/runner.h"
 #include "sim/app/scenario.h"
 #include "test/timeout_scale.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -64,12 +65,7 @@ metrics: {start_s: 6}
 )";
 
 std::string Scratch() {
-  static const std::string dir = [] {
-    const std::string d = std::string(::testing::TempDir()) + "hexsim_replay_test_" + std::to_string(::getpid());
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return scratch::Dir("hexsim_replay_test");
 }
 
 std::string ReadBytes(const std::string& path) {

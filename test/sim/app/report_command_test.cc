@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "test/sim/app/parse_args.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -23,7 +24,7 @@ using ::testing::HasSubstr;
 using testing::ParseSubcommand;
 
 std::string TempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "report_command_test_" + std::to_string(::getpid()) + "_" + name;
+  return scratch::Path("report_command_test", name);
 }
 
 std::string Dir(const std::string& name) {

@@ -11,6 +11,7 @@
 
 #include "sim/app/runner.h"
 #include "test/sim/app/parse_args.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -89,7 +90,7 @@ TEST(RunCommandTest, ChecksNameTheOption) {
 TEST(RunCommandTest, ABadOverrideIsBadInputNamingTheKey) {
   RunOptions o;
   o.scenario_path = kHover;
-  o.out_dir = std::string(::testing::TempDir()) + "run_command_test_" + std::to_string(::getpid());
+  o.out_dir = scratch::Path("run_command_test", "run");
   o.set = {"rc.no_such_key=1"};
   ::testing::internal::CaptureStderr();
   const int code = RunRun(o);
@@ -100,8 +101,7 @@ TEST(RunCommandTest, ABadOverrideIsBadInputNamingTheKey) {
 }
 
 TEST(RunCommandTest, AMalformedScenarioIsBadInputNamingTheFile) {
-  const std::string path =
-      std::string(::testing::TempDir()) + "run_command_test_" + std::to_string(::getpid()) + ".yaml";
+  const std::string path = scratch::Path("run_command_test", "bad.yaml");
   std::ofstream(path) << "name: bad\nduration_s: [1, 2\n";
   RunOptions o;
   o.scenario_path = path;

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "test/scratch_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,11 +31,8 @@ std::string ReadFile(const std::string& path) {
 class RunVideoTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::string(::testing::TempDir()) + "run_video_" + std::to_string(::getpid());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = hexsim::scratch::NewDir("run_video");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Hexsim(const std::string& args) {
     return std::string(HEXSIM_BIN_DIR "/hexsim ") + args + " >>" + dir_ + "/out.txt 2>&1";
   }

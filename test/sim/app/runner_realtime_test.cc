@@ -18,6 +18,7 @@
 #include "sim/app/csv_table.h"
 #include "sim/app/metrics.h"
 #include "sim/app/wall_clock.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -56,13 +57,7 @@ expect:
 )";
 
 std::string Scratch() {
-  static const std::string dir = [] {
-    const std::string d = std::string(::testing::TempDir()) + "hexsim_runner_realtime_test_" +
-                          std::to_string(::getpid());
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return scratch::Dir("hexsim_runner_realtime_test");
 }
 
 // Runs `hexsim run SCENARIO --out DIR EXTRA...` to its end; returns its exit code.

@@ -35,6 +35,7 @@
 #include "sim/app/child_process.h"
 #include "sim/app/csv_table.h"
 #include "sim/model_params.h"
+#include "test/scratch_dir.h"
 #include "test/timeout_scale.h"
 
 namespace hexsim::app {
@@ -66,13 +67,7 @@ metrics: {start_s: 5}
 
 // A scratch folder for this test binary's scenarios and run directories.
 std::string Scratch() {
-  static const std::string dir = [] {
-    const std::string d =
-        std::string(::testing::TempDir()) + "hexsim_runner_test_" + std::to_string(::getpid());
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  return scratch::Dir("hexsim_runner_test");
 }
 
 std::string WriteFile(const std::string& name, const std::string& text) {

@@ -11,13 +11,13 @@
 #include <string>
 
 #include "bridge/wire/check.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
 
 std::string WriteScenario(const std::string& name, const std::string& text) {
-  const std::string path =
-      std::string(::testing::TempDir()) + name + std::to_string(::getpid()) + ".yaml";
+  const std::string path = scratch::Path("scenario_test", name + ".yaml");
   std::ofstream(path) << text;
   return path;
 }

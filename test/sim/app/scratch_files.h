@@ -1,23 +1,17 @@
-// Scratch files for the tests that run the hexsim executable: a private folder per test
-// program, and writing and reading whole files.
+// Whole-file writing and reading for the tests that run the hexsim executable, in the
+// scratch folders of test/scratch_dir.h.
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 
-namespace hexsim::app::testing {
+#include "test/scratch_dir.h"
 
-/// A folder of this test program's own, "TEMPDIR/PREFIX_PID", created on the first call.
-inline std::string ScratchDir(const std::string& prefix) {
-  const std::string dir = std::string(::testing::TempDir()) + prefix + "_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+namespace hexsim::app::testing {
 
 /// Writes `text` to `path`, creating its folder; returns `path`.
 inline std::string WriteFile(const std::string& path, const std::string& text) {

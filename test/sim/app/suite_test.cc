@@ -31,7 +31,7 @@ using testing::ReadBytes;
 using testing::WriteFile;
 
 std::string Scratch() {
-  static const std::string dir = testing::ScratchDir("hexsim_suite_test");
+  static const std::string dir = scratch::Dir("hexsim_suite_test");
   return dir;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "bridge/wire/check.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::app {
 namespace {
@@ -162,8 +163,7 @@ TEST(SlurmScript, QuotesASweepDirectoryWithSpacesAndRejectsWhatSbatchCannotCarry
 }
 
 TEST(RunSweepCommand, SlurmWithoutSbatchOnPathIsBadInputAfterWritingTheScript) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "sweep_command_no_sbatch";
-  fs::remove_all(dir);
+  const fs::path dir = scratch::NewDir("sweep_command_no_sbatch");
   fs::create_directories(dir / "empty_bin");
   const std::string sweep = (dir / "s.sweep.yaml").string();
   std::ofstream(sweep) << "name: s\nscenarios: [" HEXSIM_SOURCE_DIR "/scenarios/regression/hover.yaml]\nruns: 2\n";

@@ -14,13 +14,14 @@
 #include <random>
 #include <string>
 #include <thread>
+#include "test/scratch_dir.h"
 #include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
 
 std::string TempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "truth_log_test_" + std::to_string(::getpid()) + "_" + name;
+  return scratch::Path("truth_log_test", name);
 }
 
 std::string ReadAll(const std::string& path) {

@@ -19,7 +19,6 @@ namespace hexsim::app {
 namespace {
 
 using ::testing::HasSubstr;
-using testing::ScratchDir;
 using testing::WriteFile;
 
 const std::string kScenario = HEXSIM_SOURCE_DIR "/scenarios/tuning/line_10s.yaml";
@@ -37,7 +36,7 @@ std::string Base(const std::string& parameters = "  control.lqr.q_pos_per_m2: {s
 }
 
 std::string Write(const std::string& name, const std::string& text) {
-  return WriteFile(ScratchDir("tune_test") + "/" + name, text);
+  return WriteFile(scratch::Dir("tune_test") + "/" + name, text);
 }
 
 // The message ReadTune throws for `text`, "" when it reads it.
@@ -139,7 +138,7 @@ std::string WriteValidation(const std::vector<double>& start, const std::vector<
   spec.metrics = {"tracking.position.rms"};
   spec.worst_by = "tracking.position.rms";
   const SweepPlan plan = PlanSweep(spec);
-  const std::string dir = ScratchDir("tune_test") + "/" + name;
+  const std::string dir = scratch::Dir("tune_test") + "/" + name;
   WritePlan(plan, dir);
   for (const SweepRun& run : plan.runs) {
     const double value = (run.point == 0 ? start : best)[run.seed - 1];

@@ -14,6 +14,7 @@
 
 #include "sim/model_params.h"
 #include "sim/world.h"
+#include "test/scratch_dir.h"
 
 namespace hexsim::render {
 namespace {
@@ -45,13 +46,8 @@ int ProbeFrames(const std::string& path) {
 class RecordingTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hexsim_recording_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = scratch::NewDir("hexsim_recording_test");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // A synthetic run: 2 s of flight north at 0.5 m/s, 1 m up, truth at 200 Hz,
   // estimate at 40 Hz (0.3 m east of the truth), control at 40 Hz; the estimate and

@@ -1,4 +1,5 @@
 #include "sim/render/run_log.h"
+#include "test/scratch_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -14,10 +15,8 @@ namespace fs = std::filesystem;
 class RunLogTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hexsim_run_log_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    dir_ = scratch::NewDir("hexsim_run_log_test");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;

@@ -1,4 +1,5 @@
 #include "sim/render/video_writer.h"
+#include "test/scratch_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -41,13 +42,8 @@ std::vector<std::string> DirectoryNames(const fs::path& dir) {
 class VideoWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hexsim_video_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = scratch::NewDir("hexsim_video_test");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   VideoParams Params(const std::string& name) const {
     VideoParams p;
