@@ -8,10 +8,10 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <string>
 
 #include "bridge/groundstation/cortex_sample.h"
+#include "bridge/wire/line_file.h"
 
 namespace hexsim::groundstation {
 
@@ -23,32 +23,25 @@ class MocapCsvWriter {
   /// Creates `path` and writes the header. Throws std::runtime_error naming the path and
   /// the system error when it cannot.
   explicit MocapCsvWriter(const std::string& path);
-  /// Close().
-  ~MocapCsvWriter();
   MocapCsvWriter(const MocapCsvWriter&) = delete;
   MocapCsvWriter& operator=(const MocapCsvWriter&) = delete;
 
   /// Appends one sample, numbered `seq`.
   void Write(const CortexSample& sample, uint64_t seq);
   /// Hands the rows written so far to the operating system.
-  void Flush();
+  void Flush() { file_.Flush(); }
   /// Flushes and closes the file; later Write/Flush calls are ignored. Idempotent.
-  void Close();
+  void Close() { file_.Close(); }
   /// Empty while every row so far has been taken (after Flush or Close: has reached the
   /// file); else "cannot write PATH: REASON" for the first failure, with the system
   /// error as REASON.
-  const std::string& error() const { return error_; }
+  const std::string& error() const { return file_.error(); }
 
   /// The header line, without newline.
   static const char* Header();
 
  private:
-  // Keeps the first failure, with errno's text.
-  void Fail(int error);
-
-  std::string path_;
-  std::FILE* out_ = nullptr;
-  std::string error_;
+  wire::LineFile file_;
 };
 
 }  // namespace hexsim::groundstation

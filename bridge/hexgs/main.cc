@@ -43,10 +43,12 @@ using hexsim::hexgs::MocapPose;
 volatile std::sig_atomic_t g_stop = 0;
 void OnStopSignal(int) { g_stop = 1; }
 
-// Exit codes: 0 clean stop, 2 bad input (flag, config, replay file), 3 cannot open a socket or log.
+// Exit codes: 0 clean stop, 2 bad input (flag, config, replay file), 3 cannot open a
+// socket or log, 4 stopped cleanly but a log could not be written to its end.
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;
 constexpr int kExitStartup = 3;
+constexpr int kExitLogWrite = 4;
 // Longest poll wait, so reconnects and status lines are never late by more.
 constexpr double kMaxWaitS = 0.01;
 // A bad datagram's message is printed for the first few and then every this many.
@@ -96,6 +98,7 @@ class Hexgs {
   void ServiceLink(double t_s);
   void SendDue(double t_s);
   void PrintStatus(double t_s, const char* prefix);
+  void FlushLogs();
 
   Options o_;
   hexsim::hexgs::Relay relay_;
@@ -110,6 +113,8 @@ class Hexgs {
   bool replay_started_ = false;
   double shift_s_ = 0.0;  // relay time minus CLOCK_MONOTONIC (non-zero only in replay)
   bool was_connected_ = false;
+  bool log_failure_reported_ = false;     // mocap.csv
+  bool record_failure_reported_ = false;  // --record
   uint64_t bad_datagrams_ = 0;
   uint64_t packets_sent_ = 0;
   uint64_t send_failures_ = 0;
@@ -200,6 +205,25 @@ void Hexgs::PrintStatus(double t_s, const char* prefix) {
   last_status_s_ = t_s;
 }
 
+// Hands the logs' rows to the system. A log that cannot be written (a full disk, a
+// removed stick) is reported once and left behind: relaying goes on, for the vehicle
+// flies on these packets, and the exit code says so at the end.
+void Hexgs::FlushLogs() {
+  const auto check = [](const std::string& error, bool* reported) {
+    if (error.empty() || *reported) return;
+    std::fprintf(stderr, "hexgs: %s; relaying goes on without this log\n", error.c_str());
+    *reported = true;
+  };
+  if (log_) {
+    log_->Flush();
+    check(log_->error(), &log_failure_reported_);
+  }
+  if (record_) {
+    record_->Flush();
+    check(record_->error(), &record_failure_reported_);
+  }
+}
+
 int Hexgs::Run() {
   // Input, link and logs; any failure here is reported with its path or URL.
   try {
@@ -256,8 +280,7 @@ int Hexgs::Run() {
     }
     if (o_.status_interval_s > 0.0 && t_s - last_status_s_ >= o_.status_interval_s) PrintStatus(t_s, "");
     if (t_s - shift_s_ - last_flush_s >= 1.0) {
-      if (log_) log_->Flush();
-      if (record_) record_->Flush();
+      FlushLogs();
       last_flush_s = t_s - shift_s_;
     }
 
@@ -275,10 +298,12 @@ int Hexgs::Run() {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (log_) log_->Flush();
-  if (record_) record_->Flush();
+  FlushLogs();
+  if (log_) log_->Close();
+  if (record_) record_->Close();
+  FlushLogs();  // reports what only the close found
   PrintStatus(Now(), " final");
-  return kExitOk;
+  return log_failure_reported_ || record_failure_reported_ ? kExitLogWrite : kExitOk;
 }
 
 }  // namespace

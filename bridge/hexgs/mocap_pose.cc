@@ -133,21 +133,14 @@ bool ParsePoseDatagram(const char* data, size_t size, MocapPose* pose, std::stri
   });
 }
 
-PoseCsvWriter::PoseCsvWriter(const std::string& path) : out_(std::fopen(path.c_str(), "w")) {
-  if (out_ == nullptr) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
-  std::fprintf(out_, "%s\n", kCsvHeader);
-}
-
-PoseCsvWriter::~PoseCsvWriter() { std::fclose(out_); }
+PoseCsvWriter::PoseCsvWriter(const std::string& path) : file_(path) { file_.Printf("%s\n", kCsvHeader); }
 
 void PoseCsvWriter::Write(const MocapPose& pose) {
   const Eigen::Quaterniond& q = pose.q_mocap_body;
-  std::fprintf(out_, "%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
+  file_.Printf("%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
                static_cast<unsigned long long>(pose.sequence), pose.t_source_s, pose.p_mocap_m.x(),
                pose.p_mocap_m.y(), pose.p_mocap_m.z(), q.w(), q.x(), q.y(), q.z(), pose.tracked ? 1 : 0);
 }
-
-void PoseCsvWriter::Flush() { std::fflush(out_); }
 
 std::vector<MocapPose> ReadPoseCsv(const std::string& path) {
   std::ifstream in(path);

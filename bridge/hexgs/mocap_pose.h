@@ -21,9 +21,10 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <string>
 #include <vector>
+
+#include "bridge/wire/line_file.h"
 
 namespace hexsim::hexgs {
 
@@ -56,17 +57,21 @@ class PoseCsvWriter {
   /// Creates `path` and writes the header. Throws std::runtime_error naming the path
   /// when the file cannot be created.
   explicit PoseCsvWriter(const std::string& path);
-  ~PoseCsvWriter();
   PoseCsvWriter(const PoseCsvWriter&) = delete;
   PoseCsvWriter& operator=(const PoseCsvWriter&) = delete;
 
-  /// Appends one record.
+  /// Appends one record; nothing after the first failure.
   void Write(const MocapPose& pose);
   /// Flushes buffered rows to the file.
-  void Flush();
+  void Flush() { file_.Flush(); }
+  /// Flushes and closes the file. Idempotent.
+  void Close() { file_.Close(); }
+  /// Empty while every record so far has been taken (after Flush or Close: has reached
+  /// the file); else "cannot write PATH: REASON" for the first failure.
+  const std::string& error() const { return file_.error(); }
 
  private:
-  std::FILE* out_ = nullptr;
+  wire::LineFile file_;
 };
 
 /// Reads a pose CSV file written by PoseCsvWriter (or by hand in that format). Throws

@@ -7,7 +7,7 @@ hexsim_headers(hexsim_check check.h constants.h)
 # hexsim_wire: everything that crosses a process boundary. Linked by both hexsim
 # and hexfsw, so it may use the C++ standard library, POSIX and libsodium (the MAC of
 # the Ground Station link, gs_signing.cc) only.
-add_library(hexsim_wire STATIC clock.cc inputs_log.cc)
+add_library(hexsim_wire STATIC clock.cc inputs_log.cc line_file.cc)
 file(GLOB wire_headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.h)
 list(REMOVE_ITEM wire_headers check.h constants.h)
 hexsim_headers(hexsim_wire ${wire_headers})

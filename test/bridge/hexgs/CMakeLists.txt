@@ -21,3 +21,7 @@ hexsim_cli_test(cli_hexgs_keygen_keeps_a_key COMMAND $<TARGET_FILE:hexgs> keygen
   EXIT_CODE 2 OUTPUT "keygen_test.key': exists; --force replaces it" FIXTURES_REQUIRED hexgs_keygen)
 hexsim_cli_test(cli_hexgs_without_gs COMMAND $<TARGET_FILE:hexgs>
   EXIT_CODE 2 OUTPUT "--gs is required")
+
+# The hexgs executable as a child process, relaying to a loopback listener.
+hexsim_gtest(hexgs_binary_test SOURCES hexgs_binary_test.cc LIBS hexsim_hexgs hexsim_app)
+add_dependencies(hexgs_binary_test hexgs)

@@ -1,6 +1,7 @@
 hexsim_gtest(wire_check_test SOURCES check_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_clock_test SOURCES clock_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_csv_line_test SOURCES csv_line_test.cc LIBS hexsim_wire)
+hexsim_gtest(wire_line_file_test SOURCES line_file_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_log_text_test SOURCES log_text_test.cc LIBS hexsim_wire)
 hexsim_gtest(wire_inputs_log_test SOURCES inputs_log_test.cc LIBS hexsim_wire)
 
