@@ -20,8 +20,8 @@ namespace hexsim::groundstation {
 /// written. Not copyable.
 class MocapCsvWriter {
  public:
-  /// Creates `path` and writes the header. Throws std::runtime_error naming the path and
-  /// the system error when it cannot.
+  /// Creates `path` and writes the header. Throws OutputError (bridge/wire/check.h)
+  /// naming the path and the system error when it cannot.
   explicit MocapCsvWriter(const std::string& path);
   MocapCsvWriter(const MocapCsvWriter&) = delete;
   MocapCsvWriter& operator=(const MocapCsvWriter&) = delete;

@@ -54,8 +54,8 @@ bool ParsePoseDatagram(const char* data, size_t size, MocapPose* pose, std::stri
 /// Writes MoCap records to a CSV file in the format above (full double precision).
 class PoseCsvWriter {
  public:
-  /// Creates `path` and writes the header. Throws std::runtime_error naming the path
-  /// when the file cannot be created.
+  /// Creates `path` and writes the header. Throws OutputError (bridge/wire/check.h)
+  /// naming the path and the system error when the file cannot be created.
   explicit PoseCsvWriter(const std::string& path);
   PoseCsvWriter(const PoseCsvWriter&) = delete;
   PoseCsvWriter& operator=(const PoseCsvWriter&) = delete;

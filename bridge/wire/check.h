@@ -27,6 +27,14 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// A file this program makes could not be written (a full disk, an I/O error, a folder
+/// that is not there); what() says "cannot write PATH: REASON", REASON the system
+/// error's text. Every hexsim command ends with exit code 4 on it.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Throws InputError("FIELD must be RULE, got VALUE"), the one shape of the message of a
 /// parameter that fails validation; `field` names the struct and member (for example
 /// "CortexParams.dropout_mean_s"), VALUE is printed as an ostream prints a double.

@@ -5,16 +5,32 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "bridge/wire/check.h"
+
 namespace hexsim::wire {
 
 LineFile::LineFile(const std::string& path) : path_(path), out_(std::fopen(path.c_str(), "we")) {
-  if (out_ == nullptr) throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno));
+  if (out_ == nullptr) throw OutputError(WriteErrorText(path, errno));
 }
 
 LineFile::~LineFile() { Close(); }
 
+std::string WriteErrorText(const std::string& path, int error) {
+  return "cannot write " + path + ": " + std::strerror(error);
+}
+
+void WriteWholeFile(const std::string& path, std::string_view bytes) {
+  std::FILE* out = std::fopen(path.c_str(), "we");
+  if (out == nullptr) throw OutputError(WriteErrorText(path, errno));
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size() && std::fflush(out) == 0;
+  const int error = errno;
+  const bool closed = std::fclose(out) == 0;
+  if (!written) throw OutputError(WriteErrorText(path, error));
+  if (!closed) throw OutputError(WriteErrorText(path, errno));
+}
+
 void LineFile::Fail(int error) {
-  if (error_.empty()) error_ = "cannot write " + path_ + ": " + std::strerror(error);
+  if (error_.empty()) error_ = WriteErrorText(path_, error);
 }
 
 void LineFile::Printf(const char* format, ...) {

@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/bench_command.h"
 
 #include <sys/resource.h>
@@ -112,7 +113,7 @@ double TimeSweep(const std::string& scenario_path, double duration_s, int runs, 
         << "runs" << YAML::Value << runs << YAML::Key << "points" << YAML::Value << YAML::BeginMap << YAML::Key
         << "flight" << YAML::Value << YAML::BeginMap << YAML::Key << "duration_s" << YAML::Value
         << schema::FormatDouble(duration_s) << YAML::EndMap << YAML::EndMap << YAML::EndMap;
-  std::ofstream(sweep_path) << sweep.c_str() << "\n";
+  wire::WriteWholeFile(sweep_path, std::string(sweep.c_str()) + "\n");
   const SweepPlan plan = PlanSweep(ReadSweep(sweep_path));
   WritePlan(plan, dir + "/sweep");
   SweepExecution execution;

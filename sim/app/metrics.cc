@@ -10,6 +10,7 @@
 
 #include "bridge/groundstation/cortex_sample.h"
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
@@ -103,9 +104,7 @@ void WriteFswClock(const std::string& run_dir, double fsw_time_at_sim_zero_s) {
   const std::string path = run_dir + "/" + kFswClockFile;
   const nlohmann::json clock = {{"fsw_clock", "monotonic"},
                                 {"fsw_time_at_sim_zero_s", fsw_time_at_sim_zero_s}};
-  std::ofstream out(path);
-  out << std::setw(2) << clock << "\n";
-  if (!out) throw InputError(path + ": cannot write");
+  wire::WriteWholeFile(path, clock.dump(2) + "\n");
 }
 
 double FswTimeAtSimZero_s(const std::string& run_dir) {

@@ -52,8 +52,8 @@ struct MetricsOptions {
 inline constexpr const char* kFswClockFile = "fsw_clock.json";
 
 /// Writes kFswClockFile into `run_dir`: hexfsw stamps its logs with CLOCK_MONOTONIC, and
-/// sim time 0 was its instant `fsw_time_at_sim_zero_s`. Throws InputError naming the file
-/// when it cannot be written.
+/// sim time 0 was its instant `fsw_time_at_sim_zero_s`. Throws OutputError
+/// (bridge/wire/check.h) naming the file when it cannot be written.
 void WriteFswClock(const std::string& run_dir, double fsw_time_at_sim_zero_s);
 
 /// hexfsw's log time at sim time 0 in the run directory `run_dir`: the value in its

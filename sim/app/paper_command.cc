@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/paper_command.h"
 
 #include <algorithm>
@@ -252,17 +253,16 @@ int RunPaper(const PaperOptions& options) {
   info.seeds = options.seeds;
   info.first_seed = options.first_seed;
   info.sources = plan.sources;
-  const fs::path out_path(options.out_path);
-  if (out_path.has_parent_path()) fs::create_directories(out_path.parent_path());
-  std::ofstream page(options.out_path);
-  page << RenderPaperPage(tables, findings, info);
-  if (!page) {
-    std::cerr << "hexsim paper: cannot write " << options.out_path << "\n";
-    return kPaperBadInput;
+  try {
+    const fs::path out_path(options.out_path);
+    if (out_path.has_parent_path()) fs::create_directories(out_path.parent_path());
+    wire::WriteWholeFile(options.out_path, RenderPaperPage(tables, findings, info));
+    fs::create_directories(options.runs_dir);
+    wire::WriteWholeFile(options.runs_dir + "/paper_results.json", SummaryJson(tables, findings).dump(2) + "\n");
+  } catch (const std::exception& e) {  // OutputError, or a folder that cannot be made
+    std::cerr << "hexsim paper: " << e.what() << "\n";
+    return kPaperCannotWrite;
   }
-  fs::create_directories(options.runs_dir);
-  std::ofstream summary(options.runs_dir + "/paper_results.json");
-  summary << std::setw(2) << SummaryJson(tables, findings) << "\n";
 
   // The side-by-side figures on the terminal too.
   bool gaps = false;

@@ -18,6 +18,7 @@ enum PaperExitCode : int {
   kPaperComplete = 0,   ///< the page is written and every run has metrics
   kPaperGaps = 1,       ///< the page is written, but some run has no metrics (a gap on it)
   kPaperBadInput = 2,   ///< bad flag, data file, scenario or replay spec
+  kPaperCannotWrite = 4,  ///< the page or paper_results.json could not be written (full disk, I/O error)
 };
 
 /// Options of `hexsim paper`.

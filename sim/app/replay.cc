@@ -10,6 +10,7 @@
 #include "bridge/wire/check.h"
 #include "bridge/wire/gs_packet.h"
 #include "bridge/wire/inputs_log.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/csv_table.h"
 
 namespace hexsim::app {
@@ -94,17 +95,15 @@ std::vector<groundstation::CortexSample> TruthFromMocap(const std::vector<ground
 }
 
 void WriteMocapTruthCsv(const std::vector<groundstation::CortexSample>& rows, const std::string& path) {
-  std::ofstream out(path, std::ios::trunc);
-  out << "t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s\n";
-  char line[320];
+  wire::LineFile out(path);
+  out.Printf("t_s,n_m,e_m,d_m,phi_rad,theta_rad,psi_rad,u_m_s,v_m_s,w_m_s\n");
   for (const groundstation::CortexSample& r : rows) {
-    std::snprintf(line, sizeof(line), "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s, r.p_ned_m.x(),
-                  r.p_ned_m.y(), r.p_ned_m.z(), r.euler_rad.x(), r.euler_rad.y(), r.euler_rad.z(), r.v_frd_m_s.x(),
-                  r.v_frd_m_s.y(), r.v_frd_m_s.z());
-    out << line;
+    out.Printf("%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s, r.p_ned_m.x(), r.p_ned_m.y(),
+               r.p_ned_m.z(), r.euler_rad.x(), r.euler_rad.y(), r.euler_rad.z(), r.v_frd_m_s.x(), r.v_frd_m_s.y(),
+               r.v_frd_m_s.z());
   }
-  out.close();
-  HEXSIM_REQUIRE(!out.fail(), path + ": cannot write the truth made from the MoCap record");
+  out.Close();
+  if (!out.error().empty()) throw OutputError(out.error());
 }
 
 std::vector<uint8_t> SpliceCameraPackets(const std::vector<uint8_t>& inputs,

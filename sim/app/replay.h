@@ -74,7 +74,7 @@ std::vector<groundstation::CortexSample> TruthFromMocap(const std::vector<ground
 
 /// Writes `rows` (TruthFromMocap) as `path` with the truth.csv columns they hold:
 /// t_s, n_m, e_m, d_m, phi_rad, theta_rad, psi_rad, u_m_s, v_m_s, w_m_s
-/// (docs/run_outputs.md). Throws InputError naming the file when it cannot be written.
+/// (docs/run_outputs.md). Throws OutputError naming the file when it cannot be written.
 void WriteMocapTruthCsv(const std::vector<groundstation::CortexSample>& rows, const std::string& path);
 
 /// The Ground Station clock minus hexfsw's clock [s] from the time-sync replies of

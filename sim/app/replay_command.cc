@@ -10,6 +10,7 @@
 #include <iterator>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/child_process.h"
 #include "sim/app/fault_schedule.h"
 #include "sim/app/metrics.h"
@@ -33,9 +34,7 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
 }
 
 void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  HEXSIM_REQUIRE(out.good(), "cannot write " + path);
+  wire::WriteWholeFile(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 // The --set overrides split: hexfsw's (the `fsw.` prefix removed) and the scenario's.
@@ -185,6 +184,9 @@ int RunReplay(const ReplayOptions& o) {
       inputs_path = out + "/inputs.spliced.log";
       WriteBytes(inputs_path, SpliceCameraPackets(recorded, mocap, params, &counts));
     }
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim replay: " << e.what() << "\n";
+    return kReplayCannotWrite;
   } catch (const InputError& e) {
     std::cerr << "hexsim replay: " << e.what() << "\n";
     return kReplayBadInput;
@@ -244,6 +246,9 @@ int RunReplay(const ReplayOptions& o) {
     nlohmann::json counts_json = CountCameraStatuses(out + "/camera.csv");
     counts_json.update(ReadFswCounters(out + "/events.log"));
     m["counts"] = counts_json;
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim replay: " << e.what() << "\n";
+    return kReplayCannotWrite;
   } catch (const InputError& e) {
     std::cerr << "hexsim replay: " << e.what() << "\n";
     return kReplayBadInput;
@@ -263,7 +268,12 @@ int RunReplay(const ReplayOptions& o) {
                              {"poses_left_over", counts.poses_left_over},
                              {"other_kept", counts.other_kept}};
   }
-  std::ofstream(out + "/metrics.json") << std::setw(2) << m << "\n";
+  try {
+    wire::WriteWholeFile(out + "/metrics.json", m.dump(2) + "\n");
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim replay: " << e.what() << "\n";
+    return kReplayCannotWrite;
+  }
 
   if (!o.quiet) {
     char camera[96] = "";

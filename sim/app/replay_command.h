@@ -20,6 +20,7 @@ enum ReplayExitCode : int {
   kReplayOk = 0,         ///< replayed, metrics written (error metrics when the run has a truth)
   kReplayBadInput = 2,   ///< bad flag, run directory, inputs.log, mocap.csv or --set
   kReplayFswFailed = 3,  ///< hexfsw --replay failed
+  kReplayCannotWrite = 4,  ///< a file of the out directory could not be written (full disk, I/O error)
 };
 
 /// Options of `hexsim replay`. A Ground Station option given (or --resynthesize) makes

@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/report_command.h"
 
 #include <sys/wait.h>
@@ -70,9 +71,7 @@ std::string WritePaperComparison(const ReportOptions& options) {
   const nlohmann::json comparison = CompareRunWithReport(values, name, options.run_dir, metrics);
   if (comparison.is_null()) return "";
   const std::string out_path = options.run_dir + "/paper_comparison.json";
-  std::ofstream out(out_path);
-  out << std::setw(2) << comparison << "\n";
-  if (!out) throw InputError(out_path + ": cannot write");
+  wire::WriteWholeFile(out_path, comparison.dump(2) + "\n");
   return out_path;
 }
 
@@ -92,6 +91,9 @@ int RunReport(const ReportOptions& options) {
         argv.push_back("--paper");
         argv.push_back(comparison);
       }
+    } catch (const OutputError& e) {
+      std::cerr << "hexsim report: " << e.what() << "\n";
+      return 4;
     } catch (const InputError& e) {
       std::cerr << "hexsim report: " << e.what() << "\n";
       return 2;

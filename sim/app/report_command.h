@@ -29,7 +29,7 @@ CLI::App* SetupReport(CLI::App& app, ReportOptions* options);
 /// Runs the report tool; returns its exit code (2 when it cannot be started, or the
 /// report's values or the run's metrics.json are unreadable for a paper run). For a paper
 /// run it first writes RUN_DIR/paper_comparison.json (CompareRunWithReport) and passes
-/// it to the tool.
+/// it to the tool; 4 when that file cannot be written.
 int RunReport(const ReportOptions& options);
 /// The default report script path.
 std::string DefaultReportScript();

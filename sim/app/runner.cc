@@ -23,6 +23,7 @@
 #include "bridge/wire/check.h"
 #include "bridge/wire/clock.h"
 #include "bridge/wire/gs_signing.h"
+#include "bridge/wire/line_file.h"
 #include "bridge/wire/log_text.h"
 #include "bridge/wire/mk_messages.h"
 #include "bridge/wire/pty.h"
@@ -86,45 +87,20 @@ struct RunAbort {
   std::string message;
 };
 
-// "cannot write PATH: " and the text of `error` (an errno value).
-std::string WriteError(const std::string& path, int error) {
-  return "cannot write " + path + ": " + std::strerror(error);
-}
-
-// Writes `text` to `path` (replacing it) and closes it; returns "" or WriteError.
-std::string WriteTextFile(const std::string& path, const std::string& text) {
-  std::FILE* out = std::fopen(path.c_str(), "we");
-  if (out == nullptr) return WriteError(path, errno);
-  const bool written = std::fwrite(text.data(), 1, text.size(), out) == text.size() && std::fflush(out) == 0;
-  const int error = errno;
-  const bool closed = std::fclose(out) == 0;
-  if (!written) return WriteError(path, error);
-  if (!closed) return WriteError(path, errno);
-  return "";
-}
-
 // hexsim's own event log: one flushed line per event. The first write that fails ends
 // the file there; error() names it.
 class EventLog {
  public:
-  explicit EventLog(const std::string& path) : path_(path), out_(std::fopen(path.c_str(), "we")) {
-    if (out_ == nullptr) throw std::runtime_error(WriteError(path, errno));
-  }
-  ~EventLog() { std::fclose(out_); }
+  explicit EventLog(const std::string& path) : file_(path) {}
   void Write(double t_s, const char* level, const std::string& message) {
-    if (!error_.empty()) return;
-    if (std::fprintf(out_, "%.6f %s hexsim: %s\n", t_s, level, wire::OneLine(message).c_str()) < 0 ||
-        std::fflush(out_) != 0) {
-      error_ = WriteError(path_, errno);
-    }
+    file_.Printf("%.6f %s hexsim: %s\n", t_s, level, wire::OneLine(message).c_str());
+    file_.Flush();
   }
   // "" while every line has reached the file.
-  const std::string& error() const { return error_; }
+  const std::string& error() const { return file_.error(); }
 
  private:
-  std::string path_;
-  std::FILE* out_;
-  std::string error_;
+  wire::LineFile file_;
 };
 
 // One closed-loop flight.
@@ -189,18 +165,11 @@ class LockstepRun {
 void LockstepRun::Start() {
   fs::create_directories(config_.out_dir);
   const std::string& out = config_.out_dir;
+  // The event log, the effective scenario and flight-software config, before anything
+  // can fail (OutputError when one cannot be written: exit code 4, Run).
   events_ = std::make_unique<EventLog>(out + "/sim_events.log");
-
-  // Effective scenario and flight-software config, before anything can fail.
-  if (const std::string error = WriteTextFile(out + "/scenario.yaml", DumpScenario(scenario_));
-      !error.empty()) {
-    throw RunAbort{kRunLogWriteFailed, error};
-  }
-  try {
-    WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
-  } catch (const RunOutputError& e) {
-    throw RunAbort{kRunLogWriteFailed, e.what()};
-  }
+  wire::WriteWholeFile(out + "/scenario.yaml", DumpScenario(scenario_));
+  WriteEffectiveFswConfig(scenario_, config_.fsw_config_path, out + "/fsw_config.yaml");
 
   // The world and the two emulators.
   world_ = sim::World::Load(config_.room_model_path, scenario_.world);
@@ -399,7 +368,7 @@ void LockstepRun::DeliverDue(double t_s) {
     if (gs_capture_ && gs_capture_error_.empty() &&
         (std::fwrite(packet.data(), 1, packet.size(), gs_capture_.get()) != packet.size() ||
          std::fflush(gs_capture_.get()) != 0)) {
-      gs_capture_error_ = WriteError(config_.gs_capture_path, errno);
+      gs_capture_error_ = wire::WriteErrorText(config_.gs_capture_path, errno);
     }
     gs_link_->Send(packet.data(), packet.size());
     clock_->PublishGsBytesSent(gs_link_->stats().bytes_sent);
@@ -587,6 +556,10 @@ RunOutcome LockstepRun::Run() {
     outcome.exit_code = abort.exit_code;
     outcome.message = abort.message;
     if (events_) events_->Write(world_ ? world_->time_s() : 0.0, "ERROR", abort.message);
+  } catch (const OutputError& e) {  // a file of the run directory (scenario.yaml, fsw_clock.json, ...)
+    outcome.exit_code = kRunLogWriteFailed;
+    outcome.message = e.what();
+    if (events_) events_->Write(world_ ? world_->time_s() : 0.0, "ERROR", outcome.message);
   }
   // End hexfsw cleanly so it flushes its logs; it dies with us in any case.
   if (fsw_) {
@@ -626,12 +599,13 @@ RunOutcome LockstepRun::Run() {
     outcome.metrics = Finish(outcome.wall_time_s);
     std::ostringstream text;
     text << std::setw(2) << outcome.metrics << "\n";
-    if (const std::string error = WriteTextFile(config_.out_dir + "/metrics.json", text.str()); !error.empty()) {
+    try {
+      wire::WriteWholeFile(config_.out_dir + "/metrics.json", text.str());
+      if (!outcome.metrics["pass"].get<bool>()) outcome.exit_code = kRunExpectFailed;
+    } catch (const OutputError& e) {
       outcome.exit_code = kRunLogWriteFailed;
-      outcome.message = error;
-      if (events_) events_->Write(outcome.sim_time_s, "ERROR", error);
-    } else if (!outcome.metrics["pass"].get<bool>()) {
-      outcome.exit_code = kRunExpectFailed;
+      outcome.message = e.what();
+      if (events_) events_->Write(outcome.sim_time_s, "ERROR", outcome.message);
     }
   }
   return outcome;
@@ -672,7 +646,7 @@ void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_c
   text << "# Effective hexfsw configuration for scenario '" << scenario.name << "':\n# "
        << base_config_path << " with the scenario's fsw overrides.\n"
        << config << "\n";
-  if (const std::string error = WriteTextFile(out_path, text.str()); !error.empty()) throw RunOutputError(error);
+  wire::WriteWholeFile(out_path, text.str());
 }
 
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config) {

@@ -85,16 +85,9 @@ struct RunOutcome {
 /// sim::ModelError for bad input found before the flight starts.
 RunOutcome RunScenario(const Scenario& scenario, const RunConfig& config);
 
-/// A file of the run directory that could not be written; what() says "cannot write
-/// PATH: " and the system error.
-class RunOutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Writes `scenario`'s flight-software overrides merged into the base config at
 /// `base_config_path` to `out_path` (EffectiveFswConfig, sim/app/scenario.h). Throws
-/// InputError as EffectiveFswConfig does, RunOutputError when `out_path` cannot be written.
+/// InputError as EffectiveFswConfig does, OutputError when `out_path` cannot be written.
 void WriteEffectiveFswConfig(const Scenario& scenario, const std::string& base_config_path,
                              const std::string& out_path);
 

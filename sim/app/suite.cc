@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/suite.h"
 
 #include <algorithm>
@@ -148,9 +149,7 @@ void WriteGolden(const std::string& path, const GoldenFile& golden) {
     j["tolerance"] = {{"abs", golden.abs_tolerance}, {"rel", golden.rel_tolerance}};
   }
   j["metrics"] = golden.metrics;
-  std::ofstream out(path);
-  out << std::setw(2) << j << "\n";
-  if (!out) throw std::runtime_error("cannot write golden file " + path);
+  wire::WriteWholeFile(path, j.dump(2) + "\n");
 }
 
 std::vector<std::string> CompareWithGolden(const nlohmann::json& metrics,
@@ -419,7 +418,7 @@ int RunSuite(const SuiteOptions& options) {
 
   // JUnit XML, one testcase per scenario.
   if (!options.junit_path.empty()) {
-    std::ofstream xml(options.junit_path);
+    std::ostringstream xml;
     xml << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"hexsim\" tests=\""
         << cases.size() << "\" failures=\"" << failed << "\">\n";
     for (const Case& c : cases) {
@@ -434,7 +433,12 @@ int RunSuite(const SuiteOptions& options) {
       xml << "</testcase>\n";
     }
     xml << "</testsuite>\n";
-    if (!xml) std::cerr << "hexsim test: cannot write " << options.junit_path << "\n";
+    try {
+      wire::WriteWholeFile(options.junit_path, xml.str());
+    } catch (const OutputError& e) {
+      std::cerr << "hexsim test: " << e.what() << "\n";
+      return 4;
+    }
   }
   return failed == 0 ? 0 : 1;
 }

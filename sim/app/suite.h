@@ -81,7 +81,8 @@ struct SuiteOptions {
 /// path that does not exist.
 std::vector<std::string> FindScenarios(const std::vector<std::string>& paths);
 
-/// Runs the suite; returns the process exit code (0 all pass, 1 any failure).
+/// Runs the suite; returns the process exit code: 0 all pass, 1 any failure, 4 the
+/// JUnit file could not be written (full disk, I/O error; the summary is printed first).
 int RunSuite(const SuiteOptions& options);
 
 }  // namespace hexsim::app

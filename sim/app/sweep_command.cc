@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/sweep_command.h"
 
 #include <unistd.h>
@@ -103,7 +104,6 @@ int RunSlurm(const SweepOptions& options, const SweepPlan& plan) {
   fs::create_directories(dir + "/slurm");
   const std::string script_path = dir + "/slurm/sweep.sbatch";
   {
-    std::ofstream script(script_path);
     // The flags a local sweep passes on to its runs, for every array task's sweep.
     std::vector<std::string> run_flags;
     if (!options.fsw_path.empty()) run_flags.insert(run_flags.end(), {"--fsw", fs::absolute(options.fsw_path).string()});
@@ -111,9 +111,9 @@ int RunSlurm(const SweepOptions& options, const SweepPlan& plan) {
       run_flags.insert(run_flags.end(), {"--gs-key", fs::absolute(options.gs_key_path).string()});
     }
     if (options.insecure_gs) run_flags.push_back("--insecure-gs");
-    script << SlurmScript(plan.name, options.hexsim_path, fs::absolute(options.sweep_path).lexically_normal().string(),
-                          dir, tasks, options.max_parallel, options.partition, run_flags);
-    if (!script) throw InputError("cannot write " + script_path);
+    wire::WriteWholeFile(script_path, SlurmScript(plan.name, options.hexsim_path,
+                                                  fs::absolute(options.sweep_path).lexically_normal().string(), dir,
+                                                  tasks, options.max_parallel, options.partition, run_flags));
   }
   if (options.dry_run) {
     std::printf("%s: %zu runs in %d array tasks: sbatch %s\n", plan.name.c_str(), plan.runs.size(), tasks,
@@ -279,6 +279,9 @@ int RunSweepCommand(const SweepOptions& options) {
       return kSweepPassed;
     }
     return Merge(options, options.out_dir);
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim sweep: " << e.what() << "\n";
+    return kSweepCannotWrite;
   } catch (const InputError& e) {
     std::cerr << "hexsim sweep: " << e.what() << "\n";
     return kSweepBadInput;

@@ -15,6 +15,7 @@ enum SweepExitCode : int {
   kSweepRejected = 1,    ///< every run has a result, the acceptance rule fails
   kSweepBadInput = 2,    ///< bad sweep file, scenario, flag or directory
   kSweepIncomplete = 3,  ///< runs without a result (a shard or an array task did not finish)
+  kSweepCannotWrite = 4, ///< a file of the out directory could not be written (full disk, I/O error)
 };
 
 /// Options of `hexsim sweep`.

@@ -1,3 +1,4 @@
+#include "bridge/wire/line_file.h"
 #include "sim/app/tune_command.h"
 
 #include <unistd.h>
@@ -98,12 +99,8 @@ bool RunLocalWorkers(const TuneOptions& options, const std::string& dir) {
 int RunSlurmWorkers(const TuneOptions& options, const std::string& dir, const std::string& name,
                     const std::string& python_path) {
   const std::string script_path = dir + "/workers/tune.sbatch";
-  {
-    std::ofstream script(script_path);
-    script << TuneSlurmScript(name, options.python, DriverScript(), python_path, dir, options.jobs,
-                              options.max_parallel, options.partition);
-    if (!script) throw InputError("cannot write " + script_path);
-  }
+  wire::WriteWholeFile(script_path, TuneSlurmScript(name, options.python, DriverScript(), python_path, dir,
+                                                     options.jobs, options.max_parallel, options.partition));
   if (options.dry_run) {
     std::printf("%s: %d workers as an array job: sbatch %s\n", name.c_str(), options.jobs, script_path.c_str());
     return 0;
@@ -244,11 +241,7 @@ int RunTuneCommand(const TuneOptions& options) {
         throw InputError(study_path + ": the directory holds another study (or the tune file changed): give a new --out");
       }
     }
-    {
-      std::ofstream out(study_path);
-      out << study.dump(2) << "\n";
-      if (!out) throw InputError(study_path + ": cannot write");
-    }
+    wire::WriteWholeFile(study_path, study.dump(2) + "\n");
 
     // The driver runs on this build's module (or --python-path), found through PYTHONPATH.
     if (::access(options.python.c_str(), X_OK) != 0) throw InputError("--python " + options.python + ": not an executable");
@@ -301,11 +294,7 @@ int RunTuneCommand(const TuneOptions& options) {
       if (m != spec.metric) compared.push_back(m);
     }
     const nlohmann::json comparison = CompareValidation(dir + "/validation", compared, options.alpha);
-    {
-      std::ofstream out(dir + "/comparison.json");
-      out << comparison.dump(2) << "\n";
-      if (!out) throw InputError(dir + "/comparison.json: cannot write");
-    }
+    wire::WriteWholeFile(dir + "/comparison.json", comparison.dump(2) + "\n");
     exit = RunStep(options, {"report", dir}, driver_log);
     if (!exit.exited || exit.code != 0) {
       std::cerr << "hexsim tune: report.html not written (" << exit.Describe() << "): " << TailOfFile(driver_log, 5)
@@ -314,6 +303,9 @@ int RunTuneCommand(const TuneOptions& options) {
     }
     PrintResult(best, comparison, spec.metric, dir);
     return kTuneDone;
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim tune: " << e.what() << "\n";
+    return kTuneCannotWrite;
   } catch (const InputError& e) {
     std::cerr << "hexsim tune: " << e.what() << "\n";
     return kTuneBadInput;

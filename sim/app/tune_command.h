@@ -17,6 +17,7 @@ enum TuneExitCode : int {
   kTuneNoFeasible = 1,  ///< the study ended without a trial that meets the constraints
   kTuneBadInput = 2,    ///< bad tune file, flag or directory
   kTuneFailed = 3,      ///< a worker, the validation or the report failed (logs in DIR)
+  kTuneCannotWrite = 4, ///< a file of DIR could not be written (full disk, I/O error)
 };
 
 /// Options of `hexsim tune`.

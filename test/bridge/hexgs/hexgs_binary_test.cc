@@ -6,6 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -75,7 +76,8 @@ struct Relayed {
 
 // Runs hexgs with `args` against a TCP listener on loopback standing in for hexfsw,
 // receiving what it sends, until it ends. With `live_poses`, sends those poses at
-// 100 Hz to the MoCap port hexgs prints once it has started.
+// 100 Hz to the MoCap port hexgs prints once it has started, and stops it (SIGTERM)
+// 0.5 s after the last.
 Relayed RunRelay(const std::string& dir, std::vector<std::string> args,
                  const std::vector<MocapPose>& live_poses = {}) {
   auto listener = wire::ListenLink("tcp://127.0.0.1:0");
@@ -107,9 +109,14 @@ Relayed RunRelay(const std::string& dir, std::vector<std::string> args,
           listener->WaitReadable(1);
         }
       }
+      for (const double until_s = MonotonicS() + 0.5; MonotonicS() < until_s;) {
+        drain();
+        listener->WaitReadable(5);
+      }
+      r.exit = child.Terminate(SIGTERM, timeout_s);
     }
     const double deadline_s = MonotonicS() + timeout_s;
-    bool ended = false;
+    bool ended = !live_poses.empty();
     while (!ended && MonotonicS() < deadline_s) {
       ended = child.Poll(&r.exit);
       drain();
@@ -166,9 +173,7 @@ TEST(HexgsBinaryTest, ARecordThatCannotBeWrittenIsReportedOnceWhileLivePosesAreR
   const std::string dir = scratch::NewDir("hexgs_binary_test");
   fs::create_symlink("/dev/full", dir + "/record.csv");
   // WHEN 1 s of poses arrives
-  const Relayed r = RunRelay(dir, {"--mocap", "udp://127.0.0.1:0", "--record", dir + "/record.csv",
-                                   "--duration", "1.5"},
-                             HoverPoses(100));
+  const Relayed r = RunRelay(dir, {"--mocap", "udp://127.0.0.1:0", "--record", dir + "/record.csv"}, HoverPoses(100));
   // THEN the failure is said once, every pose is relayed, and the exit code is 4
   ASSERT_TRUE(r.exit.exited) << r.stderr_text;
   EXPECT_EQ(Count(r.stderr_text, "hexgs: cannot write " + dir +

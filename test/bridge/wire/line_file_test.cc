@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bridge/wire/check.h"
 #include "test/scratch_dir.h"
 
 namespace hexsim::wire {
@@ -60,8 +61,8 @@ TEST(LineFileTest, AFileThatCannotBeCreatedThrowsNamingIt) {
   try {
     LineFile file(path);
     FAIL() << "created " << path;
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot create " + path + ": No such file or directory"));
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot write " + path + ": No such file or directory"));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -17,10 +18,11 @@
 #include "sim/app/child_process.h"
 #include "sim/app/metrics.h"
 #include "sim/app/replay.h"
+#include "sim/app/replay_command.h"
 #include "sim/app/runner.h"
 #include "sim/app/scenario.h"
-#include "test/timeout_scale.h"
 #include "test/scratch_dir.h"
+#include "test/timeout_scale.h"
 
 namespace hexsim::app {
 namespace {
@@ -250,6 +252,24 @@ TEST_F(ReplayTest, CorruptRecordIsBadInputNamingTheOffset) {
   const Finished not_inputs = ReplayFsw(*hover_, Scratch() + "/junk_replay", {}, junk);
   EXPECT_EQ(not_inputs.code(), 2) << not_inputs.err;
   EXPECT_NE(not_inputs.err.find("byte 0: not an inputs.log"), std::string::npos) << not_inputs.err;
+}
+
+TEST_F(ReplayTest, OutputFilesThatCannotBeWrittenAreExitCodeFourNamingThem) {
+  // GIVEN out directories where the spliced inputs, and metrics.json, are on a full disk
+  for (const std::string file : {"inputs.spliced.log", "metrics.json"}) {
+    SCOPED_TRACE(file);
+    const std::string out = Scratch() + "/full_" + file;
+    fs::create_directories(out);
+    fs::create_symlink("/dev/full", out + "/" + file);
+    // WHEN the hover is replayed with its camera made again
+    const Finished replay =
+        RunProcess("full_" + file, {kHexsim, "replay", *hover_, "--out", out, "--quiet", "--camera-rate", "4"});
+    // THEN the exit code is 4 and the message names the file and the system's reason
+    EXPECT_EQ(replay.code(), kReplayCannotWrite) << replay.err;
+    EXPECT_NE(replay.err.find("hexsim replay: cannot write " + out + "/" + file + ": " + std::strerror(ENOSPC)),
+              std::string::npos)
+        << replay.err;
+  }
 }
 
 TEST_F(ReplayTest, CameraMadeAgainAtAnotherRateMatchesAFlightAtThatRate) {

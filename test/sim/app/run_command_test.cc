@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -111,6 +112,29 @@ TEST(RunCommandTest, AMalformedScenarioIsBadInputNamingTheFile) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(code, kRunBadInput);
   EXPECT_THAT(err, HasSubstr(path)) << err;
+}
+
+TEST(RunCommandTest, AFlightSoftwareConfigWithAMistakeIsBadInputBeforeAnyFlight) {
+  // GIVEN --fsw-config files with a syntax error and with a misspelt key
+  const std::string syntax = scratch::Path("run_command_test", "syntax.fsw.yaml");
+  std::ofstream(syntax) << "estimator:\n  q_pos: [1, 2\n";
+  const std::string key = scratch::Path("run_command_test", "key.fsw.yaml");
+  std::ofstream(key) << "estimatr:\n  x: 1\n";
+  for (const auto& [path, message] : {std::pair{syntax, syntax + ":3: YAML syntax error"},
+                                      std::pair{key, key + ":1: key 'estimatr': unknown key"}}) {
+    RunOptions o;
+    o.scenario_path = kHover;
+    o.fsw_config_path = path;
+    o.out_dir = path + ".out";
+    // WHEN a run starts with one
+    ::testing::internal::CaptureStderr();
+    const int code = RunRun(o);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    // THEN it is exit code 2 naming the file, line and problem, and nothing flew
+    EXPECT_EQ(code, kRunBadInput) << err;
+    EXPECT_THAT(err, HasSubstr("hexsim run: " + message)) << err;
+    EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/estimate.csv"));
+  }
 }
 
 }  // namespace

@@ -538,6 +538,21 @@ TEST(RunnerTest, AFailedWriteOfHexsimsOwnLogsFailsTheRunNamingTheFile) {
   }
 }
 
+TEST(RunnerTest, AnEventLogThatCannotBeCreatedFailsTheRunBeforeHexfswStarts) {
+  // GIVEN a run directory where sim_events.log is a folder
+  const std::string dir = Scratch() + "/events_folder";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/sim_events.log");
+  // WHEN a run flies into it
+  const HexsimRun run =
+      RunHexsim("events_folder", {"run", WriteFile("events_folder.yaml", kFlight), "--out", dir, "--quiet"});
+  // THEN it is exit code 4 naming the file and the system error, and nothing flew
+  EXPECT_EQ(run.code(), kRunLogWriteFailed) << run.err();
+  EXPECT_NE(run.err().find("cannot write " + dir + "/sim_events.log: " + std::strerror(EISDIR)), std::string::npos)
+      << run.err();
+  EXPECT_FALSE(fs::exists(dir + "/estimate.csv"));
+}
+
 // --- Bad input ---------------------------------------------------------------
 
 TEST(RunnerTest, UnknownScenarioKeyIsExitCode2NamingFileLineAndKey) {

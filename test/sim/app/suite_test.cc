@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -395,6 +396,22 @@ TEST(SuiteRunTest, TableJUnitAndExitCodeOfAPassingAndAFailingScenario) {
   EXPECT_LT(failure, good);
   EXPECT_EQ(xml.find("<failure", good), std::string::npos) << "the good case must not fail";
   EXPECT_NE(xml.find("</testsuite>"), std::string::npos);
+}
+
+TEST(SuiteRunTest, AJUnitFileThatCannotBeWrittenIsExitCodeFourNamingItAfterTheTable) {
+  // GIVEN a passing scenario and a JUnit path on a full disk
+  const std::string dir = Scratch() + "/junit_full";
+  WriteFile(dir + "/good.yaml", TinyScenario("good", "  estimation.n.std: {max: 0.5}\n"));
+  fs::create_directories(Scratch() + "/junit_full_xml");
+  const std::string junit = Scratch() + "/junit_full_xml/junit.xml";
+  fs::create_symlink("/dev/full", junit);
+  // WHEN the suite runs
+  const SuiteRun run = RunHexsimTest("junit_full", {dir, "--out", Scratch() + "/junit_full_runs", "--junit", junit});
+  // THEN the table is printed, and the exit code and message say the file was not written
+  EXPECT_NE(run.out.find("1 passed, 0 failed"), std::string::npos) << run.out;
+  EXPECT_EQ(run.code, 4) << run.out << run.err;
+  EXPECT_NE(run.err.find("hexsim test: cannot write " + junit + ": " + std::strerror(ENOSPC)), std::string::npos)
+      << run.err;
 }
 
 TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder) {

@@ -183,7 +183,30 @@ TEST(RunSweepCommand, SlurmWithoutSbatchOnPathIsBadInputAfterWritingTheScript) {
       << err;
   EXPECT_TRUE(fs::is_regular_file(dir / "out/slurm/sweep.sbatch"));
   EXPECT_FALSE(fs::exists(dir / "out/slurm/sbatch.out"));
-  fs::remove_all(dir);
+}
+
+TEST(RunSweepCommand, ASlurmScriptThatCannotBeWrittenIsExitCodeFourNamingIt) {
+  // GIVEN a sweep whose Slurm script would go onto a full disk
+  const fs::path dir = scratch::NewDir("sweep_command_full");
+  const std::string sweep = (dir / "s.sweep.yaml").string();
+  std::ofstream(sweep) << "name: s\nscenarios: [" HEXSIM_SOURCE_DIR "/scenarios/regression/hover.yaml]\nruns: 2\n";
+  fs::create_directories(dir / "out/slurm");
+  fs::create_symlink("/dev/full", dir / "out/slurm/sweep.sbatch");
+  SweepOptions options;
+  options.sweep_path = sweep;
+  options.out_dir = (dir / "out").string();
+  options.slurm = true;
+  options.dry_run = true;
+  options.hexsim_path = "/opt/hexsim/bin/hexsim";
+  // WHEN it is planned for Slurm
+  ::testing::internal::CaptureStderr();
+  const int code = RunSweepCommand(options);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  // THEN the exit code is 4, naming the script and the system's reason
+  EXPECT_EQ(code, kSweepCannotWrite);
+  EXPECT_NE(err.find("hexsim sweep: cannot write " + options.out_dir + "/slurm/sweep.sbatch: No space left on device"),
+            std::string::npos)
+      << err;
 }
 
 }  // namespace

@@ -209,5 +209,25 @@ TEST(TuneSlurmScript, OneWorkerPerArrayTaskWithTheModuleOnPythonPath) {
   EXPECT_THROW(TuneSlurmScript("s", "p", "d", "/a", "/sh%ared", 1, 0, ""), InputError);
 }
 
+TEST(RunTuneCommand, ASlurmScriptThatCannotBeWrittenIsExitCodeFourNamingIt) {
+  // GIVEN a study whose sbatch script would go onto a full disk
+  const std::string dir = scratch::NewDir("tune_test_full");
+  std::filesystem::create_directories(dir + "/workers");
+  std::filesystem::create_symlink("/dev/full", dir + "/workers/tune.sbatch");
+  TuneOptions options;
+  options.tune_path = Write("full.tune.yaml", Base());
+  options.out_dir = dir;
+  options.slurm = true;
+  options.dry_run = true;
+  // WHEN it is planned for Slurm
+  ::testing::internal::CaptureStderr();
+  const int code = RunTuneCommand(options);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  // THEN the exit code is 4, naming the script and the system's reason, after study.json
+  EXPECT_EQ(code, kTuneCannotWrite) << err;
+  EXPECT_THAT(err, HasSubstr("hexsim tune: cannot write " + dir + "/workers/tune.sbatch: No space left on device"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/study.json"));
+}
+
 }  // namespace
 }  // namespace hexsim::app
