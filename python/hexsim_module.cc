@@ -362,6 +362,8 @@ PYBIND11_MODULE(_hexsim, m) {
       PyErr_SetString(py::module_::import("hexsim._errors").attr("InputError").ptr(), e.what());
     } catch (const sim::ModelError& e) {
       PyErr_SetString(py::module_::import("hexsim._errors").attr("ModelError").ptr(), e.what());
+    } catch (const OutputError& e) {
+      PyErr_SetString(py::module_::import("hexsim._errors").attr("OutputError").ptr(), e.what());
     } catch (const std::runtime_error& e) {
       PyErr_SetString(py::module_::import("hexsim._errors").attr("HexsimError").ptr(), e.what());
     }

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace hexsim::scratch {
@@ -34,35 +35,25 @@ class Folders {
   }
 
   std::string New(const std::string& prefix) {
-    std::string pattern = std::string(::testing::TempDir()) + prefix + "_XXXXXX";
-    if (mkdtemp(pattern.data()) == nullptr) {
-      ADD_FAILURE() << "cannot make a scratch folder " << pattern << ": " << std::strerror(errno);
-      return pattern;
-    }
     std::lock_guard<std::mutex> lock(mutex_);
-    made_.push_back(pattern);
-    return pattern;
+    return NewLocked(prefix);
   }
 
   std::string Named(const std::string& prefix) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const auto it = named_.find(prefix);
-      if (it != named_.end()) return it->second;
-    }
-    const std::string dir = New(prefix);
     std::lock_guard<std::mutex> lock(mutex_);
-    return named_.emplace(prefix, dir).first->second;
+    const auto it = named_.find(prefix);
+    if (it != named_.end()) return it->second;
+    return named_.emplace(prefix, NewLocked(prefix)).first->second;
   }
 
   ~Folders() {
-    // A child forked by a test (and exiting without exec) must not remove the folders
-    // its parent is still using.
-    if (::getpid() != owner_pid_) return;
     const char* keep = std::getenv("HEXSIM_KEEP_SCRATCH");
     const bool kept_by_request = keep != nullptr && keep[0] != '\0' && std::strcmp(keep, "0") != 0;
     const bool failed = ::testing::UnitTest::GetInstance()->Failed();
-    for (const std::string& dir : made_) {
+    for (const auto& [dir, maker_pid] : made_) {
+      // A child forked by a test (and exiting without exec) leaves alone the folders
+      // its parent made and is still using; it removes only its own.
+      if (maker_pid != ::getpid()) continue;
       if (kept_by_request || failed) {
         std::fprintf(stderr, "scratch folder kept: %s\n", dir.c_str());
       } else {
@@ -73,11 +64,20 @@ class Folders {
   }
 
  private:
-  Folders() : owner_pid_(::getpid()) {}
+  Folders() = default;
 
-  const pid_t owner_pid_;
+  std::string NewLocked(const std::string& prefix) {
+    std::string pattern = std::string(::testing::TempDir()) + prefix + "_XXXXXX";
+    if (mkdtemp(pattern.data()) == nullptr) {
+      ADD_FAILURE() << "cannot make a scratch folder " << pattern << ": " << std::strerror(errno);
+      return pattern;
+    }
+    made_.emplace_back(pattern, ::getpid());
+    return pattern;
+  }
+
   std::mutex mutex_;
-  std::vector<std::string> made_;
+  std::vector<std::pair<std::string, pid_t>> made_;  // each folder and the process that made it
   std::map<std::string, std::string> named_;
 };
 

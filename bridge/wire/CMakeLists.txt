@@ -1,4 +1,4 @@
-# hexsim_check: HEXSIM_CHECK and hexsim::InputError (check.h) and the shared constants
+# hexsim_check: HEXSIM_CHECK, hexsim::InputError and OutputError (check.h) and the shared constants
 # (constants.h), standard library only,
 # for every library, including the pure-math ones that link nothing else of ours.
 add_library(hexsim_check STATIC check.cc)

@@ -1,4 +1,4 @@
-// The two kinds of error, as Drake has them (DRAKE_DEMAND and a thrown exception):
+// The kinds of error, as Drake has them (DRAKE_DEMAND and a thrown exception):
 //
 // - A broken internal invariant is a bug. HEXSIM_CHECK(condition) tests it in every
 //   build type (it is never compiled out, unlike assert) and on failure prints
@@ -9,7 +9,7 @@
 //   condition does not hold (the message is built only then). A parameter struct's
 //   validation uses the field helpers (RequireFinitePositive and its siblings), so that
 //   every such message reads "FIELD must be RULE, got VALUE".
-//
+// - A file the program makes that cannot be written throws hexsim::OutputError.
 // Standard library only: hexfsw and every other program may include it.
 #pragma once
 
@@ -29,7 +29,7 @@ class InputError : public std::invalid_argument {
 
 /// A file this program makes could not be written (a full disk, an I/O error, a folder
 /// that is not there); what() says "cannot write PATH: REASON", REASON the system
-/// error's text. Every hexsim command ends with exit code 4 on it.
+/// error's text. hexsim's commands end with exit code 4 on it (docs/architecture.md).
 class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cstdarg>
 #include <cstring>
-#include <stdexcept>
 
 #include "bridge/wire/check.h"
 

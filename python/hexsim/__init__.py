@@ -7,14 +7,14 @@ and pandas, Monte Carlo sweeps (docs/python.md).
     run.metrics["tracking"]["n"]["std"], run.estimate["n_m"], run.truth["n_m"]
 """
 
-from ._errors import FlightSoftwareError, HexsimError, InputError, ModelError, ScenarioError
+from ._errors import FlightSoftwareError, HexsimError, InputError, ModelError, OutputError, ScenarioError
 from .run import (TABLES, Event, Run, default_fsw_config_path, default_fsw_path, default_hexsim_path,
                   default_room_model_path, load_run, read_csv, run)
 from .scenario import Scenario
 from .sweep import load_sweep, merge_sweep, sweep
 
 __all__ = [
-    "Event", "FlightSoftwareError", "HexsimError", "InputError", "ModelError", "Run", "Scenario",
+    "Event", "FlightSoftwareError", "HexsimError", "InputError", "ModelError", "OutputError", "Run", "Scenario",
     "ScenarioError", "TABLES", "default_fsw_config_path", "default_fsw_path", "default_hexsim_path",
     "default_room_model_path", "load_run", "load_sweep", "merge_sweep", "read_csv", "run", "sweep",
 ]

@@ -21,6 +21,12 @@ class ModelError(InputError):
     """A vehicle or room model (MJCF) that cannot be read or lacks a parameter."""
 
 
+class OutputError(HexsimError, OSError):
+    """A file hexsim makes could not be written: a full disk, an I/O error (`hexsim
+    run`'s exit code 4). The message reads "cannot write FILE: REASON"; what was written
+    before stays."""
+
+
 class FlightSoftwareError(HexsimError, RuntimeError):
     """hexfsw exited, crashed or stopped answering during a run (`hexsim run`'s exit
     code 3). The run directory keeps its logs.
@@ -42,6 +48,6 @@ class FlightSoftwareError(HexsimError, RuntimeError):
 
 
 # Shown as hexsim.X in tracebacks, where users catch them.
-for _cls in (HexsimError, InputError, ScenarioError, ModelError, FlightSoftwareError):
+for _cls in (HexsimError, InputError, ScenarioError, ModelError, OutputError, FlightSoftwareError):
     _cls.__module__ = "hexsim"
 del _cls

@@ -9,12 +9,13 @@ import re
 import numpy as np
 
 from . import _hexsim, _paths
-from ._errors import FlightSoftwareError, HexsimError, InputError
+from ._errors import FlightSoftwareError, HexsimError, InputError, OutputError
 from .scenario import as_scenario
 
 # Exit codes of `hexsim run` (sim/app/runner.h).
 _EXPECT_FAILED = 1
 _FSW_FAILED = 3
+_CANNOT_WRITE = 4
 _INTERRUPTED = 130
 
 # The CSV logs of a run directory, by the name of their Run attribute.
@@ -59,7 +60,8 @@ def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None,
 
     Returns a Run; a flight whose expect bounds failed is a Run with passed False.
     Raises ScenarioError or InputError for bad input, FlightSoftwareError when hexfsw
-    exited, crashed or stopped answering, KeyboardInterrupt on SIGINT (which ends every
+    exited, crashed or stopped answering, OutputError when a file of the run directory
+    could not be written, KeyboardInterrupt on SIGINT (which ends every
     run in flight).
     """
     scenario = as_scenario(scenario)
@@ -85,6 +87,8 @@ def run(scenario, out_dir, seed=None, video=False, *, fsw=None, fsw_config=None,
             exit_code, signal = None, None
         raise FlightSoftwareError(outcome["message"], exit_code=exit_code, signal=signal,
                                   stderr_tail=outcome["fsw_stderr_tail"], run_dir=out_dir)
+    if code == _CANNOT_WRITE:
+        raise OutputError(outcome["message"])
     if code == _INTERRUPTED:
         raise KeyboardInterrupt(outcome["message"])
     if outcome["render_code"] > 0:

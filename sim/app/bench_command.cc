@@ -1,4 +1,3 @@
-#include "bridge/wire/line_file.h"
 #include "sim/app/bench_command.h"
 
 #include <sys/resource.h>
@@ -6,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <vector>
 
 #include "bridge/schema/yaml_schema.h"
+#include "bridge/wire/line_file.h"
 #include "bridge/wire/pty.h"
 #include "bridge/wire/pty_answerer.h"
 #include "sim/app/runner.h"
@@ -141,6 +140,9 @@ int RunSweepBench(const BenchOptions& options, const std::string& path) {
     std::printf("sweep_factor=%.1f single_factor=%.1f scaling=%.3f\n", sweep_factor, single_factor,
                 sweep_factor / single_factor);
     return failed_single + failed_sweep == 0 ? 0 : kRunExpectFailed;
+  } catch (const OutputError& e) {
+    std::cerr << "hexsim bench: " << e.what() << "\n";
+    return kRunLogWriteFailed;
   } catch (const std::exception& e) {
     std::cerr << "hexsim bench: " << e.what() << "\n";
     return kRunBadInput;

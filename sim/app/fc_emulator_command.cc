@@ -106,8 +106,20 @@ class MocapStream {
   }
 
   uint64_t sent() const { return sent_; }
+  // Flushes the record. One that cannot be written is said once; the stream goes on.
   void Flush() {
-    if (record_) record_->Flush();
+    if (!record_) return;
+    record_->Flush();
+    if (!record_->error().empty() && !record_failed_) {
+      std::cerr << "hexsim fc-emulator: " << record_->error() << "; the stream goes on without the record\n";
+      record_failed_ = true;
+    }
+  }
+  // Flushes and closes the record; true when all of it was written.
+  bool CloseRecord() {
+    if (record_) record_->Close();
+    Flush();
+    return !record_failed_;
   }
 
  private:
@@ -117,6 +129,7 @@ class MocapStream {
   double next_s_ = 0.0;
   uint64_t sequence_ = 0;
   uint64_t sent_ = 0;
+  bool record_failed_ = false;
 };
 
 }  // namespace
@@ -246,7 +259,7 @@ int RunFcEmulator(const FcEmulatorOptions& o) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (mocap) mocap->Flush();
+  if (mocap && !mocap->CloseRecord() && exit_code == 0) exit_code = 4;
   PrintStatus(*emu, *link, answers, mocap_sent(), 0.0);
   return exit_code;
 }

@@ -47,7 +47,9 @@ CLI::App* SetupFcEmulator(CLI::App& app, FcEmulatorOptions* options);
 /// Status lines (and the final one) report the answer latency of `b` to `D` and the
 /// number of missed deadlines (`late=`).
 /// Returns 0 on a clean stop, 2 on bad input (missing device, bad model, bad option
-/// value; the message names the path or option) and 1 when the device disappears.
+/// value, a --mocap-record file that cannot be created; the message names the path or
+/// option), 1 when the device disappears, and 4 when the --mocap-record file could not
+/// be written to the end (said once when it happens; the stream goes on).
 int RunFcEmulator(const FcEmulatorOptions& options);
 
 }  // namespace hexsim::app

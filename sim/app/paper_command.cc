@@ -1,17 +1,16 @@
-#include "bridge/wire/line_file.h"
 #include "sim/app/paper_command.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <set>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/child_process.h"
 #include "sim/app/paper.h"
 #include "sim/app/process_pool.h"
@@ -253,14 +252,19 @@ int RunPaper(const PaperOptions& options) {
   info.seeds = options.seeds;
   info.first_seed = options.first_seed;
   info.sources = plan.sources;
+  const std::string page = RenderPaperPage(tables, findings, info);
+  const std::string summary = SummaryJson(tables, findings).dump(2) + "\n";
   try {
     const fs::path out_path(options.out_path);
     if (out_path.has_parent_path()) fs::create_directories(out_path.parent_path());
-    wire::WriteWholeFile(options.out_path, RenderPaperPage(tables, findings, info));
+    wire::WriteWholeFile(options.out_path, page);
     fs::create_directories(options.runs_dir);
-    wire::WriteWholeFile(options.runs_dir + "/paper_results.json", SummaryJson(tables, findings).dump(2) + "\n");
-  } catch (const std::exception& e) {  // OutputError, or a folder that cannot be made
+    wire::WriteWholeFile(options.runs_dir + "/paper_results.json", summary);
+  } catch (const OutputError& e) {
     std::cerr << "hexsim paper: " << e.what() << "\n";
+    return kPaperCannotWrite;
+  } catch (const fs::filesystem_error& e) {  // a folder that cannot be made
+    std::cerr << "hexsim paper: cannot write " << options.out_path << ": " << e.code().message() << "\n";
     return kPaperCannotWrite;
   }
 

@@ -1,4 +1,3 @@
-#include "bridge/wire/line_file.h"
 #include "sim/app/report_command.h"
 
 #include <sys/wait.h>
@@ -6,11 +5,11 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/paper.h"
 #include "sim/app/paper_command.h"
 

@@ -192,7 +192,7 @@ void LockstepRun::Start() {
   }
   if (!config_.gs_capture_path.empty()) {
     gs_capture_.reset(std::fopen(config_.gs_capture_path.c_str(), "wbe"));
-    HEXSIM_REQUIRE(gs_capture_ != nullptr, "cannot create the link capture " + config_.gs_capture_path);
+    if (gs_capture_ == nullptr) throw OutputError(wire::WriteErrorText(config_.gs_capture_path, errno));
   }
   for (const FaultSpec& f : faults_.faults()) {
     if (f.type == FaultType::kMocapOutage) gs_->cortex().ScheduleDropout(f.t_s, f.duration_s);

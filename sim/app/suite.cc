@@ -1,4 +1,3 @@
-#include "bridge/wire/line_file.h"
 #include "sim/app/suite.h"
 
 #include <algorithm>
@@ -6,12 +5,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <set>
 #include <sstream>
 
+#include "bridge/wire/line_file.h"
 #include "sim/app/child_process.h"
 #include "sim/app/process_pool.h"
 #include "sim/app/runner.h"
@@ -347,6 +346,7 @@ int RunSuite(const SuiteOptions& options) {
   // Verdicts: each run's result and expect bounds (in metrics.json), then the golden:
   // bands around one run's metrics, or a two-sample test against a golden distribution.
   int failed = 0;
+  bool golden_unwritten = false;  // exit code 4 at the end
   std::printf("%-28s %-5s %9s %9s %9s %9s %8s\n", "scenario", "pass", "est_n_std", "est_u_std",
               "trk_n_std", "trk_d_std", "rtf");
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -395,6 +395,9 @@ int RunSuite(const SuiteOptions& options) {
           c.notes = report;
         }
       }
+    } catch (const OutputError& e) {  // a golden file --update-golden could not write
+      c.failures.push_back(e.what());
+      golden_unwritten = true;
     } catch (const std::exception& e) {
       c.failures.push_back(e.what());
     }
@@ -440,6 +443,7 @@ int RunSuite(const SuiteOptions& options) {
       return 4;
     }
   }
+  if (golden_unwritten) return 4;
   return failed == 0 ? 0 : 1;
 }
 

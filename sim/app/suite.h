@@ -82,7 +82,8 @@ struct SuiteOptions {
 std::vector<std::string> FindScenarios(const std::vector<std::string>& paths);
 
 /// Runs the suite; returns the process exit code: 0 all pass, 1 any failure, 4 the
-/// JUnit file could not be written (full disk, I/O error; the summary is printed first).
+/// JUnit file or a golden file of --update-golden could not be written (full disk, I/O
+/// error; the table is printed first, and the scenario whose golden file it was fails).
 int RunSuite(const SuiteOptions& options);
 
 }  // namespace hexsim::app

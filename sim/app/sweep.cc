@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "bridge/schema/yaml_schema.h"
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/child_process.h"
 #include "sim/app/dispersion.h"
 #include "sim/app/process_pool.h"
@@ -100,20 +102,33 @@ std::string FlowText(const YAML::Node& node) {
 void WriteAtomically(const std::string& path, const std::string& text) {
   std::string tmp = path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) throw std::runtime_error("cannot create a temporary file beside " + path);
+  if (fd < 0) throw OutputError(wire::WriteErrorText(tmp, errno));
+  const auto fail = [&](int error) {
+    ::unlink(tmp.c_str());
+    throw OutputError(wire::WriteErrorText(tmp, error));
+  };
   size_t written = 0;
   while (written < text.size()) {
     const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
     if (n <= 0) {
+      const int error = n < 0 ? errno : EIO;
       ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp);
+      fail(error);
     }
     written += static_cast<size_t>(n);
   }
-  ::fchmod(fd, 0644);
-  ::close(fd);
-  fs::rename(tmp, path);
+  if (::fchmod(fd, 0644) != 0) {
+    const int error = errno;
+    ::close(fd);
+    fail(error);
+  }
+  if (::close(fd) != 0) fail(errno);
+  std::error_code renamed;
+  fs::rename(tmp, path, renamed);
+  if (renamed) {
+    ::unlink(tmp.c_str());
+    throw OutputError("cannot write " + path + ": " + renamed.message());
+  }
 }
 
 std::string ReadText(const std::string& path) {

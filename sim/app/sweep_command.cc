@@ -1,4 +1,3 @@
-#include "bridge/wire/line_file.h"
 #include "sim/app/sweep_command.h"
 
 #include <unistd.h>
@@ -13,6 +12,7 @@
 #include <sstream>
 
 #include "bridge/wire/check.h"
+#include "bridge/wire/line_file.h"
 #include "sim/app/child_process.h"
 #include "sim/app/runner.h"
 #include "sim/app/slurm_script.h"

@@ -4,11 +4,11 @@
 #include <sched.h>
 
 #include <cerrno>
-#include <cstring>
-#include <stdexcept>
 #include <utility>
 
+#include "bridge/wire/check.h"
 #include "bridge/wire/csv_line.h"
+#include "bridge/wire/line_file.h"
 #include "sim/frames.h"
 
 namespace hexsim::app {
@@ -27,14 +27,14 @@ constexpr int kStateFirst = 1, kMotorFirst = 13, kForceFirst = 25;
 }  // namespace
 
 TruthLog::TruthLog(const std::string& path) : path_(path), out_(std::fopen(path.c_str(), "we")) {
-  if (out_ == nullptr) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  if (out_ == nullptr) throw OutputError(wire::WriteErrorText(path, errno));
   if (std::fputs(kHeader, out_) < 0) Fail(errno);
   writer_ = std::thread([this] { WriterLoop(); });
 }
 
 void TruthLog::Fail(int error) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (error_.empty()) error_ = "cannot write " + path_ + ": " + std::strerror(error);
+  if (error_.empty()) error_ = wire::WriteErrorText(path_, error);
 }
 
 std::string TruthLog::Error() const {

@@ -27,8 +27,8 @@ namespace hexsim::app {
 
 class TruthLog {
  public:
-  /// Creates `path` and writes the header. Throws std::runtime_error naming the path
-  /// when it cannot be written.
+  /// Creates `path` and writes the header. Throws OutputError (bridge/wire/check.h)
+  /// naming the path when it cannot be created.
   explicit TruthLog(const std::string& path);
   /// Close().
   ~TruthLog();

@@ -116,3 +116,11 @@ def test_a_malformed_csv_names_file_and_line(tmp_path):
 def test_a_missing_fsw_raises_input_error(tmp_path, short_hover_path):
     with pytest.raises(hexsim.InputError, match="no_hexfsw"):
         hexsim.run(short_hover_path, tmp_path / "nofsw", fsw=tmp_path / "no_hexfsw")
+
+
+def test_a_run_file_that_cannot_be_written_raises_output_error_naming_it(tmp_path, short_hover_path):
+    out = tmp_path / "full"
+    out.mkdir()
+    os.symlink("/dev/full", out / "scenario.yaml")
+    with pytest.raises(hexsim.OutputError, match=r"cannot write .*full/scenario\.yaml: No space left on device"):
+        hexsim.run(short_hover_path, out)

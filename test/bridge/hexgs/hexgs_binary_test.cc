@@ -77,7 +77,7 @@ struct Relayed {
 // Runs hexgs with `args` against a TCP listener on loopback standing in for hexfsw,
 // receiving what it sends, until it ends. With `live_poses`, sends those poses at
 // 100 Hz to the MoCap port hexgs prints once it has started, and stops it (SIGTERM)
-// 0.5 s after the last.
+// 0.5 s (times the sanitizer builds' timeout scale) after the last.
 Relayed RunRelay(const std::string& dir, std::vector<std::string> args,
                  const std::vector<MocapPose>& live_poses = {}) {
   auto listener = wire::ListenLink("tcp://127.0.0.1:0");
@@ -109,7 +109,7 @@ Relayed RunRelay(const std::string& dir, std::vector<std::string> args,
           listener->WaitReadable(1);
         }
       }
-      for (const double until_s = MonotonicS() + 0.5; MonotonicS() < until_s;) {
+      for (const double until_s = MonotonicS() + 0.5 * HEXSIM_TIMEOUT_SCALE; MonotonicS() < until_s;) {
         drain();
         listener->WaitReadable(5);
       }

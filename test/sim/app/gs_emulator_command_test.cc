@@ -107,5 +107,35 @@ TEST(GsEmulatorCommandTest, SendsOnePoseDatagramPerMocapFrame) {
   EXPECT_EQ(rows, poses.size() + 1);
 }
 
+TEST(GsEmulatorCommandTest, ARecordThatCannotBeWrittenIsSaidOnceAndExitCodeFourWhileTheStreamGoesOn) {
+  // GIVEN a UDP listener and a 0.2 s run whose --mocap-record is on a full disk
+  auto listener = wire::ListenLink("udp://127.0.0.1:0");
+  const std::string record = scratch::Path("gs_emulator_command_test", "full.csv");
+  ASSERT_EQ(::symlink("/dev/full", record.c_str()), 0);
+  GsEmulatorOptions o;
+  o.board.pty = true;
+  o.board.duration_s = 0.2;
+  o.board.noise_free = true;
+  o.board.mocap_url = listener->local_url();
+  o.board.mocap_rate_hz = 100.0;
+  o.board.mocap_record_path = record;
+  // WHEN it runs
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int code = RunGsEmulator(o);
+  ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  // THEN every frame still goes out, the failure is said once, and the exit code is 4
+  size_t poses = 0;
+  uint8_t buffer[hexgs::kMaxPoseDatagramSize];
+  while (listener->Receive(buffer, sizeof buffer) > 0) ++poses;
+  EXPECT_GE(poses, 20u);
+  const std::string said = "hexsim fc-emulator: cannot write " + record +
+                           ": No space left on device; the stream goes on without the record\n";
+  EXPECT_NE(err.find(said), std::string::npos) << err;
+  EXPECT_EQ(err.find(said), err.rfind(said)) << err;
+  EXPECT_EQ(code, 4) << err;
+}
+
 }  // namespace
 }  // namespace hexsim::app

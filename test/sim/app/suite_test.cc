@@ -414,6 +414,21 @@ TEST(SuiteRunTest, AJUnitFileThatCannotBeWrittenIsExitCodeFourNamingItAfterTheTa
       << run.err;
 }
 
+TEST(SuiteRunTest, AGoldenFileThatCannotBeWrittenFailsItsScenarioAndIsExitCodeFour) {
+  // GIVEN a passing scenario whose golden file is a link into a folder that is not there
+  const std::string dir = Scratch() + "/golden_unwritable";
+  WriteFile(dir + "/good.yaml", TinyScenario("good", "  estimation.n.std: {max: 0.5}\n"));
+  fs::create_symlink(Scratch() + "/no_such_folder/good.golden.json", dir + "/good.golden.json");
+  // WHEN the suite records its goldens
+  const SuiteRun run =
+      RunHexsimTest("golden_unwritable", {dir, "--out", Scratch() + "/golden_unwritable_runs", "--update-golden"});
+  // THEN the scenario fails naming the file and the system's reason, and the exit code is 4
+  EXPECT_NE(run.out.find("0 passed, 1 failed"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("cannot write " + dir + "/good.golden.json: No such file or directory"), std::string::npos)
+      << run.out;
+  EXPECT_EQ(run.code, 4) << run.out << run.err;
+}
+
 TEST(SuiteRunTest, ARunThatDidNotFlyFailsEvenWithAnEarlierRunsMetricsInItsFolder) {
   // GIVEN a scenario that passes, run once into a folder
   const std::string dir = Scratch() + "/stale";
