@@ -62,18 +62,24 @@ TEST(GsEmulatorCommandTest, ChecksNameTheOption) {
   }
 }
 
-TEST(GsEmulatorCommandTest, SendsOnePoseDatagramPerMocapFrame) {
-  // GIVEN a UDP listener and a 0.2 s run of the room at 100 MoCap frames per second
-  auto listener = wire::ListenLink("udp://127.0.0.1:0");
-  const std::string record =
-      scratch::Path("gs_emulator_command_test", "mocap.csv");
+// A 0.2 s run of the room on a pty, noise-free, at 100 MoCap frames per second to
+// `mocap_url`, recording the stream to `record`.
+GsEmulatorOptions RoomAtHundredHz(const std::string& mocap_url, const std::string& record) {
   GsEmulatorOptions o;
   o.board.pty = true;
   o.board.duration_s = 0.2;
   o.board.noise_free = true;
-  o.board.mocap_url = listener->local_url();
+  o.board.mocap_url = mocap_url;
   o.board.mocap_rate_hz = 100.0;
   o.board.mocap_record_path = record;
+  return o;
+}
+
+TEST(GsEmulatorCommandTest, SendsOnePoseDatagramPerMocapFrame) {
+  // GIVEN a UDP listener and a 0.2 s run of the room at 100 MoCap frames per second
+  auto listener = wire::ListenLink("udp://127.0.0.1:0");
+  const std::string record = scratch::Path("gs_emulator_command_test", "mocap.csv");
+  const GsEmulatorOptions o = RoomAtHundredHz(listener->local_url(), record);
   // WHEN it runs
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
@@ -112,13 +118,7 @@ TEST(GsEmulatorCommandTest, ARecordThatCannotBeWrittenIsSaidOnceAndExitCodeFourW
   auto listener = wire::ListenLink("udp://127.0.0.1:0");
   const std::string record = scratch::Path("gs_emulator_command_test", "full.csv");
   ASSERT_EQ(::symlink("/dev/full", record.c_str()), 0);
-  GsEmulatorOptions o;
-  o.board.pty = true;
-  o.board.duration_s = 0.2;
-  o.board.noise_free = true;
-  o.board.mocap_url = listener->local_url();
-  o.board.mocap_rate_hz = 100.0;
-  o.board.mocap_record_path = record;
+  const GsEmulatorOptions o = RoomAtHundredHz(listener->local_url(), record);
   // WHEN it runs
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
